@@ -1,0 +1,97 @@
+#pragma once
+// Exact arithmetic for the few decisions floating point cannot make with certainty.
+//
+// Every quantity of an orthographic render is an algebraic number of a simple kind. With the
+// camera's direction D and up U as written in the scene (exact rationals),
+//   delta = D.D,   U' = U - (U.D / delta) D,   lambda = U'.U'      (rationals),
+// the unit basis is d = D / sqrt(delta), up = U' / sqrt(lambda), horizontal = (D x U') /
+// (sqrt(delta) sqrt(lambda)), so every ray origin and direction lies in the field
+// K = Q(sqrt(delta), sqrt(lambda)). A sphere's discriminant g lies in K, and its nearest hit
+// t = -b - sqrt(g) in K(sqrt(g)). Comparing two hits needs K(sqrt(g1))(sqrt(g2)).
+//
+// Such fields are towers of quadratic extensions. An element of level k is a + b sqrt(R_k)
+// with a, b of level k-1, and its sign follows from signs at level k-1 alone:
+//   sign(a + b sqrt(R)) = sign(a)                       if sign(b) is 0 or equals sign(a),
+//                       = sign(b)                       if a = 0,
+//                       = sign(a) * sign(a^2 - b^2 R)   otherwise.
+// This is slow (GMP rationals, exponential in the number of levels) and therefore only ever
+// called when a floating-point filter (robust.h) could not decide.
+
+#include <gmpxx.h>
+
+#include <array>
+#include <vector>
+
+#include "raytracer/scene_number.h"
+
+namespace rt {
+struct ScreenSample;
+}
+
+namespace rt::exact {
+
+using Rational = mpq_class;
+
+Rational toRational(const ExactValue& value);
+Rational toRational(const SceneNumber& number);
+
+// An element of a tower of level k: 2^k rational coefficients, the first half the a and the
+// second half the b of a + b sqrt(R_k).
+using Number = std::vector<Rational>;
+
+class Tower {
+public:
+    Tower() = default;
+    // Adds sqrt(radicand) on top; radicand is an element of the current top level and must be
+    // >= 0 (the caller decides that first).
+    void extend(Number radicand);
+
+    int levels() const { return static_cast<int>(m_radicands.size()); }
+    // Pads a with zeros so it is an element of the top level.
+    Number lift(Number a) const;
+    Number constant(const Rational& q) const { return lift(Number{q}); }
+
+    Number add(const Number& a, const Number& b) const;
+    Number sub(const Number& a, const Number& b) const;
+    Number mul(const Number& a, const Number& b) const;
+    Number scale(const Number& a, const Rational& q) const;
+    int sign(const Number& a) const;
+
+private:
+    Number mulAt(int level, const Rational* a, const Rational* b) const;
+    int signAt(int level, const Rational* a) const;
+
+    std::vector<Number> m_radicands;  // m_radicands[k] has level k
+    std::vector<bool> m_radicandIsZero;
+};
+
+using Vec3 = std::array<Number, 3>;
+
+// A ray known exactly: origin and unit direction with coordinates in the tower's top level.
+struct ExactRay {
+    Tower field;
+    Vec3 origin;
+    Vec3 direction;
+};
+
+// Whoever generated a ray (a camera) and can rebuild it exactly from its screen sample.
+class RaySource {
+public:
+    virtual ~RaySource() = default;
+    virtual ExactRay exactRay(const ScreenSample& sample) const = 0;
+};
+
+// The exact ray parameter of a hit: t = base + rootSign * sqrt(radicand), with base and
+// radicand elements of the ray's field and radicand >= 0.
+struct Depth {
+    Number base;
+    Number radicand;
+    int rootSign = 0;
+};
+
+// sign(a - b).
+int compare(const ExactRay& ray, const Depth& a, const Depth& b);
+// sign(a - q).
+int compare(const ExactRay& ray, const Depth& a, const Rational& q);
+
+}  // namespace rt::exact

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "raytracer/object3d.h"
+
+namespace rt {
+
+class Sphere;
+
+// A list of objects; a ray hits the nearest of them (among equal ones, the earliest in
+// depth-first order). Groups nest. The first intersect() builds a bounding volume hierarchy
+// over every primitive below the group, so a ray only tests what it can reach; objects
+// cannot be added after that.
+class Group final : public Object3D {
+public:
+    explicit Group(int numObjects);
+    ~Group() override;
+
+    // Puts object in slot index (0 <= index < numObjects); the caller keeps ownership.
+    void addObject(int index, Object3D* object);
+    // Same, the group owns the object.
+    void addObject(int index, std::unique_ptr<Object3D> object);
+
+    int getNumObjects() const { return m_numObjects; }
+    int getNumFilled() const { return m_filled; }
+    Object3D* getObject(int index) const;
+
+    bool intersect(const Ray& r, Hit& h, float tmin) override;
+    BoundingBox boundingBox() const override;
+    std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
+                                           float tmin) const override;
+
+    // Builds the acceleration structure now rather than at the first intersect().
+    void build();
+
+    // The acceleration structure, defined in group.cpp.
+    struct Accel;
+
+private:
+    void buildOnce();
+
+    int m_numObjects;
+    std::vector<Object3D*> m_objects;  // grows as slots are filled: the count may be untrusted
+    std::vector<std::unique_ptr<Object3D>> m_owned;
+    int m_filled = 0;
+    std::once_flag m_buildOnce;
+    std::unique_ptr<Accel> m_accel;
+};
+
+}  // namespace rt

@@ -1,0 +1,41 @@
+#pragma once
+
+#include <limits>
+#include <glm/vec3.hpp>
+
+namespace rt {
+
+class Material;
+class Object3D;
+
+// The nearest intersection found so far along a ray. t starts at +infinity (no hit).
+class Hit {
+public:
+    Hit() = default;
+
+    double getT() const { return m_t; }
+    // |t - exact t| <= tError (0 for every method but the exact one)
+    double getTError() const { return m_tError; }
+    const Material* getMaterial() const { return m_material; }
+    const Object3D* getObject() const { return m_object; }
+    const glm::dvec3& getIntersectionPoint() const { return m_point; }
+    bool hasHit() const { return m_object != nullptr; }
+
+    void set(double t, double tError, const Material* material, const Object3D* object,
+             const glm::dvec3& point) {
+        m_t = t;
+        m_tError = tError;
+        m_material = material;
+        m_object = object;
+        m_point = point;
+    }
+
+private:
+    double m_t = std::numeric_limits<double>::infinity();
+    double m_tError = 0.0;
+    const Material* m_material = nullptr;
+    const Object3D* m_object = nullptr;
+    glm::dvec3 m_point{0.0};
+};
+
+}  // namespace rt

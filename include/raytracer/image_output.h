@@ -1,0 +1,31 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "raytracer/image.h"
+#include "raytracer/output_file.h"
+
+namespace rt {
+
+// An image destination chosen by the file's extension: ".tga" is written by our own writer;
+// any other extension goes through OpenImageIO, loaded from a module on demand (it costs
+// about 200 ms and 100+ MiB to load, more than a whole small render).
+class ImageDestination {
+public:
+    // Opens the temporary file now and, for non-TGA names, checks that the format is known:
+    // a bad destination fails before any rendering. Throws InputError.
+    explicit ImageDestination(const std::string& path);
+    ~ImageDestination();
+
+    // Writes the image to the temporary. Throws InputError.
+    void write(const Image& image);
+    // Renames the written temporary into place. Throws InputError.
+    void commit() { m_file->commit(); }
+
+private:
+    std::unique_ptr<OutputFile> m_file;
+    bool m_isTga;
+};
+
+}  // namespace rt

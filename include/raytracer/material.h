@@ -1,0 +1,36 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+#include "raytracer/scene_number.h"
+
+namespace rt {
+
+// A colour as written in the scene, with the output bytes it maps to. The byte of a channel c
+// is int(255 * c) clamped to 0..255, computed from c's exact value (so 0.1 gives 25 and 0.2
+// gives 51, where single precision would give 50).
+struct Color {
+    glm::vec3 value{0.0f};
+    std::array<uint8_t, 3> bytes{0, 0, 0};
+
+    Color() = default;
+    explicit Color(const SceneVec3& c);
+    explicit Color(glm::vec3 c) : Color(SceneVec3(c.x, c.y, c.z)) {}
+};
+
+// What a surface looks like. For now only its diffuse colour; shading will grow it.
+class Material {
+public:
+    explicit Material(const Color& diffuse) : m_diffuse(diffuse) {}
+    explicit Material(glm::vec3 diffuse) : m_diffuse(diffuse) {}
+
+    const glm::vec3& getDiffuseColor() const { return m_diffuse.value; }
+    const Color& diffuse() const { return m_diffuse; }
+
+private:
+    Color m_diffuse;
+};
+
+}  // namespace rt

@@ -1,0 +1,44 @@
+#pragma once
+
+#include <optional>
+
+#include "raytracer/bounding_box.h"
+#include "raytracer/exact.h"
+#include "raytracer/hit.h"
+#include "raytracer/ray.h"
+
+namespace rt {
+
+class Material;
+
+// Anything a ray can hit.
+class Object3D {
+public:
+    Object3D() = default;
+    explicit Object3D(const Material* material) : m_material(material) {}
+    virtual ~Object3D() = default;
+    Object3D(const Object3D&) = delete;
+    Object3D& operator=(const Object3D&) = delete;
+
+    // Records an intersection at t >= tmin in h if it is strictly nearer than h's (an equal t
+    // keeps the earlier object). Returns whether h changed.
+    virtual bool intersect(const Ray& r, Hit& h, float tmin) = 0;
+
+    // A box holding every point the object can be hit at, enlarged enough that a box test in
+    // floating point never culls a ray that hits the object.
+    virtual BoundingBox boundingBox() const = 0;
+
+    // The exact ray parameter of this object's intersection with an exactly known ray, for
+    // deciding ties and depth bytes that floating point cannot; nullopt if it cannot say.
+    virtual std::optional<exact::Depth> exactDepth(const exact::ExactRay& /*ray*/,
+                                                   float /*tmin*/) const {
+        return std::nullopt;
+    }
+
+    const Material* getMaterial() const { return m_material; }
+
+protected:
+    const Material* m_material = nullptr;  // owned by the scene
+};
+
+}  // namespace rt

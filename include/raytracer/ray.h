@@ -1,0 +1,57 @@
+#pragma once
+
+#include <cstdint>
+#include <glm/vec3.hpp>
+
+#include "raytracer/intersection_method.h"
+
+namespace rt {
+
+namespace exact {
+class RaySource;
+}
+
+// The exact screen point a ray was generated for: (xNumerator / denominator,
+// yNumerator / denominator), with (0,0) the bottom-left and (1,1) the top-right corner.
+struct ScreenSample {
+    int64_t xNumerator = 0;
+    int64_t yNumerator = 0;
+    int64_t denominator = 1;
+};
+
+// What all rays of one render share: the intersection method, how far the computed origin
+// and direction may be from the exact ones, and who can rebuild a ray exactly.
+struct RayContext {
+    IntersectionMethod method = IntersectionMethod::Robust;
+    double originError = 0.0;     // per component, |origin - exact origin| <= originError
+    double directionError = 0.0;  // per component, for the (unit) direction
+    const exact::RaySource* exactSource = nullptr;  // null: the doubles are the exact ray
+};
+
+// A ray origin + t * direction. Rays made by hand are exact as given and intersected with
+// the robust method; rays made by a camera carry its context and their screen sample.
+class Ray {
+public:
+    Ray(const glm::dvec3& origin, const glm::dvec3& direction)
+        : m_origin(origin), m_direction(direction) {}
+    Ray(const glm::dvec3& origin, const glm::dvec3& direction, const RayContext& context,
+        ScreenSample sample)
+        : m_origin(origin), m_direction(direction), m_context(&context), m_sample(sample) {}
+
+    const glm::dvec3& getOrigin() const { return m_origin; }
+    const glm::dvec3& getDirection() const { return m_direction; }
+    glm::dvec3 pointAtParameter(double t) const { return m_origin + t * m_direction; }
+    const RayContext& context() const { return *m_context; }
+    const ScreenSample& sample() const { return m_sample; }
+
+private:
+    static const RayContext kExactAsGiven;
+    glm::dvec3 m_origin;
+    glm::dvec3 m_direction;
+    const RayContext* m_context = &kExactAsGiven;
+    ScreenSample m_sample;
+};
+
+inline const RayContext Ray::kExactAsGiven{};
+
+}  // namespace rt

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "raytracer/camera.h"
+#include "raytracer/group.h"
+#include "raytracer/material.h"
+#include "raytracer/sphere.h"
+
+namespace rt {
+
+// Everything a scene file describes. The scene owns all of it; groups point into it. Objects
+// live in deques, which allocate in blocks and never move an element: a million spheres are
+// a few hundred allocations, not a million.
+struct Scene {
+    std::unique_ptr<Camera> camera;
+    Color background;
+    std::vector<std::unique_ptr<Material>> materials;
+    std::deque<Sphere> spheres;
+    std::deque<Group> groups;
+    Group* root = nullptr;
+};
+
+}  // namespace rt

@@ -1,0 +1,61 @@
+#pragma once
+// A number as the scene file wrote it: the nearest double, which the fast paths compute
+// with, and its exact value, which the exact fallback (exact.h) decides with. "0.1" in a scene
+// means one tenth, not the double nearest to it, and the rendered image must say so.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace rt {
+
+class ExactValue {
+public:
+    // The exact value of a double (the value of numbers given through the C++ API).
+    static ExactValue fromDouble(double value);
+    // significand * 10^exponent for a decimal with at most 18 significant digits.
+    static ExactValue fromDecimal(int64_t significand, int32_t exponent);
+    // A decimal with more digits than an int64 holds: kept as text in a process-wide store.
+    static ExactValue fromLongDecimal(bool negative, std::string digits, int32_t exponent);
+
+    enum class Kind : int32_t { Decimal, Binary, LongDecimal };
+    Kind kind() const { return m_kind; }
+    int64_t significand() const { return m_significand; }
+    int32_t exponent() const { return m_exponent; }
+    double binaryValue() const;
+    // For Kind::LongDecimal: the signed digit string ("-123...") to scale by 10^exponent().
+    const std::string& longDigits() const;
+
+private:
+    int64_t m_significand = 0;  // Binary: the double's bits; LongDecimal: index in the store
+    int32_t m_exponent = 0;
+    Kind m_kind = Kind::Decimal;
+};
+
+struct SceneNumber {
+    double value = 0.0;
+    ExactValue exact;
+
+    SceneNumber() = default;
+    SceneNumber(double v) : value(v), exact(ExactValue::fromDouble(v)) {}  // NOLINT: implicit
+    SceneNumber(double v, ExactValue e) : value(v), exact(e) {}
+};
+
+struct SceneVec3 {
+    SceneNumber x, y, z;
+    SceneVec3() = default;
+    SceneVec3(double a, double b, double c) : x(a), y(b), z(c) {}
+    SceneVec3(SceneNumber a, SceneNumber b, SceneNumber c) : x(a), y(b), z(c) {}
+    const SceneNumber& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
+};
+
+enum class NumberStatus { Ok, NotANumber, OutOfRange };
+
+// Parses a whole token as a decimal literal: [+-] digits [. digits] [(e|E) [+-] digits], at
+// least one digit before the exponent. Rejects "inf", "nan", hex and trailing characters.
+// OutOfRange: the value overflows a double, or is non-zero but below the smallest normal
+// double (such a number cannot be computed with faithfully, so it is refused, not rounded).
+NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out);
+
+}  // namespace rt

@@ -1,0 +1,47 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "raytracer/diagnostics.h"
+
+namespace rt {
+
+// A word, a number or a brace of a scene file, viewing the file's text.
+struct Token {
+    enum class Kind { Word, OpenBrace, CloseBrace, End };
+    Kind kind = Kind::End;
+    std::string_view text;
+    int line = 0;
+    int column = 0;
+};
+
+// Splits scene text into tokens: runs of non-space characters, with '{' and '}' tokens of
+// their own. Any ASCII space, tab, CR or LF separates, so CRLF files and tabs read the same.
+// Lines and columns count from 1; a column counts bytes.
+class Tokenizer {
+public:
+    Tokenizer(std::string_view text, std::string fileName);
+
+    const Token& peek() const { return m_current; }
+    Token next();
+
+    const std::string& fileName() const { return m_fileName; }
+    SourceLoc locOf(const Token& token) const { return {m_fileName, token.line, token.column}; }
+
+private:
+    void advance();
+
+    std::string_view m_text;
+    std::string m_fileName;
+    size_t m_pos = 0;
+    int m_line = 1;
+    size_t m_lineStart = 0;
+    Token m_current;
+};
+
+// How a token is shown in a message: quoted, with unprintable bytes escaped and very long
+// tokens cut short, so binary garbage still gives a readable one-line error.
+std::string describe(const Token& token);
+
+}  // namespace rt

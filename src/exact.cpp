@@ -1,0 +1,144 @@
+#include "raytracer/exact.h"
+
+#include <cassert>
+#include <stdexcept>
+
+namespace rt::exact {
+
+Rational toRational(const ExactValue& value) {
+    switch (value.kind()) {
+        case ExactValue::Kind::Binary: {
+            // mpq_set_d is exact for every finite double.
+            Rational q;
+            mpq_set_d(q.get_mpq_t(), value.binaryValue());
+            return q;
+        }
+        case ExactValue::Kind::Decimal:
+        case ExactValue::Kind::LongDecimal: {
+            mpz_class significand;
+            if (value.kind() == ExactValue::Kind::Decimal)
+                significand = mpz_class(std::to_string(value.significand()));
+            else
+                significand = mpz_class(value.longDigits());
+            mpz_class power;
+            const int32_t e = value.exponent();
+            mpz_ui_pow_ui(power.get_mpz_t(), 10, static_cast<unsigned long>(e < 0 ? -e : e));
+            Rational q = e < 0 ? Rational(significand, power) : Rational(significand * power);
+            q.canonicalize();
+            return q;
+        }
+    }
+    throw std::logic_error("unknown ExactValue kind");
+}
+
+Rational toRational(const SceneNumber& number) { return toRational(number.exact); }
+
+void Tower::extend(Number radicand) {
+    radicand = lift(std::move(radicand));
+    m_radicandIsZero.push_back(sign(radicand) == 0);
+    m_radicands.push_back(std::move(radicand));
+}
+
+Number Tower::lift(Number a) const {
+    a.resize(size_t{1} << m_radicands.size());
+    return a;
+}
+
+Number Tower::add(const Number& a, const Number& b) const {
+    Number r(a.size());
+    for (size_t i = 0; i < a.size(); ++i) r[i] = a[i] + b[i];
+    return r;
+}
+
+Number Tower::sub(const Number& a, const Number& b) const {
+    Number r(a.size());
+    for (size_t i = 0; i < a.size(); ++i) r[i] = a[i] - b[i];
+    return r;
+}
+
+Number Tower::scale(const Number& a, const Rational& q) const {
+    Number r(a.size());
+    for (size_t i = 0; i < a.size(); ++i) r[i] = a[i] * q;
+    return r;
+}
+
+Number Tower::mul(const Number& a, const Number& b) const {
+    return mulAt(levels(), a.data(), b.data());
+}
+
+// (a + b sqrt(R)) (c + d sqrt(R)) = (ac + bd R) + (ad + bc) sqrt(R)
+Number Tower::mulAt(int level, const Rational* a, const Rational* b) const {
+    if (level == 0) return Number{a[0] * b[0]};
+    const size_t half = size_t{1} << (level - 1);
+    const Rational* aLo = a;
+    const Rational* aHi = a + half;
+    const Rational* bLo = b;
+    const Rational* bHi = b + half;
+    Number ac = mulAt(level - 1, aLo, bLo);
+    Number bd = mulAt(level - 1, aHi, bHi);
+    Number bdR = mulAt(level - 1, bd.data(), m_radicands[level - 1].data());
+    Number ad = mulAt(level - 1, aLo, bHi);
+    Number bc = mulAt(level - 1, aHi, bLo);
+    Number r(2 * half);
+    for (size_t i = 0; i < half; ++i) {
+        r[i] = ac[i] + bdR[i];
+        r[half + i] = ad[i] + bc[i];
+    }
+    return r;
+}
+
+int Tower::sign(const Number& a) const { return signAt(levels(), a.data()); }
+
+int Tower::signAt(int level, const Rational* a) const {
+    if (level == 0) return sgn(a[0]);
+    const size_t half = size_t{1} << (level - 1);
+    const Rational* lo = a;
+    const Rational* hi = a + half;
+    const int sLo = signAt(level - 1, lo);
+    const int sHi = m_radicandIsZero[level - 1] ? 0 : signAt(level - 1, hi);
+    if (sHi == 0) return sLo;
+    if (sLo == 0 || sLo == sHi) return sLo == 0 ? sHi : sLo;
+    // Opposite signs: |lo| vs |hi| sqrt(R) decides, i.e. the sign of lo^2 - hi^2 R.
+    Number lo2 = mulAt(level - 1, lo, lo);
+    Number hi2 = mulAt(level - 1, hi, hi);
+    Number hi2R = mulAt(level - 1, hi2.data(), m_radicands[level - 1].data());
+    for (size_t i = 0; i < half; ++i) lo2[i] -= hi2R[i];
+    return sLo * signAt(level - 1, lo2.data());
+}
+
+namespace {
+
+// Builds the tower of ray.field extended by the radicands of the depths, and evaluates
+// sum_k (base_k + rootSign_k sqrt(radicand_k)) * weight_k + constant, returning its sign.
+int signOfCombination(const ExactRay& ray, const Depth* depths[], const int weights[], int n,
+                      const Rational& constant) {
+    Tower field = ray.field;
+    const int baseLevels = field.levels();
+    for (int k = 0; k < n; ++k) field.extend(depths[k]->radicand);
+    Number sum = field.constant(constant);
+    for (int k = 0; k < n; ++k) {
+        const Number w = field.constant(Rational(weights[k]));
+        sum = field.add(sum, field.mul(field.lift(depths[k]->base), w));
+        // sqrt(radicand_k) is the basis element of level baseLevels + k.
+        Number root(size_t{1} << field.levels());
+        root[size_t{1} << (baseLevels + k)] = Rational(depths[k]->rootSign * weights[k]);
+        sum = field.add(sum, root);
+    }
+    return field.sign(sum);
+}
+
+}  // namespace
+
+int compare(const ExactRay& ray, const Depth& a, const Depth& b) {
+    const Depth* depths[] = {&a, &b};
+    const int weights[] = {1, -1};
+    return signOfCombination(ray, depths, weights, 2, Rational(0));
+}
+
+int compare(const ExactRay& ray, const Depth& a, const Rational& q) {
+    const Depth* depths[] = {&a};
+    const int weights[] = {1};
+    return signOfCombination(ray, depths, weights, 1, Rational(-q));
+}
+
+}  // namespace rt::exact

@@ -1,0 +1,315 @@
+#include "raytracer/group.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "raytracer/depth_order.h"
+#include "raytracer/sphere.h"
+
+namespace rt {
+
+// A bounding volume hierarchy over every primitive below the group, built with the binned
+// surface area heuristic (Wald, "On fast Construction of SAH-based Bounding Volume
+// Hierarchies", 2007). Leaves keep their depth-first index: ties go to the lowest.
+struct Group::Accel {
+    struct Node {
+        BoundingBox box;
+        uint32_t first = 0;  // leaf: first primitive; inner: right child (left is next)
+        uint32_t count = 0;  // 0 for an inner node
+        int axis = 0;
+    };
+    struct Primitive {
+        Object3D* object = nullptr;
+        const Sphere* sphere = nullptr;  // the same object when it is a sphere: no virtual call
+        uint32_t order = 0;              // depth-first index below the group
+    };
+    std::vector<Node> nodes;
+    std::vector<Primitive> primitives;  // in leaf order
+    BoundingBox bounds;
+};
+
+namespace {
+
+constexpr uint32_t kMaxLeafSize = 4;
+constexpr int kBins = 16;
+
+struct BuildItem {
+    BoundingBox box;
+    glm::dvec3 centroid;
+    uint32_t index;  // into the depth-first primitive list
+};
+
+// Builds the subtree over items[begin, end) and returns its node index.
+uint32_t buildNode(std::vector<Group::Accel::Node>& nodes, std::vector<BuildItem>& items,
+                   uint32_t begin, uint32_t end, int depth);
+
+}  // namespace
+
+Group::Group(int numObjects) : m_numObjects(numObjects) {
+    if (numObjects < 0) throw std::invalid_argument("a group cannot have a negative size");
+}
+
+Object3D* Group::getObject(int index) const {
+    if (index < 0 || static_cast<size_t>(index) >= m_objects.size()) return nullptr;
+    return m_objects[static_cast<size_t>(index)];
+}
+
+Group::~Group() = default;
+
+void Group::addObject(int index, Object3D* object) {
+    if (m_accel) throw std::logic_error("cannot add objects to a group after it was intersected");
+    if (index < 0 || index >= getNumObjects())
+        throw std::out_of_range("group index " + std::to_string(index) + " out of range");
+    if (!object) throw std::invalid_argument("cannot add a null object to a group");
+    if (static_cast<size_t>(index) >= m_objects.size())
+        m_objects.resize(std::min(std::max(static_cast<size_t>(index) + 1, m_objects.size() * 2), static_cast<size_t>(m_numObjects)), nullptr);
+    if (!m_objects[static_cast<size_t>(index)]) ++m_filled;
+    m_objects[static_cast<size_t>(index)] = object;
+}
+
+void Group::addObject(int index, std::unique_ptr<Object3D> object) {
+    addObject(index, object.get());
+    m_owned.push_back(std::move(object));
+}
+
+void Group::build() { std::call_once(m_buildOnce, [this] { buildOnce(); }); }
+
+void Group::buildOnce() {
+    auto accel = std::make_unique<Accel>();
+    // Depth-first flattening, with an explicit stack: nesting depth must not cost stack.
+    std::vector<std::pair<const Group*, size_t>> stack{{this, 0}};
+    while (!stack.empty()) {
+        auto& [group, next] = stack.back();
+        if (next == group->m_objects.size()) {
+            stack.pop_back();
+            continue;
+        }
+        Object3D* child = group->m_objects[next++];
+        if (!child) continue;
+        if (const auto* sub = dynamic_cast<const Group*>(child)) {
+            stack.emplace_back(sub, 0);
+        } else {
+            accel->primitives.push_back({child, dynamic_cast<const Sphere*>(child),
+                                         static_cast<uint32_t>(accel->primitives.size())});
+        }
+    }
+    std::vector<BuildItem> items(accel->primitives.size());
+    for (size_t i = 0; i < items.size(); ++i) {
+        items[i].box = accel->primitives[i].object->boundingBox();
+        items[i].centroid = items[i].box.center();
+        items[i].index = static_cast<uint32_t>(i);
+        accel->bounds.extend(items[i].box);
+    }
+    if (!items.empty()) {
+        accel->nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
+        buildNode(accel->nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
+        std::vector<Accel::Primitive> ordered(items.size());
+        for (size_t i = 0; i < items.size(); ++i) ordered[i] = accel->primitives[items[i].index];
+        accel->primitives = std::move(ordered);
+    }
+    m_accel = std::move(accel);
+}
+
+namespace {
+
+uint32_t makeLeaf(std::vector<Group::Accel::Node>& nodes, const std::vector<BuildItem>& items,
+                  uint32_t begin, uint32_t end) {
+    Group::Accel::Node node;
+    for (uint32_t i = begin; i < end; ++i) node.box.extend(items[i].box);
+    node.first = begin;
+    node.count = end - begin;
+    nodes.push_back(node);
+    return static_cast<uint32_t>(nodes.size() - 1);
+}
+
+uint32_t buildNode(std::vector<Group::Accel::Node>& nodes, std::vector<BuildItem>& items,
+                   uint32_t begin, uint32_t end, int depth) {
+    const uint32_t n = end - begin;
+    if (n <= kMaxLeafSize || depth > 60) return makeLeaf(nodes, items, begin, end);
+
+    BoundingBox centroids;
+    for (uint32_t i = begin; i < end; ++i) centroids.extend({items[i].centroid, items[i].centroid});
+    const glm::dvec3 extent = centroids.max - centroids.min;
+    int axis = 0;
+    if (extent.y > extent[axis]) axis = 1;
+    if (extent.z > extent[axis]) axis = 2;
+    if (!(extent[axis] > 0)) {
+        // Every centroid coincides: split in the middle to keep the tree shallow.
+        const uint32_t mid = begin + n / 2;
+        const uint32_t self = static_cast<uint32_t>(nodes.size());
+        nodes.emplace_back();
+        buildNode(nodes, items, begin, mid, depth + 1);
+        const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
+        nodes[self].box = nodes[self + 1].box;
+        nodes[self].box.extend(nodes[right].box);
+        nodes[self].first = right;
+        nodes[self].axis = axis;
+        return self;
+    }
+
+    // Bin the centroids along the widest axis and sweep for the cheapest split.
+    struct Bin {
+        BoundingBox box;
+        uint32_t count = 0;
+    };
+    std::array<Bin, kBins> bins{};
+    const double scale = kBins / extent[axis];
+    auto binOf = [&](const BuildItem& item) {
+        const int b = static_cast<int>((item.centroid[axis] - centroids.min[axis]) * scale);
+        return std::clamp(b, 0, kBins - 1);
+    };
+    for (uint32_t i = begin; i < end; ++i) {
+        Bin& bin = bins[static_cast<size_t>(binOf(items[i]))];
+        bin.box.extend(items[i].box);
+        ++bin.count;
+    }
+    std::array<double, kBins> leftCost{};
+    BoundingBox acc;
+    uint32_t accCount = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+        acc.extend(bins[static_cast<size_t>(b)].box);
+        accCount += bins[static_cast<size_t>(b)].count;
+        leftCost[static_cast<size_t>(b)] = acc.surfaceArea() * accCount;
+    }
+    acc = BoundingBox{};
+    accCount = 0;
+    double bestCost = std::numeric_limits<double>::infinity();
+    int bestSplit = kBins / 2;
+    for (int b = kBins - 1; b > 0; --b) {
+        acc.extend(bins[static_cast<size_t>(b)].box);
+        accCount += bins[static_cast<size_t>(b)].count;
+        const double cost = leftCost[static_cast<size_t>(b - 1)] + acc.surfaceArea() * accCount;
+        if (cost < bestCost) {
+            bestCost = cost;
+            bestSplit = b;
+        }
+    }
+    auto middle = std::partition(items.begin() + begin, items.begin() + end,
+                                 [&](const BuildItem& item) { return binOf(item) < bestSplit; });
+    uint32_t mid = static_cast<uint32_t>(middle - items.begin());
+    if (mid == begin || mid == end) mid = begin + n / 2;  // degenerate binning: halve instead
+
+    const uint32_t self = static_cast<uint32_t>(nodes.size());
+    nodes.emplace_back();
+    buildNode(nodes, items, begin, mid, depth + 1);
+    const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
+    nodes[self].box = nodes[self + 1].box;
+    nodes[self].box.extend(nodes[right].box);
+    nodes[self].first = right;
+    nodes[self].axis = axis;
+    return self;
+}
+
+// The interval of t over which the ray is inside the box widened by pad, with each end
+// rounded outward past the three roundings of (bound - o) * invDir (pbrt-v4 uses the same
+// 1 + 2 gamma(3) factor). Conservative: it may report a box that the ray misses, never the
+// other way round.
+bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& invD,
+                    const BoundingBox& box, double pad, double tMin, double tMax, double& tNear) {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+        const double bMin = box.min[i] - pad;
+        const double bMax = box.max[i] + pad;
+        if (d[i] == 0) {
+            if (o[i] < bMin || o[i] > bMax) return false;
+            continue;
+        }
+        double t1 = (bMin - o[i]) * invD[i];
+        double t2 = (bMax - o[i]) * invD[i];
+        if (t1 > t2) std::swap(t1, t2);
+        t1 -= 2 * gamma(3) * std::fabs(t1);
+        t2 += 2 * gamma(3) * std::fabs(t2);
+        if (t1 > lo) lo = t1;
+        if (t2 < hi) hi = t2;
+    }
+    tNear = lo;
+    return lo <= hi && hi >= tMin && lo <= tMax;
+}
+
+}  // namespace
+
+bool Group::intersect(const Ray& r, Hit& h, float tmin) {
+    build();
+    const Accel& accel = *m_accel;
+    if (accel.nodes.empty()) return false;
+
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+    // The exact ray may lie up to originError + directionError * |t| away from this one; t is
+    // at most the L1 distance from the origin to the far side of the bounds.
+    const RayContext& ctx = r.context();
+    double reach = 0.0;
+    for (int i = 0; i < 3; ++i)
+        reach += std::max(std::fabs(o[i] - accel.bounds.min[i]), std::fabs(o[i] - accel.bounds.max[i]));
+    const double pad =
+        roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
+
+    Hit best = h;
+    int64_t bestOrder = -1;  // the hit we were given counts as earlier than all of ours
+    bool changed = false;
+
+    uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Accel::Node& node = accel.nodes[stack[--top]];
+        double tNear;
+        const double tLimit = best.getT() + best.getTError();
+        if (!rayOverlapsBox(o, d, invD, node.box, pad, tmin, tLimit, tNear)) continue;
+        if (node.count == 0) {
+            // Visit the nearer child first: push it last.
+            const uint32_t left = static_cast<uint32_t>(&node - accel.nodes.data()) + 1;
+            const uint32_t right = node.first;
+            if (d[node.axis] < 0) {
+                stack[top++] = left;
+                stack[top++] = right;
+            } else {
+                stack[top++] = right;
+                stack[top++] = left;
+            }
+            continue;
+        }
+        for (uint32_t i = node.first; i < node.first + node.count; ++i) {
+            const Accel::Primitive& prim = accel.primitives[i];
+            std::optional<Bounded> t;
+            const Material* material = prim.object->getMaterial();
+            if (prim.sphere) {
+                t = prim.sphere->nearestT(r, tmin);
+            } else {
+                Hit own;
+                if (prim.object->intersect(r, own, tmin)) {
+                    t = Bounded{own.getT(), own.getTError()};
+                    material = own.getMaterial();
+                }
+            }
+            if (!t) continue;
+            const int s = compareDepths(r, *t, *prim.object, best, tmin);
+            if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
+                best.set(t->value, t->error, material, prim.object, r.pointAtParameter(t->value));
+                bestOrder = prim.order;
+                changed = true;
+            }
+        }
+    }
+    if (changed) h = best;
+    return changed;
+}
+
+BoundingBox Group::boundingBox() const {
+    BoundingBox box;
+    for (const Object3D* child : m_objects)
+        if (child) box.extend(child->boundingBox());
+    return box;
+}
+
+std::optional<exact::Depth> Group::exactDepth(const exact::ExactRay&, float) const {
+    // A hit always names the primitive it was found on, never a group.
+    return std::nullopt;
+}
+
+}  // namespace rt

@@ -1,0 +1,116 @@
+// raytracer: parse the command line, render, write; map every failure to one line on stderr
+// and an exit code (2: bad usage, 1: bad input or file system, 3: a bug of ours).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <new>
+#include <thread>
+#include <unistd.h>
+
+#include "raytracer/command_line.h"
+#include "raytracer/diagnostics.h"
+#include "raytracer/image_output.h"
+#include "raytracer/renderer.h"
+#include "raytracer/scene_parser.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double millisecondsSince(Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Refuses, before allocating, images that cannot fit in this machine's memory.
+void checkImagesFitInMemory(const rt::Options& options) {
+    const unsigned long long images = (options.output ? 1 : 0) + (options.depth ? 1 : 0);
+    const unsigned long long bytes =
+        static_cast<unsigned long long>(options.width) * options.height * 3 * images;
+    const long pages = ::sysconf(_SC_PHYS_PAGES);
+    const long pageSize = ::sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || pageSize <= 0) return;
+    const unsigned long long memory = static_cast<unsigned long long>(pages) * pageSize;
+    if (bytes > memory / 2)
+        throw rt::InputError("a " + std::to_string(options.width) + "x" +
+                             std::to_string(options.height) + " render needs " +
+                             std::to_string(bytes >> 20) + " MiB for its images, more than half of " +
+                             "this machine's " + std::to_string(memory >> 20) + " MiB of memory");
+}
+
+int run(const std::vector<std::string>& args) {
+    const rt::Options options = rt::parseCommandLine(args);
+    if (options.help) {
+        std::cout << rt::usageText();
+        return 0;
+    }
+    checkImagesFitInMemory(options);
+
+    // Open the destinations first: a bad one fails now, not after a long render.
+    std::optional<rt::ImageDestination> colorOut, depthOut;
+    if (options.output) colorOut.emplace(*options.output);
+    if (options.depth) depthOut.emplace(options.depth->path);
+
+    auto start = Clock::now();
+    rt::Scene scene = rt::loadScene(options.input);
+    const double parseMs = millisecondsSince(start);
+    scene.camera->setIntersectionMethod(options.method);
+
+    start = Clock::now();
+    scene.root->build();
+    const double buildMs = millisecondsSince(start);
+
+    rt::RenderSettings settings;
+    settings.width = options.width;
+    settings.height = options.height;
+    settings.color = options.output.has_value();
+    if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
+    settings.threads = options.threads > 0
+                           ? options.threads
+                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    settings.progress = ::isatty(STDERR_FILENO) &&
+                        static_cast<long long>(options.width) * options.height >= (1LL << 22);
+    start = Clock::now();
+    const rt::RenderedImages images = rt::render(scene, settings);
+    const double renderMs = millisecondsSince(start);
+
+    // Write both, then put both in place: a failure leaves every old file as it was.
+    start = Clock::now();
+    if (colorOut) colorOut->write(images.color);
+    if (depthOut) depthOut->write(images.depth);
+    if (colorOut) colorOut->commit();
+    if (depthOut) depthOut->commit();
+    const double writeMs = millisecondsSince(start);
+
+    if (options.stats)
+        std::fprintf(stderr,
+                     "stats: parse_ms=%.3f build_ms=%.3f render_ms=%.3f write_ms=%.3f rays=%lld "
+                     "spheres=%zu threads=%d method=%s\n",
+                     parseMs, buildMs, renderMs, writeMs,
+                     static_cast<long long>(options.width) * options.height, scene.spheres.size(),
+                     settings.threads, std::string(rt::intersectionMethodName(options.method)).c_str());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    try {
+        return run(args);
+    } catch (const rt::UsageError& e) {
+        std::fprintf(stderr, "raytracer: error: %s (see 'raytracer -help')\n", e.what());
+        return 2;
+    } catch (const rt::ParseError& e) {
+        std::fprintf(stderr, "raytracer: %s\n", e.what());
+        return 1;
+    } catch (const rt::InputError& e) {
+        std::fprintf(stderr, "raytracer: error: %s\n", e.what());
+        return 1;
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "raytracer: error: out of memory\n");
+        return 1;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "raytracer: internal error: %s\n", e.what());
+        return 3;
+    }
+}

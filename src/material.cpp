@@ -1,0 +1,28 @@
+#include "raytracer/material.h"
+
+#include <algorithm>
+
+#include "raytracer/exact.h"
+
+namespace rt {
+
+namespace {
+
+// int(255 c), clamped: decided on c's exact value, as floor(255 c) of a rational.
+uint8_t colorByte(const SceneNumber& c) {
+    const exact::Rational scaled = exact::toRational(c) * 255;
+    mpz_class floor;
+    mpz_fdiv_q(floor.get_mpz_t(), scaled.get_num_mpz_t(), scaled.get_den_mpz_t());
+    if (floor < 0) return 0;
+    if (floor > 255) return 255;
+    return static_cast<uint8_t>(floor.get_si());
+}
+
+}  // namespace
+
+Color::Color(const SceneVec3& c)
+    : value(static_cast<float>(c.x.value), static_cast<float>(c.y.value),
+            static_cast<float>(c.z.value)),
+      bytes{colorByte(c.x), colorByte(c.y), colorByte(c.z)} {}
+
+}  // namespace rt

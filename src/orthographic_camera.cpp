@@ -1,0 +1,168 @@
+#include "raytracer/orthographic_camera.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+#include "raytracer/robust.h"
+
+namespace rt {
+
+// The camera as the scene wrote it, in exact arithmetic (see exact.h for the field K).
+struct OrthographicCamera::ExactBasis {
+    exact::Rational center[3];
+    exact::Rational direction[3];  // D, not normalised
+    exact::Rational size;
+    exact::Rational delta;         // D.D
+    exact::Rational lambda;        // U'.U'
+    exact::Rational upOrth[3];     // U' = U - (U.D / D.D) D
+    exact::Rational horizontal[3]; // H = D x U', |H|^2 = delta lambda
+    exact::Tower field;            // Q(sqrt(delta), sqrt(lambda))
+};
+
+namespace {
+
+SceneVec3 sceneVec(const glm::dvec3& v) { return SceneVec3(v.x, v.y, v.z); }
+
+}  // namespace
+
+OrthographicCamera::OrthographicCamera(const glm::dvec3& center, const glm::dvec3& direction,
+                                       const glm::dvec3& up, double size)
+    : OrthographicCamera(sceneVec(center), sceneVec(direction), sceneVec(up), SceneNumber(size)) {}
+
+OrthographicCamera::~OrthographicCamera() = default;
+
+OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3& direction,
+                                       const SceneVec3& up, const SceneNumber& size)
+    : m_exact(std::make_unique<ExactBasis>()) {
+    const glm::dvec3 c(center.x.value, center.y.value, center.z.value);
+    const glm::dvec3 d(direction.x.value, direction.y.value, direction.z.value);
+    const glm::dvec3 u(up.x.value, up.y.value, up.z.value);
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(c[i]) || !std::isfinite(d[i]) || !std::isfinite(u[i]))
+            throw InvalidCamera(InvalidCamera::Field::Center, "camera vectors must be finite");
+    }
+    if (!(size.value > 0) || !std::isfinite(size.value))
+        throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive");
+
+    // Exact basis first: it decides what is degenerate.
+    ExactBasis& e = *m_exact;
+    exact::Rational U[3];
+    for (int i = 0; i < 3; ++i) {
+        e.center[i] = exact::toRational(center[i]);
+        e.direction[i] = exact::toRational(direction[i]);
+        U[i] = exact::toRational(up[i]);
+    }
+    e.size = exact::toRational(size);
+    if (e.size <= 0) throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive");
+    e.delta = e.direction[0] * e.direction[0] + e.direction[1] * e.direction[1] +
+              e.direction[2] * e.direction[2];
+    if (e.delta == 0) throw InvalidCamera(InvalidCamera::Field::Direction, "camera direction must not be zero");
+    const exact::Rational upAlong =
+        (U[0] * e.direction[0] + U[1] * e.direction[1] + U[2] * e.direction[2]) / e.delta;
+    for (int i = 0; i < 3; ++i) e.upOrth[i] = U[i] - upAlong * e.direction[i];
+    e.lambda = e.upOrth[0] * e.upOrth[0] + e.upOrth[1] * e.upOrth[1] + e.upOrth[2] * e.upOrth[2];
+    if (e.lambda == 0) throw InvalidCamera(InvalidCamera::Field::Up, "camera up must not be zero or parallel to direction");
+    e.horizontal[0] = e.direction[1] * e.upOrth[2] - e.direction[2] * e.upOrth[1];
+    e.horizontal[1] = e.direction[2] * e.upOrth[0] - e.direction[0] * e.upOrth[2];
+    e.horizontal[2] = e.direction[0] * e.upOrth[1] - e.direction[1] * e.upOrth[0];
+    e.field.extend(exact::Number{e.delta});
+    e.field.extend(exact::Number{e.lambda});
+
+    // The double basis the fast path uses: Gram-Schmidt as the assignment states it.
+    m_center = c;
+    m_size = size.value;
+    m_direction = glm::normalize(d);
+    m_up = glm::normalize(u - glm::dot(u, m_direction) * m_direction);
+    m_horizontal = glm::cross(m_direction, m_up);
+    for (int i = 0; i < 3; ++i) {
+        if (!std::isfinite(m_direction[i]) || !std::isfinite(m_up[i]) ||
+            !std::isfinite(m_horizontal[i]))
+            throw InvalidCamera(InvalidCamera::Field::Up,
+                                "camera up is too nearly parallel to direction to compute with");
+    }
+
+    // How far the double basis is from the exact one: measured against a 512-bit evaluation,
+    // whose own error (below 2^-500 relative) the 2^-200 slack covers many times over.
+    mpf_class sqrtDelta(0, 512), sqrtLambda(0, 512);
+    sqrtDelta = sqrt(mpf_class(e.delta, 512));
+    sqrtLambda = sqrt(mpf_class(e.lambda, 512));
+    double basisError = 0.0;
+    double directionError = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const mpf_class dExact = mpf_class(e.direction[i], 512) / sqrtDelta;
+        const mpf_class upExact = mpf_class(e.upOrth[i], 512) / sqrtLambda;
+        const mpf_class hExact = mpf_class(e.horizontal[i], 512) / (sqrtDelta * sqrtLambda);
+        const double dErr = std::fabs(mpf_class(mpf_class(m_direction[i], 512) - dExact).get_d());
+        const double uErr = std::fabs(mpf_class(mpf_class(m_up[i], 512) - upExact).get_d());
+        const double hErr = std::fabs(mpf_class(mpf_class(m_horizontal[i], 512) - hExact).get_d());
+        directionError = std::max(directionError, dErr);
+        basisError = std::max({basisError, dErr, uErr, hErr});
+    }
+    basisError = basisError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
+    directionError = directionError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
+
+    // The origin center + u h + v up' with |u|, |v| <= size/2 (see generateRay): each product
+    // errs by |u| (gamma(5) (1 + e_basis) + e_basis), the two sums and the rounded inputs by
+    // gamma(3) of the magnitudes; gamma(8) (1 + e_basis) bounds it all with room to spare.
+    const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)}) *
+                        (1 + 2 * kUnitRoundoff);
+    const double reach = m_size * (1 + 2 * kUnitRoundoff);  // |u| + |v| <= size
+    m_context.originError =
+        roundBoundUp((cMax + reach) * gamma(8) * (1 + basisError) * 2 + reach * basisError);
+    m_context.directionError = directionError;
+    m_context.method = IntersectionMethod::Exact;
+    m_context.exactSource = this;
+}
+
+// u = (x - 1/2) size with x = xNumerator / denominator, evaluated as
+// ((2 xNumerator - denominator) size) / (2 denominator): the integer part is exact (the
+// numbers are far below 2^53), so u has two roundings plus size's own, |u' - u| <= gamma(3)|u|.
+Ray OrthographicCamera::generateRay(const ScreenSample& s) const {
+    const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * m_size /
+                     static_cast<double>(2 * s.denominator);
+    const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * m_size /
+                     static_cast<double>(2 * s.denominator);
+    const glm::dvec3 origin = m_center + u * m_horizontal + v * m_up;
+    return Ray(origin, m_direction, m_context, s);
+}
+
+Ray OrthographicCamera::generateRay(glm::vec2 point) {
+    const double u = (static_cast<double>(point.x) - 0.5) * m_size;
+    const double v = (static_cast<double>(point.y) - 0.5) * m_size;
+    return Ray(m_center + u * m_horizontal + v * m_up, m_direction);
+}
+
+float OrthographicCamera::getTMin() const { return -std::numeric_limits<float>::infinity(); }
+
+exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
+    const ExactBasis& e = *m_exact;
+    exact::ExactRay ray;
+    ray.field = e.field;
+    exact::Rational x(s.xNumerator, s.denominator);
+    exact::Rational y(s.yNumerator, s.denominator);
+    x.canonicalize();
+    y.canonicalize();
+    const exact::Rational half(1, 2);
+    const exact::Rational u = (x - half) * e.size;
+    const exact::Rational v = (y - half) * e.size;
+    const exact::Rational deltaLambda = e.delta * e.lambda;
+    for (int i = 0; i < 3; ++i) {
+        // In the basis {1, sqrt(delta), sqrt(lambda), sqrt(delta) sqrt(lambda)}:
+        // d_i = D_i/delta sqrt(delta), up_i = U'_i/lambda sqrt(lambda),
+        // h_i = H_i/(delta lambda) sqrt(delta) sqrt(lambda).
+        exact::Number origin(4), direction(4);
+        origin[0] = e.center[i];
+        origin[2] = v * e.upOrth[i] / e.lambda;
+        origin[3] = u * e.horizontal[i] / deltaLambda;
+        direction[1] = e.direction[i] / e.delta;
+        ray.origin[i] = std::move(origin);
+        ray.direction[i] = std::move(direction);
+    }
+    return ray;
+}
+
+}  // namespace rt

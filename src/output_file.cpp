@@ -1,0 +1,122 @@
+#include "raytracer/output_file.h"
+
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <mutex>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "raytracer/diagnostics.h"
+
+namespace rt {
+
+namespace {
+
+// The temporaries alive now, for the signal handler, which may only call unlink() and read
+// preallocated memory. A render has at most a handful of outputs.
+constexpr int kMaxTemporaries = 8;
+constexpr size_t kMaxPathLength = 4096;
+char g_tempPaths[kMaxTemporaries][kMaxPathLength];
+std::atomic<bool> g_tempInUse[kMaxTemporaries];
+std::once_flag g_handlersInstalled;
+
+extern "C" void removeTemporariesAndDie(int signal) {
+    for (int i = 0; i < kMaxTemporaries; ++i)
+        if (g_tempInUse[i].load()) ::unlink(g_tempPaths[i]);
+    ::signal(signal, SIG_DFL);
+    ::raise(signal);
+}
+
+void installHandlers() {
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) {
+        struct sigaction action {};
+        action.sa_handler = removeTemporariesAndDie;
+        sigemptyset(&action.sa_mask);
+        ::sigaction(s, &action, nullptr);
+    }
+}
+
+int registerTemporary(const std::string& path) {
+    std::call_once(g_handlersInstalled, installHandlers);
+    if (path.size() >= kMaxPathLength) return -1;
+    for (int i = 0; i < kMaxTemporaries; ++i) {
+        bool expected = false;
+        if (!g_tempInUse[i].load()) {
+            std::memcpy(g_tempPaths[i], path.c_str(), path.size() + 1);
+            if (g_tempInUse[i].compare_exchange_strong(expected, true)) return i;
+        }
+    }
+    return -1;
+}
+
+std::string directoryOf(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    if (slash == std::string::npos) return ".";
+    if (slash == 0) return "/";
+    return path.substr(0, slash);
+}
+
+std::string baseNameOf(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+}  // namespace
+
+OutputFile::OutputFile(std::string path, const std::string& suffix) : m_path(std::move(path)) {
+    if (m_path.empty() || m_path.back() == '/')
+        throw InputError("cannot write '" + m_path + "': not a file name");
+    // A hidden name beside the target: ".out.tga.XXXXXX<suffix>".
+    std::string pattern = directoryOf(m_path) + "/." + baseNameOf(m_path) + ".XXXXXX" + suffix;
+    m_fd = ::mkostemps(pattern.data(), static_cast<int>(suffix.size()), O_CLOEXEC);
+    if (m_fd < 0)
+        throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+    m_tempPath = pattern;
+    m_slot = registerTemporary(m_tempPath);
+    // mkstemp makes the file 0600; an image is as readable as any file the user creates.
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    ::fchmod(m_fd, 0666 & ~mask);
+}
+
+OutputFile::~OutputFile() {
+    if (m_fd >= 0) ::close(m_fd);
+    if (!m_committed && !m_tempPath.empty()) ::unlink(m_tempPath.c_str());
+    if (m_slot >= 0) g_tempInUse[m_slot].store(false);
+}
+
+void OutputFile::write(const void* data, size_t size) {
+    const char* p = static_cast<const char*>(data);
+    while (size > 0) {
+        const ssize_t n = ::write(m_fd, p, size);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0)
+            throw InputError("cannot write '" + m_path + "': " +
+                             std::strerror(n < 0 ? errno : ENOSPC));
+        p += n;
+        size -= static_cast<size_t>(n);
+    }
+}
+
+void OutputFile::closeForExternalWriter() {
+    if (m_fd >= 0) ::close(m_fd);
+    m_fd = -1;
+}
+
+void OutputFile::commit() {
+    if (m_fd >= 0) {
+        const int fd = m_fd;
+        m_fd = -1;
+        if (::close(fd) != 0)
+            throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+    }
+    if (::rename(m_tempPath.c_str(), m_path.c_str()) != 0)
+        throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+    m_committed = true;
+}
+
+}  // namespace rt

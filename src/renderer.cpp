@@ -1,0 +1,138 @@
+#include "raytracer/renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "raytracer/exact.h"
+#include "raytracer/robust.h"
+
+namespace rt {
+
+ScreenSample pixelSample(int i, int j, int width, int height) {
+    const int64_t s = std::max(width, height);
+    // x = (i + (S - W)/2) / S = (2i + S - W) / (2S)
+    return ScreenSample{2 * int64_t{i} + s - width, 2 * int64_t{j} + s - height, 2 * s};
+}
+
+namespace {
+
+// Single-precision methods convert depth in single precision too, as such a renderer would.
+bool isSinglePrecision(IntersectionMethod m) {
+    return m == IntersectionMethod::FloatAlgebraic || m == IntersectionMethod::FloatGeometric;
+}
+
+uint8_t clampByte(double v) {
+    if (!(v >= 0)) return 0;
+    if (v >= 255) return 255;
+    return static_cast<uint8_t>(v);
+}
+
+}  // namespace
+
+uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float tmin) {
+    const RayContext& ctx = ray.context();
+    if (isSinglePrecision(ctx.method)) {
+        const float dmax = static_cast<float>(range.dmax.value);
+        const float dmin = static_cast<float>(range.dmin.value);
+        return clampByte(std::floor(255.0f * (dmax - static_cast<float>(hit.getT())) / (dmax - dmin)));
+    }
+    // q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
+    // arithmetic. The quotient: |fl(255/w') - 255/w| <= 255/|w'| (u + e_w/|w'|)(1 + ...),
+    // bounded generously below by doubling the first-order term.
+    const Bounded dmax{range.dmax.value, kUnitRoundoff * std::fabs(range.dmax.value)};
+    const Bounded dmin{range.dmin.value, kUnitRoundoff * std::fabs(range.dmin.value)};
+    const Bounded width = dmax - dmin;
+    const double scaleValue = 255.0 / width.value;
+    const double relWidthError = width.error / std::fabs(width.value);
+    const Bounded scale{scaleValue,
+                        roundBoundUp(std::fabs(scaleValue) * (2 * kUnitRoundoff + 2 * relWidthError))};
+    const Bounded q = (dmax - Bounded{hit.getT(), hit.getTError()}) * scale;
+    if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || relWidthError >= 0.25)
+        return clampByte(std::floor(q.value));
+
+    // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
+    const double lo = std::clamp(std::floor(q.value - q.error), 0.0, 255.0);
+    const double hi = std::clamp(std::floor(q.value + q.error), 0.0, 255.0);
+    if (lo == hi) return static_cast<uint8_t>(lo);
+    // byte >= k  <=>  255 (dmax - t) / (dmax - dmin) >= k  <=>  t <= T_k (dmax > dmin) or
+    // t >= T_k (dmax < dmin), with T_k = dmax - k (dmax - dmin) / 255.
+    const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
+    const auto depth = hit.getObject()->exactDepth(exactRay, tmin);
+    if (!depth) return clampByte(std::floor(q.value));
+    const exact::Rational eMax = exact::toRational(range.dmax);
+    const exact::Rational eMin = exact::toRational(range.dmin);
+    const int direction = eMax > eMin ? 1 : -1;
+    for (int k = static_cast<int>(hi); k > static_cast<int>(lo); --k) {
+        const exact::Rational threshold = eMax - exact::Rational(k) * (eMax - eMin) / 255;
+        if (exact::compare(exactRay, *depth, threshold) * direction <= 0) return static_cast<uint8_t>(k);
+    }
+    return static_cast<uint8_t>(lo);
+}
+
+RenderedImages render(Scene& scene, const RenderSettings& settings) {
+    const int w = settings.width;
+    const int h = settings.height;
+    RenderedImages images;
+    if (settings.color) images.color = Image(w, h);
+    if (settings.depth) images.depth = Image(w, h);
+    if (scene.root) scene.root->build();  // once, before the threads share the group
+
+    Camera& camera = *scene.camera;
+    const float tmin = camera.getTMin();
+    const std::array<uint8_t, 3> background = scene.background.bytes;
+
+    // Rows are handed out in small bands from a shared counter: the load balances itself
+    // and every pixel is still a pure function of (i, j).
+    constexpr int kBand = 8;
+    std::atomic<int> nextBand{0};
+    std::atomic<int> rowsDone{0};
+    auto worker = [&](bool reportProgress) {
+        int lastReported = -1;
+        for (;;) {
+            const int y0 = nextBand.fetch_add(kBand);
+            if (y0 >= h) break;
+            const int y1 = std::min(h, y0 + kBand);
+            for (int y = y0; y < y1; ++y) {
+                const int j = h - 1 - y;  // rows from the top; j counts from the bottom
+                uint8_t* colorRow = settings.color ? images.color.row(y) : nullptr;
+                uint8_t* depthRow = settings.depth ? images.depth.row(y) : nullptr;
+                for (int i = 0; i < w; ++i) {
+                    const Ray ray = camera.generateRay(pixelSample(i, j, w, h));
+                    Hit hit;
+                    const bool any = scene.root && scene.root->intersect(ray, hit, tmin);
+                    if (colorRow) {
+                        const auto& c = any ? hit.getMaterial()->diffuse().bytes : background;
+                        colorRow[3 * i] = c[0];
+                        colorRow[3 * i + 1] = c[1];
+                        colorRow[3 * i + 2] = c[2];
+                    }
+                    if (depthRow) {
+                        const uint8_t d = any ? depthByte(ray, hit, *settings.depth, tmin) : 0;
+                        depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
+                    }
+                }
+            }
+            const int done = rowsDone.fetch_add(y1 - y0) + (y1 - y0);
+            if (reportProgress) {
+                const int percent = static_cast<int>(100LL * done / h);
+                if (percent != lastReported) {
+                    std::fprintf(stderr, "\rrendering: %3d%%", percent);
+                    lastReported = percent;
+                }
+            }
+        }
+    };
+    const int threads = std::max(1, std::min(settings.threads, h));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
+    worker(settings.progress);
+    for (auto& t : pool) t.join();
+    if (settings.progress) std::fprintf(stderr, "\rrendering: 100%%\n");
+    return images;
+}
+
+}  // namespace rt

@@ -1,0 +1,224 @@
+#include "raytracer/sphere.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <glm/geometric.hpp>
+
+#include "raytracer/depth_order.h"
+
+namespace rt {
+
+namespace {
+
+struct Roots {
+    double t0, t1;  // t0 <= t1
+};
+
+std::optional<double> firstAtOrAfter(const Roots& roots, float tmin) {
+    if (roots.t0 >= tmin) return roots.t0;
+    if (roots.t1 >= tmin) return roots.t1;
+    return std::nullopt;
+}
+
+// Textbook algebraic form: a t^2 + b t + c = 0 with b = 2 f.d, discriminant b^2 - 4ac. It
+// cancels catastrophically when |f| >> r: b^2 and 4ac are both about 4|f|^2.
+template <typename T>
+std::optional<Roots> algebraicRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
+                                    double radius) {
+    using V = glm::vec<3, T>;
+    const V f = V(o) - V(p);
+    const V dir = V(d);
+    const T r = static_cast<T>(radius);
+    const T a = glm::dot(dir, dir);
+    const T b = T(2) * glm::dot(f, dir);
+    const T c = glm::dot(f, f) - r * r;
+    const T disc = b * b - T(4) * a * c;
+    if (disc < T(0)) return std::nullopt;
+    const T root = std::sqrt(disc);
+    return Roots{static_cast<double>((-b - root) / (T(2) * a)),
+                 static_cast<double>((-b + root) / (T(2) * a))};
+}
+
+// Textbook geometric form: the closest approach tca along the normalised direction, the
+// squared distance |L|^2 - tca^2 from the centre. It cancels the same way.
+template <typename T>
+std::optional<Roots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
+                                    double radius) {
+    using V = glm::vec<3, T>;
+    const V dir = V(d);
+    const T len = glm::length(dir);
+    const V unit = dir / len;
+    const V L = V(p) - V(o);
+    const T r = static_cast<T>(radius);
+    const T tca = glm::dot(L, unit);
+    const T d2 = glm::dot(L, L) - tca * tca;
+    if (d2 > r * r) return std::nullopt;
+    const T thc = std::sqrt(r * r - d2);
+    return Roots{static_cast<double>((tca - thc) / len), static_cast<double>((tca + thc) / len)};
+}
+
+// Ray Tracing Gems ch. 7 (Haines, Guenther, Akenine-Moeller, "Precision Improvements for
+// Ray/Sphere Intersection", 2019): with f = o - p, b' = f.d, a = d.d, the discriminant is
+// a (r^2 - |f - (b'/a) d|^2): the perpendicular vector is small where it matters, so nothing
+// cancels. The roots are q/a and c/q with q = -(b' + copysign(sqrt(disc), b')), which never
+// cancels either; q = 0 only for the double root t = 0 (b' = 0 = disc).
+std::optional<Roots> robustRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
+                                 double radius) {
+    const glm::dvec3 f = o - p;
+    const double a = glm::dot(d, d);
+    const double b = glm::dot(f, d);
+    const glm::dvec3 perp = f - (b / a) * d;
+    const double disc = a * (radius * radius - glm::dot(perp, perp));
+    if (disc < 0) return std::nullopt;
+    const double q = -(b + std::copysign(std::sqrt(disc), b));
+    if (q == 0) return Roots{0.0, 0.0};
+    const double c = glm::dot(f, f) - radius * radius;
+    const double r0 = q / a;
+    const double r1 = c / q;
+    return r0 < r1 ? Roots{r0, r1} : Roots{r1, r0};
+}
+
+}  // namespace
+
+Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material)
+    : Object3D(material),
+      m_center(center.x.value, center.y.value, center.z.value),
+      m_radius(radius.value),
+      m_exactCenter(center),
+      m_exactRadius(radius) {
+    if (!(m_radius > 0) || !std::isfinite(m_radius))
+        throw std::invalid_argument("sphere radius must be positive");
+    for (int i = 0; i < 3; ++i)
+        if (!std::isfinite(m_center[i])) throw std::invalid_argument("sphere center must be finite");
+}
+
+BoundingBox Sphere::boundingBox() const {
+    // Exactly center +- radius, widened past the rounding of the inputs and of the sums.
+    BoundingBox box;
+    for (int i = 0; i < 3; ++i) {
+        const double pad = 4 * kUnitRoundoff * (std::fabs(m_center[i]) + m_radius) + kUnderflowSlack;
+        box.min[i] = m_center[i] - m_radius - pad;
+        box.max[i] = m_center[i] + m_radius + pad;
+    }
+    return box;
+}
+
+std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    std::optional<Roots> roots;
+    switch (ctx.method) {
+        case IntersectionMethod::FloatAlgebraic: roots = algebraicRoots<float>(o, d, m_center, m_radius); break;
+        case IntersectionMethod::DoubleAlgebraic: roots = algebraicRoots<double>(o, d, m_center, m_radius); break;
+        case IntersectionMethod::FloatGeometric: roots = geometricRoots<float>(o, d, m_center, m_radius); break;
+        case IntersectionMethod::DoubleGeometric: roots = geometricRoots<double>(o, d, m_center, m_radius); break;
+        case IntersectionMethod::Robust: roots = robustRoots(o, d, m_center, m_radius); break;
+        case IntersectionMethod::Exact: break;
+    }
+    if (ctx.method != IntersectionMethod::Exact) {
+        if (!roots) return std::nullopt;
+        const auto t = firstAtOrAfter(*roots, tmin);
+        if (!t) return std::nullopt;
+        return exactly(*t);
+    }
+
+    // The exact method: the robust form in Bounded arithmetic (robust.h). The camera promises
+    // a unit direction, within directionError of the exact one, so a = 1.
+    const Bounded radius{m_radius, kUnitRoundoff * m_radius};
+    Bounded f[3], dir[3];
+    for (int i = 0; i < 3; ++i) {
+        f[i] = Bounded{o[i], ctx.originError} -
+               Bounded{m_center[i], kUnitRoundoff * std::fabs(m_center[i])};
+        dir[i] = Bounded{d[i], ctx.directionError};
+    }
+    const Bounded b = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
+    Bounded perp2 = exactly(0.0);
+    for (int i = 0; i < 3; ++i) {
+        const Bounded p = f[i] - b * dir[i];
+        perp2 = perp2 + p * p;
+    }
+    const Bounded g = radius * radius - perp2;
+    if (g.certainlyNegative()) return std::nullopt;
+
+    std::optional<exact::ExactRay> exactRay;  // built only if a decision needs it
+    auto exactDepthHere = [&]() -> std::optional<exact::Depth> {
+        if (!exactRay) exactRay = ctx.exactSource->exactRay(r.sample());
+        return exactDepth(*exactRay, tmin);
+    };
+    if (!g.certainlyPositive()) {
+        if (ctx.exactSource) {
+            if (!exactDepthHere()) return std::nullopt;
+        } else if (g.value < 0) {
+            return std::nullopt;
+        }
+    }
+    const Bounded root = sqrtOfNonNegative(g);
+    const Bounded t0 = -b - root;
+    if (tmin == -std::numeric_limits<float>::infinity()) return t0;  // the nearer root counts
+
+    // A finite tmin: which root is the first at or after it.
+    const Bounded tMinB = exactly(static_cast<double>(tmin));
+    for (const Bounded& t : {t0, -b + root}) {
+        const int s = certainSignOfDifference(t, tMinB);
+        if (s > 0) return t;
+        if (s == 0) {
+            if (!ctx.exactSource) {
+                if (t.value >= tmin) return t;
+                continue;
+            }
+            // exactDepth applies tmin itself: its root choice is the exact answer.
+            const auto depth = exactDepthHere();
+            if (!depth) return std::nullopt;
+            return depth->rootSign < 0 ? t0 : -b + root;
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float tmin) const {
+    const exact::Tower& K = ray.field;
+    exact::Number f[3];
+    for (int i = 0; i < 3; ++i)
+        f[i] = K.sub(ray.origin[i], K.constant(exact::toRational(m_exactCenter[i])));
+    exact::Number b = K.add(K.add(K.mul(f[0], ray.direction[0]), K.mul(f[1], ray.direction[1])),
+                            K.mul(f[2], ray.direction[2]));
+    const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
+    const exact::Rational r = exact::toRational(m_exactRadius);
+    // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
+    exact::Number g = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
+    if (K.sign(g) < 0) return std::nullopt;
+    exact::Depth near{K.scale(b, exact::Rational(-1)), g, -1};
+    if (tmin == -std::numeric_limits<float>::infinity()) return near;
+    exact::Rational q;
+    mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));
+    if (exact::compare(ray, near, q) >= 0) return near;
+    exact::Depth far{near.base, near.radicand, +1};
+    if (exact::compare(ray, far, q) >= 0) return far;
+    return std::nullopt;
+}
+
+bool Sphere::intersect(const Ray& r, Hit& h, float tmin) {
+    const auto t = nearestT(r, tmin);
+    if (!t || compareDepths(r, *t, *this, h, tmin) >= 0) return false;
+    h.set(t->value, t->error, m_material, this, r.pointAtParameter(t->value));
+    return true;
+}
+
+int compareDepths(const Ray& ray, Bounded tA, const Object3D& a, const Hit& h, float tmin) {
+    if (!h.hasHit()) return -1;
+    const int s = certainSignOfDifference(tA, Bounded{h.getT(), h.getTError()});
+    if (s != 0) return s;
+    const RayContext& ctx = ray.context();
+    if (ctx.exactSource && (tA.error > 0 || h.getTError() > 0)) {
+        const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
+        const auto da = a.exactDepth(exactRay, tmin);
+        const auto db = h.getObject()->exactDepth(exactRay, tmin);
+        if (da && db) return exact::compare(exactRay, *da, *db);
+    }
+    return tA.value < h.getT() ? -1 : tA.value > h.getT() ? 1 : 0;
+}
+
+}  // namespace rt

@@ -1,0 +1,70 @@
+#include "raytracer/tokenizer.h"
+
+#include <cstdio>
+
+namespace rt {
+
+namespace {
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+
+}  // namespace
+
+Tokenizer::Tokenizer(std::string_view text, std::string fileName)
+    : m_text(text), m_fileName(std::move(fileName)) {
+    advance();
+}
+
+Token Tokenizer::next() {
+    Token t = m_current;
+    if (t.kind != Token::Kind::End) advance();
+    return t;
+}
+
+void Tokenizer::advance() {
+    while (m_pos < m_text.size() && isSpace(m_text[m_pos])) {
+        if (m_text[m_pos] == '\n') {
+            ++m_line;
+            m_lineStart = m_pos + 1;
+        }
+        ++m_pos;
+    }
+    m_current = Token{};
+    m_current.line = m_line;
+    m_current.column = static_cast<int>(m_pos - m_lineStart) + 1;
+    if (m_pos == m_text.size()) return;
+    const size_t start = m_pos;
+    const char c = m_text[m_pos];
+    if (c == '{' || c == '}') {
+        m_current.kind = c == '{' ? Token::Kind::OpenBrace : Token::Kind::CloseBrace;
+        ++m_pos;
+    } else {
+        m_current.kind = Token::Kind::Word;
+        while (m_pos < m_text.size() && !isSpace(m_text[m_pos]) && m_text[m_pos] != '{' &&
+               m_text[m_pos] != '}')
+            ++m_pos;
+    }
+    m_current.text = m_text.substr(start, m_pos - start);
+}
+
+std::string describe(const Token& token) {
+    if (token.kind == Token::Kind::End) return "end of file";
+    constexpr size_t kMaxShown = 40;
+    std::string out = "'";
+    for (size_t i = 0; i < token.text.size() && i < kMaxShown; ++i) {
+        const unsigned char c = static_cast<unsigned char>(token.text[i]);
+        if (c >= 0x20 && c < 0x7f && c != '\\' && c != '\'') {
+            out.push_back(static_cast<char>(c));
+        } else {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\x%02x", c);
+            out += buf;
+        }
+    }
+    out += "'";
+    if (token.text.size() > kMaxShown)
+        out += " (" + std::to_string(token.text.size()) + " bytes, shown in part)";
+    return out;
+}
+
+}  // namespace rt
