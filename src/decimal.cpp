@@ -45,7 +45,9 @@ ExactValue ExactValue::fromDecimal(int64_t significand, int32_t exponent) {
 ExactValue ExactValue::fromLongDecimal(bool negative, std::string digits, int32_t exponent) {
     auto& store = longDecimalStore();
     std::lock_guard lock(store.mutex);
-    store.digits.push_back((negative ? "-" : "") + std::move(digits));
+    std::string signedDigits = negative ? "-" : "";
+    signedDigits += digits;
+    store.digits.push_back(std::move(signedDigits));
     ExactValue v;
     v.m_kind = Kind::LongDecimal;
     v.m_significand = static_cast<int64_t>(store.digits.size() - 1);

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <numeric>
+
+#include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
 #include "raytracer/sphere.h"
@@ -26,9 +29,29 @@ struct Group::Accel {
         const Sphere* sphere = nullptr;  // the same object when it is a sphere: no virtual call
         uint32_t order = 0;              // depth-first index below the group
     };
+    // For parallel rays (an orthographic camera): every primitive projects to a disc in the
+    // plane of the ray origins. A uniform grid over that plane lists, per cell, the discs that
+    // may cover it, nearest first, so a ray tests only what covers its origin and stops as
+    // soon as the next disc lies behind its nearest hit.
+    struct PlaneEntry {
+        double u, v;       // the disc's centre in the plane
+        double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
+        double tNear;      // no ray hits the primitive at a smaller t
+        uint32_t primitive;
+    };
+    struct PlaneGrid {
+        const RayContext* context = nullptr;
+        double u0 = 0, v0 = 0, invCell = 0;
+        int nu = 0, nv = 0;
+        std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
+        std::vector<PlaneEntry> entries;
+    };
     std::vector<Node> nodes;
     std::vector<Primitive> primitives;  // in leaf order
     BoundingBox bounds;
+    std::atomic<const PlaneGrid*> grid{nullptr};  // built for the first parallel context seen
+    std::unique_ptr<PlaneGrid> gridStorage;
+    std::mutex gridMutex;
 };
 
 namespace {
@@ -75,7 +98,12 @@ void Group::addObject(int index, std::unique_ptr<Object3D> object) {
     m_owned.push_back(std::move(object));
 }
 
-void Group::build() { std::call_once(m_buildOnce, [this] { buildOnce(); }); }
+void Group::build() {
+    if (m_built.load(std::memory_order_acquire)) return;
+    std::lock_guard lock(m_buildMutex);
+    if (!m_accel) buildOnce();
+    m_built.store(true, std::memory_order_release);
+}
 
 void Group::buildOnce() {
     auto accel = std::make_unique<Accel>();
@@ -232,26 +260,210 @@ bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& 
 
 }  // namespace
 
+namespace {
+
+// floor(x) clamped to 0..n-1, for any x (a plain cast is undefined beyond int's range).
+int cellIndex(double x, int n) {
+    if (!(x >= 0)) return 0;
+    if (x >= n - 1) return n - 1;
+    return static_cast<int>(x);
+}
+
+// Builds the plane grid of accel's primitives for the parallel rays of context.
+std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& accel,
+                                                         const RayContext& context) {
+    const ParallelRays& rays = *context.parallel;
+    auto grid = std::make_unique<Group::Accel::PlaneGrid>();
+    grid->context = &context;
+    const glm::dvec3& c = rays.planeOrigin;
+    const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
+    const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
+                        context.method == IntersectionMethod::FloatGeometric;
+    // Rays start within extent of the plane origin: discs beyond cannot be hit.
+    const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
+
+    std::vector<Group::Accel::PlaneEntry> entries;
+    entries.reserve(accel.primitives.size());
+    for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
+        const Group::Accel::Primitive& prim = accel.primitives[i];
+        glm::dvec3 center;
+        double radius;
+        double pMax;
+        if (prim.sphere) {
+            center = prim.sphere->getCenter();
+            radius = prim.sphere->getRadius();
+            pMax = std::max({std::fabs(center.x), std::fabs(center.y), std::fabs(center.z)});
+        } else {
+            // Any other primitive: the sphere around its bounding box.
+            const BoundingBox box = prim.object->boundingBox();
+            if (box.empty()) continue;
+            center = box.center();
+            const glm::dvec3 half = (box.max - box.min) * 0.5;
+            radius = std::sqrt(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
+            pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
+                             std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
+        }
+        const glm::dvec3 rel = center - c;
+        const double u = glm::dot(rel, rays.axisU);
+        const double v = glm::dot(rel, rays.axisV);
+        const double z = glm::dot(rel, rays.direction);
+        // How far the computed plane coordinates (of this centre, and of a ray origin, which
+        // is computed from u and v within originError) may be from the exact ones: the
+        // rounding of the inputs and of the dot products (gamma(4) of the magnitudes) and the
+        // basis error over the distance; quadrupled, since a generous pad costs only a few
+        // extra candidates, which the exact test then rejects.
+        const double distance = std::fabs(rel.x) + std::fabs(rel.y) + std::fabs(rel.z);
+        double pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
+                          gamma(2) * (pMax + cMax) + kUnderflowSlack);
+        if (single)  // single precision errs near silhouettes by about 2^-24 of the magnitudes
+            pad += 0x1p-16 * (pMax + cMax + radius + distance + rays.extent);
+        const double reach = (radius + pad) * (1 + 4 * kUnitRoundoff);
+        if (std::fabs(u) - reach > view || std::fabs(v) - reach > view) continue;
+        entries.push_back({u, v, reach * reach * (1 + 4 * kUnitRoundoff), z - reach, i});
+    }
+    // Nearest first; among equal depths, the depth-first order.
+    std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+        if (a.tNear != b.tNear) return a.tNear < b.tNear;
+        return accel.primitives[a.primitive].order < accel.primitives[b.primitive].order;
+    });
+
+    // About two cells per disc, over the part of the plane the rays cover.
+    double uMin = view, uMax = -view, vMin = view, vMax = -view;
+    for (const auto& e : entries) {
+        const double reach = std::sqrt(e.reach2);
+        uMin = std::min(uMin, e.u - reach);
+        uMax = std::max(uMax, e.u + reach);
+        vMin = std::min(vMin, e.v - reach);
+        vMax = std::max(vMax, e.v + reach);
+    }
+    uMin = std::max(uMin, -view);
+    vMin = std::max(vMin, -view);
+    uMax = std::min(uMax, view);
+    vMax = std::min(vMax, view);
+    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
+        grid->nu = grid->nv = 1;
+        grid->u0 = uMin;
+        grid->v0 = vMin;
+        grid->invCell = 0;
+        grid->cellStart = {0, static_cast<uint32_t>(entries.size())};
+        grid->entries = std::move(entries);
+        return grid;
+    }
+    const double width = uMax - uMin, height = vMax - vMin;
+    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1.0, double(1 << 22));
+    double cell = std::sqrt(width * height / targetCells);
+    cell = std::max({cell, width / 4096, height / 4096});
+    grid->nu = std::clamp(static_cast<int>(std::ceil(width / cell)), 1, 4096);
+    grid->nv = std::clamp(static_cast<int>(std::ceil(height / cell)), 1, 4096);
+    grid->u0 = uMin;
+    grid->v0 = vMin;
+    grid->invCell = 1.0 / cell;
+
+    // Counting sort into cells; a disc goes into every cell its bounding square touches.
+    auto cellRange = [&](const Group::Accel::PlaneEntry& e, int& iu0, int& iu1, int& iv0, int& iv1) {
+        const double reach = std::sqrt(e.reach2) * (1 + 4 * kUnitRoundoff);
+        iu0 = cellIndex((e.u - reach - grid->u0) * grid->invCell, grid->nu);
+        iu1 = cellIndex((e.u + reach - grid->u0) * grid->invCell, grid->nu);
+        iv0 = cellIndex((e.v - reach - grid->v0) * grid->invCell, grid->nv);
+        iv1 = cellIndex((e.v + reach - grid->v0) * grid->invCell, grid->nv);
+    };
+    const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
+    std::vector<uint32_t> counts(cells + 1, 0);
+    for (const auto& e : entries) {
+        int iu0, iu1, iv0, iv1;
+        cellRange(e, iu0, iu1, iv0, iv1);
+        for (int iv = iv0; iv <= iv1; ++iv)
+            for (int iu = iu0; iu <= iu1; ++iu) ++counts[static_cast<size_t>(iv) * grid->nu + iu + 1];
+    }
+    std::partial_sum(counts.begin(), counts.end(), counts.begin());
+    grid->cellStart = counts;
+    grid->entries.resize(counts.back());
+    for (const auto& e : entries) {
+        int iu0, iu1, iv0, iv1;
+        cellRange(e, iu0, iu1, iv0, iv1);
+        for (int iv = iv0; iv <= iv1; ++iv)
+            for (int iu = iu0; iu <= iu1; ++iu)
+                grid->entries[counts[static_cast<size_t>(iv) * grid->nu + iu]++] = e;
+    }
+    return grid;
+}
+
+}  // namespace
+
 bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     build();
-    const Accel& accel = *m_accel;
-    if (accel.nodes.empty()) return false;
+    Accel& accel = *m_accel;
+    if (accel.primitives.empty()) return false;
+
+    Hit best = h;
+    int64_t bestOrder = -1;  // the hit we were given counts as earlier than all of ours
+    bool changed = false;
+    // Tests primitive i and keeps it if it is nearer (or as near and earlier).
+    auto consider = [&](uint32_t i) {
+        const Accel::Primitive& prim = accel.primitives[i];
+        std::optional<Bounded> t;
+        const Material* material = prim.object->getMaterial();
+        if (prim.sphere) {
+            t = prim.sphere->nearestT(r, tmin);
+        } else {
+            Hit own;
+            if (prim.object->intersect(r, own, tmin)) {
+                t = Bounded{own.getT(), own.getTError()};
+                material = own.getMaterial();
+            }
+        }
+        if (!t) return;
+        const int s = compareDepths(r, *t, *prim.object, best, tmin);
+        if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
+            best.set(t->value, t->error, material, prim.object, r.pointAtParameter(t->value));
+            bestOrder = prim.order;
+            changed = true;
+        }
+    };
+
+    const RayContext& ctx = r.context();
+    if (ctx.parallel) {
+        const Accel::PlaneGrid* grid = accel.grid.load(std::memory_order_acquire);
+        if (!grid) {
+            std::lock_guard lock(accel.gridMutex);
+            if (!accel.gridStorage) {
+                accel.gridStorage = buildPlaneGrid(accel, ctx);
+                accel.grid.store(accel.gridStorage.get(), std::memory_order_release);
+            }
+            grid = accel.gridStorage.get();
+        }
+        if (grid->context == &ctx) {
+            const glm::dvec3 rel = r.getOrigin() - ctx.parallel->planeOrigin;
+            const double u = glm::dot(rel, ctx.parallel->axisU);
+            const double v = glm::dot(rel, ctx.parallel->axisV);
+            const double fu = (u - grid->u0) * grid->invCell;
+            const double fv = (v - grid->v0) * grid->invCell;
+            if (fu >= 0 && fv >= 0 && fu < grid->nu && fv < grid->nv) {  // false for NaN too
+                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid->nu) +
+                                    static_cast<size_t>(fu);
+                for (uint32_t k = grid->cellStart[cell]; k < grid->cellStart[cell + 1]; ++k) {
+                    const Accel::PlaneEntry& e = grid->entries[k];
+                    if (e.tNear > best.getT() + best.getTError()) break;  // all the rest are behind
+                    const double du = u - e.u, dv = v - e.v;
+                    if (du * du + dv * dv > e.reach2) continue;
+                    consider(e.primitive);
+                }
+            }
+            if (changed) h = best;
+            return changed;
+        }
+    }
 
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
     const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
     // The exact ray may lie up to originError + directionError * |t| away from this one; t is
     // at most the L1 distance from the origin to the far side of the bounds.
-    const RayContext& ctx = r.context();
     double reach = 0.0;
     for (int i = 0; i < 3; ++i)
         reach += std::max(std::fabs(o[i] - accel.bounds.min[i]), std::fabs(o[i] - accel.bounds.max[i]));
     const double pad =
         roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
-
-    Hit best = h;
-    int64_t bestOrder = -1;  // the hit we were given counts as earlier than all of ours
-    bool changed = false;
 
     uint32_t stack[128];
     int top = 0;
@@ -274,27 +486,7 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
             }
             continue;
         }
-        for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-            const Accel::Primitive& prim = accel.primitives[i];
-            std::optional<Bounded> t;
-            const Material* material = prim.object->getMaterial();
-            if (prim.sphere) {
-                t = prim.sphere->nearestT(r, tmin);
-            } else {
-                Hit own;
-                if (prim.object->intersect(r, own, tmin)) {
-                    t = Bounded{own.getT(), own.getTError()};
-                    material = own.getMaterial();
-                }
-            }
-            if (!t) continue;
-            const int s = compareDepths(r, *t, *prim.object, best, tmin);
-            if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
-                best.set(t->value, t->error, material, prim.object, r.pointAtParameter(t->value));
-                bestOrder = prim.order;
-                changed = true;
-            }
-        }
+        for (uint32_t i = node.first; i < node.first + node.count; ++i) consider(i);
     }
     if (changed) h = best;
     return changed;

@@ -25,6 +25,7 @@ bool isSinglePrecision(IntersectionMethod m) {
     return m == IntersectionMethod::FloatAlgebraic || m == IntersectionMethod::FloatGeometric;
 }
 
+// floor(v) clamped to 0..255 (truncation is floor for v >= 0; NaN gives 0).
 uint8_t clampByte(double v) {
     if (!(v >= 0)) return 0;
     if (v >= 255) return 255;
@@ -38,7 +39,7 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
     if (isSinglePrecision(ctx.method)) {
         const float dmax = static_cast<float>(range.dmax.value);
         const float dmin = static_cast<float>(range.dmin.value);
-        return clampByte(std::floor(255.0f * (dmax - static_cast<float>(hit.getT())) / (dmax - dmin)));
+        return clampByte(255.0f * (dmax - static_cast<float>(hit.getT())) / (dmax - dmin));
     }
     // q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
     // arithmetic. The quotient: |fl(255/w') - 255/w| <= 255/|w'| (u + e_w/|w'|)(1 + ...),
@@ -52,21 +53,21 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
                         roundBoundUp(std::fabs(scaleValue) * (2 * kUnitRoundoff + 2 * relWidthError))};
     const Bounded q = (dmax - Bounded{hit.getT(), hit.getTError()}) * scale;
     if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || relWidthError >= 0.25)
-        return clampByte(std::floor(q.value));
+        return clampByte(q.value);
 
     // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
-    const double lo = std::clamp(std::floor(q.value - q.error), 0.0, 255.0);
-    const double hi = std::clamp(std::floor(q.value + q.error), 0.0, 255.0);
+    const int lo = clampByte(q.value - q.error);
+    const int hi = clampByte(q.value + q.error);
     if (lo == hi) return static_cast<uint8_t>(lo);
     // byte >= k  <=>  255 (dmax - t) / (dmax - dmin) >= k  <=>  t <= T_k (dmax > dmin) or
     // t >= T_k (dmax < dmin), with T_k = dmax - k (dmax - dmin) / 255.
     const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
     const auto depth = hit.getObject()->exactDepth(exactRay, tmin);
-    if (!depth) return clampByte(std::floor(q.value));
+    if (!depth) return clampByte(q.value);
     const exact::Rational eMax = exact::toRational(range.dmax);
     const exact::Rational eMin = exact::toRational(range.dmin);
     const int direction = eMax > eMin ? 1 : -1;
-    for (int k = static_cast<int>(hi); k > static_cast<int>(lo); --k) {
+    for (int k = hi; k > lo; --k) {
         const exact::Rational threshold = eMax - exact::Rational(k) * (eMax - eMin) / 255;
         if (exact::compare(exactRay, *depth, threshold) * direction <= 0) return static_cast<uint8_t>(k);
     }

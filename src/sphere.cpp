@@ -82,6 +82,42 @@ std::optional<Roots> robustRoots(const glm::dvec3& o, const glm::dvec3& d, const
 
 }  // namespace
 
+// With f = o - c, b = f.d, p = f - b d and g = r^2 - p.p evaluated in double, the bound
+// follows each quantity's error through the standard model (robust.h), in Euclidean norms,
+// each bounded above by the L1 norm (|x|_2 <= |x|_1) and the component bounds e by 2e
+// (>= sqrt(3) e):
+//   E_f = 2 e_o + u (|c| + |f|)                        rounded centre, origin, subtraction
+//   E_b = E_f (1 + 2e_d) + (|f| + E_f) 2e_d + gamma(3) |f| (1 + 2e_d)
+//   E_p = E_f + E_b (1 + 2e_d) + (|b| + E_b) 2e_d + u |b| (1 + 2e_d) + u |p|
+//   E_g = 3.01 u r^2 + E_p (2|p| + E_p) + gamma(3) |p|^2 + u |g|
+// The result is doubled: that covers the roundings made in evaluating these expressions
+// (under 16 u relative) many times over. tests/unit/sphere_test.cpp checks the bound against
+// exact evaluation across magnitudes.
+SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
+                                       const glm::dvec3& d, double directionError,
+                                       const glm::dvec3& c, double radius) {
+    constexpr double u = kUnitRoundoff;
+    const glm::dvec3 f = o - c;
+    const double b = f.x * d.x + f.y * d.y + f.z * d.z;
+    const glm::dvec3 p = f - b * d;
+    const double pp = p.x * p.x + p.y * p.y + p.z * p.z;
+    const double rr = radius * radius;
+    const double g = rr - pp;
+
+    const double nf = std::fabs(f.x) + std::fabs(f.y) + std::fabs(f.z);
+    const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
+    const double np = std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z);
+    const double nb = std::fabs(b);
+    const double eO = 2 * originError;
+    const double eD = 2 * directionError;
+    const double ef = eO + u * (nc + nf);
+    const double eb = ef * (1 + eD) + (nf + ef) * eD + gamma(3) * nf * (1 + eD);
+    const double ep = ef + eb * (1 + eD) + (nb + eb) * eD + u * nb * (1 + eD) + u * np;
+    const double eg = 2 * (3.01 * u * rr + ep * (2 * np + ep) + gamma(3) * np * np + u * std::fabs(g)) +
+                      kUnderflowSlack;
+    return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
+}
+
 Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material)
     : Object3D(material),
       m_center(center.x.value, center.y.value, center.z.value),
@@ -125,22 +161,11 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
         return exactly(*t);
     }
 
-    // The exact method: the robust form in Bounded arithmetic (robust.h). The camera promises
-    // a unit direction, within directionError of the exact one, so a = 1.
-    const Bounded radius{m_radius, kUnitRoundoff * m_radius};
-    Bounded f[3], dir[3];
-    for (int i = 0; i < 3; ++i) {
-        f[i] = Bounded{o[i], ctx.originError} -
-               Bounded{m_center[i], kUnitRoundoff * std::fabs(m_center[i])};
-        dir[i] = Bounded{d[i], ctx.directionError};
-    }
-    const Bounded b = f[0] * dir[0] + f[1] * dir[1] + f[2] * dir[2];
-    Bounded perp2 = exactly(0.0);
-    for (int i = 0; i < 3; ++i) {
-        const Bounded p = f[i] - b * dir[i];
-        perp2 = perp2 + p * p;
-    }
-    const Bounded g = radius * radius - perp2;
+    // The exact method: the robust form in double with a rigorous error bound.
+    const SphereDiscriminant disc =
+        boundedDiscriminant(o, ctx.originError, d, ctx.directionError, m_center, m_radius);
+    const Bounded& g = disc.g;
+    const Bounded& b = disc.b;
     if (g.certainlyNegative()) return std::nullopt;
 
     std::optional<exact::ExactRay> exactRay;  // built only if a decision needs it

@@ -1,2 +1,14 @@
+# Everything ctest runs. Each part has its own folder:
+#   unit/        GoogleTest unit tests of the library (one binary)
+#   robustness/  bad input of every kind through the real executable, and the fuzz targets
+#   images/      image regression against reference_images/ and conformance with ../shared
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+foreach(part unit robustness images)
+    if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt")
+        add_subdirectory(${part})
+    endif()
+endforeach()

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -46,7 +47,10 @@ private:
     std::vector<Object3D*> m_objects;  // grows as slots are filled: the count may be untrusted
     std::vector<std::unique_ptr<Object3D>> m_owned;
     int m_filled = 0;
-    std::once_flag m_buildOnce;
+    // Built at most once, by whichever thread gets here first. (Not std::call_once: in
+    // libstdc++ it costs tens of nanoseconds even after the first call, on every ray.)
+    std::atomic<bool> m_built{false};
+    std::mutex m_buildMutex;
     std::unique_ptr<Accel> m_accel;
 };
 

@@ -59,6 +59,7 @@ private:
     glm::dvec3 m_horizontal;  // direction x up
     double m_size;
     RayContext m_context;
+    ParallelRays m_parallel;
     std::unique_ptr<ExactBasis> m_exact;
 };
 

@@ -19,6 +19,17 @@ struct ScreenSample {
     int64_t denominator = 1;
 };
 
+// Rays that all share one direction, with origins origin + u axisU + v axisV in a plane
+// (an orthographic camera's). Groups exploit it: each object projects to a disc in that plane.
+struct ParallelRays {
+    glm::dvec3 direction{0.0};
+    glm::dvec3 planeOrigin{0.0};
+    glm::dvec3 axisU{0.0};
+    glm::dvec3 axisV{0.0};
+    double basisError = 0.0;  // per component, of direction, axisU and axisV
+    double extent = 0.0;      // |u|, |v| <= extent for every ray
+};
+
 // What all rays of one render share: the intersection method, how far the computed origin
 // and direction may be from the exact ones, and who can rebuild a ray exactly.
 struct RayContext {
@@ -26,6 +37,7 @@ struct RayContext {
     double originError = 0.0;     // per component, |origin - exact origin| <= originError
     double directionError = 0.0;  // per component, for the (unit) direction
     const exact::RaySource* exactSource = nullptr;  // null: the doubles are the exact ray
+    const ParallelRays* parallel = nullptr;         // null: directions vary
 };
 
 // A ray origin + t * direction. Rays made by hand are exact as given and intersected with

@@ -8,6 +8,17 @@
 
 namespace rt {
 
+// The discriminant g = r^2 - |f - (f.d) d|^2 (f = o - c, d a unit direction) and b = f.d of
+// the ray/sphere quadratic, with rigorous bounds on their distance from the exact values,
+// given how far o and d may be from the exact ray (per component).
+struct SphereDiscriminant {
+    Bounded g;
+    Bounded b;
+};
+SphereDiscriminant boundedDiscriminant(const glm::dvec3& origin, double originError,
+                                       const glm::dvec3& direction, double directionError,
+                                       const glm::dvec3& center, double radius);
+
 class Sphere final : public Object3D {
 public:
     Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material);

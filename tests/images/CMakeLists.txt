@@ -1,0 +1,83 @@
+# Image tests: every render is compared with an image made by the independent exact
+# reference renderer (tests/reference/), or with the course's published sample results.
+set(check ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_render.py
+    --raytracer $<TARGET_FILE:raytracer> --imgcompare $<TARGET_FILE:imgcompare>)
+set(refs ${PROJECT_SOURCE_DIR}/reference_images)
+
+# One test per line "file.txt W H dmin dmax" of a manifest.
+function(add_manifest_tests prefix manifest scene_dir ref_dir)
+    if(NOT EXISTS ${manifest})
+        message(WARNING "no ${manifest}: no ${prefix} image tests")
+        return()
+    endif()
+    file(STRINGS ${manifest} lines)
+    foreach(line IN LISTS lines)
+        string(STRIP "${line}" line)
+        if(line STREQUAL "" OR line MATCHES "^#")
+            continue()
+        endif()
+        separate_arguments(fields UNIX_COMMAND "${line}")
+        list(GET fields 0 file)
+        list(GET fields 1 w)
+        list(GET fields 2 h)
+        list(GET fields 3 dmin)
+        list(GET fields 4 dmax)
+        get_filename_component(name ${file} NAME_WE)
+        add_test(NAME ${prefix}.${name}
+                 COMMAND ${check} --scene ${scene_dir}/${file} --size ${w} ${h} --depth ${dmin} ${dmax}
+                         --ref-color ${ref_dir}/${name}.tga --ref-depth ${ref_dir}/${name}_depth.tga)
+    endforeach()
+endfunction()
+
+add_manifest_tests(images.scenes ${PROJECT_SOURCE_DIR}/scenes/manifest.txt
+                   ${PROJECT_SOURCE_DIR}/scenes ${refs})
+add_manifest_tests(images.stress ${PROJECT_SOURCE_DIR}/tests/stress/scenes/manifest.txt
+                   ${PROJECT_SOURCE_DIR}/tests/stress/scenes ${refs}/stress)
+
+# Conformance with the course: the seven seed commands against the published sample results.
+# Those are wrong at some pixels (their README lists how many); an exact renderer differs
+# from them at exactly those counts.
+set(conformance ${RAYTRACER_SHARED_DIR}/conformance/assignment1)
+if(EXISTS ${conformance}/commands.txt)
+    set(sample_color_errors 0 0 0 2 14 0 3)
+    set(sample_depth_errors 16 0 4 17 26 7 3)
+    file(STRINGS ${conformance}/commands.txt commands)
+    set(n 0)
+    foreach(command IN LISTS commands)
+        separate_arguments(args UNIX_COMMAND "${command}")
+        # raytracer -input S -size W H -output O -depth DMIN DMAX D
+        list(GET args 2 scene)
+        list(GET args 4 w)
+        list(GET args 5 h)
+        list(GET args 7 out)
+        list(GET args 9 dmin)
+        list(GET args 10 dmax)
+        list(GET args 11 depth)
+        list(GET sample_color_errors ${n} ce)
+        list(GET sample_depth_errors ${n} de)
+        get_filename_component(name ${scene} NAME_WE)
+        add_test(NAME images.conformance.${name}_samples
+                 COMMAND ${check} --scene ${conformance}/${scene} --size ${w} ${h} --depth ${dmin} ${dmax}
+                         --ref-color ${conformance}/${out} --ref-depth ${conformance}/${depth}
+                         --expect-color ${ce} --expect-depth ${de})
+        # The same scenes at other sizes, one of them not square, against the reference renderer.
+        foreach(size 300x300 160x90)
+            string(REPLACE "x" ";" wh ${size})
+            list(GET wh 0 sw)
+            list(GET wh 1 sh)
+            add_test(NAME images.conformance.${name}_${size}
+                     COMMAND ${check} --scene ${conformance}/${scene} --size ${sw} ${sh} --depth ${dmin} ${dmax}
+                             --ref-color ${refs}/conformance/${name}_${size}.tga
+                             --ref-depth ${refs}/conformance/${name}_${size}_depth.tga)
+        endforeach()
+        math(EXPR n "${n} + 1")
+    endforeach()
+else()
+    message(WARNING "no ${conformance}/commands.txt: set RAYTRACER_SHARED_DIR; no conformance tests")
+endif()
+
+# The images are the same whatever the thread count, and through OpenImageIO (PNG) the same
+# as through our TGA writer.
+add_test(NAME images.threads_and_formats
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_invariance.py
+                 $<TARGET_FILE:raytracer> $<TARGET_FILE:imgcompare> ${PROJECT_SOURCE_DIR}/scenes)
