@@ -64,86 +64,83 @@ const std::string& ExactValue::longDigits() const {
 }
 
 NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
-    // Syntax first, collecting the significant digits and the decimal exponent exactly.
-    size_t pos = 0;
+    // One pass: syntax, the significand (up to 18 significant digits, else the long form) and
+    // the decimal exponent, so that value = significand * 10^exponent exactly. No allocation
+    // on this path, which runs millions of times for a large scene.
+    const char* p = text.data();
+    const char* const end = p + text.size();
     bool negative = false;
-    if (pos < text.size() && (text[pos] == '+' || text[pos] == '-')) {
-        negative = text[pos] == '-';
-        ++pos;
-    }
-    std::string digits;  // without leading zeros
+    if (p != end && (*p == '+' || *p == '-')) negative = *p++ == '-';
+    const char* const unsignedBegin = p;
+    int64_t significand = 0;
+    int significantDigits = 0;  // counted from the first non-zero digit
     int64_t exponent = 0;
     bool anyDigit = false;
-    while (pos < text.size() && text[pos] >= '0' && text[pos] <= '9') {
-        anyDigit = true;
-        if (!(digits.empty() && text[pos] == '0')) digits.push_back(text[pos]);
-        ++pos;
-    }
-    if (pos < text.size() && text[pos] == '.') {
-        ++pos;
-        while (pos < text.size() && text[pos] >= '0' && text[pos] <= '9') {
+    bool seenPoint = false;
+    for (; p != end; ++p) {
+        const char c = *p;
+        if (c >= '0' && c <= '9') {
             anyDigit = true;
-            if (!(digits.empty() && text[pos] == '0')) digits.push_back(text[pos]);
-            if (!digits.empty() || text[pos] == '0') --exponent;
-            ++pos;
+            if (seenPoint) --exponent;
+            if (significantDigits == 0 && c == '0') continue;  // a leading zero
+            if (significantDigits < kMaxInlineDigits) significand = significand * 10 + (c - '0');
+            ++significantDigits;
+        } else if (c == '.' && !seenPoint) {
+            seenPoint = true;
+        } else {
+            break;
         }
     }
     if (!anyDigit) return NumberStatus::NotANumber;
-    if (pos < text.size() && (text[pos] == 'e' || text[pos] == 'E')) {
-        ++pos;
+    const char* const mantissaEnd = p;
+    if (p != end && (*p == 'e' || *p == 'E')) {
+        ++p;
         bool expNegative = false;
-        if (pos < text.size() && (text[pos] == '+' || text[pos] == '-')) {
-            expNegative = text[pos] == '-';
-            ++pos;
-        }
-        if (pos == text.size()) return NumberStatus::NotANumber;
+        if (p != end && (*p == '+' || *p == '-')) expNegative = *p++ == '-';
+        if (p == end || *p < '0' || *p > '9') return NumberStatus::NotANumber;
         int64_t e = 0;
-        while (pos < text.size() && text[pos] >= '0' && text[pos] <= '9') {
-            // Saturate: anything this large is out of range anyway.
-            e = std::min<int64_t>(e * 10 + (text[pos] - '0'), 1'000'000'000);
-            ++pos;
-        }
+        for (; p != end && *p >= '0' && *p <= '9'; ++p)
+            e = std::min<int64_t>(e * 10 + (*p - '0'), 1'000'000'000);  // saturates: out of range
         exponent += expNegative ? -e : e;
     }
-    if (pos != text.size()) return NumberStatus::NotANumber;
-
-    // Trailing zeros of the significand belong in the exponent.
-    while (!digits.empty() && digits.back() == '0') {
-        digits.pop_back();
-        ++exponent;
-    }
-    if (digits.empty()) {
+    if (p != end) return NumberStatus::NotANumber;
+    if (significantDigits == 0) {
         out = SceneNumber(negative ? -0.0 : 0.0, ExactValue::fromDecimal(0, 0));
         return NumberStatus::Ok;
     }
-    // The magnitude is in [10^(exponent + n - 1), 10^(exponent + n)).
-    const int64_t magnitude = exponent + static_cast<int64_t>(digits.size());
-    if (magnitude > 309) return NumberStatus::OutOfRange;
-    if (magnitude < -306) return NumberStatus::OutOfRange;
+    // Digits beyond the 18th were not accumulated: they shift the exponent of the prefix.
+    // The magnitude is in [10^(exponent' + n - 1), 10^(exponent' + n)) with the full digits.
+    const int64_t fullExponent = exponent;  // exponent of the last digit written
+    const int64_t magnitude = fullExponent + significantDigits;
+    if (magnitude > 309 || magnitude < -306) return NumberStatus::OutOfRange;
 
-    // The nearest double: from_chars rounds correctly.
     double value = 0.0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-    (void)end;
-    if (text[0] == '+') {  // from_chars takes no '+'
-        const auto r = std::from_chars(text.data() + 1, text.data() + text.size(), value);
-        if (r.ec != std::errc()) return NumberStatus::OutOfRange;
-    } else if (ec != std::errc()) {
-        return NumberStatus::OutOfRange;
+    ExactValue exact;
+    if (significantDigits <= kMaxInlineDigits) {
+        exact = ExactValue::fromDecimal(negative ? -significand : significand,
+                                        static_cast<int32_t>(fullExponent));
+        // Clinger's fast path: a significand below 2^53 and a power of ten up to 10^22 are
+        // both exact doubles, so one multiplication or division rounds correctly.
+        static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+        if (significand < (int64_t{1} << 53) && fullExponent >= -22 && fullExponent <= 22) {
+            const double sig = static_cast<double>(significand);
+            value = fullExponent >= 0 ? sig * kPowers[fullExponent] : sig / kPowers[-fullExponent];
+        } else if (std::from_chars(unsignedBegin, end, value).ec != std::errc()) {
+            return NumberStatus::OutOfRange;
+        }
+    } else {
+        // The long form keeps every significant digit as text.
+        std::string digits;
+        for (const char* q = unsignedBegin; q != mantissaEnd; ++q)
+            if (*q >= '0' && *q <= '9' && !(digits.empty() && *q == '0')) digits.push_back(*q);
+        if (std::from_chars(unsignedBegin, end, value).ec != std::errc()) return NumberStatus::OutOfRange;
+        exact = ExactValue::fromLongDecimal(negative, std::move(digits), static_cast<int32_t>(fullExponent));
     }
+    if (negative) value = -value;
     if (!std::isfinite(value) || std::fabs(value) < std::numeric_limits<double>::min())
         return NumberStatus::OutOfRange;
-
-    ExactValue exact;
-    if (digits.size() <= static_cast<size_t>(kMaxInlineDigits)) {
-        int64_t significand = 0;
-        for (char c : digits) significand = significand * 10 + (c - '0');
-        exact = ExactValue::fromDecimal(negative ? -significand : significand,
-                                        static_cast<int32_t>(exponent));
-    } else {
-        exact = ExactValue::fromLongDecimal(negative, std::move(digits),
-                                            static_cast<int32_t>(exponent));
-    }
     out = SceneNumber(value, exact);
     return NumberStatus::Ok;
 }

@@ -46,12 +46,15 @@ struct Group::Accel {
         std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
         std::vector<PlaneEntry> entries;
     };
-    std::vector<Node> nodes;
-    std::vector<Primitive> primitives;  // in leaf order
+    std::vector<Primitive> primitives;  // depth-first
     BoundingBox bounds;
-    std::atomic<const PlaneGrid*> grid{nullptr};  // built for the first parallel context seen
+    // Each structure is built when first needed: an orthographic render never needs the BVH.
+    std::atomic<bool> bvhBuilt{false};
+    std::vector<Node> nodes;
+    std::vector<uint32_t> leafPrimitives;  // primitive indices in leaf order
+    std::atomic<const PlaneGrid*> grid{nullptr};  // for the first parallel context seen
     std::unique_ptr<PlaneGrid> gridStorage;
-    std::mutex gridMutex;
+    std::mutex buildMutex;
 };
 
 namespace {
@@ -124,22 +127,28 @@ void Group::buildOnce() {
                                          static_cast<uint32_t>(accel->primitives.size())});
         }
     }
-    std::vector<BuildItem> items(accel->primitives.size());
-    for (size_t i = 0; i < items.size(); ++i) {
-        items[i].box = accel->primitives[i].object->boundingBox();
-        items[i].centroid = items[i].box.center();
-        items[i].index = static_cast<uint32_t>(i);
-        accel->bounds.extend(items[i].box);
-    }
-    if (!items.empty()) {
-        accel->nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
-        buildNode(accel->nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
-        std::vector<Accel::Primitive> ordered(items.size());
-        for (size_t i = 0; i < items.size(); ++i) ordered[i] = accel->primitives[items[i].index];
-        accel->primitives = std::move(ordered);
-    }
+    for (const auto& prim : accel->primitives) accel->bounds.extend(prim.object->boundingBox());
     m_accel = std::move(accel);
 }
+
+namespace {
+
+void buildBvh(Group::Accel& accel) {
+    std::vector<BuildItem> items(accel.primitives.size());
+    for (size_t i = 0; i < items.size(); ++i) {
+        items[i].box = accel.primitives[i].object->boundingBox();
+        items[i].centroid = items[i].box.center();
+        items[i].index = static_cast<uint32_t>(i);
+    }
+    if (!items.empty()) {
+        accel.nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
+        buildNode(accel.nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
+    }
+    accel.leafPrimitives.resize(items.size());
+    for (size_t i = 0; i < items.size(); ++i) accel.leafPrimitives[i] = items[i].index;
+}
+
+}  // namespace
 
 namespace {
 
@@ -390,6 +399,19 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
 
 }  // namespace
 
+void Group::prepare(const RayContext& context) {
+    build();
+    Accel& accel = *m_accel;
+    std::lock_guard lock(accel.buildMutex);
+    if (context.parallel && !accel.gridStorage) {
+        accel.gridStorage = buildPlaneGrid(accel, context);
+        accel.grid.store(accel.gridStorage.get(), std::memory_order_release);
+    } else if (!context.parallel && !accel.bvhBuilt.load(std::memory_order_relaxed)) {
+        buildBvh(accel);
+        accel.bvhBuilt.store(true, std::memory_order_release);
+    }
+}
+
 bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     build();
     Accel& accel = *m_accel;
@@ -425,12 +447,8 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     if (ctx.parallel) {
         const Accel::PlaneGrid* grid = accel.grid.load(std::memory_order_acquire);
         if (!grid) {
-            std::lock_guard lock(accel.gridMutex);
-            if (!accel.gridStorage) {
-                accel.gridStorage = buildPlaneGrid(accel, ctx);
-                accel.grid.store(accel.gridStorage.get(), std::memory_order_release);
-            }
-            grid = accel.gridStorage.get();
+            prepare(ctx);
+            grid = accel.grid.load(std::memory_order_acquire);
         }
         if (grid->context == &ctx) {
             const glm::dvec3 rel = r.getOrigin() - ctx.parallel->planeOrigin;
@@ -454,6 +472,7 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
         }
     }
 
+    if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
     const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
@@ -486,7 +505,8 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
             }
             continue;
         }
-        for (uint32_t i = node.first; i < node.first + node.count; ++i) consider(i);
+        for (uint32_t i = node.first; i < node.first + node.count; ++i)
+            consider(accel.leafPrimitives[i]);
     }
     if (changed) h = best;
     return changed;

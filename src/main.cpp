@@ -56,7 +56,7 @@ int run(const std::vector<std::string>& args) {
     scene.camera->setIntersectionMethod(options.method);
 
     start = Clock::now();
-    scene.root->build();
+    scene.root->prepare(scene.camera->generateRay(rt::pixelSample(0, 0, options.width, options.height)).context());
     const double buildMs = millisecondsSince(start);
 
     rt::RenderSettings settings;

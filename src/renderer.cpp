@@ -80,7 +80,8 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     RenderedImages images;
     if (settings.color) images.color = Image(w, h);
     if (settings.depth) images.depth = Image(w, h);
-    if (scene.root) scene.root->build();  // once, before the threads share the group
+    // Built once, before the threads share the group.
+    if (scene.root) scene.root->prepare(scene.camera->generateRay(pixelSample(0, 0, w, h)).context());
 
     Camera& camera = *scene.camera;
     const float tmin = camera.getTMin();

@@ -1,12 +1,25 @@
 #include "raytracer/tokenizer.h"
 
+#include <array>
+#include <cstdint>
 #include <cstdio>
 
 namespace rt {
 
 namespace {
 
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
+// Character classes by table: the tokenizer looks at every byte of files of many megabytes.
+enum : uint8_t { kOther = 0, kSpace = 1, kBrace = 2 };
+constexpr std::array<uint8_t, 256> makeClasses() {
+    std::array<uint8_t, 256> classes{};
+    for (unsigned char c : {' ', '\t', '\r', '\n', '\f', '\v'}) classes[c] = kSpace;
+    classes[static_cast<unsigned char>('{')] = kBrace;
+    classes[static_cast<unsigned char>('}')] = kBrace;
+    return classes;
+}
+constexpr std::array<uint8_t, 256> kClasses = makeClasses();
+
+uint8_t classOf(char c) { return kClasses[static_cast<unsigned char>(c)]; }
 
 }  // namespace
 
@@ -22,7 +35,7 @@ Token Tokenizer::next() {
 }
 
 void Tokenizer::advance() {
-    while (m_pos < m_text.size() && isSpace(m_text[m_pos])) {
+    while (m_pos < m_text.size() && classOf(m_text[m_pos]) == kSpace) {
         if (m_text[m_pos] == '\n') {
             ++m_line;
             m_lineStart = m_pos + 1;
@@ -40,9 +53,7 @@ void Tokenizer::advance() {
         ++m_pos;
     } else {
         m_current.kind = Token::Kind::Word;
-        while (m_pos < m_text.size() && !isSpace(m_text[m_pos]) && m_text[m_pos] != '{' &&
-               m_text[m_pos] != '}')
-            ++m_pos;
+        while (m_pos < m_text.size() && classOf(m_text[m_pos]) == kOther) ++m_pos;
     }
     m_current.text = m_text.substr(start, m_pos - start);
 }

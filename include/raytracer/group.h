@@ -12,9 +12,9 @@ namespace rt {
 class Sphere;
 
 // A list of objects; a ray hits the nearest of them (among equal ones, the earliest in
-// depth-first order). Groups nest. The first intersect() builds a bounding volume hierarchy
-// over every primitive below the group, so a ray only tests what it can reach; objects
-// cannot be added after that.
+// depth-first order). Groups nest. The first intersect() flattens every primitive below the
+// group and builds an acceleration structure over them (a BVH, or for parallel rays a grid
+// in their plane), so a ray only tests what it can reach; objects cannot be added after that.
 class Group final : public Object3D {
 public:
     explicit Group(int numObjects);
@@ -34,8 +34,11 @@ public:
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
                                            float tmin) const override;
 
-    // Builds the acceleration structure now rather than at the first intersect().
+    // Flattens the primitives below the group now rather than at the first intersect().
     void build();
+    // Builds now the acceleration structure rays of this context will use (the image-plane
+    // grid for parallel rays, else the BVH), rather than at the first such ray.
+    void prepare(const RayContext& context);
 
     // The acceleration structure, defined in group.cpp.
     struct Accel;
