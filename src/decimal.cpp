@@ -112,7 +112,9 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
     // The magnitude is in [10^(exponent' + n - 1), 10^(exponent' + n)) with the full digits.
     const int64_t fullExponent = exponent;  // exponent of the last digit written
     const int64_t magnitude = fullExponent + significantDigits;
-    if (magnitude > 309 || magnitude < -306) return NumberStatus::OutOfRange;
+    // Far out of range: refuse before any arithmetic (the exponent may be huge). Nearer the
+    // limits, the check of the rounded double below decides.
+    if (magnitude > 310 || magnitude < -310) return NumberStatus::OutOfRange;
 
     double value = 0.0;
     ExactValue exact;

@@ -40,7 +40,8 @@ struct Group::Accel {
         uint32_t primitive;
     };
     struct PlaneGrid {
-        const RayContext* context = nullptr;
+        uint64_t contextId = 0;  // the RayContext::id it was built for
+        double view = 0;         // |u|, |v| <= view for every ray of that context
         double u0 = 0, v0 = 0, invCell = 0;
         int nu = 0, nv = 0;
         std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
@@ -86,7 +87,8 @@ Object3D* Group::getObject(int index) const {
 Group::~Group() = default;
 
 void Group::addObject(int index, Object3D* object) {
-    if (m_accel) throw std::logic_error("cannot add objects to a group after it was intersected");
+    if (m_accel || m_frozen.load())
+        throw std::logic_error("cannot add objects to a group after it was intersected");
     if (index < 0 || index >= getNumObjects())
         throw std::out_of_range("group index " + std::to_string(index) + " out of range");
     if (!object) throw std::invalid_argument("cannot add a null object to a group");
@@ -121,6 +123,7 @@ void Group::buildOnce() {
         Object3D* child = group->m_objects[next++];
         if (!child) continue;
         if (const auto* sub = dynamic_cast<const Group*>(child)) {
+            sub->m_frozen.store(true);  // its objects are now part of ours
             stack.emplace_back(sub, 0);
         } else {
             accel->primitives.push_back({child, dynamic_cast<const Sphere*>(child),
@@ -283,13 +286,14 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
                                                          const RayContext& context) {
     const ParallelRays& rays = *context.parallel;
     auto grid = std::make_unique<Group::Accel::PlaneGrid>();
-    grid->context = &context;
+    grid->contextId = context.id;
     const glm::dvec3& c = rays.planeOrigin;
     const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
     const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
                         context.method == IntersectionMethod::FloatGeometric;
     // Rays start within extent of the plane origin: discs beyond cannot be hit.
     const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
+    grid->view = view;
 
     std::vector<Group::Accel::PlaneEntry> entries;
     entries.reserve(accel.primitives.size());
@@ -450,10 +454,13 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
             prepare(ctx);
             grid = accel.grid.load(std::memory_order_acquire);
         }
-        if (grid->context == &ctx) {
-            const glm::dvec3 rel = r.getOrigin() - ctx.parallel->planeOrigin;
-            const double u = glm::dot(rel, ctx.parallel->axisU);
-            const double v = glm::dot(rel, ctx.parallel->axisV);
+        const glm::dvec3 rel = r.getOrigin() - ctx.parallel->planeOrigin;
+        const double u = glm::dot(rel, ctx.parallel->axisU);
+        const double v = glm::dot(rel, ctx.parallel->axisV);
+        // The grid serves the rays it was built for: those of this context, within the view
+        // (a screen point outside (0,0)..(1,1) goes through the BVH).
+        if (grid->contextId == ctx.id && ctx.id != 0 && std::fabs(u) <= grid->view &&
+            std::fabs(v) <= grid->view) {
             const double fu = (u - grid->u0) * grid->invCell;
             const double fv = (v - grid->v0) * grid->invCell;
             if (fu >= 0 && fv >= 0 && fu < grid->nu && fv < grid->nv) {  // false for NaN too

@@ -1,6 +1,7 @@
 #include "raytracer/orthographic_camera.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -118,6 +119,7 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     m_context.exactSource = this;
     m_parallel = ParallelRays{m_direction, m_center, m_horizontal, m_up, basisError, reach / 2};
     m_context.parallel = &m_parallel;
+    m_context.id = newRayContextId();
 }
 
 // u = (x - 1/2) size with x = xNumerator / denominator, evaluated as
@@ -136,6 +138,16 @@ Ray OrthographicCamera::generateRay(glm::vec2 point) {
     const double u = (static_cast<double>(point.x) - 0.5) * m_size;
     const double v = (static_cast<double>(point.y) - 0.5) * m_size;
     return Ray(m_center + u * m_horizontal + v * m_up, m_direction);
+}
+
+void OrthographicCamera::setIntersectionMethod(IntersectionMethod method) {
+    m_context.method = method;
+    m_context.id = newRayContextId();  // structures built for the old method's rays are stale
+}
+
+uint64_t newRayContextId() {
+    static std::atomic<uint64_t> next{1};
+    return next.fetch_add(1);
 }
 
 float OrthographicCamera::getTMin() const { return -std::numeric_limits<float>::infinity(); }

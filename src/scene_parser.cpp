@@ -264,7 +264,7 @@ void SceneParser::expectClose(const Token& opener) {
     const Token t = m_tokens.next();
     if (t.kind != Token::Kind::CloseBrace)
         fail(t, "expected '}' to close '" + std::string(opener.text) + "' (line " +
-                    std::to_string(opener.line) + "), found " + describe(t));
+                    std::to_string(m_tokens.locOf(opener).line) + "), found " + describe(t));
 }
 
 }  // namespace

@@ -35,16 +35,9 @@ Token Tokenizer::next() {
 }
 
 void Tokenizer::advance() {
-    while (m_pos < m_text.size() && classOf(m_text[m_pos]) == kSpace) {
-        if (m_text[m_pos] == '\n') {
-            ++m_line;
-            m_lineStart = m_pos + 1;
-        }
-        ++m_pos;
-    }
+    while (m_pos < m_text.size() && classOf(m_text[m_pos]) == kSpace) ++m_pos;
     m_current = Token{};
-    m_current.line = m_line;
-    m_current.column = static_cast<int>(m_pos - m_lineStart) + 1;
+    m_current.text = m_text.substr(m_pos, 0);
     if (m_pos == m_text.size()) return;
     const size_t start = m_pos;
     const char c = m_text[m_pos];
@@ -56,6 +49,19 @@ void Tokenizer::advance() {
         while (m_pos < m_text.size() && classOf(m_text[m_pos]) == kOther) ++m_pos;
     }
     m_current.text = m_text.substr(start, m_pos - start);
+}
+
+SourceLoc Tokenizer::locOf(const Token& token) const {
+    const size_t offset = static_cast<size_t>(token.text.data() - m_text.data());
+    int line = 1;
+    size_t lineStart = 0;
+    for (size_t i = 0; i < offset && i < m_text.size(); ++i) {
+        if (m_text[i] == '\n') {
+            ++line;
+            lineStart = i + 1;
+        }
+    }
+    return {m_fileName, line, static_cast<int>(offset - lineStart) + 1};
 }
 
 std::string describe(const Token& token) {

@@ -53,6 +53,8 @@ private:
     // Built at most once, by whichever thread gets here first. (Not std::call_once: in
     // libstdc++ it costs tens of nanoseconds even after the first call, on every ray.)
     std::atomic<bool> m_built{false};
+    // Set when this group was flattened into an enclosing group's structure.
+    mutable std::atomic<bool> m_frozen{false};
     std::mutex m_buildMutex;
     std::unique_ptr<Accel> m_accel;
 };

@@ -41,7 +41,7 @@ public:
     float getTMin() const override;
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
 
-    void setIntersectionMethod(IntersectionMethod method) override { m_context.method = method; }
+    void setIntersectionMethod(IntersectionMethod method) override;
 
     const glm::dvec3& getCenter() const { return m_center; }
     const glm::dvec3& getDirection() const { return m_direction; }

@@ -38,7 +38,13 @@ struct RayContext {
     double directionError = 0.0;  // per component, for the (unit) direction
     const exact::RaySource* exactSource = nullptr;  // null: the doubles are the exact ray
     const ParallelRays* parallel = nullptr;         // null: directions vary
+    // Tells contexts apart for structures built for one (an address may be reused by a new
+    // camera); a camera draws a new one whenever its rays change. 0: never cached.
+    uint64_t id = 0;
 };
+
+// A process-wide fresh RayContext::id.
+uint64_t newRayContextId();
 
 // A ray origin + t * direction. Rays made by hand are exact as given and intersected with
 // the robust method; rays made by a camera carry its context and their screen sample.

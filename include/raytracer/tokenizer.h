@@ -11,14 +11,13 @@ namespace rt {
 struct Token {
     enum class Kind { Word, OpenBrace, CloseBrace, End };
     Kind kind = Kind::End;
-    std::string_view text;
-    int line = 0;
-    int column = 0;
+    std::string_view text;  // for End: empty, at the end of the file
 };
 
 // Splits scene text into tokens: runs of non-space characters, with '{' and '}' tokens of
 // their own. Any ASCII space, tab, CR or LF separates, so CRLF files and tabs read the same.
-// Lines and columns count from 1; a column counts bytes.
+// Lines and columns count from 1; a column counts bytes. They are worked out only when asked
+// for (for an error message), as ninja's lexer does: the hot loop only looks for spaces.
 class Tokenizer {
 public:
     Tokenizer(std::string_view text, std::string fileName);
@@ -27,7 +26,7 @@ public:
     Token next();
 
     const std::string& fileName() const { return m_fileName; }
-    SourceLoc locOf(const Token& token) const { return {m_fileName, token.line, token.column}; }
+    SourceLoc locOf(const Token& token) const;
 
 private:
     void advance();
@@ -35,8 +34,6 @@ private:
     std::string_view m_text;
     std::string m_fileName;
     size_t m_pos = 0;
-    int m_line = 1;
-    size_t m_lineStart = 0;
     Token m_current;
 };
 
