@@ -25,9 +25,15 @@ int parseInt(const std::string& flag, const std::string& what, const std::string
 SceneNumber parseNumber(const std::string& flag, const std::string& text) {
     SceneNumber n;
     const NumberStatus status = parseSceneNumber(text, n);
-    if (status != NumberStatus::Ok)
-        throw UsageError(flag + " expects finite decimal numbers, got '" + text + "'");
+    if (status != NumberStatus::Ok || !isGeometryMagnitude(n.value))
+        throw UsageError(flag + " expects decimal numbers of magnitude 1e-100 to 1e100 (or 0), got '" +
+                         text + "'");
     return n;
+}
+
+std::string fileName(const std::string& flag, const std::string& what, const std::string& text) {
+    if (text.empty()) throw UsageError(flag + " expects " + what + ", got ''");
+    return text;
 }
 
 struct OptionSpec {
@@ -40,17 +46,18 @@ struct OptionSpec {
 const std::array<OptionSpec, 8>& optionTable() {
     static const std::array<OptionSpec, 8> table{{
         {"-input", 1, "<scene.txt>          the scene to render (required)",
-         [](Options& o, const auto& v) { o.input = v[0]; }},
+         [](Options& o, const auto& v) { o.input = fileName("-input", "a scene file name", v[0]); }},
         {"-size", 2, "<width> <height>      image size in pixels, 1 to 65535 (required)",
          [](Options& o, const auto& v) {
              o.width = parseInt("-size", "a width", v[0], 1, kMaxTgaDimension);
              o.height = parseInt("-size", "a height", v[1], 1, kMaxTgaDimension);
          }},
         {"-output", 1, "<image.tga>         the colour image (.tga; other extensions via OpenImageIO)",
-         [](Options& o, const auto& v) { o.output = v[0]; }},
+         [](Options& o, const auto& v) { o.output = fileName("-output", "an image file name", v[0]); }},
         {"-depth", 3, "<dmin> <dmax> <image.tga>  the depth image: white at dmin, black at dmax",
          [](Options& o, const auto& v) {
-             DepthOutput d{parseNumber("-depth", v[0]), parseNumber("-depth", v[1]), v[2]};
+             DepthOutput d{parseNumber("-depth", v[0]), parseNumber("-depth", v[1]),
+                           fileName("-depth", "an image file name", v[2])};
              if (d.dmin.value == d.dmax.value)
                  throw UsageError("-depth needs dmin different from dmax, got " + v[0] + " and " + v[1]);
              o.depth = d;
@@ -101,6 +108,8 @@ Options parseCommandLine(const std::vector<std::string>& args) {
     }
     if (options.input.empty()) throw UsageError("missing -input <scene.txt>");
     if (options.width == 0) throw UsageError("missing -size <width> <height>");
+    if (options.output && options.depth && *options.output == options.depth->path)
+        throw UsageError("-output and -depth name the same file '" + *options.output + "'");
     if (!options.output && !options.depth)
         throw UsageError("nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both");
     return options;

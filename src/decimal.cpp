@@ -84,7 +84,7 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
             if (seenPoint) --exponent;
             if (significantDigits == 0 && c == '0') continue;  // a leading zero
             if (significantDigits < kMaxInlineDigits) significand = significand * 10 + (c - '0');
-            ++significantDigits;
+            if (significantDigits <= kMaxSignificantDigits) ++significantDigits;  // no overflow
         } else if (c == '.' && !seenPoint) {
             seenPoint = true;
         } else {
@@ -116,6 +116,7 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
     // limits, the check of the rounded double below decides.
     if (magnitude > 310 || magnitude < -310) return NumberStatus::OutOfRange;
 
+    if (significantDigits > kMaxSignificantDigits) return NumberStatus::TooManyDigits;
     double value = 0.0;
     ExactValue exact;
     if (significantDigits <= kMaxInlineDigits) {

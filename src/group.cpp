@@ -366,8 +366,10 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1.0, double(1 << 22));
     double cell = std::sqrt(width * height / targetCells);
     cell = std::max({cell, width / 4096, height / 4096});
-    grid->nu = std::clamp(static_cast<int>(std::ceil(width / cell)), 1, 4096);
-    grid->nv = std::clamp(static_cast<int>(std::ceil(height / cell)), 1, 4096);
+    grid->nu = cellIndex(std::ceil(width / cell), 4097);  // 1 to 4096: NaN-safe
+    grid->nv = cellIndex(std::ceil(height / cell), 4097);
+    grid->nu = std::max(grid->nu, 1);
+    grid->nv = std::max(grid->nv, 1);
     grid->u0 = uMin;
     grid->v0 = vMin;
     grid->invCell = 1.0 / cell;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <dlfcn.h>
+#include <sys/stat.h>
 #include <limits.h>
 #include <unistd.h>
 
@@ -27,7 +28,8 @@ std::string lowerExtensionOf(const std::string& path) {
 // The module lives beside the executable (or where RAYTRACER_OIIO_MODULE says).
 struct Module {
     RtOiioSupportsFn supports = nullptr;
-    RtOiioWriteFn write = nullptr;
+    RtOiioEncodeFn encode = nullptr;
+    RtOiioFreeFn release = nullptr;
     std::string error;
 };
 
@@ -54,8 +56,9 @@ const Module& oiioModule() {
             return m;
         }
         m.supports = reinterpret_cast<RtOiioSupportsFn>(::dlsym(handle, "rt_oiio_supports"));
-        m.write = reinterpret_cast<RtOiioWriteFn>(::dlsym(handle, "rt_oiio_write"));
-        if (!m.supports || !m.write) m.error = "the OpenImageIO module '" + path + "' is incomplete";
+        m.encode = reinterpret_cast<RtOiioEncodeFn>(::dlsym(handle, "rt_oiio_encode"));
+        m.release = reinterpret_cast<RtOiioFreeFn>(::dlsym(handle, "rt_oiio_free"));
+        if (!m.supports || !m.encode || !m.release) m.error = "the OpenImageIO module '" + path + "' is incomplete";
         return m;
     }();
     return module;
@@ -75,6 +78,9 @@ ImageDestination::ImageDestination(const std::string& path) {
         if (!module.supports(ext.c_str()))
             throw InputError("cannot write '" + path + "': unknown image format '" + ext + "'");
     }
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+        throw InputError("cannot write '" + path + "': Is a directory");
     m_file = std::make_unique<OutputFile>(path, m_isTga ? "" : ext);
 }
 
@@ -84,12 +90,21 @@ void ImageDestination::write(const Image& image) {
     if (m_isTga) {
         writeTga(image, *m_file);
     } else {
-        m_file->closeForExternalWriter();
+        const Module& module = oiioModule();
         char error[512] = "";
         const std::string ext = lowerExtensionOf(m_file->path());
-        if (oiioModule().write(m_file->temporaryPath().c_str(), ext.c_str(), image.width(),
-                               image.height(), image.data(), error, sizeof error) != 0)
+        unsigned char* encoded = nullptr;
+        size_t size = 0;
+        if (module.encode(m_file->temporaryPath().c_str(), ext.c_str(), image.width(),
+                          image.height(), image.data(), &encoded, &size, error, sizeof error) != 0)
             throw InputError("cannot write '" + m_file->path() + "': " + error);
+        if (encoded) {
+            // Our own writes, so a full disk is seen (OutputFile::write throws).
+            std::unique_ptr<unsigned char, RtOiioFreeFn> owned(encoded, module.release);
+            m_file->write(owned.get(), size);
+        } else {
+            m_file->closeForExternalWriter();
+        }
     }
 }
 

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <new>
 #include <thread>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "raytracer/command_line.h"
@@ -37,6 +38,28 @@ void checkImagesFitInMemory(const rt::Options& options) {
                              "this machine's " + std::to_string(memory >> 20) + " MiB of memory");
 }
 
+// The same file under two names (the scene as an output, say) would be destroyed by the run.
+void checkOutputsAreNotTheInput(const rt::Options& options) {
+    struct stat input {};
+    if (::stat(options.input.c_str(), &input) != 0) return;  // loadScene will say why
+    auto same = [&](const std::string& path) {
+        struct stat st {};
+        return ::stat(path.c_str(), &st) == 0 && st.st_dev == input.st_dev && st.st_ino == input.st_ino;
+    };
+    for (const std::string* out : {options.output ? &*options.output : nullptr,
+                                   options.depth ? &options.depth->path : nullptr})
+        if (out && same(*out))
+            throw rt::InputError("cannot write '" + *out + "': it is the input scene '" +
+                                 options.input + "'");
+    if (options.output && options.depth) {
+        struct stat a {}, b {};
+        if (::stat(options.output->c_str(), &a) == 0 && ::stat(options.depth->path.c_str(), &b) == 0 &&
+            a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+            throw rt::UsageError("-output '" + *options.output + "' and -depth '" + options.depth->path +
+                                 "' are the same file");
+    }
+}
+
 int run(const std::vector<std::string>& args) {
     const rt::Options options = rt::parseCommandLine(args);
     if (options.help) {
@@ -44,6 +67,7 @@ int run(const std::vector<std::string>& args) {
         return 0;
     }
     checkImagesFitInMemory(options);
+    checkOutputsAreNotTheInput(options);
 
     // Open the destinations first: a bad one fails now, not after a long render.
     std::optional<rt::ImageDestination> colorOut, depthOut;

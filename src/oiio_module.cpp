@@ -1,7 +1,10 @@
 // The only code that touches OpenImageIO at run time: a module the renderer opens on demand.
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <cstdlib>
 #include <cstring>
+#include <vector>
 #include <memory>
 #include <string>
 
@@ -24,18 +27,55 @@ extern "C" __attribute__((visibility("default"))) int rt_oiio_supports(const cha
     return out != nullptr ? 1 : 0;
 }
 
-extern "C" __attribute__((visibility("default"))) int rt_oiio_write(
+// Encodes into memory where the format allows it: then the caller writes the bytes itself and
+// sees every failed write (some of OpenImageIO's writers ignore a full disk, and libjpeg's
+// calls exit()). Other formats are written to path by OpenImageIO and read back to check.
+extern "C" __attribute__((visibility("default"))) int rt_oiio_encode(
     const char* path, const char* formatExtension, int width, int height,
-    const unsigned char* rgb, char* error, size_t errorSize) {
+    const unsigned char* rgb, unsigned char** encoded, size_t* encodedSize, char* error,
+    size_t errorSize) {
+    *encoded = nullptr;
+    *encodedSize = 0;
     auto out = OIIO::ImageOutput::create(std::string("x") + formatExtension);
     if (!out) {
         copyMessage("no image format for '" + std::string(formatExtension) + "'", error, errorSize);
         return 1;
     }
     const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    if (out->supports("ioproxy")) {
+        std::vector<unsigned char> bytes;
+        OIIO::Filesystem::IOVecOutput proxy(bytes);
+        if (!out->set_ioproxy(&proxy) || !out->open(path, spec) ||
+            !out->write_image(OIIO::TypeDesc::UINT8, rgb) || !out->close()) {
+            copyMessage(out->geterror(), error, errorSize);
+            return 1;
+        }
+        *encoded = static_cast<unsigned char*>(std::malloc(bytes.size() ? bytes.size() : 1));
+        if (!*encoded) {
+            copyMessage("out of memory", error, errorSize);
+            return 1;
+        }
+        std::memcpy(*encoded, bytes.data(), bytes.size());
+        *encodedSize = bytes.size();
+        return 0;
+    }
     if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb) || !out->close()) {
         copyMessage(out->geterror(), error, errorSize);
         return 1;
     }
+    // Read it back: a writer that lost bytes to a full disk leaves a file that does not read.
+    auto in = OIIO::ImageInput::open(path);
+    std::vector<unsigned char> check(static_cast<size_t>(width) * height * 3);
+    if (!in || in->spec().width != width || in->spec().height != height ||
+        !in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, check.data())) {
+        copyMessage("the written file does not read back" +
+                        (in ? ": " + in->geterror() : ": " + OIIO::geterror()),
+                    error, errorSize);
+        return 1;
+    }
     return 0;
+}
+
+extern "C" __attribute__((visibility("default"))) void rt_oiio_free(unsigned char* encoded) {
+    std::free(encoded);
 }

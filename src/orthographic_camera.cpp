@@ -43,10 +43,18 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     const glm::dvec3 d(direction.x.value, direction.y.value, direction.z.value);
     const glm::dvec3 u(up.x.value, up.y.value, up.z.value);
     for (int i = 0; i < 3; ++i) {
-        if (!std::isfinite(c[i]) || !std::isfinite(d[i]) || !std::isfinite(u[i]))
-            throw InvalidCamera(InvalidCamera::Field::Center, "camera vectors must be finite");
+        const char* what = !isGeometryMagnitude(c[i])   ? "center"
+                           : !isGeometryMagnitude(d[i]) ? "direction"
+                           : !isGeometryMagnitude(u[i]) ? "up"
+                                                        : nullptr;
+        if (what)
+            throw InvalidCamera(what[0] == 'c'   ? InvalidCamera::Field::Center
+                                : what[0] == 'd' ? InvalidCamera::Field::Direction
+                                                 : InvalidCamera::Field::Up,
+                                std::string("camera ") + what +
+                                    " coordinates must be 0 or of magnitude 1e-100 to 1e100");
     }
-    if (!(size.value > 0) || !std::isfinite(size.value))
+    if (!(size.value > 0) || !isGeometryMagnitude(size.value))
         throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive");
 
     // Exact basis first: it decides what is degenerate.

@@ -71,7 +71,11 @@ OutputFile::OutputFile(std::string path, const std::string& suffix) : m_path(std
     if (m_path.empty() || m_path.back() == '/')
         throw InputError("cannot write '" + m_path + "': not a file name");
     // A hidden name beside the target: ".out.tga.XXXXXX<suffix>".
-    std::string pattern = directoryOf(m_path) + "/." + baseNameOf(m_path) + ".XXXXXX" + suffix;
+    // Cut the name short if need be, so the temporary's name stays within NAME_MAX (255).
+    std::string base = baseNameOf(m_path);
+    const size_t room = 255 - (2 + 6 + suffix.size());  // ".", ".XXXXXX", suffix
+    if (base.size() > room) base.resize(room);
+    std::string pattern = directoryOf(m_path) + "/." + base + ".XXXXXX" + suffix;
     m_fd = ::mkostemps(pattern.data(), static_cast<int>(suffix.size()), O_CLOEXEC);
     if (m_fd < 0)
         throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));

@@ -39,8 +39,10 @@ private:
     Group& parseGroup(int depth);
     void parseMaterialIndex();
     Sphere& parseSphere();
-    SceneVec3 parseVec3(const Token& after);
-    SceneNumber parseNumber(const Token& after);
+    // geometry: a coordinate, radius or size, limited to kMinGeometryMagnitude to
+    // kMaxGeometryMagnitude (colours may be any finite number: they are only clamped).
+    SceneVec3 parseVec3(const Token& after, bool geometry = true);
+    SceneNumber parseNumber(const Token& after, bool geometry = true);
     int parseCount(const Token& after);
 
     Token expectKeyword(std::string_view keyword);
@@ -116,7 +118,7 @@ void SceneParser::parseBackground() {
     m_sawBackground = true;
     expectOpen(keyword);
     const Token colorKw = expectKeyword("color");
-    m_scene.background = Color(parseVec3(colorKw));
+    m_scene.background = Color(parseVec3(colorKw, false));
     expectClose(keyword);
 }
 
@@ -147,7 +149,7 @@ void SceneParser::parseMaterial() {
     const Token& t = m_tokens.peek();
     if (t.kind == Token::Kind::Word && t.text == "diffuseColor") {
         const Token kw = m_tokens.next();
-        diffuse = Color(parseVec3(kw));
+        diffuse = Color(parseVec3(kw, false));
     }
     expectClose(keyword);
     m_scene.materials.push_back(std::make_unique<Material>(diffuse));
@@ -212,14 +214,14 @@ Sphere& SceneParser::parseSphere() {
     return m_scene.spheres.emplace_back(center, radius, m_currentMaterial);
 }
 
-SceneVec3 SceneParser::parseVec3(const Token& after) {
-    const SceneNumber x = parseNumber(after);
-    const SceneNumber y = parseNumber(after);
-    const SceneNumber z = parseNumber(after);
+SceneVec3 SceneParser::parseVec3(const Token& after, bool geometry) {
+    const SceneNumber x = parseNumber(after, geometry);
+    const SceneNumber y = parseNumber(after, geometry);
+    const SceneNumber z = parseNumber(after, geometry);
     return SceneVec3(x, y, z);
 }
 
-SceneNumber SceneParser::parseNumber(const Token& after) {
+SceneNumber SceneParser::parseNumber(const Token& after, bool geometry) {
     const Token t = m_tokens.next();
     SceneNumber number;
     const NumberStatus status =
@@ -228,6 +230,12 @@ SceneNumber SceneParser::parseNumber(const Token& after) {
         fail(t, "expected a number after '" + std::string(after.text) + "', found " + describe(t));
     if (status == NumberStatus::OutOfRange)
         fail(t, "number " + describe(t) + " is out of range (beyond what a double holds)");
+    if (status == NumberStatus::TooManyDigits)
+        fail(t, "number " + describe(t) + " has more than " + std::to_string(kMaxSignificantDigits) +
+                    " significant digits");
+    if (geometry && !isGeometryMagnitude(number.value))
+        fail(t, "number " + describe(t) +
+                    " is out of range: geometry is limited to magnitudes from 1e-100 to 1e100 (or 0)");
     return number;
 }
 
@@ -274,7 +282,8 @@ Scene parseScene(std::string_view text, const std::string& fileName) {
 }
 
 Scene loadScene(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below).
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) throw InputError("cannot open scene '" + path + "': " + std::strerror(errno));
     struct stat st {};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
@@ -282,6 +291,15 @@ Scene loadScene(const std::string& path) {
         ::close(fd);
         throw InputError("cannot read scene '" + path + "': " +
                          (isDir ? "it is a directory" : "not a regular file"));
+    }
+    // A scene is text: a million spheres take under 100 MB. Anything near the size of memory
+    // is refused before a byte is read.
+    constexpr long long kMaxSceneBytes = 4LL << 30;
+    if (st.st_size > kMaxSceneBytes) {
+        ::close(fd);
+        throw InputError("cannot read scene '" + path + "': it is " +
+                         std::to_string(st.st_size >> 20) + " MiB, and scenes are limited to " +
+                         std::to_string(kMaxSceneBytes >> 20) + " MiB");
     }
     std::string text;
     text.resize(static_cast<size_t>(st.st_size));

@@ -124,10 +124,11 @@ Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Materia
       m_radius(radius.value),
       m_exactCenter(center),
       m_exactRadius(radius) {
-    if (!(m_radius > 0) || !std::isfinite(m_radius))
-        throw std::invalid_argument("sphere radius must be positive");
+    if (!(m_radius > 0) || !isGeometryMagnitude(m_radius))
+        throw std::invalid_argument("sphere radius must be positive, from 1e-100 to 1e100");
     for (int i = 0; i < 3; ++i)
-        if (!std::isfinite(m_center[i])) throw std::invalid_argument("sphere center must be finite");
+        if (!isGeometryMagnitude(m_center[i]))
+            throw std::invalid_argument("sphere center coordinates must be 0 or of magnitude 1e-100 to 1e100");
 }
 
 BoundingBox Sphere::boundingBox() const {

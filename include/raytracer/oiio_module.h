@@ -6,9 +6,12 @@
 extern "C" {
 // 1 if OpenImageIO can write files with this extension (".png"), else 0.
 typedef int (*RtOiioSupportsFn)(const char* extension);
-// Writes 8-bit RGB pixels (rows from the top) to path in the format of formatExtension;
-// returns 0 on success, else writes a message into error.
-typedef int (*RtOiioWriteFn)(const char* path, const char* formatExtension, int width,
-                              int height, const unsigned char* rgb, char* error,
-                              size_t errorSize);
+// Encodes 8-bit RGB pixels (rows from the top) in the format of formatExtension: into a
+// malloc'ed buffer (*encoded, to be released with RtOiioFreeFn) when the format can be
+// encoded in memory, else by writing and verifying the file path itself (*encoded null).
+// Returns 0 on success, else writes a message into error.
+typedef int (*RtOiioEncodeFn)(const char* path, const char* formatExtension, int width,
+                               int height, const unsigned char* rgb, unsigned char** encoded,
+                               size_t* encodedSize, char* error, size_t errorSize);
+typedef void (*RtOiioFreeFn)(unsigned char* encoded);
 }

@@ -50,12 +50,27 @@ struct SceneVec3 {
     const SceneNumber& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
 };
 
-enum class NumberStatus { Ok, NotANumber, OutOfRange };
+enum class NumberStatus { Ok, NotANumber, OutOfRange, TooManyDigits };
+
+// Exact arithmetic on a number costs in proportion to its digits; more than this many
+// significant digits is refused (no scene needs them).
+inline constexpr int kMaxSignificantDigits = 1000;
+
+// Geometry (coordinates, radii, sizes, depth ranges) is limited to magnitudes in
+// [1e-100, 1e100] or zero: then products of a few such numbers, as every intersection
+// computes, stay finite and normal in double precision, and the error bounds hold.
+inline constexpr double kMaxGeometryMagnitude = 1e100;
+inline constexpr double kMinGeometryMagnitude = 1e-100;
+inline bool isGeometryMagnitude(double v) {
+    const double a = v < 0 ? -v : v;
+    return a == 0 || (a >= kMinGeometryMagnitude && a <= kMaxGeometryMagnitude);
+}
 
 // Parses a whole token as a decimal literal: [+-] digits [. digits] [(e|E) [+-] digits], at
 // least one digit before the exponent. Rejects "inf", "nan", hex and trailing characters.
 // OutOfRange: the value overflows a double, or is non-zero but below the smallest normal
 // double (such a number cannot be computed with faithfully, so it is refused, not rounded).
+// TooManyDigits: more than kMaxSignificantDigits significant digits.
 NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out);
 
 }  // namespace rt
