@@ -39,8 +39,18 @@ struct Group::Accel {
         double tNear;      // no ray hits the primitive at a smaller t
         uint32_t primitive;
     };
+    // A sphere as seen by the parallel rays: its centre's plane coordinates and depth along the
+    // rays, each within planeError / depthError of the exact ones (see buildPlaneGrid).
+    struct PlaneSphere {
+        double z = 0;
+        double radius2 = 0;     // radius^2 as rounded
+        double planeError = 0;  // of u and of v
+        double depthError = 0;  // of z
+        bool isSphere = false;
+    };
     struct PlaneGrid {
         uint64_t contextId = 0;  // the RayContext::id it was built for
+        std::vector<PlaneSphere> spheres;  // by primitive index
         double view = 0;         // |u|, |v| <= view for every ray of that context
         double u0 = 0, v0 = 0, invCell = 0;
         int nu = 0, nv = 0;
@@ -297,6 +307,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
 
     std::vector<Group::Accel::PlaneEntry> entries;
     entries.reserve(accel.primitives.size());
+    grid->spheres.resize(accel.primitives.size());
     for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
         const Group::Accel::Primitive& prim = accel.primitives[i];
         glm::dvec3 center;
@@ -333,6 +344,17 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
         const double reach = (radius + pad) * (1 + 4 * kUnitRoundoff);
         if (std::fabs(u) - reach > view || std::fabs(v) - reach > view) continue;
         entries.push_back({u, v, reach * reach * (1 + 4 * kUnitRoundoff), z - reach, i});
+        if (prim.sphere) {
+            // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
+            // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
+            // product (gamma(4) of |rel|), and the basis error over |rel|; with L1 norms for
+            // Euclidean ones and 4 for the factors of sqrt(3), the same for v and z.
+            const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
+            const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
+            const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
+                                                 distance * (rays.basisError + gamma(4))));
+            grid->spheres[i] = {z, radius * radius, err, err, true};
+        }
     }
     // Nearest first; among equal depths, the depth-first order.
     std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
@@ -423,8 +445,10 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     Accel& accel = *m_accel;
     if (accel.primitives.empty()) return false;
 
-    Hit best = h;
-    int64_t bestOrder = -1;  // the hit we were given counts as earlier than all of ours
+    // The hit we were given counts as earlier than all of ours, so it is only ever replaced by
+    // a strictly nearer one: h can be updated in place.
+    Hit& best = h;
+    int64_t bestOrder = -1;
     bool changed = false;
     // Tests primitive i and keeps it if it is nearer (or as near and earlier).
     auto consider = [&](uint32_t i) {
@@ -456,9 +480,11 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
             prepare(ctx);
             grid = accel.grid.load(std::memory_order_acquire);
         }
-        const glm::dvec3 rel = r.getOrigin() - ctx.parallel->planeOrigin;
-        const double u = glm::dot(rel, ctx.parallel->axisU);
-        const double v = glm::dot(rel, ctx.parallel->axisV);
+        const double u = r.planeU();
+        const double v = r.planeV();
+        // The plane kernel computes the exact method's answer; the others keep their formulas.
+        const bool planeFast = ctx.method == IntersectionMethod::Exact &&
+                               tmin == -std::numeric_limits<float>::infinity();
         // The grid serves the rays it was built for: those of this context, within the view
         // (a screen point outside (0,0)..(1,1) goes through the BVH).
         if (grid->contextId == ctx.id && ctx.id != 0 && std::fabs(u) <= grid->view &&
@@ -472,11 +498,41 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
                     const Accel::PlaneEntry& e = grid->entries[k];
                     if (e.tNear > best.getT() + best.getTError()) break;  // all the rest are behind
                     const double du = u - e.u, dv = v - e.v;
-                    if (du * du + dv * dv > e.reach2) continue;
-                    consider(e.primitive);
+                    const double q = du * du + dv * dv;
+                    if (q > e.reach2) continue;
+                    const Accel::PlaneSphere& ps = grid->spheres[e.primitive];
+                    if (!planeFast || !ps.isSphere) {
+                        consider(e.primitive);
+                        continue;
+                    }
+                    // The exact method in plane coordinates: the perpendicular from the centre
+                    // to the ray is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is
+                    // t = z - sqrt(g). The bound follows the errors of u (gamma(4)|u|, see
+                    // Ray) and of the centre's coordinates (planeError) through
+                    // |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 (3u r^2)
+                    // and of the sums; doubled for the roundings of the bound itself.
+                    const double eu = ps.planeError + gamma(4) * std::fabs(u) + kUnitRoundoff * std::fabs(du);
+                    const double ev = ps.planeError + gamma(4) * std::fabs(v) + kUnitRoundoff * std::fabs(dv);
+                    const double g = ps.radius2 - q;
+                    const double eg = 2 * (4 * kUnitRoundoff * ps.radius2 + eu * (2 * std::fabs(du) + eu) +
+                                           ev * (2 * std::fabs(dv) + ev) + gamma(2) * q +
+                                           kUnitRoundoff * std::fabs(g)) + kUnderflowSlack;
+                    if (g + eg < 0) continue;  // certainly a miss
+                    if (g - eg <= 0) {         // too close to tell: the general exact test
+                        consider(e.primitive);
+                        continue;
+                    }
+                    const Bounded t = Bounded{ps.z, ps.depthError} - sqrtOfNonNegative(Bounded{g, eg});
+                    const Accel::Primitive& prim = accel.primitives[e.primitive];
+                    const int sign = compareDepths(r, t, *prim.object, best, tmin);
+                    if (sign < 0 || (sign == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
+                        best.set(t.value, t.error, prim.object->getMaterial(), prim.object,
+                                 r.pointAtParameter(t.value));
+                        bestOrder = prim.order;
+                        changed = true;
+                    }
                 }
             }
-            if (changed) h = best;
             return changed;
         }
     }
@@ -517,7 +573,6 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
         for (uint32_t i = node.first; i < node.first + node.count; ++i)
             consider(accel.leafPrimitives[i]);
     }
-    if (changed) h = best;
     return changed;
 }
 

@@ -139,7 +139,7 @@ Ray OrthographicCamera::generateRay(const ScreenSample& s) const {
     const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
     const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
     const glm::dvec3 origin = m_center + u * m_horizontal + v * m_up;
-    return Ray(origin, m_direction, m_context, s);
+    return Ray(origin, m_direction, m_context, s, u, v);
 }
 
 Ray OrthographicCamera::generateRay(glm::vec2 point) {

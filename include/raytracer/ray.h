@@ -21,6 +21,7 @@ struct ScreenSample {
 
 // Rays that all share one direction, with origins origin + u axisU + v axisV in a plane
 // (an orthographic camera's). Groups exploit it: each object projects to a disc in that plane.
+// Such rays carry their (u, v) (Ray::planeU, planeV).
 struct ParallelRays {
     glm::dvec3 direction{0.0};
     glm::dvec3 planeOrigin{0.0};
@@ -52,15 +53,20 @@ class Ray {
 public:
     Ray(const glm::dvec3& origin, const glm::dvec3& direction)
         : m_origin(origin), m_direction(direction) {}
+    // A camera's ray. For a context with parallel rays, (planeU, planeV) are its origin's
+    // plane coordinates, each within gamma(4) of its magnitude of the exact ones.
     Ray(const glm::dvec3& origin, const glm::dvec3& direction, const RayContext& context,
-        ScreenSample sample)
-        : m_origin(origin), m_direction(direction), m_context(&context), m_sample(sample) {}
+        ScreenSample sample, double planeU = 0.0, double planeV = 0.0)
+        : m_origin(origin), m_direction(direction), m_context(&context), m_sample(sample),
+          m_planeU(planeU), m_planeV(planeV) {}
 
     const glm::dvec3& getOrigin() const { return m_origin; }
     const glm::dvec3& getDirection() const { return m_direction; }
     glm::dvec3 pointAtParameter(double t) const { return m_origin + t * m_direction; }
     const RayContext& context() const { return *m_context; }
     const ScreenSample& sample() const { return m_sample; }
+    double planeU() const { return m_planeU; }
+    double planeV() const { return m_planeV; }
 
 private:
     static const RayContext kExactAsGiven;
@@ -68,6 +74,8 @@ private:
     glm::dvec3 m_direction;
     const RayContext* m_context = &kExactAsGiven;
     ScreenSample m_sample;
+    double m_planeU = 0.0;
+    double m_planeV = 0.0;
 };
 
 inline const RayContext Ray::kExactAsGiven{};

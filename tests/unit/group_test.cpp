@@ -1,0 +1,521 @@
+// Group: the nearest hit among its children, ties to the earliest in depth-first order, the
+// BVH against a brute-force loop, and the misuse it refuses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "raytracer/group.h"
+#include "raytracer/material.h"
+#include "raytracer/orthographic_camera.h"
+#include "raytracer/sphere.h"
+
+namespace rt {
+namespace {
+
+constexpr float kNoTMin = -std::numeric_limits<float>::infinity();
+
+SceneNumber number(const char* text) {
+    SceneNumber n;
+    EXPECT_EQ(parseSceneNumber(text, n), NumberStatus::Ok) << text;
+    return n;
+}
+
+// The materials the tests colour their spheres with.
+const Material red{glm::vec3(1, 0, 0)};
+const Material green{glm::vec3(0, 1, 0)};
+const Material blue{glm::vec3(0, 0, 1)};
+
+TEST(Group, HitsTheNearestChild) {
+    Sphere far({0, 0, -5}, 1.0, &red);
+    Sphere nearest({0, 0, 5}, 1.0, &green);
+    Sphere middle({0, 0, 0}, 1.0, &blue);
+    Group group(3);
+    group.addObject(0, &far);
+    group.addObject(1, &nearest);
+    group.addObject(2, &middle);
+    Hit h;
+    EXPECT_TRUE(group.intersect(Ray({0, 0, 10}, {0, 0, -1}), h, 0.0f));
+    EXPECT_EQ(h.getObject(), &nearest);
+    EXPECT_EQ(h.getMaterial(), &green);
+    EXPECT_EQ(h.getT(), 4.0);
+    EXPECT_EQ(h.getIntersectionPoint(), glm::dvec3(0, 0, 6));
+    // From the other side, the other end.
+    Hit back;
+    EXPECT_TRUE(group.intersect(Ray({0, 0, -10}, {0, 0, 1}), back, 0.0f));
+    EXPECT_EQ(back.getObject(), &far);
+    EXPECT_EQ(back.getT(), 4.0);
+    // tmin = -infinity: the nearest along the whole line, behind the origin too.
+    Hit all;
+    EXPECT_TRUE(group.intersect(Ray({0, 0, 0}, {0, 0, -1}), all, kNoTMin));
+    EXPECT_EQ(all.getObject(), &nearest);
+    EXPECT_EQ(all.getT(), -6.0);
+}
+
+TEST(Group, MissesWhatNoChildHits) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Group group(1);
+    group.addObject(0, &a);
+    Hit h;
+    EXPECT_FALSE(group.intersect(Ray({3, 0, 10}, {0, 0, -1}), h, 0.0f));
+    EXPECT_FALSE(h.hasHit());
+}
+
+TEST(Group, KeepsANearerHitItWasGiven) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({0, 0, 0}, 1.0, &green);
+    Group group(1);
+    group.addObject(0, &a);
+    const Ray ray({0, 0, 10}, {0, 0, -1});
+    Hit h;
+    EXPECT_TRUE(b.intersect(ray, h, 0.0f));
+    EXPECT_FALSE(group.intersect(ray, h, 0.0f));  // the same t: the hit given came first
+    EXPECT_EQ(h.getObject(), &b);
+}
+
+TEST(Group, ExactTieGoesToTheEarlierChild) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({0, 0, 0}, 1.0, &green);
+    const Ray ray({0.25, 0.5, 10}, {0, 0, -1});
+    {
+        Group group(2);
+        group.addObject(0, &a);
+        group.addObject(1, &b);
+        Hit h;
+        EXPECT_TRUE(group.intersect(ray, h, 0.0f));
+        EXPECT_EQ(h.getObject(), &a);
+    }
+    {
+        Group group(2);
+        group.addObject(0, &b);
+        group.addObject(1, &a);
+        Hit h;
+        EXPECT_TRUE(group.intersect(ray, h, 0.0f));
+        EXPECT_EQ(h.getObject(), &b);
+    }
+    {
+        // Slots filled out of order: the slot decides, not the call order.
+        Group group(2);
+        group.addObject(1, &a);
+        group.addObject(0, &b);
+        Hit h;
+        EXPECT_TRUE(group.intersect(ray, h, 0.0f));
+        EXPECT_EQ(h.getObject(), &b);
+    }
+}
+
+// Two different spheres through the same point of the ray, both entering there: radius 14
+// about (1,2,17) and (7,14,7), both 14 from P = (1,2,3), which the ray from the origin along
+// (1,2,3) reaches at t = sqrt(14). The tie is exact, which floating point cannot see.
+TEST(Group, ExactTieBetweenDifferentSpheresGoesToTheEarlierChild) {
+    OrthographicCamera camera({0, 0, 0}, {1, 2, 3}, {0, 0, 1}, 1.0);
+    const Ray ray = camera.generateRay(ScreenSample{1, 1, 2});
+    Sphere a({1, 2, 17}, 14.0, &red);
+    Sphere b({7, 14, 7}, 14.0, &green);
+    for (int order = 0; order < 2; ++order) {
+        Group group(2);
+        group.addObject(order, &a);
+        group.addObject(1 - order, &b);
+        Hit h;
+        EXPECT_TRUE(group.intersect(ray, h, camera.getTMin()));
+        EXPECT_EQ(h.getObject(), order == 0 ? &a : &b) << "order " << order;
+        EXPECT_NEAR(h.getT(), std::sqrt(14.0), 1e-13);
+    }
+    // A radius 1e-20 larger is nearer by about that much, wherever it is in the group.
+    Sphere bigger(SceneVec3(7, 14, 7), number("14.00000000000000000001"), &blue);
+    for (int order = 0; order < 2; ++order) {
+        Group group(2);
+        group.addObject(order, &a);
+        group.addObject(1 - order, &bigger);
+        Hit h;
+        EXPECT_TRUE(group.intersect(ray, h, camera.getTMin()));
+        EXPECT_EQ(h.getObject(), &bigger) << "order " << order;
+    }
+}
+
+TEST(Group, TieInNestedGroupsGoesToTheDepthFirstEarlier) {
+    Sphere x({0, 0, 0}, 1.0, &red);
+    Sphere y({0, 0, 0}, 1.0, &green);
+    Sphere z({0, 0, 0}, 1.0, &blue);
+    const Ray ray({0, 0, 10}, {0, 0, -1});
+    {
+        // { { x, y }, z } -> x
+        Group inner(2);
+        inner.addObject(0, &x);
+        inner.addObject(1, &y);
+        Group outer(2);
+        outer.addObject(0, &inner);
+        outer.addObject(1, &z);
+        Hit h;
+        EXPECT_TRUE(outer.intersect(ray, h, 0.0f));
+        EXPECT_EQ(h.getObject(), &x);
+    }
+    {
+        // { z, { x, y } } -> z
+        Group inner(2);
+        inner.addObject(0, &x);
+        inner.addObject(1, &y);
+        Group outer(2);
+        outer.addObject(0, &z);
+        outer.addObject(1, &inner);
+        Hit h;
+        EXPECT_TRUE(outer.intersect(ray, h, 0.0f));
+        EXPECT_EQ(h.getObject(), &z);
+    }
+    {
+        // { {}, { { y } }, x } -> y
+        Group empty(0);
+        Group deepest(1);
+        deepest.addObject(0, &y);
+        Group middle(1);
+        middle.addObject(0, &deepest);
+        Group outer(3);
+        outer.addObject(0, &empty);
+        outer.addObject(1, &middle);
+        outer.addObject(2, &x);
+        Hit h;
+        EXPECT_TRUE(outer.intersect(ray, h, 0.0f));
+        EXPECT_EQ(h.getObject(), &y);
+    }
+}
+
+TEST(Group, NearestAcrossNestedGroups) {
+    Sphere far({0, 0, 0}, 1.0, &red);
+    Sphere nearest({0, 0, 3}, 1.0, &green);
+    Group inner(1);
+    inner.addObject(0, &nearest);
+    Group outer(2);
+    outer.addObject(0, &far);
+    outer.addObject(1, &inner);
+    Hit h;
+    EXPECT_TRUE(outer.intersect(Ray({0, 0, 10}, {0, 0, -1}), h, 0.0f));
+    EXPECT_EQ(h.getObject(), &nearest);
+    EXPECT_EQ(h.getT(), 6.0);
+}
+
+// The BVH must find exactly what testing every sphere in order finds.
+struct RandomScene {
+    Material material{glm::vec3(1.0f)};
+    std::deque<Sphere> spheres;
+    Group group;
+
+    RandomScene(int n, uint64_t seed) : group(n) {
+        std::mt19937_64 rng(seed);
+        std::uniform_real_distribution<double> coord(-100.0, 100.0);
+        std::uniform_real_distribution<double> logRadius(-2.0, 1.0);
+        for (int i = 0; i < n; ++i) {
+            // Every tenth sphere duplicates an earlier one: exact ties.
+            if (i % 10 == 9) {
+                const Sphere& twin = spheres[static_cast<size_t>(i / 2)];
+                spheres.emplace_back(twin.getCenter(), twin.getRadius(), &material);
+            } else {
+                spheres.emplace_back(glm::dvec3(coord(rng), coord(rng), coord(rng)),
+                                     std::pow(10.0, logRadius(rng)), &material);
+            }
+            group.addObject(i, &spheres.back());
+        }
+    }
+
+    Hit bruteForce(const Ray& ray, float tmin) {
+        Hit h;
+        for (Sphere& s : spheres) s.intersect(ray, h, tmin);
+        return h;
+    }
+};
+
+TEST(Group, BvhFindsWhatBruteForceFinds) {
+    RandomScene scene(2000, 1);
+    int hits = 0;
+    for (int i = 0; i < 1500; ++i) {
+        std::mt19937_64 rng(static_cast<uint64_t>(i));
+        std::uniform_real_distribution<double> coord(-120.0, 120.0);
+        std::uniform_real_distribution<double> dir(-1.0, 1.0);
+        glm::dvec3 d(dir(rng), dir(rng), dir(rng));
+        if (i % 7 == 0) d = glm::dvec3(0, 0, dir(rng) < 0 ? -1 : 1);  // axis-aligned: invD inf
+        const Ray ray({coord(rng), coord(rng), coord(rng)}, d);
+        const float tmin = i % 2 == 0 ? 0.0f : kNoTMin;
+        const Hit expected = scene.bruteForce(ray, tmin);
+        Hit actual;
+        const bool any = scene.group.intersect(ray, actual, tmin);
+        ASSERT_EQ(any, expected.hasHit()) << "ray seed " << i;
+        ASSERT_EQ(actual.getObject(), expected.getObject()) << "ray seed " << i;
+        ASSERT_EQ(actual.getT(), expected.getT()) << "ray seed " << i;
+        hits += any;
+    }
+    EXPECT_GT(hits, 150);  // the test means something only if many rays hit
+}
+
+TEST(Group, BvhFindsWhatBruteForceFindsForCameraRays) {
+    RandomScene scene(2000, 2);
+    OrthographicCamera camera({10, -20, 300}, {-0.1, 0.2, -1}, {0, 1, 0}, 250.0);
+    int hits = 0;
+    for (int j = 0; j < 40; ++j) {
+        for (int i = 0; i < 40; ++i) {
+            const Ray ray = camera.generateRay(ScreenSample{i, j, 40});
+            const Hit expected = scene.bruteForce(ray, camera.getTMin());
+            Hit actual;
+            const bool any = scene.group.intersect(ray, actual, camera.getTMin());
+            ASSERT_EQ(any, expected.hasHit()) << "pixel " << i << ", " << j;
+            ASSERT_EQ(actual.getObject(), expected.getObject()) << "pixel " << i << ", " << j;
+            // The grid computes t in plane coordinates, the sphere in world coordinates: both
+            // within their error bounds of the exact t.
+            if (any) {
+                ASSERT_LE(std::fabs(actual.getT() - expected.getT()),
+                          actual.getTError() + expected.getTError())
+                    << "pixel " << i << ", " << j;
+            }
+            hits += any;
+        }
+    }
+    EXPECT_GT(hits, 100);
+}
+
+// The camera's rays are parallel: the group answers them from a grid over the image plane.
+// A screen point outside (0,0)-(1,1) is still a ray the camera makes; the group must find
+// what the sphere alone finds.
+TEST(Group, CameraRaysOutsideTheScreenStillHit) {
+    OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 2.0);
+    Sphere inView({0, 0, 0}, 0.5, &red);
+    Sphere beside({3, 0, 0}, 1.0, &green);  // u = 3: screen x = 2
+    Group group(2);
+    group.addObject(0, &inView);
+    group.addObject(1, &beside);
+    for (const ScreenSample& s : {ScreenSample{1, 1, 2}, ScreenSample{2, 1, 1}, ScreenSample{5, 2, 4}}) {
+        const Ray ray = camera.generateRay(s);
+        Hit alone;
+        inView.intersect(ray, alone, camera.getTMin());
+        beside.intersect(ray, alone, camera.getTMin());
+        Hit h;
+        EXPECT_EQ(group.intersect(ray, h, camera.getTMin()), alone.hasHit())
+            << "screen point " << s.xNumerator << "/" << s.denominator << ", " << s.yNumerator << "/"
+            << s.denominator;
+        EXPECT_EQ(h.getObject(), alone.getObject());
+    }
+}
+
+// Two cameras over one group: the second one's rays must not use the first one's grid.
+TEST(Group, TwoCamerasShareAGroup) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({0, 5, 0}, 1.0, &green);
+    Group group(2);
+    group.addObject(0, &a);
+    group.addObject(1, &b);
+    OrthographicCamera first({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 3.0);
+    OrthographicCamera second({0, 5, 10}, {0, 0, -1}, {0, 1, 0}, 3.0);
+    Hit h1;
+    EXPECT_TRUE(group.intersect(first.generateRay(ScreenSample{1, 1, 2}), h1, first.getTMin()));
+    EXPECT_EQ(h1.getObject(), &a);
+    Hit h2;
+    EXPECT_TRUE(group.intersect(second.generateRay(ScreenSample{1, 1, 2}), h2, second.getTMin()));
+    EXPECT_EQ(h2.getObject(), &b);
+    Hit h3;  // a hand-made ray: the BVH
+    EXPECT_TRUE(group.intersect(Ray({0, 5, -10}, {0, 0, 1}), h3, 0.0f));
+    EXPECT_EQ(h3.getObject(), &b);
+}
+
+// The outer group flattens the inner one at its first intersect: an object added to the inner
+// group afterwards must either be refused or be seen, never silently ignored.
+TEST(Group, AddingToANestedGroupAfterTheOuterWasIntersected) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere nearer({0, 0, 5}, 1.0, &green);
+    Group inner(2);
+    inner.addObject(0, &a);
+    Group outer(1);
+    outer.addObject(0, &inner);
+    const Ray ray({0, 0, 10}, {0, 0, -1});
+    Hit h;
+    EXPECT_TRUE(outer.intersect(ray, h, 0.0f));
+    bool refused = false;
+    try {
+        inner.addObject(1, &nearer);
+    } catch (const std::logic_error&) {
+        refused = true;
+    }
+    if (!refused) {
+        Hit again;
+        EXPECT_TRUE(outer.intersect(ray, again, 0.0f));
+        EXPECT_EQ(again.getObject(), &nearer)
+            << "the sphere added to the nested group is neither refused nor seen";
+    }
+}
+
+// Mitsuba's grid test through a group: four spheres on the axis of a slanted camera (|D| =
+// sqrt14, so every ray origin is irrational), radii 5, 10, 13 and 25, nearest first. A ray at
+// integer screen offset (u, v) hits the first sphere with u^2 + v^2 <= r^2, the silhouettes'
+// lattice points such as (3, 4), (6, 8), (5, 12) and (7, 24) included: the image-plane grid
+// must not cull a ray that the exact test would count as tangent.
+TEST(Group, ExactSilhouettesThroughTheGroup) {
+    OrthographicCamera camera({0, 0, 0}, {1, 2, 3}, {0, 0, 1}, 60.0);
+    const int radii[] = {5, 10, 13, 25};
+    std::deque<Sphere> spheres;
+    Group group(4);
+    for (int k = 0; k < 4; ++k) {
+        const double a = 10.0 * (k + 1);
+        spheres.emplace_back(glm::dvec3(a, 2 * a, 3 * a), radii[k], &red);
+        group.addObject(k, &spheres.back());
+    }
+    int tangent = 0;
+    for (int u = -27; u <= 27; ++u) {
+        for (int v = -27; v <= 27; ++v) {
+            const Ray ray = camera.generateRay(ScreenSample{u + 30, v + 30, 60});
+            const Object3D* expected = nullptr;
+            for (int k = 0; k < 4 && !expected; ++k)
+                if (u * u + v * v <= radii[k] * radii[k]) expected = &spheres[static_cast<size_t>(k)];
+            for (int r : radii) tangent += u * u + v * v == r * r;
+            Hit h;
+            EXPECT_EQ(group.intersect(ray, h, camera.getTMin()), expected != nullptr)
+                << "u = " << u << ", v = " << v;
+            EXPECT_EQ(h.getObject(), expected) << "u = " << u << ", v = " << v;
+        }
+    }
+    EXPECT_EQ(tangent, 12 + 12 + 12 + 20);
+}
+
+// A group keeps what it built for a camera's rays; a new camera at the same address (the
+// old one destroyed) is a different camera, and its rays must be answered for it.
+TEST(Group, ANewCameraWhereAnOldOneWas) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({50, 0, 0}, 1.0, &green);
+    Group group(2);
+    group.addObject(0, &a);
+    group.addObject(1, &b);
+    std::optional<OrthographicCamera> camera;
+    camera.emplace(glm::dvec3(0, 0, 10), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0), 3.0);
+    const RayContext* firstContext = &camera->context();
+    Hit h1;
+    EXPECT_TRUE(group.intersect(camera->generateRay(ScreenSample{1, 1, 2}), h1, camera->getTMin()));
+    EXPECT_EQ(h1.getObject(), &a);
+    camera.emplace(glm::dvec3(50, 0, 10), glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0), 3.0);
+    ASSERT_EQ(&camera->context(), firstContext);  // the premise: the same address
+    Hit h2;
+    EXPECT_TRUE(group.intersect(camera->generateRay(ScreenSample{1, 1, 2}), h2, camera->getTMin()));
+    EXPECT_EQ(h2.getObject(), &b);
+}
+
+TEST(Group, AddObjectOutOfRangeThrows) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Group group(2);
+    for (int index : {2, -1, 1000}) {
+        try {
+            group.addObject(index, &a);
+            ADD_FAILURE() << "index " << index << " accepted";
+        } catch (const std::out_of_range& e) {
+            EXPECT_EQ(std::string(e.what()), "group index " + std::to_string(index) + " out of range");
+        }
+    }
+    EXPECT_EQ(group.getNumFilled(), 0);
+    Group none(0);
+    EXPECT_THROW(none.addObject(0, &a), std::out_of_range);
+}
+
+TEST(Group, RefusesNullObjectsAndNegativeSizes) {
+    Group group(1);
+    try {
+        group.addObject(0, static_cast<Object3D*>(nullptr));
+        ADD_FAILURE() << "null accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_STREQ(e.what(), "cannot add a null object to a group");
+    }
+    try {
+        Group bad(-1);
+        ADD_FAILURE() << "negative size accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_STREQ(e.what(), "a group cannot have a negative size");
+    }
+}
+
+TEST(Group, AddingAfterIntersectThrows) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({0, 0, 3}, 1.0, &green);
+    Group group(2);
+    group.addObject(0, &a);
+    Hit h;
+    group.intersect(Ray({0, 0, 10}, {0, 0, -1}), h, 0.0f);
+    try {
+        group.addObject(1, &b);
+        ADD_FAILURE() << "added after intersect";
+    } catch (const std::logic_error& e) {
+        EXPECT_STREQ(e.what(), "cannot add objects to a group after it was intersected");
+    }
+    Group built(1);
+    built.build();
+    EXPECT_THROW(built.addObject(0, &a), std::logic_error);
+}
+
+TEST(Group, EmptyGroupNeverHits) {
+    Group empty(0);
+    Hit h;
+    EXPECT_FALSE(empty.intersect(Ray({0, 0, 0}, {0, 0, -1}), h, kNoTMin));
+    EXPECT_FALSE(h.hasHit());
+    Group unfilled(3);
+    EXPECT_FALSE(unfilled.intersect(Ray({0, 0, 0}, {0, 0, -1}), h, kNoTMin));
+    EXPECT_FALSE(h.hasHit());
+    EXPECT_TRUE(empty.boundingBox().empty());
+    Group ofEmpties(2);
+    Group e1(0), e2(0);
+    ofEmpties.addObject(0, &e1);
+    ofEmpties.addObject(1, &e2);
+    EXPECT_FALSE(ofEmpties.intersect(Ray({0, 0, 0}, {0, 0, -1}), h, kNoTMin));
+}
+
+TEST(Group, SlotsAndCounts) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Group group(3);
+    EXPECT_EQ(group.getNumObjects(), 3);
+    EXPECT_EQ(group.getNumFilled(), 0);
+    EXPECT_EQ(group.getObject(0), nullptr);
+    group.addObject(2, &a);
+    EXPECT_EQ(group.getNumFilled(), 1);
+    EXPECT_EQ(group.getObject(2), &a);
+    EXPECT_EQ(group.getObject(0), nullptr);
+    EXPECT_EQ(group.getObject(3), nullptr);
+    EXPECT_EQ(group.getObject(-1), nullptr);
+    group.addObject(2, &a);  // refilling a slot does not count twice
+    EXPECT_EQ(group.getNumFilled(), 1);
+}
+
+// A count from an untrusted file must not be allocated up front.
+TEST(Group, HugeCountWithFewObjectsIsCheap) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Group group(2'000'000'000);
+    group.addObject(0, &a);
+    group.addObject(5, &a);
+    EXPECT_EQ(group.getNumFilled(), 2);
+    Hit h;
+    EXPECT_TRUE(group.intersect(Ray({0, 0, 10}, {0, 0, -1}), h, 0.0f));
+    EXPECT_EQ(h.getT(), 9.0);
+}
+
+TEST(Group, OwnsObjectsGivenByUniquePtr) {
+    Group group(1);
+    group.addObject(0, std::make_unique<Sphere>(glm::dvec3(0, 0, 0), 1.0, &red));
+    Hit h;
+    EXPECT_TRUE(group.intersect(Ray({0, 0, 10}, {0, 0, -1}), h, 0.0f));
+    EXPECT_EQ(h.getObject(), group.getObject(0));
+    EXPECT_EQ(h.getMaterial(), &red);
+}
+
+TEST(Group, BoundingBoxHoldsEveryChild) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({5, -3, 2}, 2.0, &green);
+    Group group(2);
+    group.addObject(0, &a);
+    group.addObject(1, &b);
+    const BoundingBox box = group.boundingBox();
+    EXPECT_LE(box.min.x, -1.0);
+    EXPECT_LE(box.min.y, -5.0);
+    EXPECT_LE(box.min.z, -1.0);
+    EXPECT_GE(box.max.x, 7.0);
+    EXPECT_GE(box.max.y, 1.0);
+    EXPECT_GE(box.max.z, 4.0);
+}
+
+}  // namespace
+}  // namespace rt
