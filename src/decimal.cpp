@@ -73,7 +73,7 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
     if (p != end && (*p == '+' || *p == '-')) negative = *p++ == '-';
     const char* const unsignedBegin = p;
     int64_t significand = 0;
-    int significantDigits = 0;  // counted from the first non-zero digit
+    int64_t significantDigits = 0;  // counted from the first non-zero digit
     int64_t exponent = 0;
     bool anyDigit = false;
     bool seenPoint = false;
@@ -84,7 +84,7 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
             if (seenPoint) --exponent;
             if (significantDigits == 0 && c == '0') continue;  // a leading zero
             if (significantDigits < kMaxInlineDigits) significand = significand * 10 + (c - '0');
-            if (significantDigits <= kMaxSignificantDigits) ++significantDigits;  // no overflow
+            ++significantDigits;
         } else if (c == '.' && !seenPoint) {
             seenPoint = true;
         } else {
@@ -108,15 +108,14 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
         out = SceneNumber(negative ? -0.0 : 0.0, ExactValue::fromDecimal(0, 0));
         return NumberStatus::Ok;
     }
-    // Digits beyond the 18th were not accumulated: they shift the exponent of the prefix.
-    // The magnitude is in [10^(exponent' + n - 1), 10^(exponent' + n)) with the full digits.
-    const int64_t fullExponent = exponent;  // exponent of the last digit written
+    if (significantDigits > kMaxSignificantDigits) return NumberStatus::TooManyDigits;
+    // value = (all significant digits) * 10^exponent; its magnitude is in
+    // [10^(exponent + n - 1), 10^(exponent + n)) for n significant digits.
+    const int64_t fullExponent = exponent;  // the exponent of the last digit written
     const int64_t magnitude = fullExponent + significantDigits;
     // Far out of range: refuse before any arithmetic (the exponent may be huge). Nearer the
     // limits, the check of the rounded double below decides.
     if (magnitude > 310 || magnitude < -310) return NumberStatus::OutOfRange;
-
-    if (significantDigits > kMaxSignificantDigits) return NumberStatus::TooManyDigits;
     double value = 0.0;
     ExactValue exact;
     if (significantDigits <= kMaxInlineDigits) {

@@ -55,7 +55,7 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
                                     " coordinates must be 0 or of magnitude 1e-100 to 1e100");
     }
     if (!(size.value > 0) || !isGeometryMagnitude(size.value))
-        throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive");
+        throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive, at most 1e100");
 
     // Exact basis first: it decides what is degenerate.
     ExactBasis& e = *m_exact;
@@ -66,7 +66,8 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
         U[i] = exact::toRational(up[i]);
     }
     e.size = exact::toRational(size);
-    if (e.size <= 0) throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive");
+    if (e.size <= 0)
+        throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive, at most 1e100");
     e.delta = e.direction[0] * e.direction[0] + e.direction[1] * e.direction[1] +
               e.direction[2] * e.direction[2];
     if (e.delta == 0) throw InvalidCamera(InvalidCamera::Field::Direction, "camera direction must not be zero");
@@ -81,33 +82,31 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     e.field.extend(exact::Number{e.delta});
     e.field.extend(exact::Number{e.lambda});
 
-    // The double basis the fast path uses: Gram-Schmidt as the assignment states it.
+    // The double basis the fast path uses: the Gram-Schmidt basis of the assignment, taken
+    // from a 512-bit evaluation of the exact one and rounded to double. (Gram-Schmidt in double
+    // itself cancels when up is nearly parallel to direction, leaving a basis that is neither
+    // orthogonal nor unit.) The bounds then measure the remaining distance from the exact
+    // basis; the evaluation's own error (below 2^-500 relative) the 2^-200 slack covers.
     m_center = c;
     m_size = size.value;
-    m_direction = glm::normalize(d);
-    m_up = glm::normalize(u - glm::dot(u, m_direction) * m_direction);
-    m_horizontal = glm::cross(m_direction, m_up);
-    for (int i = 0; i < 3; ++i) {
-        if (!std::isfinite(m_direction[i]) || !std::isfinite(m_up[i]) ||
-            !std::isfinite(m_horizontal[i]))
-            throw InvalidCamera(InvalidCamera::Field::Up,
-                                "camera up is too nearly parallel to direction to compute with");
-    }
-
-    // How far the double basis is from the exact one: measured against a 512-bit evaluation,
-    // whose own error (below 2^-500 relative) the 2^-200 slack covers many times over.
     mpf_class sqrtDelta(0, 512), sqrtLambda(0, 512);
     sqrtDelta = sqrt(mpf_class(e.delta, 512));
     sqrtLambda = sqrt(mpf_class(e.lambda, 512));
+    mpf_class dExact[3], upExact[3], hExact[3];
+    for (int i = 0; i < 3; ++i) {
+        dExact[i] = mpf_class(mpf_class(e.direction[i], 512) / sqrtDelta, 512);
+        upExact[i] = mpf_class(mpf_class(e.upOrth[i], 512) / sqrtLambda, 512);
+        hExact[i] = mpf_class(mpf_class(e.horizontal[i], 512) / (sqrtDelta * sqrtLambda), 512);
+        m_direction[i] = dExact[i].get_d();
+        m_up[i] = upExact[i].get_d();
+        m_horizontal[i] = hExact[i].get_d();
+    }
     double basisError = 0.0;
     double directionError = 0.0;
     for (int i = 0; i < 3; ++i) {
-        const mpf_class dExact = mpf_class(e.direction[i], 512) / sqrtDelta;
-        const mpf_class upExact = mpf_class(e.upOrth[i], 512) / sqrtLambda;
-        const mpf_class hExact = mpf_class(e.horizontal[i], 512) / (sqrtDelta * sqrtLambda);
-        const double dErr = std::fabs(mpf_class(mpf_class(m_direction[i], 512) - dExact).get_d());
-        const double uErr = std::fabs(mpf_class(mpf_class(m_up[i], 512) - upExact).get_d());
-        const double hErr = std::fabs(mpf_class(mpf_class(m_horizontal[i], 512) - hExact).get_d());
+        const double dErr = std::fabs(mpf_class(mpf_class(m_direction[i], 512) - dExact[i]).get_d());
+        const double uErr = std::fabs(mpf_class(mpf_class(m_up[i], 512) - upExact[i]).get_d());
+        const double hErr = std::fabs(mpf_class(mpf_class(m_horizontal[i], 512) - hExact[i]).get_d());
         directionError = std::max(directionError, dErr);
         basisError = std::max({basisError, dErr, uErr, hErr});
     }

@@ -1,0 +1,142 @@
+// render() and depthByte() (renderer.h): the depth byte decided exactly where 255 (dmax - t)
+// / (dmax - dmin) is an integer, clamping, the pixel layout of the images, and images that are
+// the same whatever the number of threads.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "raytracer/orthographic_camera.h"
+#include "raytracer/renderer.h"
+#include "raytracer/scene_parser.h"
+
+namespace rt {
+namespace {
+
+SceneNumber number(const char* text) {
+    SceneNumber n;
+    EXPECT_EQ(parseSceneNumber(text, n), NumberStatus::Ok) << text;
+    return n;
+}
+
+// A camera 10 above the origin looking down -z; a sphere of radius r at the origin is hit on
+// the axis at t = 10 - r exactly.
+struct AxisHit {
+    OrthographicCamera camera{SceneVec3(0, 0, 10), SceneVec3(0, 0, -1), SceneVec3(0, 1, 0), SceneNumber(2.0)};
+    Material material{glm::vec3(1.0f)};
+    Sphere sphere;
+    Ray ray;
+    Hit hit;
+
+    explicit AxisHit(const char* radius)
+        : sphere(SceneVec3(0, 0, 0), number(radius), &material), ray(camera.generateRay(ScreenSample{1, 1, 2})) {
+        EXPECT_TRUE(sphere.intersect(ray, hit, camera.getTMin()));
+    }
+    int depth(const char* dmin, const char* dmax) {
+        return depthByte(ray, hit, DepthRange{number(dmin), number(dmax)}, camera.getTMin());
+    }
+};
+
+// 255 (10 - t) = 255 r is an integer for r = 0.2, 0.4, 0.6, 0.8: no rounding may lose it.
+TEST(DepthByte, ExactWhereTheScaledDepthIsAnInteger) {
+    EXPECT_EQ(AxisHit("0.2").depth("9", "10"), 51);
+    EXPECT_EQ(AxisHit("0.4").depth("9", "10"), 102);
+    EXPECT_EQ(AxisHit("0.6").depth("9", "10"), 153);
+    EXPECT_EQ(AxisHit("0.8").depth("9", "10"), 204);
+    EXPECT_EQ(AxisHit("0.1").depth("9", "10"), 25);  // 25.5
+    EXPECT_EQ(AxisHit("1").depth("8", "12"), 191);   // 255 * 3 / 4 = 191.25
+    EXPECT_EQ(AxisHit("0.5").depth("-2", "14.5"), 77);  // 255 * 5 / 16.5 = 77.27...
+}
+
+TEST(DepthByte, ReversedRange) {
+    // int(255 (9 - t) / (9 - 10)) = int(255 (1 - r))
+    EXPECT_EQ(AxisHit("0.2").depth("10", "9"), 204);
+    EXPECT_EQ(AxisHit("0.6").depth("10", "9"), 102);
+}
+
+TEST(DepthByte, ClampsToTheByteRange) {
+    EXPECT_EQ(AxisHit("0.6").depth("9.5", "10"), 255);  // 306
+    EXPECT_EQ(AxisHit("0.6").depth("9", "9.3"), 0);     // behind dmax
+    EXPECT_EQ(AxisHit("0.6").depth("9.4", "10"), 255);  // exactly at dmin
+    EXPECT_EQ(AxisHit("0.6").depth("8", "9.4"), 0);     // exactly at dmax
+}
+
+const char* const kScene = R"(OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }
+Background { color 0.5 0 1 }
+Materials { numMaterials 2
+    PhongMaterial { diffuseColor 0.1 0.2 0.3 }
+    PhongMaterial { diffuseColor 1 1 1 } }
+Group { numObjects 2
+    MaterialIndex 0 Sphere { center 0 0 0 radius 0.6 }
+    MaterialIndex 1 Sphere { center -1 0 5 radius 0.2 } }
+)";
+
+// 2x2 pixels sample the corners (0,0), (1/2,0), (0,1/2) and (1/2,1/2) of the screen, at ray
+// origins (-1,-1), (0,-1), (-1,0) and (0,0): the top row of the image (j = 1) sees the small
+// white sphere at (-1,0) (t = 4.8, nearer than dmin) and the big one on the axis (t = 9.4).
+TEST(Render, PixelLayoutColoursAndDepth) {
+    Scene scene = parseScene(kScene, "scene.txt");
+    RenderSettings settings;
+    settings.width = 2;
+    settings.height = 2;
+    settings.depth = DepthRange{number("9"), number("10")};
+    const RenderedImages images = render(scene, settings);
+    ASSERT_EQ(images.color.width(), 2);
+    ASSERT_EQ(images.color.height(), 2);
+    const uint8_t* top = images.color.row(0);
+    const uint8_t* bottom = images.color.row(1);
+    EXPECT_EQ(std::vector<uint8_t>(top, top + 6), (std::vector<uint8_t>{255, 255, 255, 25, 51, 76}));
+    EXPECT_EQ(std::vector<uint8_t>(bottom, bottom + 6), (std::vector<uint8_t>{127, 0, 255, 127, 0, 255}));
+    const uint8_t* depthTop = images.depth.row(0);
+    const uint8_t* depthBottom = images.depth.row(1);
+    EXPECT_EQ(std::vector<uint8_t>(depthTop, depthTop + 6), (std::vector<uint8_t>{255, 255, 255, 153, 153, 153}));
+    EXPECT_EQ(std::vector<uint8_t>(depthBottom, depthBottom + 6), (std::vector<uint8_t>{0, 0, 0, 0, 0, 0}));
+}
+
+TEST(Render, OnlyTheImagesAskedFor) {
+    Scene scene = parseScene(kScene, "scene.txt");
+    RenderSettings settings;
+    settings.width = 3;
+    settings.height = 2;
+    settings.color = false;
+    settings.depth = DepthRange{number("9"), number("10")};
+    const RenderedImages images = render(scene, settings);
+    EXPECT_EQ(images.color.width(), 0);
+    EXPECT_EQ(images.depth.width(), 3);
+    EXPECT_EQ(images.depth.height(), 2);
+}
+
+TEST(Render, SameImagesWhateverTheThreadCount) {
+    std::string text = "OrthographicCamera { center 0 0 10 direction 0.1 -0.2 -1 up 0 1 0 size 7 }\n"
+                       "Materials { numMaterials 3 PhongMaterial { diffuseColor 1 0 0 }"
+                       " PhongMaterial { diffuseColor 0 1 0 } PhongMaterial { } }\n"
+                       "Group { numObjects 60\n";
+    for (int i = 0; i < 60; ++i) {
+        text += "MaterialIndex " + std::to_string(i % 3) + " Sphere { center " + std::to_string((i * 37) % 11 - 5) +
+                "." + std::to_string(i % 10) + " " + std::to_string((i * 53) % 9 - 4) + " " +
+                std::to_string(i % 7 - 3) + " radius 0." + std::to_string(3 + i % 7) + " }\n";
+    }
+    text += "}\n";
+    RenderSettings settings;
+    settings.width = 97;
+    settings.height = 61;
+    settings.depth = DepthRange{number("5"), number("14")};
+    settings.threads = 1;
+    Scene one = parseScene(text, "scene.txt");
+    const RenderedImages single = render(one, settings);
+    settings.threads = 4;
+    Scene four = parseScene(text, "scene.txt");
+    const RenderedImages parallel = render(four, settings);
+    const size_t bytes = 97 * 61 * 3;
+    EXPECT_EQ(std::vector<uint8_t>(single.color.data(), single.color.data() + bytes),
+              std::vector<uint8_t>(parallel.color.data(), parallel.color.data() + bytes));
+    EXPECT_EQ(std::vector<uint8_t>(single.depth.data(), single.depth.data() + bytes),
+              std::vector<uint8_t>(parallel.depth.data(), parallel.depth.data() + bytes));
+    // Something was hit, and something was not.
+    int hitPixels = 0;
+    for (size_t k = 0; k < bytes; k += 3) hitPixels += single.depth.data()[k] != 0;
+    EXPECT_GT(hitPixels, 500);
+    EXPECT_LT(hitPixels, 97 * 61);
+}
+
+}  // namespace
+}  // namespace rt
