@@ -60,8 +60,10 @@ if(EXISTS ${conformance}/commands.txt)
                  COMMAND ${check} --scene ${conformance}/${scene} --size ${w} ${h} --depth ${dmin} ${dmax}
                          --ref-color ${conformance}/${out} --ref-depth ${conformance}/${depth}
                          --expect-color ${ce} --expect-depth ${de})
-        # The same scenes at other sizes, one of them not square, against the reference renderer.
-        foreach(size 300x300 160x90)
+        # Against the reference renderer: at 200x200 this proves the sample results are wrong
+        # exactly where their README says and nowhere else; at other sizes, one of them not
+        # square, that the conventions hold beyond the course's size.
+        foreach(size 200x200 300x300 160x90)
             string(REPLACE "x" ";" wh ${size})
             list(GET wh 0 sw)
             list(GET wh 1 sh)
@@ -81,3 +83,8 @@ endif()
 add_test(NAME images.threads_and_formats
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_invariance.py
                  $<TARGET_FILE:raytracer> $<TARGET_FILE:imgcompare> ${PROJECT_SOURCE_DIR}/scenes)
+
+# The reference renderer's own checks (its exactness against the course's published errors).
+add_test(NAME reference.self_test
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer.py)
+set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
