@@ -1,0 +1,316 @@
+#!/usr/bin/env python3
+"""Deterministic benchmark scene generator ("Fast at every scale").
+
+Writes, into the directory given on the command line (default bench/out/scenes):
+
+  random_1e3.txt, random_1e5.txt, random_1e6.txt
+      N random spheres in a 20x20x20 box, radii chosen so that about 60% of the
+      box's silhouette is covered, eight materials, an oblique camera whose
+      direction and up are not unit length (and up is not perpendicular to
+      direction). The camera centre is inside the box, so part of every scene
+      lies at negative t (the orthographic camera's tmin is minus infinity).
+  nested_8x4.txt
+      Groups nested 8 levels deep, 4 children each: 4^7 = 16384 innermost
+      groups of 4 spheres, 4^8 = 65536 leaf spheres, laid out as a jittered
+      quadtree so each group is spatially compact.
+  manifest.txt
+      One line per 4096x4096 benchmark case: `name path W H dmin dmax`. The
+      seven course scenes are listed by their path in the shared conformance
+      directory; they are not copied.
+
+Every MaterialIndex that a sphere depends on is written inside the sphere's
+own group, so the scenes do not depend on whether a nested group inherits its
+parent's current material.
+
+Usage: generate_scenes.py [OUTDIR] [--seed N] [--skip-1e6] [--course-dir DIR]
+"""
+
+import argparse
+import math
+import os
+import random
+import sys
+import time
+
+BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
+REPO_DIR = os.path.dirname(BENCH_DIR)
+DEFAULT_OUT = os.path.join(BENCH_DIR, "out", "scenes")
+DEFAULT_COURSE_DIR = os.path.normpath(
+    os.path.join(REPO_DIR, "..", "shared", "conformance", "assignment1"))
+
+BIG = 4096  # image size of the large cases
+
+# Eight diffuse colours; 0.1 and 0.7 truncate to 25 and 178 (not exact bytes).
+MATERIALS = [
+    (0.9, 0.1, 0.1), (0.1, 0.8, 0.2), (0.2, 0.3, 0.95), (0.95, 0.85, 0.1),
+    (0.7, 0.2, 0.8), (0.1, 0.75, 0.8), (1.0, 1.0, 1.0), (0.55, 0.35, 0.15),
+]
+
+CHUNK = 1 << 22  # flush the text buffer every ~4 MB
+
+
+# Small vector helpers (tuples of three floats).
+def sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def scale(a, s):
+    return (a[0] * s, a[1] * s, a[2] * s)
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0])
+
+
+def normalize(a):
+    return scale(a, 1.0 / math.sqrt(dot(a, a)))
+
+
+class Camera:
+    """Orthographic camera basis, computed as the conformance README states."""
+
+    def __init__(self, center, direction, up):
+        self.center, self.direction, self.up = center, direction, up
+        self.d = normalize(direction)
+        self.u = normalize(sub(up, scale(self.d, dot(up, self.d))))
+        self.h = cross(self.d, self.u)
+        self.size = None
+
+    def fit(self, corners, margin=1.02):
+        """Choose `size` so that every corner projects inside the image."""
+        ext = 0.0
+        for p in corners:
+            q = sub(p, self.center)
+            ext = max(ext, abs(dot(q, self.h)), abs(dot(q, self.u)))
+        self.size = 2.0 * ext * margin
+
+    def text(self):
+        f = lambda v: "%g %g %g" % v
+        return ("OrthographicCamera {\n    center %s\n    direction %s\n"
+                "    up %s\n    size %.6f\n}\n\n" %
+                (f(self.center), f(self.direction), f(self.up), self.size))
+
+
+def header_text(camera, background, materials):
+    out = [camera.text()]
+    out.append("Background { color %g %g %g }\n\n" % background)
+    out.append("Materials {\n    numMaterials %d\n" % len(materials))
+    for m in materials:
+        out.append("    PhongMaterial { diffuseColor %g %g %g }\n" % m)
+    out.append("}\n\n")
+    return "".join(out)
+
+
+def box_corners(lo, hi):
+    return [(x, y, z) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
+            for z in (lo[2], hi[2])]
+
+
+class Writer:
+    """Large buffered text writes."""
+
+    def __init__(self, path):
+        self.f = open(path, "w", buffering=CHUNK, newline="\n")
+        self.parts, self.size = [], 0
+
+    def put(self, s):
+        self.parts.append(s)
+        self.size += len(s)
+        if self.size >= CHUNK:
+            self.flush()
+
+    def flush(self):
+        self.f.write("".join(self.parts))
+        self.parts, self.size = [], 0
+
+    def close(self):
+        self.flush()
+        self.f.close()
+
+
+def depth_range(lo, hi):
+    # Round outwards to 3 decimals so the manifest is short and exact.
+    return math.floor(lo * 1000) / 1000, math.ceil(hi * 1000) / 1000
+
+
+def write_random(path, n, seed):
+    """N random spheres in [-10, 10]^3; returns (count, dmin, dmax, bytes)."""
+    rng = random.Random(seed)
+    half = 10.0
+    cam = Camera(center=(3.0, 1.5, 4.0), direction=(-1.3, -0.7, -2.1),
+                 up=(0.3, 2.0, 0.2))
+    cam.fit(box_corners((-half,) * 3, (half,) * 3))
+    # Coverage of the box silhouette ~ 1 - exp(-N pi E[r^2] / A), A = projected
+    # area of the cube = side^2 * (|dx| + |dy| + |dz|) for unit d. Aim for 0.9
+    # in the exponent (about 60% covered); radii uniform in [0.5, 1.5] r0.
+    area = (2 * half) ** 2 * sum(abs(c) for c in cam.d)
+    r0 = math.sqrt(0.9 * area / (math.pi * n * (1.0 + 1.0 / 12.0)))
+    w = Writer(path)
+    w.put(header_text(cam, (0.15, 0.15, 0.2), MATERIALS))
+    w.put("Group {\n    numObjects %d\n" % n)
+    dx, dy, dz = cam.d
+    cx, cy, cz = cam.center
+    tlo, thi = math.inf, -math.inf
+    current = -1
+    uni = rng.random
+    nmat = len(MATERIALS)
+    lines = []
+    for _ in range(n):
+        x = (2 * uni() - 1) * half
+        y = (2 * uni() - 1) * half
+        z = (2 * uni() - 1) * half
+        r = r0 * (0.5 + uni())
+        m = int(uni() * nmat)
+        # Round first so the depth range is computed from the written values.
+        xs, ys, zs, rs = "%.6f" % x, "%.6f" % y, "%.6f" % z, "%.7f" % r
+        t = (float(xs) - cx) * dx + (float(ys) - cy) * dy + (float(zs) - cz) * dz
+        rv = float(rs)
+        if t - rv < tlo:
+            tlo = t - rv
+        if t + rv > thi:
+            thi = t + rv
+        if m != current:
+            lines.append("    MaterialIndex %d\n" % m)
+            current = m
+        lines.append("    Sphere { center %s %s %s radius %s }\n" % (xs, ys, zs, rs))
+        if len(lines) >= 65536:
+            w.put("".join(lines))
+            lines = []
+    w.put("".join(lines))
+    w.put("}\n")
+    w.close()
+    dmin, dmax = depth_range(tlo, thi)
+    return n, dmin, dmax
+
+
+def write_nested(path, levels, fanout, seed):
+    """Groups nested `levels` deep with `fanout` (4) children each."""
+    assert fanout == 4
+    rng = random.Random(seed)
+    half = 16.0
+    direction = (0.4, -0.3, -1.0)  # looking at the origin from 30 units away
+    back = 30.0 / math.sqrt(dot(direction, direction))
+    cam = Camera(center=scale(direction, -back), direction=direction,
+                 up=(0.0, 1.0, 0.3))
+    w = Writer(path)
+    # The header needs `size`, which needs the extent; the extent is bounded by
+    # the jitter: z stays within +-half (sum of s/2 over the levels < half).
+    cam.fit(box_corners((-half, -half, -half), (half, half, half)))
+    w.put(header_text(cam, (0.05, 0.05, 0.05), MATERIALS[:6]))
+    state = {"leaves": 0, "tlo": math.inf, "thi": -math.inf}
+    dx, dy, dz = cam.d
+    cx, cy, cz = cam.center
+    offsets = ((-1, -1), (1, -1), (-1, 1), (1, 1))
+    parts = []
+
+    def emit(level, center, s, indent):
+        # A group at `level` (1-based) whose cell is centre +- s in x and y.
+        pad = " " * indent
+        parts.append("%sGroup {\n%s numObjects %d\n" % (pad, pad, fanout))
+        c = s / 2.0
+        if level == levels:
+            current = -1
+            for ox, oy in offsets:
+                x = center[0] + ox * c
+                y = center[1] + oy * c
+                z = center[2] + (2 * rng.random() - 1) * c
+                r = c * (0.45 + 0.5 * rng.random())
+                m = int(rng.random() * 6)
+                xs, ys, zs, rs = "%.6f" % x, "%.6f" % y, "%.6f" % z, "%.7f" % r
+                if m != current:
+                    parts.append("%s MaterialIndex %d\n" % (pad, m))
+                    current = m
+                parts.append("%s Sphere { center %s %s %s radius %s }\n" %
+                             (pad, xs, ys, zs, rs))
+                t = (float(xs) - cx) * dx + (float(ys) - cy) * dy + (float(zs) - cz) * dz
+                rv = float(rs)
+                state["tlo"] = min(state["tlo"], t - rv)
+                state["thi"] = max(state["thi"], t + rv)
+                state["leaves"] += 1
+        else:
+            for ox, oy in offsets:
+                child = (center[0] + ox * c, center[1] + oy * c,
+                         center[2] + (2 * rng.random() - 1) * c)
+                emit(level + 1, child, c, indent + 1)
+        parts.append("%s}\n" % pad)
+        if len(parts) > 65536:
+            w.put("".join(parts))
+            parts.clear()
+
+    emit(1, (0.0, 0.0, 0.0), half, 0)
+    w.put("".join(parts))
+    w.close()
+    dmin, dmax = depth_range(state["tlo"], state["thi"])
+    return state["leaves"], dmin, dmax
+
+
+def course_cases(course_dir):
+    """The course's published command lines: (name, path, dmin, dmax)."""
+    cases = []
+    cmds = os.path.join(course_dir, "commands.txt")
+    with open(cmds) as f:
+        for line in f:
+            tok = line.split()
+            if not tok:
+                continue
+            scene = tok[tok.index("-input") + 1]
+            k = tok.index("-depth")
+            name = os.path.splitext(scene)[0]
+            cases.append((name, os.path.join(course_dir, scene),
+                          float(tok[k + 1]), float(tok[k + 2])))
+    return cases
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("outdir", nargs="?", default=DEFAULT_OUT)
+    ap.add_argument("--seed", type=int, default=6837)
+    ap.add_argument("--skip-1e6", action="store_true",
+                    help="do not write the 10^6-sphere scene")
+    ap.add_argument("--course-dir", default=DEFAULT_COURSE_DIR)
+    args = ap.parse_args(argv)
+
+    os.makedirs(args.outdir, exist_ok=True)
+    manifest = []
+    for name, path, dmin, dmax in course_cases(args.course_dir):
+        manifest.append((name, os.path.abspath(path), BIG, BIG, dmin, dmax))
+        print("course   %-14s %s (referenced, %dx%d)" % (name, path, BIG, BIG))
+
+    jobs = [("random_1e3", 10 ** 3), ("random_1e5", 10 ** 5)]
+    if not args.skip_1e6:
+        jobs.append(("random_1e6", 10 ** 6))
+    for i, (name, n) in enumerate(jobs):
+        path = os.path.join(args.outdir, name + ".txt")
+        t0 = time.perf_counter()
+        count, dmin, dmax = write_random(path, n, args.seed * 100 + i)
+        dt = time.perf_counter() - t0
+        manifest.append((name, os.path.abspath(path), BIG, BIG, dmin, dmax))
+        print("wrote    %-14s %s: %d spheres, %.1f MB, depth %g..%g, %.1f s" %
+              (name, path, count, os.path.getsize(path) / 1e6, dmin, dmax, dt))
+
+    name = "nested_8x4"
+    path = os.path.join(args.outdir, name + ".txt")
+    t0 = time.perf_counter()
+    count, dmin, dmax = write_nested(path, 8, 4, args.seed * 100 + 50)
+    dt = time.perf_counter() - t0
+    manifest.append((name, os.path.abspath(path), BIG, BIG, dmin, dmax))
+    print("wrote    %-14s %s: 8 levels x 4 children, %d leaf spheres, %.1f MB, "
+          "depth %g..%g, %.1f s" % (name, path, count, os.path.getsize(path) / 1e6,
+                                     dmin, dmax, dt))
+
+    mpath = os.path.join(args.outdir, "manifest.txt")
+    with open(mpath, "w") as f:
+        f.write("# name path W H dmin dmax (written by bench/generate_scenes.py)\n")
+        for row in manifest:
+            f.write("%s %s %d %d %g %g\n" % row)
+    print("wrote    manifest       %s: %d cases" % (mpath, len(manifest)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

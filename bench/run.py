@@ -1,0 +1,944 @@
+#!/usr/bin/python3
+"""One-command benchmark driver for the ray caster ("Fast at every scale").
+
+    /usr/bin/python3 bench/run.py            # full run, writes BENCHMARKS.md
+    /usr/bin/python3 bench/run.py --quick    # fewer runs, no 10^6 case
+
+Steps: build the renderer in Release (build-bench/), build the Embree baseline and
+the two-TGA floor program (bench/out/build/), generate the scenes
+(bench/out/scenes/), time every case with whole-process wall time and peak memory,
+ours and Embree alternating in one loop, compare the images, time every
+-intersect method against its error on the stress scenes, and write
+BENCHMARKS.md plus bench/time_vs_error.png. See bench/README.md.
+"""
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import shlex
+import shutil
+import signal
+import statistics
+import subprocess
+import sys
+import threading
+import time
+
+BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
+REPO_DIR = os.path.dirname(BENCH_DIR)
+OUT_DIR = os.path.join(BENCH_DIR, "out")
+SCENE_DIR = os.path.join(OUT_DIR, "scenes")
+TOOLS_BUILD = os.path.join(OUT_DIR, "build")
+IMAGE_DIR = os.path.join(OUT_DIR, "images")
+RENDERER_BUILD = os.path.join(REPO_DIR, "build-bench")
+COURSE_DIR = os.path.normpath(os.path.join(REPO_DIR, "..", "shared", "conformance",
+                                           "assignment1"))
+STRESS_MANIFEST = os.path.join(REPO_DIR, "tests", "stress", "scenes", "manifest.txt")
+STRESS_REFERENCE_DIR = os.path.join(REPO_DIR, "reference_images", "stress")
+PLOT_PATH = os.path.join(BENCH_DIR, "time_vs_error.png")
+REPORT_PATH = os.path.join(REPO_DIR, "BENCHMARKS.md")
+
+METHODS = ["float-algebraic", "double-algebraic", "float-geometric",
+           "double-geometric", "robust", "exact"]
+DEFAULT_METHOD = "exact"
+# Scenes on which every -intersect method is timed (--quick: the cheaper ones).
+METHOD_TIMING_CASES = ["random_1e5", "nested_8x4", "random_1e6"]
+METHOD_TIMING_CASES_QUICK = ["random_1e3", "nested_8x4"]
+
+PROGRAM_LABEL = {"ours": "ours", "embree": "Embree", "floor": "two-TGA floor"}
+
+
+def log(msg=""):
+    print(msg, flush=True)
+
+
+def run_checked(cmd, cwd=REPO_DIR):
+    log("$ " + " ".join(shlex.quote(c) for c in cmd))
+    subprocess.run(cmd, cwd=cwd, check=True)
+
+
+# ----------------------------------------------------------------------------
+# TGA reading and comparison
+# ----------------------------------------------------------------------------
+
+def read_tga(path):
+    """(width, height, pixel bytes B,G,R with rows from the top)."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if len(data) < 18:
+        raise ValueError("%s: shorter than a TGA header" % path)
+    width = data[12] | (data[13] << 8)
+    height = data[14] | (data[15] << 8)
+    if data[1] != 0 or data[2] != 2 or data[16] != 24:
+        raise ValueError("%s: not an uncompressed 24-bit TGA" % path)
+    start = 18 + data[0]
+    size = width * height * 3
+    pixels = data[start:start + size]
+    if len(pixels) != size:
+        raise ValueError("%s: truncated pixel data" % path)
+    if not data[17] & 0x20:  # bottom-left origin: flip to rows from the top
+        row = width * 3
+        pixels = b"".join(pixels[r * row:(r + 1) * row] for r in range(height - 1, -1, -1))
+    return width, height, pixels
+
+
+def compare_tga(path_a, path_b):
+    """{'differ': pixels with any channel different, 'max': largest channel
+    difference} or {'error': message}."""
+    try:
+        wa, ha, a = read_tga(path_a)
+        wb, hb, b = read_tga(path_b)
+    except (OSError, ValueError) as e:
+        return {"error": str(e)}
+    if (wa, ha) != (wb, hb):
+        return {"error": "sizes differ: %dx%d vs %dx%d" % (wa, ha, wb, hb)}
+    if a == b:
+        return {"differ": 0, "max": 0}
+    try:
+        import numpy as np
+        x = np.frombuffer(a, dtype=np.uint8).reshape(-1, 3).astype(np.int16)
+        y = np.frombuffer(b, dtype=np.uint8).reshape(-1, 3).astype(np.int16)
+        d = np.abs(x - y).max(axis=1)
+        return {"differ": int(np.count_nonzero(d)), "max": int(d.max())}
+    except ImportError:
+        pass
+    differ, biggest, row = 0, 0, wa * 3
+    for r in range(ha):
+        ra, rb = a[r * row:(r + 1) * row], b[r * row:(r + 1) * row]
+        if ra == rb:
+            continue
+        for k in range(0, row, 3):
+            d = max(abs(ra[k] - rb[k]), abs(ra[k + 1] - rb[k + 1]), abs(ra[k + 2] - rb[k + 2]))
+            if d:
+                differ += 1
+                biggest = max(biggest, d)
+    return {"differ": differ, "max": biggest}
+
+
+# ----------------------------------------------------------------------------
+# Running one process
+# ----------------------------------------------------------------------------
+
+STATS_PAIR = re.compile(r"([A-Za-z_][\w]*)\s*[=:]\s*([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)"
+                        r"\s*(ms|s)?\b")
+
+
+def parse_stats(stderr_text):
+    """Lenient parse of the last line that starts with 'stats': key=value pairs;
+    times end up as '<name>_ms' in milliseconds."""
+    line = None
+    for candidate in stderr_text.splitlines():
+        if candidate.strip().lower().startswith("stats"):
+            line = candidate
+    if line is None:
+        return {}
+    out = {}
+    body = line.split(":", 1)[1] if ":" in line.split("=")[0] else line[5:]
+    for key, value, unit in STATS_PAIR.findall(body):
+        v = float(value)
+        key = key.lower()
+        if unit == "s" and not key.endswith("_ms"):
+            key, v = (key[:-2] if key.endswith("_s") else key) + "_ms", v * 1000.0
+        elif unit == "ms" and not key.endswith("_ms"):
+            key = key + "_ms"
+        out[key] = v
+    return out
+
+
+class RunResult:
+    def __init__(self, wall, maxrss_kib, returncode, stderr, timed_out):
+        self.wall = wall
+        self.maxrss_mib = maxrss_kib / 1024.0
+        self.returncode = returncode
+        self.stderr = stderr
+        self.timed_out = timed_out
+        self.stats = parse_stats(stderr)
+
+    @property
+    def ok(self):
+        return self.returncode == 0 and not self.timed_out
+
+
+LAUNCHER = None  # bench/out/build/measure_child, once built
+
+
+def run_process(argv, timeout, err_path):
+    """Run argv with stdout to /dev/null and stderr to a file; return its
+    whole-process wall time and peak resident set.
+
+    The command runs under the measure_child launcher, which forks it, waits
+    with wait4() and reports ru_maxrss and the wall time: a process spawned
+    straight from this driver would inherit the driver's own peak RSS in its
+    ru_maxrss (Linux keeps the exec()ing process's high-water mark). Without
+    the launcher the driver measures directly with os.wait4."""
+    result_path = err_path + ".result"
+    cmd = [LAUNCHER, result_path] + argv if LAUNCHER else argv
+    if LAUNCHER:
+        try:
+            os.remove(result_path)
+        except FileNotFoundError:
+            pass
+    actions = [
+        (os.POSIX_SPAWN_OPEN, 0, os.devnull, os.O_RDONLY, 0),
+        (os.POSIX_SPAWN_OPEN, 1, os.devnull, os.O_WRONLY, 0),
+        (os.POSIX_SPAWN_OPEN, 2, err_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644),
+    ]
+    done = threading.Event()
+    killed = []
+    t0 = time.perf_counter()
+    pid = os.posix_spawn(cmd[0], cmd, os.environ, file_actions=actions)
+
+    def on_timeout():
+        if not done.is_set():
+            killed.append(True)
+            try:
+                os.kill(pid, signal.SIGKILL)  # the launcher's child dies with it
+            except ProcessLookupError:
+                pass
+
+    timer = threading.Timer(timeout, on_timeout)
+    timer.start()
+    _, status, usage = os.wait4(pid, 0)
+    wall = time.perf_counter() - t0
+    done.set()
+    timer.cancel()
+    code, maxrss = os.waitstatus_to_exitcode(status), usage.ru_maxrss
+    if LAUNCHER:
+        try:
+            with open(result_path) as f:
+                c, rss, w = f.read().split()
+            code, maxrss, wall = int(c), int(rss), float(w)
+        except (OSError, ValueError):
+            if code == 0:
+                code = 125  # the launcher itself failed
+    with open(err_path, errors="replace") as f:
+        stderr = f.read()
+    return RunResult(wall, maxrss, code, stderr, bool(killed))
+
+
+# ----------------------------------------------------------------------------
+# Building and generating
+# ----------------------------------------------------------------------------
+
+def find_executable(root, name):
+    direct = os.path.join(root, name)
+    if os.path.isfile(direct) and os.access(direct, os.X_OK):
+        return direct
+    for dirpath, dirnames, filenames in os.walk(root):
+        dirnames[:] = [d for d in dirnames if not d.startswith(("CMakeFiles", "_deps"))]
+        if name in filenames:
+            p = os.path.join(dirpath, name)
+            if os.access(p, os.X_OK):
+                return p
+    return None
+
+
+def build_renderer(args):
+    if args.raytracer:
+        return os.path.abspath(args.raytracer)
+    if not args.skip_build:
+        run_checked(["cmake", "-S", ".", "-B", RENDERER_BUILD, "-G", "Ninja",
+                     "-DCMAKE_BUILD_TYPE=Release"])
+        try:
+            run_checked(["cmake", "--build", RENDERER_BUILD, "--target", "raytracer"])
+        except subprocess.CalledProcessError:
+            log("building the 'raytracer' target failed; trying the whole project")
+            run_checked(["cmake", "--build", RENDERER_BUILD])
+    exe = find_executable(RENDERER_BUILD, "raytracer")
+    if exe is None:
+        sys.exit("run.py: no raytracer executable under %s" % RENDERER_BUILD)
+    return exe
+
+
+def build_tools(args):
+    if not args.skip_build:
+        run_checked(["cmake", "-S", BENCH_DIR, "-B", TOOLS_BUILD, "-G", "Ninja",
+                     "-DCMAKE_BUILD_TYPE=Release"])
+        run_checked(["cmake", "--build", TOOLS_BUILD])
+    embree = None if args.no_embree else find_executable(TOOLS_BUILD, "embree_baseline")
+    floor = find_executable(TOOLS_BUILD, "write_two_tgas")
+    global LAUNCHER
+    LAUNCHER = find_executable(TOOLS_BUILD, "measure_child")
+    if LAUNCHER is None:
+        log("note: measure_child was not built; peak memory includes the driver's own")
+    if embree is None and not args.no_embree:
+        log("note: embree_baseline was not built (Embree 3 not found); no Embree column")
+    return embree, floor
+
+
+def generate_scenes(args):
+    cmd = [sys.executable, os.path.join(BENCH_DIR, "generate_scenes.py"), SCENE_DIR]
+    if args.quick:
+        cmd.append("--skip-1e6")
+    run_checked(cmd)
+    cases = []
+    with open(os.path.join(SCENE_DIR, "manifest.txt")) as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                name, path, w, h, dmin, dmax = line.split()
+                cases.append(dict(name=name, scene=path, w=int(w), h=int(h),
+                                  dmin=dmin, dmax=dmax))
+    return cases
+
+
+def course_commands():
+    """The course's published 200x200 command lines."""
+    out = []
+    with open(os.path.join(COURSE_DIR, "commands.txt")) as f:
+        for line in f:
+            tok = line.split()
+            if not tok:
+                continue
+            scene = tok[tok.index("-input") + 1]
+            k = tok.index("-size")
+            d = tok.index("-depth")
+            o = tok.index("-output")
+            out.append(dict(name=os.path.splitext(scene)[0],
+                            scene=os.path.join(COURSE_DIR, scene),
+                            w=int(tok[k + 1]), h=int(tok[k + 2]),
+                            dmin=tok[d + 1], dmax=tok[d + 2],
+                            sample=os.path.join(COURSE_DIR, tok[o + 1]),
+                            sample_depth=os.path.join(COURSE_DIR, tok[d + 3])))
+    return out
+
+
+# ----------------------------------------------------------------------------
+# The benchmark
+# ----------------------------------------------------------------------------
+
+class Bench:
+    def __init__(self, args, raytracer, embree, floor):
+        self.args = args
+        self.programs = {"ours": raytracer}
+        if embree:
+            self.programs["embree"] = embree
+        self.floor = floor
+        self.threads = str(args.threads)
+        self.ours_stats = True
+        self.methods = []
+        self.method_notes = {}
+        self.cli_issues = []
+        self.err_path = os.path.join(OUT_DIR, "stderr.txt")
+
+    # Command lines --------------------------------------------------------
+
+    def argv(self, program, case, stem, method=None):
+        color = stem + ".tga"
+        depth = stem + "_depth.tga"
+        if program == "floor":
+            return [self.floor, color, depth]
+        argv = [self.programs[program], "-input", case["scene"], "-size", str(case["w"]),
+                str(case["h"]), "-output", color, "-depth", case["dmin"], case["dmax"],
+                depth, "-threads", self.threads]
+        if program == "embree" or self.ours_stats:
+            argv.append("-stats")
+        if program == "ours" and method is not None:
+            argv += ["-intersect", method]
+        return argv
+
+    def probe(self):
+        """Check the renderer's command line once before spending time on it."""
+        probe_dir = os.path.join(OUT_DIR, "probe")
+        os.makedirs(probe_dir, exist_ok=True)
+        case = dict(scene=os.path.join(COURSE_DIR, "scene1_01.txt"), w=16, h=16,
+                    dmin="9", dmax="10")
+        stem = os.path.join(probe_dir, "probe")
+        r = run_process(self.argv("ours", case, stem), 120, self.err_path)
+        if not r.ok:
+            self.ours_stats = False
+            r2 = run_process(self.argv("ours", case, stem), 120, self.err_path)
+            if not r2.ok:
+                sys.exit("run.py: the renderer fails on a 16x16 render of scene1_01:\n"
+                         "  %s\n%s" % (" ".join(self.argv("ours", case, stem)), r2.stderr))
+            self.cli_issues.append("`-stats` is rejected (exit %d: %s); phases are not "
+                                   "reported" % (r.returncode, r.stderr.strip()[:200]))
+        elif not r.stats:
+            self.cli_issues.append("`-stats` is accepted but printed no `stats:` line")
+        rejected = {}
+        for m in METHODS:
+            rm = run_process(self.argv("ours", case, stem, m), 120, self.err_path)
+            if rm.ok:
+                self.methods.append(m)
+            else:
+                first = rm.stderr.strip().splitlines()[0][:160] if rm.stderr.strip() else ""
+                why = "exit %d: %s" % (rm.returncode, first)
+                self.method_notes[m] = "rejected (%s)" % why
+                rejected.setdefault(why, []).append(m)
+        for why, names in rejected.items():
+            self.cli_issues.append("`-intersect` %s rejected (%s)" % (
+                ", ".join("`%s`" % n for n in names), why.replace("|", "\\|")))
+
+    # Timing loop -------------------------------------------------------------
+
+    def time_case(self, case, keys, runs, warmup, label, make_argv=None, budget=None):
+        """Warm-up rounds, then up to `runs` timed rounds of every key (a program,
+        or a method of ours). The order reverses from round to round (ABBA) so
+        drift hits all alike. No new round starts once the timed rounds have
+        taken `budget` seconds (at least one round always runs)."""
+        if make_argv is None:
+            make_argv = lambda key, stem: self.argv(key, case, stem)
+        case_dir = os.path.join(IMAGE_DIR, label)
+        os.makedirs(case_dir, exist_ok=True)
+        results = {k: [] for k in keys}
+        failed = {}
+        stems = {k: os.path.join(case_dir, k) for k in keys}
+
+        def one(k):
+            r = run_process(make_argv(k, stems[k]), self.args.timeout, self.err_path)
+            if not r.ok:
+                why = "timed out" if r.timed_out else "exit %d" % r.returncode
+                failed[k] = "%s: %s" % (why, r.stderr.strip()[-300:])
+                log("    %-7s FAILED (%s)" % (k, failed[k]))
+            return r
+
+        last_round = None
+        for _ in range(warmup):
+            last_round = sum(one(k).wall for k in keys if k not in failed)
+        spent = 0.0
+        for n in range(runs):
+            if budget is not None and n >= 1 and spent + (last_round or 0) > budget:
+                log("    (stopped after %d of %d rounds: %.0f s budget)" % (n, runs, budget))
+                break
+            order = keys if n % 2 == 0 else list(reversed(keys))
+            this_round = 0.0
+            for k in order:
+                if k in failed:
+                    continue
+                r = one(k)
+                this_round += r.wall
+                if r.ok:
+                    results[k].append(r)
+            spent += this_round
+            last_round = this_round
+        summary = {k: summarize(results[k], case, failed.get(k)) for k in keys}
+        log("  %-22s" % label + "  ".join(
+            "%s %s" % (k, fmt_time(summary[k]["median"])) for k in keys))
+        return summary, stems
+
+    # The cases ---------------------------------------------------------------
+
+    def run_small(self, runs, warmup):
+        rows = []
+        log("\n== course scenes at 200x200 with -depth (%d warm-up + %d runs)" % (warmup, runs))
+        for case in course_commands():
+            programs = list(self.programs) + (["floor"] if self.floor else [])
+            summary, stems = self.time_case(case, programs, runs, warmup,
+                                            "200_" + case["name"])
+            row = dict(case=case, summary=summary)
+            row["agree"] = self.agreement(stems)
+            row["vs_sample"] = {}
+            for p in self.programs:
+                row["vs_sample"][p] = {
+                    "color": compare_tga(stems[p] + ".tga", case["sample"]),
+                    "depth": compare_tga(stems[p] + "_depth.tga", case["sample_depth"])}
+            rows.append(row)
+        return rows
+
+    def run_large(self, cases, runs, warmup, runs_1e6, warmup_1e6, budget):
+        rows = []
+        log("\n== 4096x4096 cases (%d warm-up + up to %d runs; %d + %d for 10^6; "
+            "%.0f s per case)" % (warmup, runs, warmup_1e6, runs_1e6, budget))
+        for case in cases:
+            big = case["name"] == "random_1e6"
+            summary, stems = self.time_case(case, list(self.programs),
+                                            runs_1e6 if big else runs,
+                                            warmup_1e6 if big else warmup,
+                                            "4096_" + case["name"], budget=budget)
+            rows.append(dict(case=case, summary=summary, agree=self.agreement(stems)))
+            if not self.args.keep_images:
+                for p in self.programs:
+                    for suffix in (".tga", "_depth.tga"):
+                        try:
+                            os.remove(stems[p] + suffix)
+                        except FileNotFoundError:
+                            pass
+        return rows
+
+    def agreement(self, stems):
+        if "embree" not in stems:
+            return None
+        return {"color": compare_tga(stems["ours"] + ".tga", stems["embree"] + ".tga"),
+                "depth": compare_tga(stems["ours"] + "_depth.tga",
+                                     stems["embree"] + "_depth.tga")}
+
+    # Time against error ------------------------------------------------------
+
+    def run_methods(self, cases, large, runs, budget, timing_names):
+        """Time every method on `timing_names`; random_1e6 only if our default
+        method took at most --method-1e6-limit seconds on it."""
+        by_name = {c["name"]: c for c in cases}
+        ours_median = {row["case"]["name"]: row["summary"]["ours"]["median"] for row in large}
+        names, notes = [], []
+        for name in timing_names:
+            if name not in by_name:
+                continue
+            if name == "random_1e6":
+                t = ours_median.get(name)
+                if t is None or t > self.args.method_1e6_limit:
+                    notes.append("`random_1e6` left out of the method timing: our default "
+                                 "method took %s there (limit %.0f s, `--method-1e6-limit`)"
+                                 % (fmt_time(t), self.args.method_1e6_limit))
+                    continue
+            names.append(name)
+        log("\n== -intersect methods: time (up to %d runs, %.0f s per scene) and error" %
+            (runs, budget))
+        timing = {m: {} for m in self.methods}
+        for name in names:
+            case = by_name[name]
+            summary, _ = self.time_case(
+                case, list(self.methods), runs, 0, "methods_" + name,
+                make_argv=lambda m, stem, case=case: self.argv("ours", case, stem, m),
+                budget=budget)
+            for m in self.methods:
+                timing[m][name] = summary[m]
+            if not self.args.keep_images:
+                shutil.rmtree(os.path.join(IMAGE_DIR, "methods_" + name), ignore_errors=True)
+        errors, stress_notes = self.stress_errors()
+        return dict(timing=timing, errors=errors, notes=notes + stress_notes,
+                    timing_cases=names)
+
+    def stress_errors(self):
+        notes = []
+        if not os.path.isfile(STRESS_MANIFEST):
+            notes.append("no stress manifest at `%s`: error column not measured" %
+                         os.path.relpath(STRESS_MANIFEST, REPO_DIR))
+            return None, notes
+        scenes = []
+        with open(STRESS_MANIFEST) as f:
+            for line in f:
+                tok = line.split()
+                if not tok or tok[0].startswith("#"):
+                    continue
+                if len(tok) < 5:
+                    notes.append("manifest line not understood: `%s`" % line.strip())
+                    continue
+                name = os.path.splitext(os.path.basename(tok[0]))[0]
+                ref = os.path.join(STRESS_REFERENCE_DIR, name + ".tga")
+                ref_depth = os.path.join(STRESS_REFERENCE_DIR, name + "_depth.tga")
+                if not (os.path.isfile(ref) and os.path.isfile(ref_depth)):
+                    notes.append("`%s`: no reference images in `%s`; skipped" %
+                                 (tok[0], os.path.relpath(STRESS_REFERENCE_DIR, REPO_DIR)))
+                    continue
+                scenes.append(dict(name=name, scene=os.path.join(os.path.dirname(
+                    STRESS_MANIFEST), tok[0]), w=int(tok[1]), h=int(tok[2]),
+                    dmin=tok[3], dmax=tok[4], ref=ref, ref_depth=ref_depth))
+        if not scenes:
+            notes.append("no stress scene with reference images: error column not measured")
+            return None, notes
+        out_dir = os.path.join(OUT_DIR, "stress")
+        errors = {}
+        for m in self.methods:
+            total = dict(color=0, depth=0, max_depth=0, scenes=0, failed=[], per_scene={})
+            os.makedirs(os.path.join(out_dir, m), exist_ok=True)
+            for s in scenes:
+                stem = os.path.join(out_dir, m, s["name"])
+                r = run_process(self.argv("ours", s, stem, m), self.args.timeout, self.err_path)
+                if not r.ok:
+                    total["failed"].append(s["name"])
+                    continue
+                c = compare_tga(stem + ".tga", s["ref"])
+                d = compare_tga(stem + "_depth.tga", s["ref_depth"])
+                if "error" in c or "error" in d:
+                    total["failed"].append(s["name"])
+                    notes.append("%s / %s: %s" % (m, s["name"], c.get("error") or d.get("error")))
+                    continue
+                total["color"] += c["differ"]
+                total["depth"] += d["differ"]
+                total["max_depth"] = max(total["max_depth"], d["max"])
+                total["scenes"] += 1
+                total["per_scene"][s["name"]] = (c["differ"], d["differ"], d["max"])
+            errors[m] = total
+            log("  stress %-17s colour %d px, depth %d px, max depth error %d (%d scenes)" %
+                (m, total["color"], total["depth"], total["max_depth"], total["scenes"]))
+        return errors, notes
+
+
+def summarize(results, case, failure):
+    if not results:
+        return dict(median=None, min=None, max=None, peak_mib=None, mrays=None,
+                    mrays_render=None, phases={}, runs=0, failure=failure)
+    walls = [r.wall for r in results]
+    med = statistics.median(walls)
+    rays = case["w"] * case["h"]
+    phases = {}
+    for key in results[0].stats:
+        if key.endswith("_ms"):
+            vals = [r.stats[key] for r in results if key in r.stats]
+            phases[key[:-3]] = statistics.median(vals)
+    stat_rays = [r.stats.get("rays") for r in results if r.stats.get("rays")]
+    if stat_rays:
+        rays = stat_rays[0]
+    render_ms = phases.get("render")
+    return dict(median=med, min=min(walls), max=max(walls),
+                peak_mib=max(r.maxrss_mib for r in results),
+                mrays=rays / med / 1e6,
+                mrays_render=(rays / (render_ms / 1000.0) / 1e6) if render_ms else None,
+                phases=phases, runs=len(results), failure=failure)
+
+
+# ----------------------------------------------------------------------------
+# Report
+# ----------------------------------------------------------------------------
+
+def fmt_time(t):
+    if t is None:
+        return "n/a"
+    return "%.1f ms" % (t * 1000) if t < 1 else "%.2f s" % t
+
+
+def fmt_range(s):
+    if s["min"] is None:
+        return "n/a"
+    if s["max"] < 1:
+        return "%.1f–%.1f ms" % (s["min"] * 1000, s["max"] * 1000)
+    return "%.2f–%.2f s" % (s["min"], s["max"])
+
+
+def fmt_phases(phases):
+    if not phases:
+        return "–"
+    return " / ".join("%s %.0f" % (k, v) if v >= 10 else "%s %.1f" % (k, v)
+                      for k, v in phases.items())
+
+
+def fmt_ratio(a, b):
+    if not a or not b:
+        return "n/a"
+    return "%.2f" % (a / b)
+
+
+def fmt_cmp(c):
+    if c is None:
+        return "n/a"
+    if "error" in c:
+        return "error: " + c["error"]
+    return "%d" % c["differ"] + (" (max %d)" % c["max"] if c["differ"] else "")
+
+
+def machine_info():
+    info = {}
+    try:
+        out = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
+        for line in out.splitlines():
+            k, _, v = line.partition(":")
+            if k.strip() in ("Model name", "CPU(s)", "Thread(s) per core", "Hypervisor vendor"):
+                info[k.strip()] = v.strip()
+    except OSError:
+        pass
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemTotal:"):
+                    info["memory"] = "%.1f GiB" % (int(line.split()[1]) / 1024 / 1024)
+    except OSError:
+        pass
+    info["kernel"] = platform.release()
+    try:
+        info["compiler"] = subprocess.run(["c++", "--version"], capture_output=True,
+                                          text=True).stdout.splitlines()[0]
+    except (OSError, IndexError):
+        pass
+    try:
+        with open(os.path.join(TOOLS_BUILD, "CMakeCache.txt")) as f:
+            for line in f:
+                if line.startswith("embree_DIR:"):
+                    info["embree"] = os.path.basename(line.strip().split("=", 1)[1])
+    except OSError:
+        pass
+    try:
+        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO_DIR,
+                             capture_output=True, text=True)
+        info["commit"] = rev.stdout.strip() if rev.returncode == 0 else "(no commit yet)"
+        dirty = subprocess.run(["git", "status", "--porcelain"], cwd=REPO_DIR,
+                               capture_output=True, text=True).stdout.strip()
+        if dirty:
+            info["commit"] += " (working tree has uncommitted changes)"
+    except OSError:
+        pass
+    return info
+
+
+def make_plot(methods, timing_cases, timing, errors):
+    """x = summed median time on the timing scenes, y = differing pixels."""
+    points = []
+    for m in methods:
+        t = [timing[m][c]["median"] for c in timing_cases if timing[m][c]["median"]]
+        if len(t) != len(timing_cases) or not errors or m not in errors:
+            continue
+        points.append((m, sum(t), errors[m]["color"] + errors[m]["depth"]))
+    if not points:
+        return False
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        log("note: matplotlib is not available to %s; no plot" % sys.executable)
+        return False
+    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=110)
+    for m, x, y in points:
+        ax.scatter([x], [y], s=40, zorder=3)
+        ax.annotate(m, (x, y), textcoords="offset points", xytext=(6, 4), fontsize=9)
+    ax.set_xlabel("time: summed median wall time on %s (s)" % ", ".join(timing_cases))
+    ax.set_ylabel("differing pixels on the stress scenes (colour + depth)")
+    if max(p[2] for p in points) > 0:
+        ax.set_yscale("symlog", linthresh=1)
+    ax.set_ylim(bottom=-0.5)
+    ax.grid(True, alpha=0.3)
+    ax.set_title("-intersect methods: time against error")
+    fig.tight_layout()
+    fig.savefig(PLOT_PATH)
+    plt.close(fig)
+    return True
+
+
+def write_report(args, bench, info, small, large, methods, elapsed, started, load):
+    L = []
+    w = L.append
+    w("# Benchmarks")
+    w("")
+    w("Written by `bench/run.py` (see `bench/README.md` for the cases and what is measured).")
+    w("")
+    w("- Date: %s; whole run took %.1f min." % (started, elapsed / 60))
+    w("- Command: `%s`%s" % (" ".join(shlex.quote(a) for a in [sys.executable] + sys.argv),
+                              " (quick mode: fewer runs, no 10^6 case)" if args.quick else ""))
+    w("- Machine: %s, %s CPU(s), %s threads per core%s; %s memory; Linux %s." % (
+        info.get("Model name", "?"), info.get("CPU(s)", "?"),
+        info.get("Thread(s) per core", "?"),
+        " (%s guest)" % info["Hypervisor vendor"] if "Hypervisor vendor" in info else "",
+        info.get("memory", "?"), info.get("kernel", "?")))
+    w("- Software: %s; %s; renderer commit %s." % (
+        info.get("compiler", "?"), info.get("embree", "Embree not found"),
+        info.get("commit", "?")))
+    w("- Load average (1 min) at start %.2f, at end %.2f: the machine is shared, so only "
+      "ratios measured in the same loop are meaningful." % load)
+    w("- Both programs get `-threads %s`. Times are whole-process wall time "
+      "(fork to exit) and peak memory is the process's `ru_maxrss`, both measured by "
+      "`bench/measure_child.c`; Mrays/s is W·H over the median wall time (render: over "
+      "the `render` phase). Phases are the medians of what `-stats` printed, in ms. "
+      "Runs per 4096x4096 case: %d warm-up + up to %d (10^6: %d + up to %d), no new "
+      "round after %.0f s of timed rounds in a case." % (
+          bench.threads, bench.plan["warmup"], bench.plan["runs"], bench.plan["warmup_1e6"],
+          bench.plan["runs_1e6"], bench.plan["case_budget"]))
+    if bench.cli_issues:
+        w("- Renderer command-line issues seen: " + "; ".join(bench.cli_issues) + ".")
+    w("")
+
+    # 200x200
+    w("## Course scenes at 200x200 with `-depth`")
+    w("")
+    w("Target: under 2x the time of a process that only writes two 200x200 TGAs "
+      "(`bench/write_two_tgas.c`).")
+    w("")
+    w("| scene | ours median (min–max) | two-TGA floor | ours / floor | target met | "
+      "Embree median | ours / Embree | ours peak MiB | ours phases (ms) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for row in small:
+        s = row["summary"]
+        o, fl, e = s["ours"], s.get("floor"), s.get("embree")
+        ratio = o["median"] / fl["median"] if o["median"] and fl and fl["median"] else None
+        w("| %s | %s (%s) | %s | %s | %s | %s | %s | %s | %s |" % (
+            row["case"]["name"], fmt_time(o["median"]), fmt_range(o),
+            fmt_time(fl["median"]) if fl else "n/a",
+            "%.2f" % ratio if ratio else "n/a",
+            ("yes" if ratio < 2 else "**no**") if ratio else "n/a",
+            fmt_time(e["median"]) if e else "n/a",
+            fmt_ratio(o["median"], e["median"]) if e else "n/a",
+            "%.1f" % o["peak_mib"] if o["peak_mib"] else "n/a", fmt_phases(o["phases"])))
+    w("")
+    w("Pixels that differ from the course's sample results (`output1_0N.tga`, "
+      "`depth1_0N.tga`; the conformance README says an exact renderer differs at "
+      "0, 0, 0, 2, 14, 0, 3 colour and 16, 0, 4, 17, 26, 7, 3 depth pixels), "
+      "and between ours and Embree:")
+    w("")
+    w("| scene | ours colour | ours depth | Embree colour | Embree depth | "
+      "ours vs Embree colour | ours vs Embree depth |")
+    w("|---|---|---|---|---|---|---|")
+    for row in small:
+        vs, ag = row["vs_sample"], row["agree"]
+        e = vs.get("embree")
+        w("| %s | %s | %s | %s | %s | %s | %s |" % (
+            row["case"]["name"], fmt_cmp(vs["ours"]["color"]), fmt_cmp(vs["ours"]["depth"]),
+            fmt_cmp(e["color"]) if e else "n/a", fmt_cmp(e["depth"]) if e else "n/a",
+            fmt_cmp(ag["color"]) if ag else "n/a", fmt_cmp(ag["depth"]) if ag else "n/a"))
+    w("")
+
+    # 4096x4096
+    w("## 4096x4096 cases (`-output` and `-depth`)")
+    w("")
+    w("| case | program | runs | median | min–max | peak MiB | Mrays/s (wall) | "
+      "Mrays/s (render) | phases (ms) | ours / Embree |")
+    w("|---|---|---|---|---|---|---|---|---|---|")
+    for row in large:
+        s = row["summary"]
+        e = s.get("embree")
+        for p in bench.programs:
+            x = s[p]
+            if x["median"] is None:
+                w("| %s | %s | 0 | failed: %s | | | | | | |" % (
+                    row["case"]["name"], PROGRAM_LABEL[p],
+                    (x["failure"] or "").replace("|", "\\|").replace("\n", " ")[:200]))
+                continue
+            w("| %s | %s | %d | %s | %s | %.0f | %.1f | %s | %s | %s |" % (
+                row["case"]["name"], PROGRAM_LABEL[p], x["runs"], fmt_time(x["median"]),
+                fmt_range(x), x["peak_mib"], x["mrays"],
+                "%.1f" % x["mrays_render"] if x["mrays_render"] else "–",
+                fmt_phases(x["phases"]),
+                fmt_ratio(x["median"], e["median"]) if p == "ours" and e else ""))
+    w("")
+    if "embree" in bench.programs:
+        w("Image agreement, ours against Embree (differing pixels; Embree works in single "
+          "precision, so small differences at silhouettes and at equal-depth ties are "
+          "expected and are not failures):")
+        w("")
+        w("| case | colour | depth |")
+        w("|---|---|---|")
+        for row in large:
+            ag = row["agree"]
+            w("| %s | %s | %s |" % (row["case"]["name"], fmt_cmp(ag["color"]),
+                                    fmt_cmp(ag["depth"])))
+        w("")
+
+    # Time against error
+    w("## Time against error (`-intersect`)")
+    w("")
+    if methods is None:
+        w("Not measured: %s." % ("`--skip-methods`" if args.skip_methods else
+                                 "the renderer accepted no `-intersect` method"))
+    else:
+        tc = methods["timing_cases"]
+        errors = methods["errors"]
+        w("Time: median wall time at 4096x4096 on each scene. Error: pixels that differ from "
+          "the reference images of the stress scenes (`tests/stress/scenes/manifest.txt`, "
+          "`reference_images/stress/`), summed over the scenes, and the largest depth-byte "
+          "error.")
+        w("")
+        w("| method | " + " | ".join(tc) + " | total | colour px | depth px | "
+          "max depth error | stress scenes |")
+        w("|---|" + "---|" * (len(tc) + 5))
+        for m in METHODS:
+            if m not in bench.methods:
+                w("| %s | %s |" % (m, bench.method_notes.get(m, "not run")) +
+                  " |" * (len(tc) + 4))
+                continue
+            t = [methods["timing"][m][c]["median"] for c in tc]
+            total = sum(t) if all(t) else None
+            err = errors.get(m) if errors else None
+            w("| %s%s | %s | %s | %s |" % (
+                m, " (default)" if m == DEFAULT_METHOD else "",
+                " | ".join(fmt_time(x) for x in t), fmt_time(total),
+                " | ".join([str(err["color"]), str(err["depth"]), str(err["max_depth"]),
+                            str(err["scenes"]) + (" (%d failed)" % len(err["failed"])
+                                                  if err["failed"] else "")])
+                if err else "n/a | n/a | n/a | 0"))
+        w("")
+        for n in methods["notes"]:
+            w("- " + n)
+        if methods["notes"]:
+            w("")
+        if methods.get("plot"):
+            w("![time against error](bench/time_vs_error.png)")
+            w("")
+            w("[bench/time_vs_error.png](bench/time_vs_error.png): x = total time, "
+              "y = differing pixels (colour + depth), one point per method.")
+        else:
+            w("No plot: the error column was not measured.")
+        w("")
+    with open(REPORT_PATH, "w") as f:
+        f.write("\n".join(L))
+    log("\nwrote %s" % REPORT_PATH)
+
+
+def to_json(obj):
+    if isinstance(obj, RunResult):
+        return obj.__dict__
+    return str(obj)
+
+
+def main():
+    ap = argparse.ArgumentParser(description="Benchmark driver; writes BENCHMARKS.md.")
+    ap.add_argument("--quick", action="store_true",
+                    help="fewer runs and no 10^6-sphere case, for fast iteration")
+    ap.add_argument("--runs", type=int, help="timed runs per 4096x4096 case (default 5; quick 2)")
+    ap.add_argument("--warmup", type=int, help="warm-up runs per case (default 1; quick 0)")
+    ap.add_argument("--runs-1e6", type=int, help="timed runs for the 10^6 case (default 3)")
+    ap.add_argument("--small-runs", type=int, help="timed runs per 200x200 case (default 10; quick 5)")
+    ap.add_argument("--warmup-1e6", type=int, default=0,
+                    help="warm-up runs for the 10^6 case (default 0: the generator has "
+                         "just written the file, so it is in the page cache)")
+    ap.add_argument("--case-budget", type=float,
+                    help="seconds of timed rounds per case before no new round starts "
+                         "(default 150; quick 60)")
+    ap.add_argument("--method-runs", type=int,
+                    help="timed runs per -intersect method and scene (default 3; quick 1)")
+    ap.add_argument("--method-budget", type=float,
+                    help="seconds of method-timing rounds per scene (default 300; quick 120)")
+    ap.add_argument("--method-1e6-limit", type=float, default=60.0,
+                    help="time the methods on random_1e6 only if our default method "
+                         "took at most this many seconds there (default 60)")
+    ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--timeout", type=float, default=900.0, help="seconds per process")
+    ap.add_argument("--skip-build", action="store_true", help="use the existing builds")
+    ap.add_argument("--raytracer", help="use this renderer binary instead of building one")
+    ap.add_argument("--no-embree", action="store_true")
+    ap.add_argument("--skip-methods", action="store_true", help="no time-vs-error section")
+    ap.add_argument("--only", help="run only the 4096x4096 cases whose name matches this regex")
+    ap.add_argument("--keep-images", action="store_true",
+                    help="keep the 4096x4096 images in bench/out/images")
+    args = ap.parse_args()
+    runs = args.runs if args.runs is not None else (2 if args.quick else 5)
+    warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
+    runs_1e6 = args.runs_1e6 if args.runs_1e6 is not None else min(runs, 3)
+    small_runs = args.small_runs if args.small_runs is not None else (5 if args.quick else 10)
+    method_runs = args.method_runs if args.method_runs is not None else (1 if args.quick else 3)
+    case_budget = args.case_budget if args.case_budget is not None else (
+        60.0 if args.quick else 150.0)
+    method_budget = args.method_budget if args.method_budget is not None else (
+        120.0 if args.quick else 300.0)
+
+    started = datetime.datetime.now().astimezone().isoformat(timespec="seconds")
+    t_start = time.perf_counter()
+    load_start = os.getloadavg()[0]
+    os.makedirs(OUT_DIR, exist_ok=True)
+
+    raytracer = build_renderer(args)
+    embree, floor = build_tools(args)
+    cases = generate_scenes(args)
+    if args.only:
+        cases = [c for c in cases if re.search(args.only, c["name"])]
+
+    bench = Bench(args, raytracer, embree, floor)
+    bench.plan = dict(warmup=warmup, runs=runs, warmup_1e6=args.warmup_1e6,
+                      runs_1e6=runs_1e6, case_budget=case_budget)
+    bench.probe()
+    log("renderer: %s%s" % (raytracer, "" if bench.ours_stats else " (no -stats)"))
+    log("methods: %s" % (", ".join(bench.methods) or "none"))
+
+    small = bench.run_small(small_runs, max(warmup, 1))
+    large = bench.run_large(cases, runs, warmup, runs_1e6, args.warmup_1e6, case_budget)
+    methods = None
+    if not args.skip_methods and bench.methods:
+        methods = bench.run_methods(
+            cases, large, method_runs, method_budget,
+            METHOD_TIMING_CASES_QUICK if args.quick else METHOD_TIMING_CASES)
+        methods["plot"] = make_plot(bench.methods, methods["timing_cases"], methods["timing"],
+                                    methods["errors"])
+        if methods["plot"]:
+            log("wrote %s" % PLOT_PATH)
+
+    elapsed = time.perf_counter() - t_start
+    info = machine_info()
+    write_report(args, bench, info, small, large, methods, elapsed, started,
+                 (load_start, os.getloadavg()[0]))
+    with open(os.path.join(OUT_DIR, "results.json"), "w") as f:
+        json.dump(dict(small=small, large=large, methods=methods, info=info), f, indent=1,
+                  default=to_json)
+    log("total %.1f min" % (elapsed / 60))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
