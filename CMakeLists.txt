@@ -14,6 +14,10 @@ option(RAYTRACER_TESTS "Build the tests" ON)
 set(RAYTRACER_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The read-only shared/ folder holding conformance/assignment1")
 
+if(RAYTRACER_FUZZ AND NOT RAYTRACER_TESTS)
+    message(FATAL_ERROR "RAYTRACER_FUZZ=ON needs RAYTRACER_TESTS=ON (the fuzz targets are in tests/robustness)")
+endif()
+
 if(RAYTRACER_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
     add_link_options(-fsanitize=address,undefined)

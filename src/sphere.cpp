@@ -238,6 +238,10 @@ int compareDepths(const Ray& ray, Bounded tA, const Object3D& a, const Hit& h, f
     const int s = certainSignOfDifference(tA, Bounded{h.getT(), h.getTError()});
     if (s != 0) return s;
     const RayContext& ctx = ray.context();
+    // Duplicated spheres tie at every pixel they cover: no need for exact arithmetic to know.
+    const auto* sa = dynamic_cast<const Sphere*>(&a);
+    const auto* sb = dynamic_cast<const Sphere*>(h.getObject());
+    if (sa && sb && sa->hasSameExactGeometry(*sb)) return 0;
     if (ctx.exactSource && (tA.error > 0 || h.getTError() > 0)) {
         const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
         const auto da = a.exactDepth(exactRay, tmin);

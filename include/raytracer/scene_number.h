@@ -27,6 +27,12 @@ public:
     // For Kind::LongDecimal: the signed digit string ("-123...") to scale by 10^exponent().
     const std::string& longDigits() const;
 
+    // The same representation (so the same value); equal values may also be represented
+    // differently ("1.0" and "1").
+    bool sameRepresentation(const ExactValue& o) const {
+        return m_kind == o.m_kind && m_significand == o.m_significand && m_exponent == o.m_exponent;
+    }
+
 private:
     int64_t m_significand = 0;  // Binary: the double's bits; LongDecimal: index in the store
     int32_t m_exponent = 0;

@@ -34,6 +34,14 @@ public:
     // (exact method) or 0, without touching any Hit: what Group uses.
     std::optional<Bounded> nearestT(const Ray& r, float tmin) const;
 
+    // Exactly the same centre and radius as written (then every ray meets both at the same t).
+    bool hasSameExactGeometry(const Sphere& o) const {
+        return m_exactRadius.exact.sameRepresentation(o.m_exactRadius.exact) &&
+               m_exactCenter.x.exact.sameRepresentation(o.m_exactCenter.x.exact) &&
+               m_exactCenter.y.exact.sameRepresentation(o.m_exactCenter.y.exact) &&
+               m_exactCenter.z.exact.sameRepresentation(o.m_exactCenter.z.exact);
+    }
+
     const glm::dvec3& getCenter() const { return m_center; }
     double getRadius() const { return m_radius; }
 
