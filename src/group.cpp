@@ -175,6 +175,20 @@ uint32_t makeLeaf(std::vector<Group::Accel::Node>& nodes, const std::vector<Buil
     return static_cast<uint32_t>(nodes.size() - 1);
 }
 
+// An inner node over [begin, mid) and [mid, end); the left child follows it directly.
+uint32_t makeInner(std::vector<Group::Accel::Node>& nodes, std::vector<BuildItem>& items,
+                   uint32_t begin, uint32_t mid, uint32_t end, int axis, int depth) {
+    const uint32_t self = static_cast<uint32_t>(nodes.size());
+    nodes.emplace_back();
+    buildNode(nodes, items, begin, mid, depth + 1);
+    const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
+    nodes[self].box = nodes[self + 1].box;
+    nodes[self].box.extend(nodes[right].box);
+    nodes[self].first = right;
+    nodes[self].axis = axis;
+    return self;
+}
+
 uint32_t buildNode(std::vector<Group::Accel::Node>& nodes, std::vector<BuildItem>& items,
                    uint32_t begin, uint32_t end, int depth) {
     const uint32_t n = end - begin;
@@ -188,16 +202,7 @@ uint32_t buildNode(std::vector<Group::Accel::Node>& nodes, std::vector<BuildItem
     if (extent.z > extent[axis]) axis = 2;
     if (!(extent[axis] > 0)) {
         // Every centroid coincides: split in the middle to keep the tree shallow.
-        const uint32_t mid = begin + n / 2;
-        const uint32_t self = static_cast<uint32_t>(nodes.size());
-        nodes.emplace_back();
-        buildNode(nodes, items, begin, mid, depth + 1);
-        const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
-        nodes[self].box = nodes[self + 1].box;
-        nodes[self].box.extend(nodes[right].box);
-        nodes[self].first = right;
-        nodes[self].axis = axis;
-        return self;
+        return makeInner(nodes, items, begin, begin + n / 2, end, axis, depth);
     }
 
     // Bin the centroids along the widest axis and sweep for the cheapest split.
@@ -242,15 +247,7 @@ uint32_t buildNode(std::vector<Group::Accel::Node>& nodes, std::vector<BuildItem
     uint32_t mid = static_cast<uint32_t>(middle - items.begin());
     if (mid == begin || mid == end) mid = begin + n / 2;  // degenerate binning: halve instead
 
-    const uint32_t self = static_cast<uint32_t>(nodes.size());
-    nodes.emplace_back();
-    buildNode(nodes, items, begin, mid, depth + 1);
-    const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
-    nodes[self].box = nodes[self + 1].box;
-    nodes[self].box.extend(nodes[right].box);
-    nodes[self].first = right;
-    nodes[self].axis = axis;
-    return self;
+    return makeInner(nodes, items, begin, mid, end, axis, depth);
 }
 
 // The interval of t over which the ray is inside the box widened by pad, with each end

@@ -1,6 +1,7 @@
 #include "raytracer/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -88,39 +89,60 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     const std::array<uint8_t, 3> background = scene.background.bytes;
 
     // Rows are handed out in small bands from a shared counter: the load balances itself
-    // and every pixel is still a pure function of (i, j).
+    // and every pixel is still a pure function of (i, j). Each worker copies what it reads
+    // per pixel into its own frame, and the calling thread only waits: a worker's hot stack
+    // variables must not share a cache line with what the others read (measured: such false
+    // sharing made two threads slower than one, in runs where the stack happened to align).
     constexpr int kBand = 8;
-    std::atomic<int> nextBand{0};
-    std::atomic<int> rowsDone{0};
-    auto worker = [&](bool reportProgress) {
+    struct alignas(64) Counters {
+        std::atomic<int> nextBand{0};
+        alignas(64) std::atomic<int> rowsDone{0};
+    };
+    Counters counters;
+    struct Job {
+        int w, h;
+        float tmin;
+        std::array<uint8_t, 3> background;
+        Camera* camera;
+        Group* root;
+        Image* color;
+        Image* depth;
+        const DepthRange* range;
+        Counters* counters;
+    };
+    const Job job{w, h, tmin, background, &camera, scene.root,
+                  settings.color ? &images.color : nullptr, settings.depth ? &images.depth : nullptr,
+                  settings.depth ? &*settings.depth : nullptr, &counters};
+    auto worker = [](const Job shared, bool reportProgress) {
+        const Job job = shared;  // a copy in this thread's own frame
         int lastReported = -1;
         for (;;) {
-            const int y0 = nextBand.fetch_add(kBand);
-            if (y0 >= h) break;
-            const int y1 = std::min(h, y0 + kBand);
+            const int y0 = job.counters->nextBand.fetch_add(kBand);
+            if (y0 >= job.h) break;
+            const int y1 = std::min(job.h, y0 + kBand);
             for (int y = y0; y < y1; ++y) {
-                const int j = h - 1 - y;  // rows from the top; j counts from the bottom
-                uint8_t* colorRow = settings.color ? images.color.row(y) : nullptr;
-                uint8_t* depthRow = settings.depth ? images.depth.row(y) : nullptr;
-                for (int i = 0; i < w; ++i) {
-                    const Ray ray = camera.generateRay(pixelSample(i, j, w, h));
+                const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
+                uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
+                uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
+                for (int i = 0; i < job.w; ++i) {
+                    const Ray ray = job.camera->generateRay(pixelSample(i, j, job.w, job.h));
                     Hit hit;
-                    const bool any = scene.root && scene.root->intersect(ray, hit, tmin);
+                    const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
                     if (colorRow) {
-                        const auto& c = any ? hit.getMaterial()->diffuse().bytes : background;
+                        const auto& c = any ? hit.getMaterial()->diffuse().bytes : job.background;
                         colorRow[3 * i] = c[0];
                         colorRow[3 * i + 1] = c[1];
                         colorRow[3 * i + 2] = c[2];
                     }
                     if (depthRow) {
-                        const uint8_t d = any ? depthByte(ray, hit, *settings.depth, tmin) : 0;
+                        const uint8_t d = any ? depthByte(ray, hit, *job.range, job.tmin) : 0;
                         depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
                     }
                 }
             }
-            const int done = rowsDone.fetch_add(y1 - y0) + (y1 - y0);
+            const int done = job.counters->rowsDone.fetch_add(y1 - y0) + (y1 - y0);
             if (reportProgress) {
-                const int percent = static_cast<int>(100LL * done / h);
+                const int percent = static_cast<int>(100LL * done / job.h);
                 if (percent != lastReported) {
                     std::fprintf(stderr, "\rrendering: %3d%%", percent);
                     lastReported = percent;
@@ -129,10 +151,13 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         }
     };
     const int threads = std::max(1, std::min(settings.threads, h));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, false);
-    worker(settings.progress);
-    for (auto& t : pool) t.join();
+    if (threads == 1) {
+        worker(job, settings.progress);
+    } else {
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) pool.emplace_back(worker, job, settings.progress && t == 0);
+        for (auto& t : pool) t.join();
+    }
     if (settings.progress) std::fprintf(stderr, "\rrendering: 100%%\n");
     return images;
 }
