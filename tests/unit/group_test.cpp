@@ -16,22 +16,16 @@
 #include "raytracer/material.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/sphere.h"
+#include "test_scene_helpers.h"
 
 namespace rt {
 namespace {
 
-constexpr float kNoTMin = -std::numeric_limits<float>::infinity();
-
-SceneNumber number(const char* text) {
-    SceneNumber n;
-    EXPECT_EQ(parseSceneNumber(text, n), NumberStatus::Ok) << text;
-    return n;
-}
-
-// The materials the tests colour their spheres with.
-const Material red{glm::vec3(1, 0, 0)};
-const Material green{glm::vec3(0, 1, 0)};
-const Material blue{glm::vec3(0, 0, 1)};
+using test::blue;
+using test::kNoTMin;
+using test::number;
+using test::red;
+using test::green;
 
 TEST(Group, HitsTheNearestChild) {
     Sphere far({0, 0, -5}, 1.0, &red);
