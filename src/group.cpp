@@ -39,13 +39,13 @@ struct Group::Accel {
         double tNear;      // no ray hits the primitive at a smaller t
         uint32_t primitive;
     };
-    // A sphere as seen by the parallel rays: its centre's plane coordinates and depth along the
-    // rays, each within planeError / depthError of the exact ones (see buildPlaneGrid).
+    // A sphere as seen by the parallel rays: its depth along them; its centre's plane
+    // coordinates (u, v) are in its PlaneEntry. Each of u, v and z is within coordinateError
+    // of the exact one (see buildPlaneGrid).
     struct PlaneSphere {
         double z = 0;
-        double radius2 = 0;     // radius^2 as rounded
-        double planeError = 0;  // of u and of v
-        double depthError = 0;  // of z
+        double radius2 = 0;          // radius^2 as rounded
+        double coordinateError = 0;  // of u, v and z alike
         bool isSphere = false;
     };
     struct PlaneGrid {
@@ -350,7 +350,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
             const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
                                                  distance * (rays.basisError + gamma(4))));
-            grid->spheres[i] = {z, radius * radius, err, err, true};
+            grid->spheres[i] = {z, radius * radius, err, true};
         }
     }
     // Nearest first; among equal depths, the depth-first order.
@@ -447,6 +447,15 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     Hit& best = h;
     int64_t bestOrder = -1;
     bool changed = false;
+    // Keeps a hit at t on prim if it is nearer than the best (or as near and earlier).
+    auto keep = [&](Bounded t, const Accel::Primitive& prim, const Material* material) {
+        const int s = compareDepths(r, t, *prim.object, best, tmin);
+        if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
+            best.set(t.value, t.error, material, prim.object, r.pointAtParameter(t.value));
+            bestOrder = prim.order;
+            changed = true;
+        }
+    };
     // Tests primitive i and keeps it if it is nearer (or as near and earlier).
     auto consider = [&](uint32_t i) {
         const Accel::Primitive& prim = accel.primitives[i];
@@ -461,13 +470,7 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
                 material = own.getMaterial();
             }
         }
-        if (!t) return;
-        const int s = compareDepths(r, *t, *prim.object, best, tmin);
-        if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
-            best.set(t->value, t->error, material, prim.object, r.pointAtParameter(t->value));
-            bestOrder = prim.order;
-            changed = true;
-        }
+        if (t) keep(*t, prim, material);
     };
 
     const RayContext& ctx = r.context();
@@ -505,11 +508,11 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
                     // The exact method in plane coordinates: the perpendicular from the centre
                     // to the ray is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is
                     // t = z - sqrt(g). The bound follows the errors of u (gamma(4)|u|, see
-                    // Ray) and of the centre's coordinates (planeError) through
+                    // Ray) and of the centre's coordinates (coordinateError) through
                     // |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 (3u r^2)
                     // and of the sums; doubled for the roundings of the bound itself.
-                    const double eu = ps.planeError + gamma(4) * std::fabs(u) + kUnitRoundoff * std::fabs(du);
-                    const double ev = ps.planeError + gamma(4) * std::fabs(v) + kUnitRoundoff * std::fabs(dv);
+                    const double eu = ps.coordinateError + gamma(4) * std::fabs(u) + kUnitRoundoff * std::fabs(du);
+                    const double ev = ps.coordinateError + gamma(4) * std::fabs(v) + kUnitRoundoff * std::fabs(dv);
                     const double g = ps.radius2 - q;
                     const double eg = 2 * (4 * kUnitRoundoff * ps.radius2 + eu * (2 * std::fabs(du) + eu) +
                                            ev * (2 * std::fabs(dv) + ev) + gamma(2) * q +
@@ -519,15 +522,9 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
                         consider(e.primitive);
                         continue;
                     }
-                    const Bounded t = Bounded{ps.z, ps.depthError} - sqrtOfNonNegative(Bounded{g, eg});
                     const Accel::Primitive& prim = accel.primitives[e.primitive];
-                    const int sign = compareDepths(r, t, *prim.object, best, tmin);
-                    if (sign < 0 || (sign == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
-                        best.set(t.value, t.error, prim.object->getMaterial(), prim.object,
-                                 r.pointAtParameter(t.value));
-                        bestOrder = prim.order;
-                        changed = true;
-                    }
+                    keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
+                         prim.object->getMaterial());
                 }
             }
             return changed;
