@@ -58,6 +58,19 @@ target_compile_definitions(raytracer_core PRIVATE
 add_executable(raytracer src/main.cpp)
 target_link_libraries(raytracer PRIVATE raytracer_core)
 target_compile_options(raytracer PRIVATE -Wall -Wextra -Wpedantic)
+# A course scene renders in well under a millisecond, so starting the process is most of a
+# run: loading and relocating libstdc++ and GMP as shared libraries took ~0.9 ms of the
+# ~2.3 ms a 1x1 render took (bench/README.md). Linked in statically they cost nothing at start.
+# Not under the sanitizers, whose runtimes need the shared C++ library. The OpenImageIO module
+# brings its own shared libstdc++; nothing of C++ crosses its C interface (oiio_module.h).
+option(RAYTRACER_STATIC_RUNTIME "Link libstdc++, libgcc and GMP into the renderer statically" ON)
+find_library(GMP_STATIC_LIBRARY NAMES libgmp.a)
+find_library(GMPXX_STATIC_LIBRARY NAMES libgmpxx.a)
+if(RAYTRACER_STATIC_RUNTIME AND NOT RAYTRACER_SANITIZE AND GMP_STATIC_LIBRARY AND GMPXX_STATIC_LIBRARY)
+    # Listed before the shared ones that raytracer_core brings, so the linker takes these.
+    target_link_libraries(raytracer PRIVATE ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
+    target_link_options(raytracer PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 
 # OpenImageIO costs ~200 ms and >100 MiB just to load, so the renderer never links it: this
 # module is opened with dlopen() only when an output name asks for a format other than TGA.

@@ -20,20 +20,25 @@ void copyMessage(const std::string& message, char* error, size_t errorSize) {
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) int rt_oiio_supports(const char* extension) {
-    // OpenImageIO knows a format by the extensions its plug-ins list.
-    const std::string ext = extension[0] == '.' ? extension + 1 : extension;
-    auto out = OIIO::ImageOutput::create("x." + ext);
-    return out != nullptr ? 1 : 0;
+extern "C" __attribute__((visibility("default"))) int rt_oiio_supports(const char* extension) noexcept {
+    try {
+        // OpenImageIO knows a format by the extensions its plug-ins list.
+        const std::string ext = extension[0] == '.' ? extension + 1 : extension;
+        auto out = OIIO::ImageOutput::create("x." + ext);
+        return out != nullptr ? 1 : 0;
+    } catch (...) {
+        return 0;
+    }
 }
+
+namespace {
 
 // Encodes into memory where the format allows it: then the caller writes the bytes itself and
 // sees every failed write (some of OpenImageIO's writers ignore a full disk, and libjpeg's
 // calls exit()). Other formats are written to path by OpenImageIO and read back to check.
-extern "C" __attribute__((visibility("default"))) int rt_oiio_encode(
-    const char* path, const char* formatExtension, int width, int height,
-    const unsigned char* rgb, unsigned char** encoded, size_t* encodedSize, char* error,
-    size_t errorSize) {
+int encode(const char* path, const char* formatExtension, int width, int height,
+           const unsigned char* rgb, unsigned char** encoded, size_t* encodedSize, char* error,
+           size_t errorSize) {
     *encoded = nullptr;
     *encodedSize = 0;
     auto out = OIIO::ImageOutput::create(std::string("x") + formatExtension);
@@ -74,6 +79,27 @@ extern "C" __attribute__((visibility("default"))) int rt_oiio_encode(
         return 1;
     }
     return 0;
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) int rt_oiio_encode(
+    const char* path, const char* formatExtension, int width, int height,
+    const unsigned char* rgb, unsigned char** encoded, size_t* encodedSize, char* error,
+    size_t errorSize) noexcept {
+    try {
+        return encode(path, formatExtension, width, height, rgb, encoded, encodedSize, error, errorSize);
+    } catch (const std::bad_alloc&) {
+        copyMessage("out of memory", error, errorSize);
+    } catch (const std::exception& e) {
+        copyMessage(e.what(), error, errorSize);
+    } catch (...) {
+        copyMessage("OpenImageIO failed", error, errorSize);
+    }
+    if (*encoded) std::free(*encoded);
+    *encoded = nullptr;
+    *encodedSize = 0;
+    return 1;
 }
 
 extern "C" __attribute__((visibility("default"))) void rt_oiio_free(unsigned char* encoded) {

@@ -1,5 +1,7 @@
 #pragma once
 // The C interface of the OpenImageIO module (src/oiio_module.cpp), opened with dlopen().
+// Only C types cross it, and no exception: the module runs on the system's shared libstdc++,
+// the renderer on its own static copy (CMakeLists.txt), and the two must never meet.
 
 #include <cstddef>
 
