@@ -1,6 +1,7 @@
 #include "raytracer/exact.h"
 
 #include <cassert>
+#include <optional>
 #include <stdexcept>
 
 namespace rt::exact {
@@ -33,9 +34,32 @@ Rational toRational(const ExactValue& value) {
 
 Rational toRational(const SceneNumber& number) { return toRational(number.exact); }
 
+namespace {
+
+bool allZero(const Rational* a, size_t n) {
+    for (size_t i = 0; i < n; ++i)
+        if (sgn(a[i]) != 0) return false;
+    return true;
+}
+
+}  // namespace
+
+std::optional<Rational> rationalSqrt(const Rational& q) {
+    if (sgn(q) < 0 || !mpz_perfect_square_p(q.get_num_mpz_t()) || !mpz_perfect_square_p(q.get_den_mpz_t()))
+        return std::nullopt;
+    Rational root;
+    mpz_sqrt(root.get_num_mpz_t(), q.get_num_mpz_t());
+    mpz_sqrt(root.get_den_mpz_t(), q.get_den_mpz_t());
+    return root;  // canonical already: the roots of coprime squares are coprime
+}
+
 void Tower::extend(Number radicand) {
     radicand = lift(std::move(radicand));
-    m_radicandIsZero.push_back(sign(radicand) == 0);
+    Level level;
+    level.isZero = sign(radicand) == 0;
+    level.isRational = allZero(radicand.data() + 1, radicand.size() - 1);
+    if (level.isRational) level.rationalRoot = rationalSqrt(radicand[0]);
+    m_levels.push_back(std::move(level));
     m_radicands.push_back(std::move(radicand));
 }
 
@@ -66,7 +90,9 @@ Number Tower::mul(const Number& a, const Number& b) const {
     return mulAt(levels(), a.data(), b.data());
 }
 
-// (a + b sqrt(R)) (c + d sqrt(R)) = (ac + bd R) + (ad + bc) sqrt(R)
+// (a + b sqrt(R)) (c + d sqrt(R)) = (ac + bd R) + (ad + bc) sqrt(R). The numbers met in
+// practice are sparse (a ray's coordinates use two of K's four basis elements, a constant
+// lifted to a high level one of 2^k), so zero halves are skipped: that is most of the work.
 Number Tower::mulAt(int level, const Rational* a, const Rational* b) const {
     if (level == 0) return Number{a[0] * b[0]};
     const size_t half = size_t{1} << (level - 1);
@@ -74,16 +100,24 @@ Number Tower::mulAt(int level, const Rational* a, const Rational* b) const {
     const Rational* aHi = a + half;
     const Rational* bLo = b;
     const Rational* bHi = b + half;
-    Number ac = mulAt(level - 1, aLo, bLo);
-    Number bd = mulAt(level - 1, aHi, bHi);
-    Number bdR = mulAt(level - 1, bd.data(), m_radicands[level - 1].data());
-    Number ad = mulAt(level - 1, aLo, bHi);
-    Number bc = mulAt(level - 1, aHi, bLo);
+    const bool aLoZero = allZero(aLo, half), aHiZero = allZero(aHi, half);
+    const bool bLoZero = allZero(bLo, half), bHiZero = allZero(bHi, half);
     Number r(2 * half);
-    for (size_t i = 0; i < half; ++i) {
-        r[i] = ac[i] + bdR[i];
-        r[half + i] = ad[i] + bc[i];
+    auto accumulate = [&](size_t offset, const Number& part) {
+        for (size_t i = 0; i < half; ++i) r[offset + i] += part[i];
+    };
+    if (!aLoZero && !bLoZero) accumulate(0, mulAt(level - 1, aLo, bLo));
+    if (!aHiZero && !bHiZero && !m_levels[static_cast<size_t>(level - 1)].isZero) {
+        const Number bd = mulAt(level - 1, aHi, bHi);
+        const Number& radicand = m_radicands[static_cast<size_t>(level - 1)];
+        if (m_levels[static_cast<size_t>(level - 1)].isRational) {
+            for (size_t i = 0; i < half; ++i) r[i] += bd[i] * radicand[0];
+        } else {
+            accumulate(0, mulAt(level - 1, bd.data(), radicand.data()));
+        }
     }
+    if (!aLoZero && !bHiZero) accumulate(half, mulAt(level - 1, aLo, bHi));
+    if (!aHiZero && !bLoZero) accumulate(half, mulAt(level - 1, aHi, bLo));
     return r;
 }
 
@@ -92,17 +126,30 @@ int Tower::sign(const Number& a) const { return signAt(levels(), a.data()); }
 int Tower::signAt(int level, const Rational* a) const {
     if (level == 0) return sgn(a[0]);
     const size_t half = size_t{1} << (level - 1);
+    const Level& top = m_levels[static_cast<size_t>(level - 1)];
     const Rational* lo = a;
     const Rational* hi = a + half;
+    if (top.isZero || allZero(hi, half)) return signAt(level - 1, lo);
+    if (top.rationalRoot) {
+        // sqrt(R) is the rational s: lo + hi s is an element of the level below.
+        Number folded(lo, lo + half);
+        for (size_t i = 0; i < half; ++i) folded[i] += hi[i] * *top.rationalRoot;
+        return signAt(level - 1, folded.data());
+    }
     const int sLo = signAt(level - 1, lo);
-    const int sHi = m_radicandIsZero[level - 1] ? 0 : signAt(level - 1, hi);
+    const int sHi = signAt(level - 1, hi);
     if (sHi == 0) return sLo;
     if (sLo == 0 || sLo == sHi) return sLo == 0 ? sHi : sLo;
     // Opposite signs: |lo| vs |hi| sqrt(R) decides, i.e. the sign of lo^2 - hi^2 R.
     Number lo2 = mulAt(level - 1, lo, lo);
-    Number hi2 = mulAt(level - 1, hi, hi);
-    Number hi2R = mulAt(level - 1, hi2.data(), m_radicands[level - 1].data());
-    for (size_t i = 0; i < half; ++i) lo2[i] -= hi2R[i];
+    const Number hi2 = mulAt(level - 1, hi, hi);
+    const Number& radicand = m_radicands[static_cast<size_t>(level - 1)];
+    if (top.isRational) {
+        for (size_t i = 0; i < half; ++i) lo2[i] -= hi2[i] * radicand[0];
+    } else {
+        const Number hi2R = mulAt(level - 1, hi2.data(), radicand.data());
+        for (size_t i = 0; i < half; ++i) lo2[i] -= hi2R[i];
+    }
     return sLo * signAt(level - 1, lo2.data());
 }
 
@@ -117,8 +164,7 @@ int signOfCombination(const ExactRay& ray, const Depth* depths[], const int weig
     for (int k = 0; k < n; ++k) field.extend(depths[k]->radicand);
     Number sum = field.constant(constant);
     for (int k = 0; k < n; ++k) {
-        const Number w = field.constant(Rational(weights[k]));
-        sum = field.add(sum, field.mul(field.lift(depths[k]->base), w));
+        sum = field.add(sum, field.scale(field.lift(depths[k]->base), Rational(weights[k])));
         // sqrt(radicand_k) is the basis element of level baseLevels + k.
         Number root(size_t{1} << field.levels());
         root[size_t{1} << (baseLevels + k)] = Rational(depths[k]->rootSign * weights[k]);

@@ -21,7 +21,12 @@ struct OrthographicCamera::ExactBasis {
     exact::Rational lambda;        // U'.U'
     exact::Rational upOrth[3];     // U' = U - (U.D / D.D) D
     exact::Rational horizontal[3]; // H = D x U', |H|^2 = delta lambda
-    exact::Tower field;            // Q(sqrt(delta), sqrt(lambda))
+    // Q(sqrt(delta), sqrt(lambda)), with a level only for a root that is not rational: an
+    // axis-aligned camera's field is Q itself, where exact arithmetic is cheapest.
+    exact::Tower field;
+    // The unit basis d = D / sqrt(delta), up' = U' / sqrt(lambda), h = H / (sqrt(delta)
+    // sqrt(lambda)), as elements of the field.
+    exact::Vec3 directionUnit, upUnit, horizontalUnit;
 };
 
 namespace {
@@ -79,8 +84,24 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     e.horizontal[0] = e.direction[1] * e.upOrth[2] - e.direction[2] * e.upOrth[1];
     e.horizontal[1] = e.direction[2] * e.upOrth[0] - e.direction[0] * e.upOrth[2];
     e.horizontal[2] = e.direction[0] * e.upOrth[1] - e.direction[1] * e.upOrth[0];
-    e.field.extend(exact::Number{e.delta});
-    e.field.extend(exact::Number{e.lambda});
+    // sqrt(delta) and sqrt(lambda) as elements of the field: rational, or the basis element
+    // sqrt(R) of the level added for them (level k's is coefficient 2^k).
+    auto rootOf = [&e](const exact::Rational& r) {
+        if (auto root = exact::rationalSqrt(r)) return exact::Number{*root};
+        e.field.extend(exact::Number{r});
+        exact::Number basisElement(size_t{1} << e.field.levels());
+        basisElement[size_t{1} << (e.field.levels() - 1)] = 1;
+        return basisElement;
+    };
+    const exact::Number rootDelta = rootOf(e.delta);
+    const exact::Number rootLambda = e.field.lift(rootOf(e.lambda));
+    const exact::Number rootDeltaLambda = e.field.mul(e.field.lift(rootDelta), rootLambda);
+    const exact::Rational deltaLambda = e.delta * e.lambda;
+    for (int i = 0; i < 3; ++i) {
+        e.directionUnit[i] = e.field.scale(e.field.lift(rootDelta), e.direction[i] / e.delta);
+        e.upUnit[i] = e.field.scale(rootLambda, e.upOrth[i] / e.lambda);
+        e.horizontalUnit[i] = e.field.scale(rootDeltaLambda, e.horizontal[i] / deltaLambda);
+    }
 
     // The double basis the fast path uses: the Gram-Schmidt basis of the assignment, taken
     // from a 512-bit evaluation of the exact one and rounded to double. (Gram-Schmidt in double
@@ -170,18 +191,10 @@ exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
     const exact::Rational half(1, 2);
     const exact::Rational u = (x - half) * e.size;
     const exact::Rational v = (y - half) * e.size;
-    const exact::Rational deltaLambda = e.delta * e.lambda;
     for (int i = 0; i < 3; ++i) {
-        // In the basis {1, sqrt(delta), sqrt(lambda), sqrt(delta) sqrt(lambda)}:
-        // d_i = D_i/delta sqrt(delta), up_i = U'_i/lambda sqrt(lambda),
-        // h_i = H_i/(delta lambda) sqrt(delta) sqrt(lambda).
-        exact::Number origin(4), direction(4);
-        origin[0] = e.center[i];
-        origin[2] = v * e.upOrth[i] / e.lambda;
-        origin[3] = u * e.horizontal[i] / deltaLambda;
-        direction[1] = e.direction[i] / e.delta;
-        ray.origin[i] = std::move(origin);
-        ray.direction[i] = std::move(direction);
+        ray.origin[i] = e.field.add(e.field.add(e.field.constant(e.center[i]), e.field.scale(e.upUnit[i], v)),
+                                    e.field.scale(e.horizontalUnit[i], u));
+        ray.direction[i] = e.directionUnit[i];
     }
     return ray;
 }

@@ -20,6 +20,7 @@
 #include <gmpxx.h>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "raytracer/scene_number.h"
@@ -34,6 +35,8 @@ using Rational = mpq_class;
 
 Rational toRational(const ExactValue& value);
 Rational toRational(const SceneNumber& number);
+// The square root of q if it is rational (q a square of rationals), else nothing.
+std::optional<Rational> rationalSqrt(const Rational& q);
 
 // An element of a tower of level k: 2^k rational coefficients, the first half the a and the
 // second half the b of a + b sqrt(R_k).
@@ -61,8 +64,14 @@ private:
     Number mulAt(int level, const Rational* a, const Rational* b) const;
     int signAt(int level, const Rational* a) const;
 
+    // What is known of each level's radicand, to take shortcuts with it.
+    struct Level {
+        bool isZero = false;
+        bool isRational = false;                 // an element of Q
+        std::optional<Rational> rationalRoot;    // its square root, if that is rational too
+    };
     std::vector<Number> m_radicands;  // m_radicands[k] has level k
-    std::vector<bool> m_radicandIsZero;
+    std::vector<Level> m_levels;
 };
 
 using Vec3 = std::array<Number, 3>;
