@@ -5,6 +5,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -90,15 +92,23 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
 
     // Rows are handed out in small bands from a shared counter: the load balances itself
     // and every pixel is still a pure function of (i, j). Each worker copies what it reads
-    // per pixel into its own frame, and the calling thread only waits: a worker's hot stack
-    // variables must not share a cache line with what the others read (measured: such false
-    // sharing made two threads slower than one, in runs where the stack happened to align).
+    // per pixel into its own frame: a worker's hot stack variables must not share a cache
+    // line with what the others read (measured: such false sharing, when the workers read
+    // the caller's job, made two threads slower than one in runs where the stack happened
+    // to align). The calling thread is one of the workers: a thread costs ~0.1 ms to start,
+    // a tenth of a course scene's render.
     constexpr int kBand = 8;
     struct alignas(64) Counters {
         std::atomic<int> nextBand{0};
         alignas(64) std::atomic<int> rowsDone{0};
     };
     Counters counters;
+    // A worker that throws (out of memory in an exact fallback) stops the others; render
+    // rethrows its exception once all have finished.
+    struct Failure {
+        std::mutex mutex;
+        std::exception_ptr first;
+    } failure;
     struct Job {
         int w, h;
         float tmin;
@@ -109,55 +119,65 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Image* depth;
         const DepthRange* range;
         Counters* counters;
+        Failure* failure;
     };
     const Job job{w, h, tmin, background, &camera, scene.root,
                   settings.color ? &images.color : nullptr, settings.depth ? &images.depth : nullptr,
-                  settings.depth ? &*settings.depth : nullptr, &counters};
-    auto worker = [](const Job shared, bool reportProgress) {
+                  settings.depth ? &*settings.depth : nullptr, &counters, &failure};
+    auto worker = [](const Job shared, bool reportProgress) noexcept {
         const Job job = shared;  // a copy in this thread's own frame
         int lastReported = -1;
-        for (;;) {
-            const int y0 = job.counters->nextBand.fetch_add(kBand);
-            if (y0 >= job.h) break;
-            const int y1 = std::min(job.h, y0 + kBand);
-            for (int y = y0; y < y1; ++y) {
-                const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
-                uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
-                uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
-                for (int i = 0; i < job.w; ++i) {
-                    const Ray ray = job.camera->generateRay(pixelSample(i, j, job.w, job.h));
-                    Hit hit;
-                    const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
-                    if (colorRow) {
-                        const auto& c = any ? hit.getMaterial()->diffuse().bytes : job.background;
-                        colorRow[3 * i] = c[0];
-                        colorRow[3 * i + 1] = c[1];
-                        colorRow[3 * i + 2] = c[2];
+        try {
+            for (;;) {
+                const int y0 = job.counters->nextBand.fetch_add(kBand);
+                if (y0 >= job.h) break;
+                const int y1 = std::min(job.h, y0 + kBand);
+                for (int y = y0; y < y1; ++y) {
+                    const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
+                    uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
+                    uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
+                    for (int i = 0; i < job.w; ++i) {
+                        const Ray ray = job.camera->generateRay(pixelSample(i, j, job.w, job.h));
+                        Hit hit;
+                        const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
+                        if (colorRow) {
+                            const auto& c = any ? hit.getMaterial()->diffuse().bytes : job.background;
+                            colorRow[3 * i] = c[0];
+                            colorRow[3 * i + 1] = c[1];
+                            colorRow[3 * i + 2] = c[2];
+                        }
+                        if (depthRow) {
+                            const uint8_t d = any ? depthByte(ray, hit, *job.range, job.tmin) : 0;
+                            depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
+                        }
                     }
-                    if (depthRow) {
-                        const uint8_t d = any ? depthByte(ray, hit, *job.range, job.tmin) : 0;
-                        depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
+                }
+                const int done = job.counters->rowsDone.fetch_add(y1 - y0) + (y1 - y0);
+                if (reportProgress) {
+                    const int percent = static_cast<int>(100LL * done / job.h);
+                    if (percent != lastReported) {
+                        std::fprintf(stderr, "\rrendering: %3d%%", percent);
+                        lastReported = percent;
                     }
                 }
             }
-            const int done = job.counters->rowsDone.fetch_add(y1 - y0) + (y1 - y0);
-            if (reportProgress) {
-                const int percent = static_cast<int>(100LL * done / job.h);
-                if (percent != lastReported) {
-                    std::fprintf(stderr, "\rrendering: %3d%%", percent);
-                    lastReported = percent;
-                }
-            }
+        } catch (...) {
+            job.counters->nextBand.store(job.h);  // bands only grow from here: all stop
+            const std::lock_guard lock(job.failure->mutex);
+            if (!job.failure->first) job.failure->first = std::current_exception();
         }
     };
     const int threads = std::max(1, std::min(settings.threads, h));
-    if (threads == 1) {
-        worker(job, settings.progress);
-    } else {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) pool.emplace_back(worker, job, settings.progress && t == 0);
-        for (auto& t : pool) t.join();
+    std::vector<std::thread> pool;
+    try {
+        pool.reserve(static_cast<size_t>(threads - 1));
+        for (int t = 1; t < threads; ++t) pool.emplace_back(worker, job, false);
+    } catch (const std::exception&) {
+        // No more threads to be had: the ones running (and this one) finish the image.
     }
+    worker(job, settings.progress);
+    for (auto& t : pool) t.join();
+    if (failure.first) std::rethrow_exception(failure.first);
     if (settings.progress) std::fprintf(stderr, "\rrendering: 100%%\n");
     return images;
 }
