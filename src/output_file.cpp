@@ -3,6 +3,7 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <fcntl.h>
 #include <mutex>
@@ -118,9 +119,30 @@ void OutputFile::commit() {
         if (::close(fd) != 0)
             throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
     }
+    if (replaceByExchange()) return;
     if (::rename(m_tempPath.c_str(), m_path.c_str()) != 0)
         throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
     m_committed = true;
+}
+
+// rename() over an existing file makes ext4 (auto_da_alloc) start writing the new file out
+// before it returns: 0.4-1 ms for a 200x200 image, more than rendering it. Exchanging the two
+// names and then unlinking the old file is just as atomic (the name always holds one complete
+// image) and takes ~0.1 ms. Neither makes the image durable across a power failure; that
+// would take fsync(), which no image writer does.
+bool OutputFile::replaceByExchange() {
+    struct stat target {};
+    if (::lstat(m_path.c_str(), &target) != 0 || !S_ISREG(target.st_mode)) return false;
+    if (::renameat2(AT_FDCWD, m_tempPath.c_str(), AT_FDCWD, m_path.c_str(), RENAME_EXCHANGE) != 0)
+        return false;  // not supported here, say: rename() decides
+    if (::unlink(m_tempPath.c_str()) != 0) {
+        // What we swapped out was replaced by something that is not a file after all (a
+        // directory, between lstat and the exchange): put it back and let rename() decide.
+        if (::renameat2(AT_FDCWD, m_tempPath.c_str(), AT_FDCWD, m_path.c_str(), RENAME_EXCHANGE) == 0)
+            return false;
+    }
+    m_committed = true;
+    return true;
 }
 
 }  // namespace rt

@@ -28,6 +28,9 @@ public:
     void closeForExternalWriter();
 
 private:
+    // Replaces an existing regular file by swapping names; false if that was not done.
+    bool replaceByExchange();
+
     std::string m_path;
     std::string m_tempPath;
     int m_fd = -1;

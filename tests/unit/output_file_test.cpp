@@ -90,6 +90,41 @@ TEST(OutputFile, CommitReplacesAnExistingTarget) {
     EXPECT_EQ(dir.list(), std::vector<std::string>{"out.tga"});
 }
 
+// An existing file is replaced by exchanging names (output_file.cpp says why): another hard
+// link to the old file keeps the old content, as with rename(), and nothing is left over.
+TEST(OutputFile, CommitOverAHardLinkedTargetLeavesTheOtherLinkAlone) {
+    TempDir dir;
+    const std::string target = dir.file("out.tga");
+    const std::string other = dir.file("other.tga");
+    writeFile(target, "old");
+    ASSERT_EQ(::link(target.c_str(), other.c_str()), 0);
+    OutputFile file(target);
+    file.write("new", 3);
+    file.commit();
+    EXPECT_EQ(readFile(target), "new");
+    EXPECT_EQ(readFile(other), "old");
+    EXPECT_EQ(dir.list(), (std::vector<std::string>{"other.tga", "out.tga"}));
+}
+
+// A symbolic link as the target is replaced by the image, as rename() does; what it pointed
+// to is untouched.
+TEST(OutputFile, CommitOverASymlinkReplacesTheLink) {
+    TempDir dir;
+    const std::string target = dir.file("out.tga");
+    const std::string pointee = dir.file("pointee.tga");
+    writeFile(pointee, "old");
+    ASSERT_EQ(::symlink(pointee.c_str(), target.c_str()), 0);
+    OutputFile file(target);
+    file.write("new", 3);
+    file.commit();
+    struct stat st {};
+    ASSERT_EQ(::lstat(target.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISREG(st.st_mode));
+    EXPECT_EQ(readFile(target), "new");
+    EXPECT_EQ(readFile(pointee), "old");
+    EXPECT_EQ(dir.list(), (std::vector<std::string>{"out.tga", "pointee.tga"}));
+}
+
 TEST(OutputFile, SuffixEndsTheTemporaryName) {
     TempDir dir;
     OutputFile file(dir.file("out.png"), ".png");
