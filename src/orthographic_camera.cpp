@@ -24,9 +24,9 @@ struct OrthographicCamera::ExactBasis {
     // Q(sqrt(delta), sqrt(lambda)), with a level only for a root that is not rational: an
     // axis-aligned camera's field is Q itself, where exact arithmetic is cheapest.
     exact::Tower field;
-    // The unit basis d = D / sqrt(delta), up' = U' / sqrt(lambda), h = H / (sqrt(delta)
-    // sqrt(lambda)), as elements of the field.
-    exact::Vec3 directionUnit, upUnit, horizontalUnit;
+    // The centre and the unit basis d = D / sqrt(delta), up' = U' / sqrt(lambda),
+    // h = H / (sqrt(delta) sqrt(lambda)), with coordinates in the field.
+    exact::PlaneFrame frame;
 };
 
 namespace {
@@ -98,9 +98,10 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     const exact::Number rootDeltaLambda = e.field.mul(e.field.lift(rootDelta), rootLambda);
     const exact::Rational deltaLambda = e.delta * e.lambda;
     for (int i = 0; i < 3; ++i) {
-        e.directionUnit[i] = e.field.scale(e.field.lift(rootDelta), e.direction[i] / e.delta);
-        e.upUnit[i] = e.field.scale(rootLambda, e.upOrth[i] / e.lambda);
-        e.horizontalUnit[i] = e.field.scale(rootDeltaLambda, e.horizontal[i] / deltaLambda);
+        e.frame.center[i] = e.center[i];
+        e.frame.direction[i] = e.field.scale(e.field.lift(rootDelta), e.direction[i] / e.delta);
+        e.frame.axisV[i] = e.field.scale(rootLambda, e.upOrth[i] / e.lambda);
+        e.frame.axisU[i] = e.field.scale(rootDeltaLambda, e.horizontal[i] / deltaLambda);
     }
 
     // The double basis the fast path uses: the Gram-Schmidt basis of the assignment, taken
@@ -192,10 +193,13 @@ exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
     const exact::Rational u = (x - half) * e.size;
     const exact::Rational v = (y - half) * e.size;
     for (int i = 0; i < 3; ++i) {
-        ray.origin[i] = e.field.add(e.field.add(e.field.constant(e.center[i]), e.field.scale(e.upUnit[i], v)),
-                                    e.field.scale(e.horizontalUnit[i], u));
-        ray.direction[i] = e.directionUnit[i];
+        ray.origin[i] = e.field.add(e.field.add(e.field.constant(e.center[i]), e.field.scale(e.frame.axisV[i], v)),
+                                    e.field.scale(e.frame.axisU[i], u));
+        ray.direction[i] = e.frame.direction[i];
     }
+    ray.plane = &e.frame;
+    ray.u = u;
+    ray.v = v;
     return ray;
 }
 

@@ -206,17 +206,40 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
 
 std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float tmin) const {
     const exact::Tower& K = ray.field;
-    exact::Number f[3];
-    for (int i = 0; i < 3; ++i)
-        f[i] = K.sub(ray.origin[i], K.constant(exact::toRational(m_exactCenter[i])));
-    exact::Number b = K.add(K.add(K.mul(f[0], ray.direction[0]), K.mul(f[1], ray.direction[1])),
-                            K.mul(f[2], ray.direction[2]));
-    const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
     const exact::Rational r = exact::toRational(m_exactRadius);
-    // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
-    exact::Number g = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
-    if (K.sign(g) < 0) return std::nullopt;
-    exact::Depth near{K.scale(b, exact::Rational(-1)), g, -1};
+    exact::Depth near;
+    near.rootSign = -1;
+    if (ray.plane) {
+        // In the frame of parallel rays: with w = centre - frame centre (rational), the
+        // centre's plane coordinates are pu = w.axisU, pv = w.axisV and its depth pz =
+        // w.direction; the perpendicular from it to the ray is (u - pu, v - pv), so
+        // g = r^2 - (u - pu)^2 - (v - pv)^2 and t = pz -+ sqrt(g). Each coordinate is a sum
+        // of scaled basis coordinates, which are sparse: a few rational products in all.
+        const exact::PlaneFrame& frame = *ray.plane;
+        exact::Number pu = K.constant(0), pv = K.constant(0), pz = K.constant(0);
+        for (int i = 0; i < 3; ++i) {
+            const exact::Rational w = exact::toRational(m_exactCenter[i]) - frame.center[i];
+            if (sgn(w) == 0) continue;
+            pu = K.add(pu, K.scale(frame.axisU[i], w));
+            pv = K.add(pv, K.scale(frame.axisV[i], w));
+            pz = K.add(pz, K.scale(frame.direction[i], w));
+        }
+        const exact::Number du = K.sub(K.constant(ray.u), pu);
+        const exact::Number dv = K.sub(K.constant(ray.v), pv);
+        near.radicand = K.sub(K.sub(K.constant(r * r), K.mul(du, du)), K.mul(dv, dv));
+        near.base = std::move(pz);
+    } else {
+        exact::Number f[3];
+        for (int i = 0; i < 3; ++i)
+            f[i] = K.sub(ray.origin[i], K.constant(exact::toRational(m_exactCenter[i])));
+        const exact::Number b = K.add(K.add(K.mul(f[0], ray.direction[0]), K.mul(f[1], ray.direction[1])),
+                                      K.mul(f[2], ray.direction[2]));
+        const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
+        // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
+        near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
+        near.base = K.scale(b, exact::Rational(-1));
+    }
+    if (K.sign(near.radicand) < 0) return std::nullopt;
     if (tmin == -std::numeric_limits<float>::infinity()) return near;
     exact::Rational q;
     mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));

@@ -76,11 +76,22 @@ private:
 
 using Vec3 = std::array<Number, 3>;
 
+// The frame of parallel rays (an orthographic camera's): their origins are center + u axisU +
+// v axisV and their direction is direction, with an orthonormal basis in the field.
+struct PlaneFrame {
+    std::array<Rational, 3> center;
+    Vec3 axisU, axisV, direction;
+};
+
 // A ray known exactly: origin and unit direction with coordinates in the tower's top level.
+// Rays of a plane frame also carry it and their plane coordinates (u, v): an object may then
+// work in the frame, where a sphere's depth takes a few products instead of a dozen.
 struct ExactRay {
     Tower field;
     Vec3 origin;
     Vec3 direction;
+    const PlaneFrame* plane = nullptr;
+    Rational u, v;
 };
 
 // Whoever generated a ray (a camera) and can rebuild it exactly from its screen sample.

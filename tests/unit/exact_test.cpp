@@ -115,6 +115,37 @@ TEST(Tower, SqrtOfZeroContributesNothing) {
               (Number{Rational(0), Rational(0)}));
 }
 
+// A rational square root (sqrt(9/4) = 3/2) is folded into the level below, and a level of
+// radicand 9/4 over one of radicand 2 still multiplies and decides signs correctly.
+TEST(Tower, RationalRootsAreFolded) {
+    Tower t;
+    t.extend(Number{Rational(2)});
+    t.extend(Number{dec("9/4")});
+    const Number rootOfNineQuarters = t.lift(Number{Rational(0), Rational(0), Rational(1)});
+    EXPECT_EQ(t.sign(t.sub(rootOfNineQuarters, t.constant(dec("3/2")))), 0);
+    EXPECT_EQ(t.sign(t.sub(rootOfNineQuarters, t.constant(dec("149/100")))), 1);
+    EXPECT_EQ(t.sign(t.sub(rootOfNineQuarters, t.constant(dec("151/100")))), -1);
+    // (3/2) sqrt2 vs sqrt(9/4) sqrt2: equal, though written in different coefficients.
+    const Number a{Rational(0), dec("3/2"), Rational(0), Rational(0)};
+    const Number b{Rational(0), Rational(0), Rational(0), Rational(1)};
+    EXPECT_EQ(t.sign(t.sub(a, b)), 0);
+    EXPECT_EQ(t.mul(b, b), (Number{dec("9/2"), Rational(0), Rational(0), Rational(0)}));
+    // sqrt(9/4) - sqrt2 = 1.5 - 1.414... > 0: opposite signs at a folded level.
+    EXPECT_EQ(t.sign(Number{Rational(0), Rational(-1), Rational(1), Rational(0)}), 1);
+}
+
+// Products skip zero halves; the result is the same as the full product.
+TEST(Tower, SparseProductsEqualFullOnes) {
+    const Tower t = sqrt2sqrt3Field();
+    const Number a{Rational(1), Rational(0), Rational(0), Rational(2)};  // 1 + 2 sqrt6
+    const Number b{Rational(0), Rational(3), Rational(0), Rational(0)};  // 3 sqrt2
+    // (1 + 2 sqrt2 sqrt3)(3 sqrt2) = 3 sqrt2 + 12 sqrt3
+    EXPECT_EQ(t.mul(a, b), (Number{Rational(0), Rational(3), Rational(12), Rational(0)}));
+    EXPECT_EQ(t.mul(a, t.constant(Rational(0))), t.constant(Rational(0)));
+    // (1 + 2 sqrt6)^2 = 25 + 4 sqrt6
+    EXPECT_EQ(t.mul(a, a), (Number{Rational(25), Rational(0), Rational(0), Rational(4)}));
+}
+
 TEST(Tower, SqrtThreeMinusSqrtTwo) {
     const Tower t = sqrt2sqrt3Field();
     const Number sqrt2 = t.lift(Number{Rational(0), Rational(1)});

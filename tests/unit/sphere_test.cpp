@@ -183,6 +183,42 @@ TEST(Sphere, HitKeepsAnEarlierEqualTWithTheExactMethod) {
     EXPECT_EQ(h.getObject(), &first);
 }
 
+// An orthographic camera's exact rays carry their plane frame, and a sphere's exact depth
+// is then computed in plane coordinates; without the frame, in space. The two must be the
+// same numbers, for cameras whose field is Q, Q(sqrt(lambda)) and Q(sqrt(delta), sqrt(lambda)).
+TEST(Sphere, ExactDepthInThePlaneEqualsTheOneInSpace) {
+    const OrthographicCamera cameras[] = {
+        {{0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 5.0},       // delta = lambda = 1
+        {{10, 5, 10}, {-1, -0.5, -1}, {0, 1, 0}, 5.0},  // delta = 9/4, lambda = 8/9
+        {{10, 10, 10}, {-1, -1, -1}, {0, 1, 0}, 5.0},   // delta = 3, lambda = 2/3
+    };
+    const int expectedLevels[] = {0, 1, 2};
+    const Sphere spheres[] = {Sphere({0, 0, 0}, 1.0, &red), Sphere({1, 1, 1}, 0.75, &red),
+                              Sphere(SceneVec3(number("0.3"), number("-1.1"), number("0.7")),
+                                     number("1.25"), &red)};
+    for (int c = 0; c < 3; ++c) {
+        for (int64_t i = 0; i <= 8; ++i) {
+            for (int64_t j = 0; j <= 8; ++j) {
+                const exact::ExactRay inPlane = cameras[c].exactRay(ScreenSample{i, j, 8});
+                ASSERT_NE(inPlane.plane, nullptr);
+                EXPECT_EQ(inPlane.field.levels(), expectedLevels[c]);
+                exact::ExactRay inSpace = inPlane;
+                inSpace.plane = nullptr;
+                for (const Sphere& sphere : spheres) {
+                    const auto a = sphere.exactDepth(inPlane, kNoTMin);
+                    const auto b = sphere.exactDepth(inSpace, kNoTMin);
+                    ASSERT_EQ(a.has_value(), b.has_value()) << c << " " << i << " " << j;
+                    if (!a) continue;
+                    const exact::Tower& K = inPlane.field;
+                    EXPECT_EQ(K.sign(K.sub(a->radicand, b->radicand)), 0);
+                    EXPECT_EQ(K.sign(K.sub(a->base, b->base)), 0);
+                    EXPECT_EQ(exact::compare(inPlane, *a, *b), 0);
+                }
+            }
+        }
+    }
+}
+
 const IntersectionMethod kAllMethods[] = {
     IntersectionMethod::FloatAlgebraic, IntersectionMethod::DoubleAlgebraic,
     IntersectionMethod::FloatGeometric, IntersectionMethod::DoubleGeometric,
