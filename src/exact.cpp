@@ -153,6 +153,41 @@ int Tower::signAt(int level, const Rational* a) const {
     return sLo * signAt(level - 1, lo2.data());
 }
 
+Number PlaneFrame::Axis::dot(const Tower& field, const std::array<Rational, 3>& w) const {
+    const Rational sum = w[0] * rational[0] + w[1] * rational[1] + w[2] * rational[2];
+    return field.scale(root, sum);
+}
+
+ExactRay::ExactRay(Tower fieldIn, Vec3 origin, Vec3 direction)
+    : field(std::move(fieldIn)), m_spaceBuilt(true), m_origin(std::move(origin)), m_direction(std::move(direction)) {}
+
+ExactRay::ExactRay(Tower fieldIn, const PlaneFrame& frame, Rational uIn, Rational vIn)
+    : field(std::move(fieldIn)), plane(&frame), u(std::move(uIn)), v(std::move(vIn)) {}
+
+const Vec3& ExactRay::origin() const {
+    if (!m_spaceBuilt) buildSpace();
+    return m_origin;
+}
+
+const Vec3& ExactRay::direction() const {
+    if (!m_spaceBuilt) buildSpace();
+    return m_direction;
+}
+
+void ExactRay::buildSpace() const {
+    for (int i = 0; i < 3; ++i) {
+        if (plane) {
+            m_origin[i] = field.add(field.add(field.constant(plane->center[i]), field.scale(plane->axisU.coordinate(field, i), u)),
+                                    field.scale(plane->axisV.coordinate(field, i), v));
+            m_direction[i] = plane->direction.coordinate(field, i);
+        } else {
+            m_origin[i] = field.constant(0);
+            m_direction[i] = field.constant(0);
+        }
+    }
+    m_spaceBuilt = true;
+}
+
 namespace {
 
 // Builds the tower of ray.field extended by the radicands of the depths, and evaluates

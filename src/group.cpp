@@ -437,101 +437,96 @@ void Group::prepare(const RayContext& context) {
     }
 }
 
-bool Group::intersect(const Ray& r, Hit& h, float tmin) {
-    build();
-    Accel& accel = *m_accel;
-    if (accel.primitives.empty()) return false;
+namespace {
 
-    // The hit we were given counts as earlier than all of ours, so it is only ever replaced by
-    // a strictly nearer one: h can be updated in place.
-    Hit& best = h;
-    int64_t bestOrder = -1;
-    bool changed = false;
+// The nearest hit along one ray among a group's primitives. The hit it starts from counts as
+// earlier than all of them, so it is only ever replaced by a strictly nearer one: it can be
+// updated in place.
+class NearestHit {
+public:
+    NearestHit(const Group::Accel& accel, const Ray& ray, Hit& best, float tmin)
+        : m_accel(accel), m_ray(ray), m_best(best), m_tmin(tmin) {}
+
+    const Hit& best() const { return m_best; }
+    bool changed() const { return m_changed; }
+
     // Keeps a hit at t on prim if it is nearer than the best (or as near and earlier).
-    auto keep = [&](Bounded t, const Accel::Primitive& prim, const Material* material) {
-        const int s = compareDepths(r, t, *prim.object, best, tmin);
-        if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < bestOrder)) {
-            best.set(t.value, t.error, material, prim.object, r.pointAtParameter(t.value));
-            bestOrder = prim.order;
-            changed = true;
+    void keep(Bounded t, const Group::Accel::Primitive& prim, const Material* material) {
+        const int s = m_best.hasHit() ? compareDepths(m_ray, t, *prim.object, m_best, m_tmin) : -1;
+        if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < m_bestOrder)) {
+            m_best.set(t.value, t.error, material, prim.object, m_ray.pointAtParameter(t.value));
+            m_bestOrder = prim.order;
+            m_changed = true;
         }
-    };
-    // Tests primitive i and keeps it if it is nearer (or as near and earlier).
-    auto consider = [&](uint32_t i) {
-        const Accel::Primitive& prim = accel.primitives[i];
+    }
+
+    // Tests primitive i with its own intersection code and keeps what it finds.
+    void consider(uint32_t i) {
+        const Group::Accel::Primitive& prim = m_accel.primitives[i];
         std::optional<Bounded> t;
         const Material* material = prim.object->getMaterial();
         if (prim.sphere) {
-            t = prim.sphere->nearestT(r, tmin);
+            t = prim.sphere->nearestT(m_ray, m_tmin);
         } else {
             Hit own;
-            if (prim.object->intersect(r, own, tmin)) {
+            if (prim.object->intersect(m_ray, own, m_tmin)) {
                 t = Bounded{own.getT(), own.getTError()};
                 material = own.getMaterial();
             }
         }
         if (t) keep(*t, prim, material);
-    };
-
-    const RayContext& ctx = r.context();
-    if (ctx.parallel) {
-        const Accel::PlaneGrid* grid = accel.grid.load(std::memory_order_acquire);
-        if (!grid) {
-            prepare(ctx);
-            grid = accel.grid.load(std::memory_order_acquire);
-        }
-        const double u = r.planeU();
-        const double v = r.planeV();
-        // The plane kernel computes the exact method's answer; the others keep their formulas.
-        const bool planeFast = ctx.method == IntersectionMethod::Exact &&
-                               tmin == -std::numeric_limits<float>::infinity();
-        // The grid serves the rays it was built for: those of this context, within the view
-        // (a screen point outside (0,0)..(1,1) goes through the BVH).
-        if (grid->contextId == ctx.id && ctx.id != 0 && std::fabs(u) <= grid->view &&
-            std::fabs(v) <= grid->view) {
-            const double fu = (u - grid->u0) * grid->invCell;
-            const double fv = (v - grid->v0) * grid->invCell;
-            if (fu >= 0 && fv >= 0 && fu < grid->nu && fv < grid->nv) {  // false for NaN too
-                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid->nu) +
-                                    static_cast<size_t>(fu);
-                for (uint32_t k = grid->cellStart[cell]; k < grid->cellStart[cell + 1]; ++k) {
-                    const Accel::PlaneEntry& e = grid->entries[k];
-                    if (e.tNear > best.getT() + best.getTError()) break;  // all the rest are behind
-                    const double du = u - e.u, dv = v - e.v;
-                    const double q = du * du + dv * dv;
-                    if (q > e.reach2) continue;
-                    const Accel::PlaneSphere& ps = grid->spheres[e.primitive];
-                    if (!planeFast || !ps.isSphere) {
-                        consider(e.primitive);
-                        continue;
-                    }
-                    // The exact method in plane coordinates: the perpendicular from the centre
-                    // to the ray is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is
-                    // t = z - sqrt(g). The bound follows the errors of u (gamma(4)|u|, see
-                    // Ray) and of the centre's coordinates (coordinateError) through
-                    // |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 (3u r^2)
-                    // and of the sums; doubled for the roundings of the bound itself.
-                    const double eu = ps.coordinateError + gamma(4) * std::fabs(u) + kUnitRoundoff * std::fabs(du);
-                    const double ev = ps.coordinateError + gamma(4) * std::fabs(v) + kUnitRoundoff * std::fabs(dv);
-                    const double g = ps.radius2 - q;
-                    const double eg = 2 * (4 * kUnitRoundoff * ps.radius2 + eu * (2 * std::fabs(du) + eu) +
-                                           ev * (2 * std::fabs(dv) + ev) + gamma(2) * q +
-                                           kUnitRoundoff * std::fabs(g)) + kUnderflowSlack;
-                    if (g + eg < 0) continue;  // certainly a miss
-                    if (g - eg <= 0) {         // too close to tell: the general exact test
-                        consider(e.primitive);
-                        continue;
-                    }
-                    const Accel::Primitive& prim = accel.primitives[e.primitive];
-                    keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
-                         prim.object->getMaterial());
-                }
-            }
-            return changed;
-        }
     }
 
-    if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
+private:
+    const Group::Accel& m_accel;
+    const Ray& m_ray;
+    Hit& m_best;
+    float m_tmin;
+    int64_t m_bestOrder = -1;
+    bool m_changed = false;
+};
+
+// The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
+// behind the nearest hit. planeFast: decide spheres with the plane kernel below (the exact
+// method with no tmin), else with their own code.
+void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& grid, size_t cell,
+                      double u, double v, bool planeFast, NearestHit& nearest) {
+    for (uint32_t k = grid.cellStart[cell]; k < grid.cellStart[cell + 1]; ++k) {
+        const Group::Accel::PlaneEntry& e = grid.entries[k];
+        if (e.tNear > nearest.best().getT() + nearest.best().getTError()) break;  // all the rest are behind
+        const double du = u - e.u, dv = v - e.v;
+        const double q = du * du + dv * dv;
+        if (q > e.reach2) continue;
+        const Group::Accel::PlaneSphere& ps = grid.spheres[e.primitive];
+        if (!planeFast || !ps.isSphere) {
+            nearest.consider(e.primitive);
+            continue;
+        }
+        // The exact method in plane coordinates: the perpendicular from the centre to the ray
+        // is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is t = z - sqrt(g). The
+        // bound follows the errors of u (gamma(4)|u|, see Ray) and of the centre's
+        // coordinates (coordinateError) through |du'^2 - du^2| <= e (2|du'| + e), plus the
+        // roundings of r^2 (3u r^2) and of the sums; doubled for the roundings of the bound.
+        const double eu = ps.coordinateError + gamma(4) * std::fabs(u) + kUnitRoundoff * std::fabs(du);
+        const double ev = ps.coordinateError + gamma(4) * std::fabs(v) + kUnitRoundoff * std::fabs(dv);
+        const double g = ps.radius2 - q;
+        const double eg = 2 * (4 * kUnitRoundoff * ps.radius2 + eu * (2 * std::fabs(du) + eu) +
+                               ev * (2 * std::fabs(dv) + ev) + gamma(2) * q + kUnitRoundoff * std::fabs(g)) +
+                          kUnderflowSlack;
+        if (g + eg < 0) continue;  // certainly a miss
+        if (g - eg <= 0) {         // too close to tell: the general exact test
+            nearest.consider(e.primitive);
+            continue;
+        }
+        const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
+        nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
+                     prim.object->getMaterial());
+    }
+}
+
+// Every primitive whose box the ray may cross, nearer boxes first.
+void intersectBvh(const Group::Accel& accel, const Ray& r, float tmin, NearestHit& nearest) {
+    const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
     const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
@@ -547,9 +542,9 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     int top = 0;
     stack[top++] = 0;
     while (top > 0) {
-        const Accel::Node& node = accel.nodes[stack[--top]];
+        const Group::Accel::Node& node = accel.nodes[stack[--top]];
         double tNear;
-        const double tLimit = best.getT() + best.getTError();
+        const double tLimit = nearest.best().getT() + nearest.best().getTError();
         if (!rayOverlapsBox(o, d, invD, node.box, pad, tmin, tLimit, tNear)) continue;
         if (node.count == 0) {
             // Visit the nearer child first: push it last.
@@ -565,9 +560,49 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
             continue;
         }
         for (uint32_t i = node.first; i < node.first + node.count; ++i)
-            consider(accel.leafPrimitives[i]);
+            nearest.consider(accel.leafPrimitives[i]);
     }
-    return changed;
+}
+
+}  // namespace
+
+bool Group::intersect(const Ray& r, Hit& h, float tmin) {
+    build();
+    const Accel& accel = *m_accel;
+    if (accel.primitives.empty()) return false;
+    NearestHit nearest(accel, r, h, tmin);
+
+    const RayContext& ctx = r.context();
+    if (ctx.parallel) {
+        const Accel::PlaneGrid* grid = accel.grid.load(std::memory_order_acquire);
+        if (!grid) {
+            prepare(ctx);
+            grid = accel.grid.load(std::memory_order_acquire);
+        }
+        const double u = r.planeU();
+        const double v = r.planeV();
+        // The grid serves the rays it was built for: those of this context, within the view
+        // (a screen point outside (0,0)..(1,1) goes through the BVH).
+        if (grid->contextId == ctx.id && ctx.id != 0 && std::fabs(u) <= grid->view &&
+            std::fabs(v) <= grid->view) {
+            const double fu = (u - grid->u0) * grid->invCell;
+            const double fv = (v - grid->v0) * grid->invCell;
+            if (fu >= 0 && fv >= 0 && fu < grid->nu && fv < grid->nv) {  // false for NaN too
+                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid->nu) +
+                                    static_cast<size_t>(fu);
+                // The plane kernel computes the exact method's answer; the others keep their
+                // own formulas.
+                const bool planeFast = ctx.method == IntersectionMethod::Exact &&
+                                       tmin == -std::numeric_limits<float>::infinity();
+                intersectInPlane(accel, *grid, cell, u, v, planeFast, nearest);
+            }
+            return nearest.changed();
+        }
+    }
+
+    if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
+    intersectBvh(accel, r, tmin, nearest);
+    return nearest.changed();
 }
 
 BoundingBox Group::boundingBox() const {

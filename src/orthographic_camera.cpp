@@ -97,11 +97,14 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     const exact::Number rootLambda = e.field.lift(rootOf(e.lambda));
     const exact::Number rootDeltaLambda = e.field.mul(e.field.lift(rootDelta), rootLambda);
     const exact::Rational deltaLambda = e.delta * e.lambda;
+    e.frame.direction.root = e.field.lift(rootDelta);
+    e.frame.axisV.root = rootLambda;
+    e.frame.axisU.root = rootDeltaLambda;
     for (int i = 0; i < 3; ++i) {
         e.frame.center[i] = e.center[i];
-        e.frame.direction[i] = e.field.scale(e.field.lift(rootDelta), e.direction[i] / e.delta);
-        e.frame.axisV[i] = e.field.scale(rootLambda, e.upOrth[i] / e.lambda);
-        e.frame.axisU[i] = e.field.scale(rootDeltaLambda, e.horizontal[i] / deltaLambda);
+        e.frame.direction.rational[i] = e.direction[i] / e.delta;
+        e.frame.axisV.rational[i] = e.upOrth[i] / e.lambda;
+        e.frame.axisU.rational[i] = e.horizontal[i] / deltaLambda;
     }
 
     // The double basis the fast path uses: the Gram-Schmidt basis of the assignment, taken
@@ -183,24 +186,12 @@ float OrthographicCamera::getTMin() const { return -std::numeric_limits<float>::
 
 exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
     const ExactBasis& e = *m_exact;
-    exact::ExactRay ray;
-    ray.field = e.field;
     exact::Rational x(s.xNumerator, s.denominator);
     exact::Rational y(s.yNumerator, s.denominator);
     x.canonicalize();
     y.canonicalize();
     const exact::Rational half(1, 2);
-    const exact::Rational u = (x - half) * e.size;
-    const exact::Rational v = (y - half) * e.size;
-    for (int i = 0; i < 3; ++i) {
-        ray.origin[i] = e.field.add(e.field.add(e.field.constant(e.center[i]), e.field.scale(e.frame.axisV[i], v)),
-                                    e.field.scale(e.frame.axisU[i], u));
-        ray.direction[i] = e.frame.direction[i];
-    }
-    ray.plane = &e.frame;
-    ray.u = u;
-    ray.v = v;
-    return ray;
+    return exact::ExactRay(e.field, e.frame, (x - half) * e.size, (y - half) * e.size);
 }
 
 }  // namespace rt

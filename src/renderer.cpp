@@ -37,25 +37,31 @@ uint8_t clampByte(double v) {
 
 }  // namespace
 
-uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float tmin) {
-    const RayContext& ctx = ray.context();
-    if (isSinglePrecision(ctx.method)) {
-        const float dmax = static_cast<float>(range.dmax.value);
-        const float dmin = static_cast<float>(range.dmin.value);
-        return clampByte(255.0f * (dmax - static_cast<float>(hit.getT())) / (dmax - dmin));
-    }
-    // q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
-    // arithmetic. The quotient: |fl(255/w') - 255/w| <= 255/|w'| (u + e_w/|w'|)(1 + ...),
-    // bounded generously below by doubling the first-order term.
-    const Bounded dmax{range.dmax.value, kUnitRoundoff * std::fabs(range.dmax.value)};
-    const Bounded dmin{range.dmin.value, kUnitRoundoff * std::fabs(range.dmin.value)};
-    const Bounded width = dmax - dmin;
+// q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
+// arithmetic. The quotient: |fl(255/w') - 255/w| <= 255/|w'| (u + e_w/|w'|)(1 + ...),
+// bounded generously below by doubling the first-order term.
+DepthMapping::DepthMapping(const DepthRange& range)
+    : m_dmax{range.dmax.value, kUnitRoundoff * std::fabs(range.dmax.value)},
+      m_dmin{range.dmin.value, kUnitRoundoff * std::fabs(range.dmin.value)},
+      m_singleDmax(static_cast<float>(range.dmax.value)),
+      m_singleDmin(static_cast<float>(range.dmin.value)) {
+    const Bounded width = m_dmax - m_dmin;
     const double scaleValue = 255.0 / width.value;
     const double relWidthError = width.error / std::fabs(width.value);
-    const Bounded scale{scaleValue,
-                        roundBoundUp(std::fabs(scaleValue) * (2 * kUnitRoundoff + 2 * relWidthError))};
-    const Bounded q = (dmax - Bounded{hit.getT(), hit.getTError()}) * scale;
-    if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || relWidthError >= 0.25)
+    m_scale = Bounded{scaleValue, roundBoundUp(std::fabs(scaleValue) * (2 * kUnitRoundoff + 2 * relWidthError))};
+    m_exactPossible = relWidthError < 0.25;
+    if (m_exactPossible) {
+        m_exactDmax = exact::toRational(range.dmax);
+        m_exactDmin = exact::toRational(range.dmin);
+    }
+}
+
+uint8_t DepthMapping::byteOf(const Ray& ray, const Hit& hit, float tmin) const {
+    const RayContext& ctx = ray.context();
+    if (isSinglePrecision(ctx.method))
+        return clampByte(255.0f * (m_singleDmax - static_cast<float>(hit.getT())) / (m_singleDmax - m_singleDmin));
+    const Bounded q = (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
+    if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || !m_exactPossible)
         return clampByte(q.value);
 
     // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
@@ -67,14 +73,16 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
     const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
     const auto depth = hit.getObject()->exactDepth(exactRay, tmin);
     if (!depth) return clampByte(q.value);
-    const exact::Rational eMax = exact::toRational(range.dmax);
-    const exact::Rational eMin = exact::toRational(range.dmin);
-    const int direction = eMax > eMin ? 1 : -1;
+    const int direction = m_exactDmax > m_exactDmin ? 1 : -1;
     for (int k = hi; k > lo; --k) {
-        const exact::Rational threshold = eMax - exact::Rational(k) * (eMax - eMin) / 255;
+        const exact::Rational threshold = m_exactDmax - exact::Rational(k) * (m_exactDmax - m_exactDmin) / 255;
         if (exact::compare(exactRay, *depth, threshold) * direction <= 0) return static_cast<uint8_t>(k);
     }
     return static_cast<uint8_t>(lo);
+}
+
+uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float tmin) {
+    return DepthMapping(range).byteOf(ray, hit, tmin);
 }
 
 RenderedImages render(Scene& scene, const RenderSettings& settings) {
@@ -117,13 +125,15 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Group* root;
         Image* color;
         Image* depth;
-        const DepthRange* range;
+        const DepthMapping* depthMapping;
         Counters* counters;
         Failure* failure;
     };
+    std::optional<DepthMapping> depthMapping;
+    if (settings.depth) depthMapping.emplace(*settings.depth);
     const Job job{w, h, tmin, background, &camera, scene.root,
                   settings.color ? &images.color : nullptr, settings.depth ? &images.depth : nullptr,
-                  settings.depth ? &*settings.depth : nullptr, &counters, &failure};
+                  depthMapping ? &*depthMapping : nullptr, &counters, &failure};
     auto worker = [](const Job shared, bool reportProgress) noexcept {
         const Job job = shared;  // a copy in this thread's own frame
         int lastReported = -1;
@@ -147,7 +157,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                             colorRow[3 * i + 2] = c[2];
                         }
                         if (depthRow) {
-                            const uint8_t d = any ? depthByte(ray, hit, *job.range, job.tmin) : 0;
+                            const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
                             depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
                         }
                     }

@@ -1,5 +1,6 @@
 #include "raytracer/sphere.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -214,26 +215,25 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
         // centre's plane coordinates are pu = w.axisU, pv = w.axisV and its depth pz =
         // w.direction; the perpendicular from it to the ray is (u - pu, v - pv), so
         // g = r^2 - (u - pu)^2 - (v - pv)^2 and t = pz -+ sqrt(g). Each coordinate is a sum
-        // of scaled basis coordinates, which are sparse: a few rational products in all.
+        // rational dot product times one root (PlaneFrame::Axis): a few products in all.
         const exact::PlaneFrame& frame = *ray.plane;
-        exact::Number pu = K.constant(0), pv = K.constant(0), pz = K.constant(0);
-        for (int i = 0; i < 3; ++i) {
-            const exact::Rational w = exact::toRational(m_exactCenter[i]) - frame.center[i];
-            if (sgn(w) == 0) continue;
-            pu = K.add(pu, K.scale(frame.axisU[i], w));
-            pv = K.add(pv, K.scale(frame.axisV[i], w));
-            pz = K.add(pz, K.scale(frame.direction[i], w));
-        }
+        std::array<exact::Rational, 3> w;
+        for (int i = 0; i < 3; ++i) w[i] = exact::toRational(m_exactCenter[i]) - frame.center[i];
+        const exact::Number pu = frame.axisU.dot(K, w);
+        const exact::Number pv = frame.axisV.dot(K, w);
+        exact::Number pz = frame.direction.dot(K, w);
         const exact::Number du = K.sub(K.constant(ray.u), pu);
         const exact::Number dv = K.sub(K.constant(ray.v), pv);
         near.radicand = K.sub(K.sub(K.constant(r * r), K.mul(du, du)), K.mul(dv, dv));
         near.base = std::move(pz);
     } else {
+        const exact::Vec3& origin = ray.origin();
+        const exact::Vec3& direction = ray.direction();
         exact::Number f[3];
         for (int i = 0; i < 3; ++i)
-            f[i] = K.sub(ray.origin[i], K.constant(exact::toRational(m_exactCenter[i])));
-        const exact::Number b = K.add(K.add(K.mul(f[0], ray.direction[0]), K.mul(f[1], ray.direction[1])),
-                                      K.mul(f[2], ray.direction[2]));
+            f[i] = K.sub(origin[i], K.constant(exact::toRational(m_exactCenter[i])));
+        const exact::Number b = K.add(K.add(K.mul(f[0], direction[0]), K.mul(f[1], direction[1])),
+                                      K.mul(f[2], direction[2]));
         const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
         // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
         near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));

@@ -77,21 +77,44 @@ private:
 using Vec3 = std::array<Number, 3>;
 
 // The frame of parallel rays (an orthographic camera's): their origins are center + u axisU +
-// v axisV and their direction is direction, with an orthonormal basis in the field.
+// v axisV and their direction is direction, an orthonormal basis. Each axis is a rational
+// vector times one element of the field (a square root such as sqrt(delta)): a coordinate
+// along it is a rational dot product, scaled once.
 struct PlaneFrame {
+    struct Axis {
+        std::array<Rational, 3> rational;
+        Number root;
+        // w.axis for a rational vector w.
+        Number dot(const Tower& field, const std::array<Rational, 3>& w) const;
+        // The axis's coordinate i, as an element of the field.
+        Number coordinate(const Tower& field, int i) const { return field.scale(root, rational[i]); }
+    };
     std::array<Rational, 3> center;
-    Vec3 axisU, axisV, direction;
+    Axis axisU, axisV, direction;
 };
 
 // A ray known exactly: origin and unit direction with coordinates in the tower's top level.
 // Rays of a plane frame also carry it and their plane coordinates (u, v): an object may then
-// work in the frame, where a sphere's depth takes a few products instead of a dozen.
-struct ExactRay {
+// work in the frame, where a sphere's depth takes a few products instead of a dozen, and the
+// origin and direction are worked out only if something asks for them. (An ExactRay is a
+// temporary of one thread: that lazy evaluation is not synchronised.)
+class ExactRay {
+public:
+    ExactRay() = default;  // the origin of Q, direction zero: for a field to compare in
+    ExactRay(Tower field, Vec3 origin, Vec3 direction);
+    ExactRay(Tower field, const PlaneFrame& plane, Rational u, Rational v);
+
     Tower field;
-    Vec3 origin;
-    Vec3 direction;
     const PlaneFrame* plane = nullptr;
-    Rational u, v;
+    Rational u, v;  // with a plane frame
+
+    const Vec3& origin() const;
+    const Vec3& direction() const;
+
+private:
+    void buildSpace() const;
+    mutable bool m_spaceBuilt = false;
+    mutable Vec3 m_origin, m_direction;
 };
 
 // Whoever generated a ray (a camera) and can rebuild it exactly from its screen sample.

@@ -2,7 +2,9 @@
 
 #include <optional>
 
+#include "raytracer/exact.h"
 #include "raytracer/image.h"
+#include "raytracer/robust.h"
 #include "raytracer/scene.h"
 #include "raytracer/scene_number.h"
 
@@ -33,6 +35,19 @@ ScreenSample pixelSample(int i, int j, int width, int height);
 
 // The depth byte int(255 (dmax - t) / (dmax - dmin)), clamped to 0..255, decided exactly.
 uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float tmin);
+
+// depthByte for many pixels: what it needs of the range is worked out once.
+class DepthMapping {
+public:
+    explicit DepthMapping(const DepthRange& range);
+    uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const;
+
+private:
+    Bounded m_dmax, m_dmin, m_scale;  // scale = 255 / (dmax - dmin)
+    float m_singleDmax, m_singleDmin;  // for the single-precision methods
+    bool m_exactPossible;  // the bounds are tight enough for exact decisions to be worth it
+    exact::Rational m_exactDmax, m_exactDmin;
+};
 
 // Casts one ray per pixel through the scene's camera. Each pixel depends on nothing but its
 // coordinates, so the images are the same whatever the number of threads.

@@ -66,7 +66,9 @@ inline Bounded operator*(Bounded a, Bounded b) {
 inline Bounded sqrtOfNonNegative(Bounded a) {
     if (a.value <= 0) return {0.0, roundBoundUp(std::sqrt(a.error + std::fabs(a.value)))};
     const double s = std::sqrt(a.value);
-    const double propagated = std::fmin(a.error / s, std::sqrt(a.error));
+    // e/s is the smaller of the two exactly when e <= s^2 ~ x; either bounds the error, so
+    // the second square root is only worth taking when e is large.
+    const double propagated = a.error <= a.value ? a.error / s : std::fmin(a.error / s, std::sqrt(a.error));
     return {s, roundBoundUp(propagated * (1 + 2 * kUnitRoundoff) + kUnitRoundoff * s)};
 }
 

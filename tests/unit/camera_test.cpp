@@ -270,16 +270,16 @@ TEST(OrthographicCamera, ExactRayAgreesWithTheDoubleRay) {
         const Ray ray = camera.generateRay(s);
         const exact::ExactRay exactRay = camera.exactRay(s);
         for (int i = 0; i < 3; ++i) {
-            EXPECT_TRUE(within(exactRay.field, exactRay.origin[i], ray.getOrigin()[i], ctx.originError));
-            EXPECT_TRUE(within(exactRay.field, exactRay.direction[i], ray.getDirection()[i],
+            EXPECT_TRUE(within(exactRay.field, exactRay.origin()[i], ray.getOrigin()[i], ctx.originError));
+            EXPECT_TRUE(within(exactRay.field, exactRay.direction()[i], ray.getDirection()[i],
                                ctx.directionError));
         }
         // The exact direction is exactly a unit vector.
         const exact::Tower& K = exactRay.field;
         const exact::Number norm =
-            K.add(K.add(K.mul(exactRay.direction[0], exactRay.direction[0]),
-                        K.mul(exactRay.direction[1], exactRay.direction[1])),
-                  K.mul(exactRay.direction[2], exactRay.direction[2]));
+            K.add(K.add(K.mul(exactRay.direction()[0], exactRay.direction()[0]),
+                        K.mul(exactRay.direction()[1], exactRay.direction()[1])),
+                  K.mul(exactRay.direction()[2], exactRay.direction()[2]));
         EXPECT_EQ(K.sign(K.sub(norm, K.constant(Rational(1)))), 0);
     }
 }
@@ -293,8 +293,8 @@ TEST(OrthographicCamera, ExactRayOfAnAxisAlignedCamera) {
     const double origin[3] = {2, 1, 3};
     const double direction[3] = {0, 0, -1};
     for (int i = 0; i < 3; ++i) {
-        EXPECT_EQ(K.sign(K.sub(r.origin[i], K.constant(exactOf(origin[i])))), 0) << i;
-        EXPECT_EQ(K.sign(K.sub(r.direction[i], K.constant(exactOf(direction[i])))), 0) << i;
+        EXPECT_EQ(K.sign(K.sub(r.origin()[i], K.constant(exactOf(origin[i])))), 0) << i;
+        EXPECT_EQ(K.sign(K.sub(r.direction()[i], K.constant(exactOf(direction[i])))), 0) << i;
     }
 }
 
@@ -304,9 +304,9 @@ TEST(OrthographicCamera, ExactRayUsesTheDecimalValues) {
     OrthographicCamera camera(center, SceneVec3(0, 0, -1), SceneVec3(0, 1, 0), number("0.2"));
     const exact::ExactRay r = camera.exactRay(ScreenSample{1, 1, 1});  // x = 0.1 + 0.1
     const exact::Tower& K = r.field;
-    EXPECT_EQ(K.sign(K.sub(r.origin[0], K.constant(Rational(1, 5)))), 0);
-    EXPECT_EQ(K.sign(K.sub(r.origin[1], K.constant(Rational(1, 10)))), 0);
-    EXPECT_NE(K.sign(K.sub(r.origin[0], K.constant(exactOf(0.2)))), 0);
+    EXPECT_EQ(K.sign(K.sub(r.origin()[0], K.constant(Rational(1, 5)))), 0);
+    EXPECT_EQ(K.sign(K.sub(r.origin()[1], K.constant(Rational(1, 10)))), 0);
+    EXPECT_NE(K.sign(K.sub(r.origin()[0], K.constant(exactOf(0.2)))), 0);
 }
 
 }  // namespace

@@ -202,8 +202,8 @@ TEST(Sphere, ExactDepthInThePlaneEqualsTheOneInSpace) {
                 const exact::ExactRay inPlane = cameras[c].exactRay(ScreenSample{i, j, 8});
                 ASSERT_NE(inPlane.plane, nullptr);
                 EXPECT_EQ(inPlane.field.levels(), expectedLevels[c]);
-                exact::ExactRay inSpace = inPlane;
-                inSpace.plane = nullptr;
+                const exact::ExactRay inSpace(inPlane.field, inPlane.origin(), inPlane.direction());
+                ASSERT_EQ(inSpace.plane, nullptr);
                 for (const Sphere& sphere : spheres) {
                     const auto a = sphere.exactDepth(inPlane, kNoTMin);
                     const auto b = sphere.exactDepth(inSpace, kNoTMin);
