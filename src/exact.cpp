@@ -17,12 +17,15 @@ Rational toRational(const ExactValue& value) {
         case ExactValue::Kind::Decimal:
         case ExactValue::Kind::LongDecimal: {
             mpz_class significand;
-            if (value.kind() == ExactValue::Kind::Decimal)
-                significand = mpz_class(std::to_string(value.significand()));
-            else
+            if (value.kind() == ExactValue::Kind::Decimal) {
+                static_assert(sizeof(long) >= sizeof(value.significand()), "mpz_set_si takes a long");
+                mpz_set_si(significand.get_mpz_t(), static_cast<long>(value.significand()));
+            } else {
                 significand = mpz_class(value.longDigits());
-            mpz_class power;
+            }
             const int32_t e = value.exponent();
+            if (e == 0) return Rational(significand);
+            mpz_class power;
             mpz_ui_pow_ui(power.get_mpz_t(), 10, static_cast<unsigned long>(e < 0 ? -e : e));
             Rational q = e < 0 ? Rational(significand, power) : Rational(significand * power);
             q.canonicalize();
@@ -154,7 +157,9 @@ int Tower::signAt(int level, const Rational* a) const {
 }
 
 Number PlaneFrame::Axis::dot(const Tower& field, const std::array<Rational, 3>& w) const {
-    const Rational sum = w[0] * rational[0] + w[1] * rational[1] + w[2] * rational[2];
+    Rational sum;
+    for (int i = 0; i < 3; ++i)  // an axis-aligned camera's axes are two-thirds zeros
+        if (sgn(w[i]) != 0 && sgn(rational[i]) != 0) sum += w[i] * rational[i];
     return field.scale(root, sum);
 }
 

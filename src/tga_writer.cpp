@@ -1,10 +1,40 @@
 #include "raytracer/tga_writer.h"
 
 #include <array>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 namespace rt {
+
+namespace {
+
+// RGB to BGR, n bytes (whole pixels). Sixteen bytes at a time hold five pixels and one byte
+// of the next, which the next step (or the tail) writes again; byte by byte that loop was
+// the writer's whole cost, about a tenth of a 200x200 render.
+void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) {
+    size_t x = 0;
+#if defined(__GNUC__) || defined(__clang__)
+    typedef uint8_t Bytes16 __attribute__((vector_size(16)));
+    for (; x + 16 <= n; x += 15) {
+        Bytes16 v;
+        std::memcpy(&v, src + x, sizeof v);
+#if defined(__clang__)
+        v = __builtin_shufflevector(v, v, 2, 1, 0, 5, 4, 3, 8, 7, 6, 11, 10, 9, 14, 13, 12, 15);
+#else
+        v = __builtin_shuffle(v, Bytes16{2, 1, 0, 5, 4, 3, 8, 7, 6, 11, 10, 9, 14, 13, 12, 15});
+#endif
+        std::memcpy(dst + x, &v, sizeof v);
+    }
+#endif
+    for (; x < n; x += 3) {
+        dst[x] = src[x + 2];
+        dst[x + 1] = src[x + 1];
+        dst[x + 2] = src[x];
+    }
+}
+
+}  // namespace
 
 void writeTga(const Image& image, OutputFile& file) {
     const int w = image.width();
@@ -31,11 +61,7 @@ void writeTga(const Image& image, OutputFile& file) {
         for (int y = 0; y < rows; ++y) {
             const uint8_t* src = image.row(y0 + y);
             uint8_t* dst = chunk.data() + static_cast<size_t>(y) * rowBytes;
-            for (size_t x = 0; x < rowBytes; x += 3) {
-                dst[x] = src[x + 2];
-                dst[x + 1] = src[x + 1];
-                dst[x + 2] = src[x];
-            }
+            swapRedAndBlue(src, dst, rowBytes);
         }
         file.write(chunk.data(), rowBytes * static_cast<size_t>(rows));
     }

@@ -97,6 +97,30 @@ TEST(TgaWriter, ImageLargerThanOneChunk) {
     }
 }
 
+// The writer swaps red and blue sixteen bytes at a time with a scalar tail: every width from
+// 1 to 23 pixels puts every byte of every pixel in its place.
+TEST(TgaWriter, EveryByteOfEveryNarrowWidth) {
+    TempDir dir;
+    for (int w = 1; w <= 23; ++w) {
+        const int h = 3;
+        Image image(w, h);
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                setPixel(image, x, y, static_cast<uint8_t>(3 * x + 1), static_cast<uint8_t>(100 + y),
+                         static_cast<uint8_t>(200 - x));
+        const std::string bytes = writtenBytes(image, dir);
+        ASSERT_EQ(bytes.size(), 18u + static_cast<size_t>(w) * h * 3);
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const size_t at = 18 + (static_cast<size_t>(y) * w + x) * 3;
+                EXPECT_EQ(static_cast<uint8_t>(bytes[at]), static_cast<uint8_t>(200 - x)) << w << ": " << x << ", " << y;
+                EXPECT_EQ(static_cast<uint8_t>(bytes[at + 1]), static_cast<uint8_t>(100 + y)) << w << ": " << x << ", " << y;
+                EXPECT_EQ(static_cast<uint8_t>(bytes[at + 2]), static_cast<uint8_t>(3 * x + 1)) << w << ": " << x << ", " << y;
+            }
+        }
+    }
+}
+
 TEST(TgaWriter, LargestWidthAHeaderStates) {
     Image image(kMaxTgaDimension, 1);
     setPixel(image, kMaxTgaDimension - 1, 0, 7, 8, 9);
