@@ -9,13 +9,22 @@ namespace rt {
 
 namespace {
 
-// RGB to BGR, n bytes (whole pixels). Sixteen bytes at a time hold five pixels and one byte
-// of the next, which the next step (or the tail) writes again; byte by byte that loop was
-// the writer's whole cost, about a tenth of a 200x200 render.
-void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) {
-    size_t x = 0;
-#if defined(__GNUC__) || defined(__clang__)
+void swapRedAndBlueBytewise(const uint8_t* src, uint8_t* dst, size_t n) {
+    for (size_t x = 0; x < n; x += 3) {
+        dst[x] = src[x + 2];
+        dst[x + 1] = src[x + 1];
+        dst[x + 2] = src[x];
+    }
+}
+
+#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
+// Sixteen bytes at a time with one byte shuffle (SSSE3's pshufb): five pixels and one byte of
+// the next, which the next step (or the tail) writes again. Byte by byte, the swap was about
+// a tenth of a 200x200 render; without SSSE3 the compiler cannot do the shuffle in one
+// instruction, so the machine is asked first.
+__attribute__((target("ssse3"))) void swapRedAndBlueShuffled(const uint8_t* src, uint8_t* dst, size_t n) {
     typedef uint8_t Bytes16 __attribute__((vector_size(16)));
+    size_t x = 0;
     for (; x + 16 <= n; x += 15) {
         Bytes16 v;
         std::memcpy(&v, src + x, sizeof v);
@@ -26,13 +35,19 @@ void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) {
 #endif
         std::memcpy(dst + x, &v, sizeof v);
     }
-#endif
-    for (; x < n; x += 3) {
-        dst[x] = src[x + 2];
-        dst[x + 1] = src[x + 1];
-        dst[x + 2] = src[x];
-    }
+    swapRedAndBlueBytewise(src + x, dst + x, n - x);
 }
+
+void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) {
+    static const bool hasShuffle = __builtin_cpu_supports("ssse3");
+    if (hasShuffle)
+        swapRedAndBlueShuffled(src, dst, n);
+    else
+        swapRedAndBlueBytewise(src, dst, n);
+}
+#else
+void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) { swapRedAndBlueBytewise(src, dst, n); }
+#endif
 
 }  // namespace
 
