@@ -46,14 +46,17 @@ struct Group::Accel {
         double z = 0;
         double radius2 = 0;          // radius^2 as rounded
         double coordinateError = 0;  // of u, v and z alike
+        double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
         bool isSphere = false;
     };
     struct PlaneGrid {
-        uint64_t contextId = 0;  // the RayContext::id it was built for
+        // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
+        uint64_t contextId = 0;
         std::vector<PlaneSphere> spheres;  // by primitive index
         double view = 0;         // |u|, |v| <= view for every ray of that context
         double u0 = 0, v0 = 0, invCell = 0;
         int nu = 0, nv = 0;
+        double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
         std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
         std::vector<PlaneEntry> entries;
     };
@@ -293,7 +296,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
                                                          const RayContext& context) {
     const ParallelRays& rays = *context.parallel;
     auto grid = std::make_unique<Group::Accel::PlaneGrid>();
-    grid->contextId = context.id;
+    grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
     const glm::dvec3& c = rays.planeOrigin;
     const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
     const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
@@ -350,7 +353,21 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
             const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
                                                  distance * (rays.basisError + gamma(4))));
-            grid->spheres[i] = {z, radius * radius, err, true};
+            // The plane kernel's g = r^2 - du^2 - dv^2 (Group::intersect) errs by at most
+            //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
+            // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
+            // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
+            // sums, doubled for the roundings of the bound itself. For every ray of the grid
+            // |u|, |v| <= view and, past its disc test, q <= reach2, so |du|, |dv| <= reach
+            // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
+            const double r2 = radius * radius;
+            const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
+            const double duMax = reach * (1 + 16 * kUnitRoundoff);
+            const double eu = err + gamma(4) * view + kUnitRoundoff * duMax;
+            const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
+                                                gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
+                                           kUnderflowSlack);
+            grid->spheres[i] = {z, r2, err, eg, true};
         }
     }
     // Nearest first; among equal depths, the depth-first order.
@@ -374,6 +391,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     vMax = std::min(vMax, view);
     if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
         grid->nu = grid->nv = 1;
+        grid->nuLimit = grid->nvLimit = 1;
         grid->u0 = uMin;
         grid->v0 = vMin;
         grid->invCell = 0;
@@ -382,13 +400,17 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
         return grid;
     }
     const double width = uMax - uMin, height = vMax - vMin;
-    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1.0, double(1 << 22));
+    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
+    // that cover only a corner of its cell.
+    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
     double cell = std::sqrt(width * height / targetCells);
     cell = std::max({cell, width / 4096, height / 4096});
     grid->nu = cellIndex(std::ceil(width / cell), 4097);  // 1 to 4096: NaN-safe
     grid->nv = cellIndex(std::ceil(height / cell), 4097);
     grid->nu = std::max(grid->nu, 1);
     grid->nv = std::max(grid->nv, 1);
+    grid->nuLimit = grid->nu;
+    grid->nvLimit = grid->nv;
     grid->u0 = uMin;
     grid->v0 = vMin;
     grid->invCell = 1.0 / cell;
@@ -503,16 +525,10 @@ void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& 
             continue;
         }
         // The exact method in plane coordinates: the perpendicular from the centre to the ray
-        // is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is t = z - sqrt(g). The
-        // bound follows the errors of u (gamma(4)|u|, see Ray) and of the centre's
-        // coordinates (coordinateError) through |du'^2 - du^2| <= e (2|du'| + e), plus the
-        // roundings of r^2 (3u r^2) and of the sums; doubled for the roundings of the bound.
-        const double eu = ps.coordinateError + gamma(4) * std::fabs(u) + kUnitRoundoff * std::fabs(du);
-        const double ev = ps.coordinateError + gamma(4) * std::fabs(v) + kUnitRoundoff * std::fabs(dv);
+        // is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is t = z - sqrt(g); g errs
+        // by at most the sphere's discriminantError (buildPlaneGrid).
         const double g = ps.radius2 - q;
-        const double eg = 2 * (4 * kUnitRoundoff * ps.radius2 + eu * (2 * std::fabs(du) + eu) +
-                               ev * (2 * std::fabs(dv) + ev) + gamma(2) * q + kUnitRoundoff * std::fabs(g)) +
-                          kUnderflowSlack;
+        const double eg = ps.discriminantError;
         if (g + eg < 0) continue;  // certainly a miss
         if (g - eg <= 0) {         // too close to tell: the general exact test
             nearest.consider(e.primitive);
@@ -583,11 +599,10 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
         const double v = r.planeV();
         // The grid serves the rays it was built for: those of this context, within the view
         // (a screen point outside (0,0)..(1,1) goes through the BVH).
-        if (grid->contextId == ctx.id && ctx.id != 0 && std::fabs(u) <= grid->view &&
-            std::fabs(v) <= grid->view) {
+        if (grid->contextId == ctx.id && std::fabs(u) <= grid->view && std::fabs(v) <= grid->view) {
             const double fu = (u - grid->u0) * grid->invCell;
             const double fv = (v - grid->v0) * grid->invCell;
-            if (fu >= 0 && fv >= 0 && fu < grid->nu && fv < grid->nv) {  // false for NaN too
+            if (fu >= 0 && fv >= 0 && fu < grid->nuLimit && fv < grid->nvLimit) {  // false for NaN too
                 const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid->nu) +
                                     static_cast<size_t>(fu);
                 // The plane kernel computes the exact method's answer; the others keep their
