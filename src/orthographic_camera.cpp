@@ -154,18 +154,6 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     m_context.id = newRayContextId();
 }
 
-// u = (x - 1/2) size with x = xNumerator / denominator, evaluated as
-// ((2 xNumerator - denominator) size) / (2 denominator): the integer part is exact (the
-// numbers are far below 2^53), so u has two roundings plus size's own, |u' - u| <= gamma(3)|u|.
-// (Computing size / (2 denominator) first rounds twice as well; it saves a division per ray.)
-Ray OrthographicCamera::generateRay(const ScreenSample& s) const {
-    const double scale = m_size / static_cast<double>(2 * s.denominator);
-    const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
-    const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
-    const glm::dvec3 origin = m_center + u * m_horizontal + v * m_up;
-    return Ray(origin, m_direction, m_context, s, u, v);
-}
-
 Ray OrthographicCamera::generateRay(glm::vec2 point) {
     const double u = (static_cast<double>(point.x) - 0.5) * m_size;
     const double v = (static_cast<double>(point.y) - 0.5) * m_size;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "raytracer/exact.h"
+#include "raytracer/orthographic_camera.h"
 #include "raytracer/robust.h"
 
 namespace rt {
@@ -136,6 +137,8 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                   depthMapping ? &*depthMapping : nullptr, &counters, &failure};
     auto worker = [](const Job shared, bool reportProgress) noexcept {
         const Job job = shared;  // a copy in this thread's own frame
+        // The orthographic camera's rays without a virtual call: generateRay inlines.
+        const auto* orthographic = dynamic_cast<const OrthographicCamera*>(job.camera);
         int lastReported = -1;
         try {
             for (;;) {
@@ -147,7 +150,9 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                     uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
                     uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
                     for (int i = 0; i < job.w; ++i) {
-                        const Ray ray = job.camera->generateRay(pixelSample(i, j, job.w, job.h));
+                        const ScreenSample sample = pixelSample(i, j, job.w, job.h);
+                        const Ray ray = orthographic ? orthographic->generateRay(sample)
+                                                     : job.camera->generateRay(sample);
                         Hit hit;
                         const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
                         if (colorRow) {

@@ -53,6 +53,7 @@ public:
 private:
     struct ExactBasis;
 
+
     glm::dvec3 m_center;
     glm::dvec3 m_direction;   // unit
     glm::dvec3 m_up;          // unit, orthogonal to direction
@@ -62,5 +63,18 @@ private:
     ParallelRays m_parallel;
     std::unique_ptr<ExactBasis> m_exact;
 };
+
+// Defined here so that a render loop that knows its camera can inline it.
+// u = (x - 1/2) size with x = xNumerator / denominator, evaluated as
+// ((2 xNumerator - denominator) size) / (2 denominator): the integer part is exact (the
+// numbers are far below 2^53), so u has two roundings plus size's own, |u' - u| <= gamma(3)|u|.
+// (Computing size / (2 denominator) first rounds twice as well; it saves a division per ray.)
+inline Ray OrthographicCamera::generateRay(const ScreenSample& s) const {
+    const double scale = m_size / static_cast<double>(2 * s.denominator);
+    const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
+    const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
+    const glm::dvec3 origin = m_center + u * m_horizontal + v * m_up;
+    return Ray(origin, m_direction, m_context, s, u, v);
+}
 
 }  // namespace rt
