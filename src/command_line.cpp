@@ -62,7 +62,7 @@ const std::array<OptionSpec, 8>& optionTable() {
                  throw UsageError("-depth needs dmin different from dmax, got " + v[0] + " and " + v[1]);
              o.depth = d;
          }},
-        {"-threads", 1, "<n>                  render threads, 1 to 1024 (default: one per core)",
+        {"-threads", 1, "<n>                  render threads, 1 to 1024 (default: one per core, one per 65536 pixels at most)",
          [](Options& o, const auto& v) { o.threads = parseInt("-threads", "a count", v[0], 1, 1024); }},
         {"-intersect", 1, "<method>           exact (default), robust, double-geometric,\n"
                           "                                 float-geometric, double-algebraic, float-algebraic",

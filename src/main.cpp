@@ -1,5 +1,6 @@
 // raytracer: parse the command line, render, write; map every failure to one line on stderr
 // and an exit code (2: bad usage, 1: bad input or file system, 3: a bug of ours).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -88,9 +89,14 @@ int run(const std::vector<std::string>& args) {
     settings.height = options.height;
     settings.color = options.output.has_value();
     if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
+    // By default one thread per core, but no more than one per 256x256 pixels: a thread can
+    // take milliseconds to get a CPU of its own on a virtual machine (renderer.cpp), and a
+    // 200x200 render measured faster on one thread (bench/README.md).
+    const long long pixels = static_cast<long long>(options.width) * options.height;
     settings.threads = options.threads > 0
                            ? options.threads
-                           : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+                           : static_cast<int>(std::clamp<long long>(pixels >> 16, 1,
+                                                                    std::max(1u, std::thread::hardware_concurrency())));
     settings.progress = ::isatty(STDERR_FILENO) &&
                         static_cast<long long>(options.width) * options.height >= (1LL << 22);
     start = Clock::now();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -104,55 +105,57 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     // per pixel into its own frame: a worker's hot stack variables must not share a cache
     // line with what the others read (measured: such false sharing, when the workers read
     // the caller's job, made two threads slower than one in runs where the stack happened
-    // to align). The calling thread is one of the workers: a thread costs ~0.1 ms to start,
-    // a tenth of a course scene's render.
+    // to align). The calling thread is one of the workers, and it waits for the rows, not for
+    // the threads: on a virtual machine an idle CPU may take 0.3 to 4 ms to start a new
+    // thread, longer than a course scene takes to render. A helper that starts after all bands
+    // are taken finds none and leaves; it touches nothing but the shared counters, which it
+    // keeps alive itself.
     constexpr int kBand = 8;
-    struct alignas(64) Counters {
-        std::atomic<int> nextBand{0};
-        alignas(64) std::atomic<int> rowsDone{0};
+    struct Shared {
+        alignas(64) std::atomic<int> nextBand{0};
+        alignas(64) std::atomic<int> rowsDone{0};  // rendered, or abandoned after a failure
+        // A worker that throws (out of memory in an exact fallback) stops the others; render
+        // rethrows its exception once every band is accounted for.
+        std::mutex failureMutex;
+        std::exception_ptr failure;
     };
-    Counters counters;
-    // A worker that throws (out of memory in an exact fallback) stops the others; render
-    // rethrows its exception once all have finished.
-    struct Failure {
-        std::mutex mutex;
-        std::exception_ptr first;
-    } failure;
+    const auto shared = std::make_shared<Shared>();
     struct Job {
         int w, h;
         float tmin;
         std::array<uint8_t, 3> background;
         Camera* camera;
+        const OrthographicCamera* orthographic;  // the camera, if it is one: no virtual call
         Group* root;
         Image* color;
         Image* depth;
         const DepthMapping* depthMapping;
-        Counters* counters;
-        Failure* failure;
+        Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
     if (settings.depth) depthMapping.emplace(*settings.depth);
-    const Job job{w, h, tmin, background, &camera, scene.root,
-                  settings.color ? &images.color : nullptr, settings.depth ? &images.depth : nullptr,
-                  depthMapping ? &*depthMapping : nullptr, &counters, &failure};
-    auto worker = [](const Job shared, bool reportProgress) noexcept {
-        const Job job = shared;  // a copy in this thread's own frame
-        // The orthographic camera's rays without a virtual call: generateRay inlines.
-        const auto* orthographic = dynamic_cast<const OrthographicCamera*>(job.camera);
+    const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
+                  scene.root, settings.color ? &images.color : nullptr,
+                  settings.depth ? &images.depth : nullptr, depthMapping ? &*depthMapping : nullptr,
+                  shared.get()};
+    auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
+        const Job job = sharedJob;  // a copy in this thread's own frame
+        Shared& counters = *job.shared;
         int lastReported = -1;
+        int y0 = 0, y1 = 0;  // the band held
         try {
             for (;;) {
-                const int y0 = job.counters->nextBand.fetch_add(kBand);
+                y0 = counters.nextBand.fetch_add(kBand);
                 if (y0 >= job.h) break;
-                const int y1 = std::min(job.h, y0 + kBand);
+                y1 = std::min(job.h, y0 + kBand);
                 for (int y = y0; y < y1; ++y) {
                     const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
                     uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
                     uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
                     for (int i = 0; i < job.w; ++i) {
                         const ScreenSample sample = pixelSample(i, j, job.w, job.h);
-                        const Ray ray = orthographic ? orthographic->generateRay(sample)
-                                                     : job.camera->generateRay(sample);
+                        const Ray ray = job.orthographic ? job.orthographic->generateRay(sample)
+                                                         : job.camera->generateRay(sample);
                         Hit hit;
                         const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
                         if (colorRow) {
@@ -167,7 +170,9 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         }
                     }
                 }
-                const int done = job.counters->rowsDone.fetch_add(y1 - y0) + (y1 - y0);
+                const int done = counters.rowsDone.fetch_add(y1 - y0) + (y1 - y0);
+                y0 = y1 = 0;
+                if (done == job.h) counters.rowsDone.notify_all();
                 if (reportProgress) {
                     const int percent = static_cast<int>(100LL * done / job.h);
                     if (percent != lastReported) {
@@ -177,22 +182,33 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                 }
             }
         } catch (...) {
-            job.counters->nextBand.store(job.h);  // bands only grow from here: all stop
-            const std::lock_guard lock(job.failure->mutex);
-            if (!job.failure->first) job.failure->first = std::current_exception();
+            {
+                const std::lock_guard lock(counters.failureMutex);
+                if (!counters.failure) counters.failure = std::current_exception();
+            }
+            // No band is handed out from here on. What was not yet handed out, and this
+            // worker's own band, count as done; the others finish the bands they hold.
+            const int untaken = std::max(0, job.h - counters.nextBand.exchange(job.h));
+            const int done = counters.rowsDone.fetch_add(untaken + (y1 - y0)) + untaken + (y1 - y0);
+            if (done == job.h) counters.rowsDone.notify_all();
         }
     };
     const int threads = std::max(1, std::min(settings.threads, h));
     std::vector<std::thread> pool;
     try {
         pool.reserve(static_cast<size_t>(threads - 1));
-        for (int t = 1; t < threads; ++t) pool.emplace_back(worker, job, false);
+        for (int t = 1; t < threads; ++t) {
+            // Each helper holds the counters until it is done with them.
+            pool.emplace_back([worker, job, shared] { worker(job, false); });
+        }
     } catch (const std::exception&) {
         // No more threads to be had: the ones running (and this one) finish the image.
     }
+    for (auto& t : pool) t.detach();
     worker(job, settings.progress);
-    for (auto& t : pool) t.join();
-    if (failure.first) std::rethrow_exception(failure.first);
+    for (int done = shared->rowsDone.load(); done < h; done = shared->rowsDone.load())
+        shared->rowsDone.wait(done);
+    if (shared->failure) std::rethrow_exception(shared->failure);
     if (settings.progress) std::fprintf(stderr, "\rrendering: 100%%\n");
     return images;
 }
