@@ -30,13 +30,6 @@ bool isSinglePrecision(IntersectionMethod m) {
     return m == IntersectionMethod::FloatAlgebraic || m == IntersectionMethod::FloatGeometric;
 }
 
-// floor(v) clamped to 0..255 (truncation is floor for v >= 0; NaN gives 0).
-uint8_t clampByte(double v) {
-    if (!(v >= 0)) return 0;
-    if (v >= 255) return 255;
-    return static_cast<uint8_t>(v);
-}
-
 }  // namespace
 
 // q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
@@ -58,7 +51,7 @@ DepthMapping::DepthMapping(const DepthRange& range)
     }
 }
 
-uint8_t DepthMapping::byteOf(const Ray& ray, const Hit& hit, float tmin) const {
+uint8_t DepthMapping::decide(const Ray& ray, const Hit& hit, float tmin) const {
     const RayContext& ctx = ray.context();
     if (isSinglePrecision(ctx.method))
         return clampByte(255.0f * (m_singleDmax - static_cast<float>(hit.getT())) / (m_singleDmax - m_singleDmin));

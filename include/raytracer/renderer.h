@@ -3,7 +3,9 @@
 #include <optional>
 
 #include "raytracer/exact.h"
+#include "raytracer/hit.h"
 #include "raytracer/image.h"
+#include "raytracer/ray.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene.h"
 #include "raytracer/scene_number.h"
@@ -40,9 +42,25 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
 class DepthMapping {
 public:
     explicit DepthMapping(const DepthRange& range);
-    uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const;
+    // Inline for the common case of the exact method, where the bounds decide the byte.
+    uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const {
+        if (ray.context().method == IntersectionMethod::Exact && ray.context().exactSource && m_exactPossible) {
+            const Bounded q = (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
+            const int lo = clampByte(q.value - q.error);
+            if (lo == clampByte(q.value + q.error)) return static_cast<uint8_t>(lo);
+        }
+        return decide(ray, hit, tmin);
+    }
 
 private:
+    // floor(v) clamped to 0..255 (truncation is floor for v >= 0; NaN gives 0).
+    static uint8_t clampByte(double v) {
+        if (!(v >= 0)) return 0;
+        if (v >= 255) return 255;
+        return static_cast<uint8_t>(v);
+    }
+    uint8_t decide(const Ray& ray, const Hit& hit, float tmin) const;
+
     Bounded m_dmax, m_dmin, m_scale;  // scale = 255 / (dmax - dmin)
     float m_singleDmax, m_singleDmin;  // for the single-precision methods
     bool m_exactPossible;  // the bounds are tight enough for exact decisions to be worth it
