@@ -97,6 +97,7 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     const exact::Number rootLambda = e.field.lift(rootOf(e.lambda));
     const exact::Number rootDeltaLambda = e.field.mul(e.field.lift(rootDelta), rootLambda);
     const exact::Rational deltaLambda = e.delta * e.lambda;
+    e.frame.id = newRayContextId();
     e.frame.direction.root = e.field.lift(rootDelta);
     e.frame.axisV.root = rootLambda;
     e.frame.axisU.root = rootDeltaLambda;

@@ -119,6 +119,26 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
     return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
 }
 
+struct Sphere::ExactInFrame {
+    uint64_t frameId;
+    exact::Number pu, pv, pz;
+    exact::Rational r2;
+};
+
+Sphere::~Sphere() { delete m_exactInFrame.load(); }
+
+std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
+    // With w = centre - frame centre (rational), pu = w.axisU, pv = w.axisV, pz = w.direction:
+    // each a rational dot product times one root (PlaneFrame::Axis).
+    const exact::Tower& K = ray.field;
+    const exact::PlaneFrame& frame = *ray.plane;
+    std::array<exact::Rational, 3> w;
+    for (int i = 0; i < 3; ++i) w[i] = exact::toRational(m_exactCenter[i]) - frame.center[i];
+    const exact::Rational r = exact::toRational(m_exactRadius);
+    return std::make_unique<ExactInFrame>(
+        ExactInFrame{frame.id, frame.axisU.dot(K, w), frame.axisV.dot(K, w), frame.direction.dot(K, w), r * r});
+}
+
 Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material)
     : Object3D(material),
       m_center(center.x.value, center.y.value, center.z.value),
@@ -207,25 +227,24 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
 
 std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float tmin) const {
     const exact::Tower& K = ray.field;
-    const exact::Rational r = exact::toRational(m_exactRadius);
     exact::Depth near;
     near.rootSign = -1;
     if (ray.plane) {
-        // In the frame of parallel rays: with w = centre - frame centre (rational), the
-        // centre's plane coordinates are pu = w.axisU, pv = w.axisV and its depth pz =
-        // w.direction; the perpendicular from it to the ray is (u - pu, v - pv), so
-        // g = r^2 - (u - pu)^2 - (v - pv)^2 and t = pz -+ sqrt(g). Each coordinate is a sum
-        // rational dot product times one root (PlaneFrame::Axis): a few products in all.
-        const exact::PlaneFrame& frame = *ray.plane;
-        std::array<exact::Rational, 3> w;
-        for (int i = 0; i < 3; ++i) w[i] = exact::toRational(m_exactCenter[i]) - frame.center[i];
-        const exact::Number pu = frame.axisU.dot(K, w);
-        const exact::Number pv = frame.axisV.dot(K, w);
-        exact::Number pz = frame.direction.dot(K, w);
-        const exact::Number du = K.sub(K.constant(ray.u), pu);
-        const exact::Number dv = K.sub(K.constant(ray.v), pv);
-        near.radicand = K.sub(K.sub(K.constant(r * r), K.mul(du, du)), K.mul(dv, dv));
-        near.base = std::move(pz);
+        // In the frame of parallel rays: the perpendicular from the centre to the ray is
+        // (u - pu, v - pv), so g = r^2 - (u - pu)^2 - (v - pv)^2 and t = pz -+ sqrt(g).
+        const ExactInFrame* known = m_exactInFrame.load(std::memory_order_acquire);
+        std::unique_ptr<ExactInFrame> fresh;
+        if (!known || known->frameId != ray.plane->id) {
+            fresh = exactInFrame(ray);
+            known = fresh.get();
+            const ExactInFrame* empty = nullptr;  // the first frame stays; others are not kept
+            if (m_exactInFrame.compare_exchange_strong(empty, fresh.get(), std::memory_order_acq_rel))
+                fresh.release();
+        }
+        const exact::Number du = K.sub(K.constant(ray.u), known->pu);
+        const exact::Number dv = K.sub(K.constant(ray.v), known->pv);
+        near.radicand = K.sub(K.sub(K.constant(known->r2), K.mul(du, du)), K.mul(dv, dv));
+        near.base = known->pz;
     } else {
         const exact::Vec3& origin = ray.origin();
         const exact::Vec3& direction = ray.direction();
@@ -236,6 +255,7 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
                                       K.mul(f[2], direction[2]));
         const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
         // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
+        const exact::Rational r = exact::toRational(m_exactRadius);
         near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
         near.base = K.scale(b, exact::Rational(-1));
     }

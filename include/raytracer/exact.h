@@ -91,6 +91,7 @@ struct PlaneFrame {
     };
     std::array<Rational, 3> center;
     Axis axisU, axisV, direction;
+    uint64_t id = 0;  // process-wide unique (newRayContextId): what caches of a frame key on
 };
 
 // A ray known exactly: origin and unit direction with coordinates in the tower's top level.

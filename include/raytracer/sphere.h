@@ -1,5 +1,7 @@
 #pragma once
 
+#include <atomic>
+#include <memory>
 #include <optional>
 
 #include "raytracer/object3d.h"
@@ -24,6 +26,7 @@ public:
     Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material);
     Sphere(const glm::dvec3& center, double radius, const Material* material)
         : Sphere(SceneVec3(center.x, center.y, center.z), SceneNumber(radius), material) {}
+    ~Sphere() override;
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
@@ -46,10 +49,18 @@ public:
     double getRadius() const { return m_radius; }
 
 private:
+    // The sphere in one plane frame, exactly: its centre's plane coordinates and r^2. A sphere
+    // on a silhouette needs them at every pixel there; worked out once, they make an exact
+    // fallback about half as costly.
+    struct ExactInFrame;
+    std::unique_ptr<ExactInFrame> exactInFrame(const exact::ExactRay& ray) const;
+
     glm::dvec3 m_center;
     double m_radius;
     SceneVec3 m_exactCenter;
     SceneNumber m_exactRadius;
+    // For the first frame asked about (set once, then read by any thread; owned).
+    mutable std::atomic<const ExactInFrame*> m_exactInFrame{nullptr};
 };
 
 }  // namespace rt

@@ -219,6 +219,29 @@ TEST(Sphere, ExactDepthInThePlaneEqualsTheOneInSpace) {
     }
 }
 
+// A sphere keeps its exact plane coordinates for the first camera frame that asks. Other
+// frames, and a new camera where an old one was (same address, other basis), must still get
+// their own: compared against a sphere that never saw another camera.
+TEST(Sphere, ExactDepthIsRightAcrossCameras) {
+    const Sphere shared({1, 1, 1}, 0.75, &red);
+    const SceneVec3 directions[] = {{0, 0, -1}, {-1, -1, -1}, {-1, -0.5, -1}, {0, 0, -1}};
+    for (int round = 0; round < 2; ++round) {
+        for (const SceneVec3& direction : directions) {
+            const OrthographicCamera camera(SceneVec3(10, 10, 10), direction, SceneVec3(0, 1, 0), number("5"));
+            for (int64_t i = 0; i <= 8; i += 2) {
+                const exact::ExactRay ray = camera.exactRay(ScreenSample{i, 8 - i, 8});
+                const Sphere fresh({1, 1, 1}, 0.75, &red);
+                const auto a = shared.exactDepth(ray, kNoTMin);
+                const auto b = fresh.exactDepth(ray, kNoTMin);
+                ASSERT_EQ(a.has_value(), b.has_value());
+                if (!a) continue;
+                EXPECT_EQ(ray.field.sign(ray.field.sub(a->radicand, b->radicand)), 0);
+                EXPECT_EQ(exact::compare(ray, *a, *b), 0);
+            }
+        }
+    }
+}
+
 const IntersectionMethod kAllMethods[] = {
     IntersectionMethod::FloatAlgebraic, IntersectionMethod::DoubleAlgebraic,
     IntersectionMethod::FloatGeometric, IntersectionMethod::DoubleGeometric,
