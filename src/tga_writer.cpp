@@ -66,10 +66,10 @@ void writeTga(const Image& image, OutputFile& file) {
     header[17] = 0x20;  // top-left origin
     file.write(header.data(), header.size());
 
-    // Swizzle to BGR through a buffer of at most 256 KiB, sized to the image: few system
-    // calls, and no more fresh pages to fault in than the image needs.
+    // Swizzle to BGR through a buffer of at most 32 KiB, sized to the image: few system calls,
+    // and few fresh pages to fault in (a write costs about what faulting in two pages does).
     const size_t rowBytes = static_cast<size_t>(w) * 3;
-    const int rowsPerChunk = std::min(h, static_cast<int>(std::max<size_t>(1, (256u << 10) / rowBytes)));
+    const int rowsPerChunk = std::min(h, static_cast<int>(std::max<size_t>(1, (32u << 10) / rowBytes)));
     std::vector<uint8_t> chunk(rowBytes * static_cast<size_t>(rowsPerChunk));
     for (int y0 = 0; y0 < h; y0 += rowsPerChunk) {
         const int rows = std::min(rowsPerChunk, h - y0);

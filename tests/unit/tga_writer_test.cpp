@@ -77,7 +77,7 @@ TEST(TgaWriter, HeaderStatesSizesLittleEndian) {
     EXPECT_EQ(static_cast<unsigned char>(bytes[13]), 0x01);
 }
 
-// Larger than the writer's one-megabyte buffer: every row still lands in its place.
+// Larger than the writer's 32 KiB buffer: every row still lands in its place.
 TEST(TgaWriter, ImageLargerThanOneChunk) {
     const int w = 1000, h = 700;
     Image image(w, h);
