@@ -331,8 +331,11 @@ class Bench:
         if program == "floor":
             return [self.floor, color, depth]
         argv = [self.programs[program], "-input", case["scene"], "-size", str(case["w"]),
-                str(case["h"]), "-output", color, "-depth", case["dmin"], case["dmax"],
-                depth, "-threads", self.threads]
+                str(case["h"]), "-output", color, "-depth", case["dmin"], case["dmax"], depth]
+        # The course's own command lines name no thread count: each program picks its own
+        # (ours: one per core, at most one per 65536 pixels; Embree's: one per core).
+        if not case.get("sample"):
+            argv += ["-threads", self.threads]
         if program == "embree" or self.ours_stats:
             argv.append("-stats")
         if program == "ours" and method is not None:
@@ -715,7 +718,9 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
         info.get("commit", "?")))
     w("- Load average (1 min) at start %.2f, at end %.2f: the machine is shared, so only "
       "ratios measured in the same loop are meaningful." % load)
-    w("- Both programs get `-threads %s`. Times are whole-process wall time "
+    w("- Both programs get `-threads %s` in the 4096x4096 cases; the 200x200 cases run the "
+      "course's command lines as written, so each program picks its own thread count. "
+      "Times are whole-process wall time "
       "(fork to exit) and peak memory is the process's `ru_maxrss`, both measured by "
       "`bench/measure_child.c`; Mrays/s is W·H over the median wall time (render: over "
       "the `render` phase). Phases are the medians of what `-stats` printed, in ms. "
