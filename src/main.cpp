@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <iostream>
 #include <new>
 #include <thread>
 #include <sys/stat.h>
@@ -64,7 +63,10 @@ void checkOutputsAreNotTheInput(const rt::Options& options) {
 int run(const std::vector<std::string>& args) {
     const rt::Options options = rt::parseCommandLine(args);
     if (options.help) {
-        std::cout << rt::usageText();
+        // stdio, not iostream: initialising iostreams costs every run a few dozen page faults.
+        const std::string usage = rt::usageText();
+        if (std::fwrite(usage.data(), 1, usage.size(), stdout) != usage.size() || std::fflush(stdout) != 0)
+            return 1;
         return 0;
     }
     checkImagesFitInMemory(options);
