@@ -94,11 +94,13 @@ int run(const std::vector<std::string>& args) {
     // By default one thread per core, but no more than one per 256x256 pixels: a thread can
     // take milliseconds to get a CPU of its own on a virtual machine (renderer.cpp), and a
     // 200x200 render measured faster on one thread (bench/README.md).
-    const long long pixels = static_cast<long long>(options.width) * options.height;
-    settings.threads = options.threads > 0
-                           ? options.threads
-                           : static_cast<int>(std::clamp<long long>(pixels >> 16, 1,
-                                                                    std::max(1u, std::thread::hardware_concurrency())));
+    // (hardware_concurrency reads sysfs: not worth it when the answer is one anyway.)
+    const long long threadsForPixels = (static_cast<long long>(options.width) * options.height) >> 16;
+    settings.threads = options.threads > 0 ? options.threads
+                       : threadsForPixels <= 1
+                           ? 1
+                           : static_cast<int>(std::min<long long>(
+                                 threadsForPixels, std::max(1u, std::thread::hardware_concurrency())));
     settings.progress = ::isatty(STDERR_FILENO) &&
                         static_cast<long long>(options.width) * options.height >= (1LL << 22);
     start = Clock::now();
