@@ -52,6 +52,7 @@ struct Group::Accel {
     struct PlaneGrid {
         // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
         uint64_t contextId = 0;
+        bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
         std::vector<PlaneSphere> spheres;  // by primitive index
         double view = 0;         // |u|, |v| <= view for every ray of that context
         double u0 = 0, v0 = 0, invCell = 0;
@@ -297,6 +298,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     const ParallelRays& rays = *context.parallel;
     auto grid = std::make_unique<Group::Accel::PlaneGrid>();
     grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
+    grid->exactKernel = context.method == IntersectionMethod::Exact;
     const glm::dvec3& c = rays.planeOrigin;
     const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
     const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
@@ -453,6 +455,7 @@ void Group::prepare(const RayContext& context) {
     if (context.parallel && !accel.gridStorage) {
         accel.gridStorage = buildPlaneGrid(accel, context);
         accel.grid.store(accel.gridStorage.get(), std::memory_order_release);
+        m_planeReady.store(&accel, std::memory_order_release);
     } else if (!context.parallel && !accel.bvhBuilt.load(std::memory_order_relaxed)) {
         buildBvh(accel);
         accel.bvhBuilt.store(true, std::memory_order_release);
@@ -583,38 +586,40 @@ void intersectBvh(const Group::Accel& accel, const Ray& r, float tmin, NearestHi
 }  // namespace
 
 bool Group::intersect(const Ray& r, Hit& h, float tmin) {
-    build();
-    const Accel& accel = *m_accel;
-    if (accel.primitives.empty()) return false;
-    NearestHit nearest(accel, r, h, tmin);
-
-    const RayContext& ctx = r.context();
-    if (ctx.parallel) {
-        const Accel::PlaneGrid* grid = accel.grid.load(std::memory_order_acquire);
-        if (!grid) {
-            prepare(ctx);
-            grid = accel.grid.load(std::memory_order_acquire);
-        }
+    // The common case first: a ray of the context the plane grid was built for, within the
+    // view (a screen point outside (0,0)..(1,1) goes through the BVH).
+    if (const Accel* accel = m_planeReady.load(std::memory_order_acquire)) {
+        const Accel::PlaneGrid& grid = *accel->gridStorage;
         const double u = r.planeU();
         const double v = r.planeV();
-        // The grid serves the rays it was built for: those of this context, within the view
-        // (a screen point outside (0,0)..(1,1) goes through the BVH).
-        if (grid->contextId == ctx.id && std::fabs(u) <= grid->view && std::fabs(v) <= grid->view) {
-            const double fu = (u - grid->u0) * grid->invCell;
-            const double fv = (v - grid->v0) * grid->invCell;
-            if (fu >= 0 && fv >= 0 && fu < grid->nuLimit && fv < grid->nvLimit) {  // false for NaN too
-                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid->nu) +
+        if (grid.contextId == r.context().id && std::fabs(u) <= grid.view && std::fabs(v) <= grid.view) {
+            NearestHit nearest(*accel, r, h, tmin);
+            const double fu = (u - grid.u0) * grid.invCell;
+            const double fv = (v - grid.v0) * grid.invCell;
+            if (fu >= 0 && fv >= 0 && fu < grid.nuLimit && fv < grid.nvLimit) {  // false for NaN too
+                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid.nu) +
                                     static_cast<size_t>(fu);
-                // The plane kernel computes the exact method's answer; the others keep their
-                // own formulas.
-                const bool planeFast = ctx.method == IntersectionMethod::Exact &&
-                                       tmin == -std::numeric_limits<float>::infinity();
-                intersectInPlane(accel, *grid, cell, u, v, planeFast, nearest);
+                // The plane kernel computes the exact method's answer for the nearer root;
+                // the other methods, and a finite tmin, keep their own formulas.
+                const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
+                intersectInPlane(*accel, grid, cell, u, v, planeFast, nearest);
             }
             return nearest.changed();
         }
     }
+    return intersectOther(r, h, tmin);
+}
 
+bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
+    build();
+    const Accel& accel = *m_accel;
+    if (accel.primitives.empty()) return false;
+    const RayContext& ctx = r.context();
+    if (ctx.parallel && !accel.grid.load(std::memory_order_acquire)) {
+        prepare(ctx);  // the grid, for this and the next rays of this context
+        return intersect(r, h, tmin);
+    }
+    NearestHit nearest(accel, r, h, tmin);
     if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
     intersectBvh(accel, r, tmin, nearest);
     return nearest.changed();

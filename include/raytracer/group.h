@@ -45,6 +45,8 @@ public:
 
 private:
     void buildOnce();
+    // Everything but a ray of the plane grid's context: builds what that needs first.
+    bool intersectOther(const Ray& r, Hit& h, float tmin);
 
     int m_numObjects;
     std::vector<Object3D*> m_objects;  // grows as slots are filled: the count may be untrusted
@@ -57,6 +59,8 @@ private:
     mutable std::atomic<bool> m_frozen{false};
     std::mutex m_buildMutex;
     std::unique_ptr<Accel> m_accel;
+    // m_accel once its plane grid is built: the one load a ray of that grid's context needs.
+    std::atomic<const Accel*> m_planeReady{nullptr};
 };
 
 }  // namespace rt
