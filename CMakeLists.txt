@@ -50,8 +50,9 @@ target_include_directories(raytracer_core PUBLIC include)
 target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
 # -ffp-contract=off: no fused multiply-adds behind our back; the error bounds assume every
 # operation rounds as written (fusing would only shrink errors, but keeps the images
-# identical across compilers and flags).
-target_compile_options(raytracer_core PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off)
+# identical across compilers and flags). -fno-math-errno: sqrt becomes one instruction
+# instead of a call into libm that also sets errno, which nothing here reads.
+target_compile_options(raytracer_core PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
 target_compile_definitions(raytracer_core PRIVATE
     RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>")
 

@@ -119,7 +119,7 @@ if(RAYTRACER_FUZZ)
         glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
     target_compile_definitions(raytracer_core_fuzz PRIVATE
         RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>")
-    target_compile_options(raytracer_core_fuzz PRIVATE -fsanitize=fuzzer-no-link)
+    target_compile_options(raytracer_core_fuzz PRIVATE -fsanitize=fuzzer-no-link -ffp-contract=off -fno-math-errno)
 
     foreach(target IN LISTS FUZZ_TARGETS)
         add_executable(${target} "${FUZZ_DIR}/${target}.cpp")
