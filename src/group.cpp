@@ -325,7 +325,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             if (box.empty()) continue;
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
-            radius = std::sqrt(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
+            radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
             pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
                              std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
         }
@@ -381,7 +381,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     // About two cells per disc, over the part of the plane the rays cover.
     double uMin = view, uMax = -view, vMin = view, vMax = -view;
     for (const auto& e : entries) {
-        const double reach = std::sqrt(e.reach2);
+        const double reach = squareRoot(e.reach2);
         uMin = std::min(uMin, e.u - reach);
         uMax = std::max(uMax, e.u + reach);
         vMin = std::min(vMin, e.v - reach);
@@ -405,7 +405,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
     // that cover only a corner of its cell.
     const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
-    double cell = std::sqrt(width * height / targetCells);
+    double cell = squareRoot(width * height / targetCells);
     cell = std::max({cell, width / 4096, height / 4096});
     grid->nu = cellIndex(std::ceil(width / cell), 4097);  // 1 to 4096: NaN-safe
     grid->nv = cellIndex(std::ceil(height / cell), 4097);
@@ -419,7 +419,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
 
     // Counting sort into cells; a disc goes into every cell its bounding square touches.
     auto cellRange = [&](const Group::Accel::PlaneEntry& e, int& iu0, int& iu1, int& iv0, int& iv1) {
-        const double reach = std::sqrt(e.reach2) * (1 + 4 * kUnitRoundoff);
+        const double reach = squareRoot(e.reach2) * (1 + 4 * kUnitRoundoff);
         iu0 = cellIndex((e.u - reach - grid->u0) * grid->invCell, grid->nu);
         iu1 = cellIndex((e.u + reach - grid->u0) * grid->invCell, grid->nu);
         iv0 = cellIndex((e.v - reach - grid->v0) * grid->invCell, grid->nv);

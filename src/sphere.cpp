@@ -37,7 +37,7 @@ std::optional<Roots> algebraicRoots(const glm::dvec3& o, const glm::dvec3& d, co
     const T c = glm::dot(f, f) - r * r;
     const T disc = b * b - T(4) * a * c;
     if (disc < T(0)) return std::nullopt;
-    const T root = std::sqrt(disc);
+    const T root = squareRoot(disc);
     return Roots{static_cast<double>((-b - root) / (T(2) * a)),
                  static_cast<double>((-b + root) / (T(2) * a))};
 }
@@ -56,7 +56,7 @@ std::optional<Roots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, co
     const T tca = glm::dot(L, unit);
     const T d2 = glm::dot(L, L) - tca * tca;
     if (d2 > r * r) return std::nullopt;
-    const T thc = std::sqrt(r * r - d2);
+    const T thc = squareRoot(r * r - d2);
     return Roots{static_cast<double>((tca - thc) / len), static_cast<double>((tca + thc) / len)};
 }
 
@@ -73,7 +73,7 @@ std::optional<Roots> robustRoots(const glm::dvec3& o, const glm::dvec3& d, const
     const glm::dvec3 perp = f - (b / a) * d;
     const double disc = a * (radius * radius - glm::dot(perp, perp));
     if (disc < 0) return std::nullopt;
-    const double q = -(b + std::copysign(std::sqrt(disc), b));
+    const double q = -(b + std::copysign(squareRoot(disc), b));
     if (q == 0) return Roots{0.0, 0.0};
     const double c = glm::dot(f, f) - radius * radius;
     const double r0 = q / a;

@@ -21,6 +21,12 @@ namespace rt {
 inline constexpr double kUnitRoundoff = 0x1p-53;
 inline constexpr double kUnderflowSlack = 0x1p-1000;
 
+// The correctly rounded square root, as the instruction. (In a translation unit that also
+// includes gmpxx.h, GCC 12 stops treating std::sqrt as its builtin and calls libm's, ten
+// instructions more per root; the result is the same either way.)
+inline double squareRoot(double x) { return __builtin_sqrt(x); }
+inline float squareRoot(float x) { return __builtin_sqrtf(x); }
+
 // gamma(n) = n u / (1 - n u): bounds the relative error of n successive roundings.
 constexpr double gamma(int n) { return (n * kUnitRoundoff) / (1 - n * kUnitRoundoff); }
 
@@ -64,11 +70,11 @@ inline Bounded operator*(Bounded a, Bounded b) {
 // |sqrt(x) - sqrt(x')| <= min(|x - x'| / sqrt(x'), sqrt(|x - x'|)) for x, x' >= 0; a negative
 // computed value means the exact one lies in [0, error].
 inline Bounded sqrtOfNonNegative(Bounded a) {
-    if (a.value <= 0) return {0.0, roundBoundUp(std::sqrt(a.error + std::fabs(a.value)))};
-    const double s = std::sqrt(a.value);
+    if (a.value <= 0) return {0.0, roundBoundUp(squareRoot(a.error + std::fabs(a.value)))};
+    const double s = squareRoot(a.value);
     // e/s is the smaller of the two exactly when e <= s^2 ~ x; either bounds the error, so
     // the second square root is only worth taking when e is large.
-    const double propagated = a.error <= a.value ? a.error / s : std::fmin(a.error / s, std::sqrt(a.error));
+    const double propagated = a.error <= a.value ? a.error / s : std::fmin(a.error / s, squareRoot(a.error));
     return {s, roundBoundUp(propagated * (1 + 2 * kUnitRoundoff) + kUnitRoundoff * s)};
 }
 
