@@ -73,8 +73,8 @@ inline Ray OrthographicCamera::generateRay(const ScreenSample& s) const {
     const double scale = m_size / static_cast<double>(2 * s.denominator);
     const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
     const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
-    const glm::dvec3 origin = m_center + u * m_horizontal + v * m_up;
-    return Ray(origin, m_direction, m_context, s, u, v);
+    // The origin m_center + u m_horizontal + v m_up, from m_parallel when asked for.
+    return Ray(m_direction, m_context, s, u, v);
 }
 
 }  // namespace rt

@@ -59,10 +59,24 @@ public:
         ScreenSample sample, double planeU = 0.0, double planeV = 0.0)
         : m_origin(origin), m_direction(direction), m_context(&context), m_sample(sample),
           m_planeU(planeU), m_planeV(planeV) {}
+    // A camera's ray of a context with parallel rays, given by its plane coordinates: its
+    // origin, planeOrigin + planeU axisU + planeV axisV (ParallelRays), is worked out when
+    // first asked for. Most rays that a group's plane grid decides never need it.
+    Ray(const glm::dvec3& direction, const RayContext& context, ScreenSample sample, double planeU,
+        double planeV)
+        : m_direction(direction), m_context(&context), m_sample(sample), m_planeU(planeU),
+          m_planeV(planeV), m_originKnown(false) {}
 
-    const glm::dvec3& getOrigin() const { return m_origin; }
+    const glm::dvec3& getOrigin() const {
+        if (!m_originKnown) {
+            const ParallelRays& p = *m_context->parallel;
+            m_origin = p.planeOrigin + m_planeU * p.axisU + m_planeV * p.axisV;
+            m_originKnown = true;
+        }
+        return m_origin;
+    }
     const glm::dvec3& getDirection() const { return m_direction; }
-    glm::dvec3 pointAtParameter(double t) const { return m_origin + t * m_direction; }
+    glm::dvec3 pointAtParameter(double t) const { return getOrigin() + t * m_direction; }
     const RayContext& context() const { return *m_context; }
     const ScreenSample& sample() const { return m_sample; }
     double planeU() const { return m_planeU; }
@@ -70,12 +84,13 @@ public:
 
 private:
     static const RayContext kExactAsGiven;
-    glm::dvec3 m_origin;
+    mutable glm::dvec3 m_origin{0.0};  // a cache, for rays given by plane coordinates
     glm::dvec3 m_direction;
     const RayContext* m_context = &kExactAsGiven;
     ScreenSample m_sample;
     double m_planeU = 0.0;
     double m_planeV = 0.0;
+    mutable bool m_originKnown = true;
 };
 
 inline const RayContext Ray::kExactAsGiven{};
