@@ -174,13 +174,19 @@ uint64_t newRayContextId() {
 float OrthographicCamera::getTMin() const { return -std::numeric_limits<float>::infinity(); }
 
 exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
+    // u = (x - 1/2) size = (2 xNumerator - denominator) size / (2 denominator), in integers
+    // with one reduction at the end.
     const ExactBasis& e = *m_exact;
-    exact::Rational x(s.xNumerator, s.denominator);
-    exact::Rational y(s.yNumerator, s.denominator);
-    x.canonicalize();
-    y.canonicalize();
-    const exact::Rational half(1, 2);
-    return exact::ExactRay(e.field, e.frame, (x - half) * e.size, (y - half) * e.size);
+    auto planeCoordinate = [&](int64_t numerator) {
+        exact::Rational q;
+        mpz_set_si(q.get_num_mpz_t(), static_cast<long>(2 * numerator - s.denominator));
+        mpz_mul(q.get_num_mpz_t(), q.get_num_mpz_t(), e.size.get_num_mpz_t());
+        mpz_set_si(q.get_den_mpz_t(), static_cast<long>(2 * s.denominator));
+        mpz_mul(q.get_den_mpz_t(), q.get_den_mpz_t(), e.size.get_den_mpz_t());
+        q.canonicalize();
+        return q;
+    };
+    return exact::ExactRay(e.field, e.frame, planeCoordinate(s.xNumerator), planeCoordinate(s.yNumerator));
 }
 
 }  // namespace rt

@@ -241,9 +241,15 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
             if (m_exactInFrame.compare_exchange_strong(empty, fresh.get(), std::memory_order_acq_rel))
                 fresh.release();
         }
-        const exact::Number du = K.sub(K.constant(ray.u), known->pu);
-        const exact::Number dv = K.sub(K.constant(ray.v), known->pv);
-        near.radicand = K.sub(K.sub(K.constant(known->r2), K.mul(du, du)), K.mul(dv, dv));
+        if (K.levels() == 0) {  // the field is Q (an axis-aligned camera): plain rationals
+            const exact::Rational du = ray.u - known->pu[0];
+            const exact::Rational dv = ray.v - known->pv[0];
+            near.radicand = exact::Number{exact::Rational(known->r2 - du * du - dv * dv)};
+        } else {
+            const exact::Number du = K.sub(K.constant(ray.u), known->pu);
+            const exact::Number dv = K.sub(K.constant(ray.v), known->pv);
+            near.radicand = K.sub(K.sub(K.constant(known->r2), K.mul(du, du)), K.mul(dv, dv));
+        }
         near.base = known->pz;
     } else {
         const exact::Vec3& origin = ray.origin();
