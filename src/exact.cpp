@@ -47,6 +47,8 @@ bool allZero(const Rational* a, size_t n) {
 
 }  // namespace
 
+bool isRational(const Number& a) { return a.empty() || allZero(a.data() + 1, a.size() - 1); }
+
 std::optional<Rational> rationalSqrt(const Rational& q) {
     if (sgn(q) < 0 || !mpz_perfect_square_p(q.get_num_mpz_t()) || !mpz_perfect_square_p(q.get_den_mpz_t()))
         return std::nullopt;

@@ -241,10 +241,12 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
             if (m_exactInFrame.compare_exchange_strong(empty, fresh.get(), std::memory_order_acq_rel))
                 fresh.release();
         }
-        if (K.levels() == 0) {  // the field is Q (an axis-aligned camera): plain rationals
+        if (exact::isRational(known->pu) && exact::isRational(known->pv)) {
+            // The centre's plane coordinates are rational (always so for an axis-aligned
+            // camera; for a sphere on the camera's axis, for any): plain rationals.
             const exact::Rational du = ray.u - known->pu[0];
             const exact::Rational dv = ray.v - known->pv[0];
-            near.radicand = exact::Number{exact::Rational(known->r2 - du * du - dv * dv)};
+            near.radicand = K.constant(exact::Rational(known->r2 - du * du - dv * dv));
         } else {
             const exact::Number du = K.sub(K.constant(ray.u), known->pu);
             const exact::Number dv = K.sub(K.constant(ray.v), known->pv);

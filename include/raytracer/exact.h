@@ -74,6 +74,9 @@ private:
     std::vector<Level> m_levels;
 };
 
+// Whether a lies in Q itself: every coefficient but the first is zero.
+bool isRational(const Number& a);
+
 using Vec3 = std::array<Number, 3>;
 
 // The frame of parallel rays (an orthographic camera's): their origins are center + u axisU +
