@@ -3,8 +3,10 @@
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fcntl.h>
 #include <mutex>
 #include <stdlib.h>
@@ -61,6 +63,29 @@ std::string directoryOf(const std::string& path) {
     return path.substr(0, slash);
 }
 
+// Letters and digits for a temporary's name: not a secret (O_EXCL makes the name safe), just
+// unlikely to clash, so seeded from the clock and the thread, and stepped per call.
+std::string randomLetters(int n) {
+    static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789";
+    thread_local uint64_t state = [] {
+        timespec now{};
+        ::clock_gettime(CLOCK_REALTIME, &now);
+        int local = 0;
+        return (static_cast<uint64_t>(now.tv_sec) * 1000000007u) ^ static_cast<uint64_t>(now.tv_nsec) ^
+               (reinterpret_cast<uintptr_t>(&local) << 16) ^ 0x9e3779b97f4a7c15u;
+    }();
+    std::string letters(static_cast<size_t>(n), 'x');
+    for (char& c : letters) {
+        state += 0x9e3779b97f4a7c15u;  // splitmix64
+        uint64_t z = state;
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+        z ^= z >> 31;
+        c = kAlphabet[z % (sizeof kAlphabet - 1)];
+    }
+    return letters;
+}
+
 std::string baseNameOf(const std::string& path) {
     const size_t slash = path.rfind('/');
     return slash == std::string::npos ? path : path.substr(slash + 1);
@@ -76,16 +101,21 @@ OutputFile::OutputFile(std::string path, const std::string& suffix) : m_path(std
     std::string base = baseNameOf(m_path);
     const size_t room = 255 - (2 + 6 + suffix.size());  // ".", ".XXXXXX", suffix
     if (base.size() > room) base.resize(room);
-    std::string pattern = directoryOf(m_path) + "/." + base + ".XXXXXX" + suffix;
-    m_fd = ::mkostemps(pattern.data(), static_cast<int>(suffix.size()), O_CLOEXEC);
-    if (m_fd < 0)
-        throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
-    m_tempPath = pattern;
+    // Created with O_EXCL (never someone else's file, nor a link) and mode 0666, so that the
+    // umask applies as to any file the user creates. (mkstemp makes it 0600, and then fixing
+    // the mode took four more system calls per image.) Six letters drawn afresh on a clash.
+    const std::string prefix = directoryOf(m_path) + "/." + base + ".";
+    for (int attempt = 0; attempt < 100 && m_fd < 0; ++attempt) {
+        std::string name = prefix + randomLetters(6) + suffix;
+        m_fd = ::open(name.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (m_fd >= 0) {
+            m_tempPath = std::move(name);
+        } else if (errno != EEXIST) {
+            throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+        }
+    }
+    if (m_fd < 0) throw InputError("cannot write '" + m_path + "': " + std::strerror(EEXIST));
     m_slot = registerTemporary(m_tempPath);
-    // mkstemp makes the file 0600; an image is as readable as any file the user creates.
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::fchmod(m_fd, 0666 & ~mask);
 }
 
 OutputFile::~OutputFile() {
