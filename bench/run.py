@@ -870,7 +870,7 @@ def main():
     ap.add_argument("--runs", type=int, help="timed runs per 4096x4096 case (default 5; quick 2)")
     ap.add_argument("--warmup", type=int, help="warm-up runs per case (default 1; quick 0)")
     ap.add_argument("--runs-1e6", type=int, help="timed runs for the 10^6 case (default 3)")
-    ap.add_argument("--small-runs", type=int, help="timed runs per 200x200 case (default 10; quick 5)")
+    ap.add_argument("--small-runs", type=int, help="timed runs per 200x200 case (default 30; quick 5)")
     ap.add_argument("--warmup-1e6", type=int, default=0,
                     help="warm-up runs for the 10^6 case (default 0: the generator has "
                          "just written the file, so it is in the page cache)")
@@ -897,7 +897,7 @@ def main():
     runs = args.runs if args.runs is not None else (2 if args.quick else 5)
     warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
     runs_1e6 = args.runs_1e6 if args.runs_1e6 is not None else min(runs, 3)
-    small_runs = args.small_runs if args.small_runs is not None else (5 if args.quick else 10)
+    small_runs = args.small_runs if args.small_runs is not None else (5 if args.quick else 30)
     method_runs = args.method_runs if args.method_runs is not None else (1 if args.quick else 3)
     case_budget = args.case_budget if args.case_budget is not None else (
         60.0 if args.quick else 150.0)
