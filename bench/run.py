@@ -655,8 +655,10 @@ def machine_info():
         rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO_DIR,
                              capture_output=True, text=True)
         info["commit"] = rev.stdout.strip() if rev.returncode == 0 else "(no commit yet)"
-        dirty = subprocess.run(["git", "status", "--porcelain"], cwd=REPO_DIR,
-                               capture_output=True, text=True).stdout.strip()
+        # The run's own outputs do not count: the plot is rewritten before this is asked.
+        dirty = subprocess.run(["git", "status", "--porcelain", "--", ".",
+                                ":(exclude)BENCHMARKS.md", ":(exclude)bench/time_vs_error.png"],
+                               cwd=REPO_DIR, capture_output=True, text=True).stdout.strip()
         if dirty:
             info["commit"] += " (working tree has uncommitted changes)"
     except OSError:
