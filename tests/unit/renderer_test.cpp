@@ -3,6 +3,8 @@
 // the same whatever the number of threads.
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <new>
 #include <string>
 
 #include "raytracer/orthographic_camera.h"
@@ -136,6 +138,36 @@ TEST(Render, SameImagesWhateverTheThreadCount) {
     for (size_t k = 0; k < bytes; k += 3) hitPixels += single.depth.data()[k] != 0;
     EXPECT_GT(hitPixels, 500);
     EXPECT_LT(hitPixels, 97 * 61);
+}
+
+// An object whose intersection fails (as an exact fallback out of memory would) for rays in
+// the lower half of the picture.
+class FailingBelowTheMiddle final : public Object3D {
+public:
+    bool intersect(const Ray& r, Hit&, float) override {
+        if (r.planeV() < 0) throw std::bad_alloc();
+        return false;
+    }
+    BoundingBox boundingBox() const override { return BoundingBox{{-1, -1, -1}, {1, 1, 1}}; }
+};
+
+// A worker that throws stops the render and its exception reaches the caller, whichever
+// thread it was and however many there are: no std::terminate, no hang.
+TEST(Render, AFailingWorkerFailsTheRender) {
+    for (int threads : {1, 2, 7}) {
+        FailingBelowTheMiddle failing;
+        Group group(1);
+        group.addObject(0, &failing);
+        Scene scene;
+        scene.camera = std::make_unique<OrthographicCamera>(SceneVec3(0, 0, 10), SceneVec3(0, 0, -1),
+                                                            SceneVec3(0, 1, 0), SceneNumber(4.0));
+        scene.root = &group;
+        RenderSettings settings;
+        settings.width = 64;
+        settings.height = 64;
+        settings.threads = threads;
+        EXPECT_THROW(render(scene, settings), std::bad_alloc) << threads << " threads";
+    }
 }
 
 }  // namespace
