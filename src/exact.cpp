@@ -62,7 +62,7 @@ void Tower::extend(Number radicand) {
     radicand = lift(std::move(radicand));
     Level level;
     level.isZero = sign(radicand) == 0;
-    level.isRational = allZero(radicand.data() + 1, radicand.size() - 1);
+    level.isRational = isRational(radicand);
     if (level.isRational) level.rationalRoot = rationalSqrt(radicand[0]);
     m_levels.push_back(std::move(level));
     m_radicands.push_back(std::move(radicand));

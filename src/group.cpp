@@ -67,8 +67,8 @@ struct Group::Accel {
     std::atomic<bool> bvhBuilt{false};
     std::vector<Node> nodes;
     std::vector<uint32_t> leafPrimitives;  // primitive indices in leaf order
-    std::atomic<const PlaneGrid*> grid{nullptr};  // for the first parallel context seen
-    std::unique_ptr<PlaneGrid> gridStorage;
+    // For the first parallel context seen; rays find it through Group::m_planeReady.
+    std::unique_ptr<PlaneGrid> grid;
     std::mutex buildMutex;
 };
 
@@ -345,7 +345,8 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             pad += 0x1p-16 * (pMax + cMax + radius + distance + rays.extent);
         const double reach = (radius + pad) * (1 + 4 * kUnitRoundoff);
         if (std::fabs(u) - reach > view || std::fabs(v) - reach > view) continue;
-        entries.push_back({u, v, reach * reach * (1 + 4 * kUnitRoundoff), z - reach, i});
+        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
+        entries.push_back({u, v, reach2, z - reach, i});
         if (prim.sphere) {
             // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
             // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
@@ -363,7 +364,6 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             // |u|, |v| <= view and, past its disc test, q <= reach2, so |du|, |dv| <= reach
             // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
             const double r2 = radius * radius;
-            const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
             const double duMax = reach * (1 + 16 * kUnitRoundoff);
             const double eu = err + gamma(4) * view + kUnitRoundoff * duMax;
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
@@ -452,9 +452,8 @@ void Group::prepare(const RayContext& context) {
     build();
     Accel& accel = *m_accel;
     std::lock_guard lock(accel.buildMutex);
-    if (context.parallel && !accel.gridStorage) {
-        accel.gridStorage = buildPlaneGrid(accel, context);
-        accel.grid.store(accel.gridStorage.get(), std::memory_order_release);
+    if (context.parallel && !accel.grid) {
+        accel.grid = buildPlaneGrid(accel, context);
         m_planeReady.store(&accel, std::memory_order_release);
     } else if (!context.parallel && !accel.bvhBuilt.load(std::memory_order_relaxed)) {
         buildBvh(accel);
@@ -589,7 +588,7 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     // The common case first: a ray of the context the plane grid was built for, within the
     // view (a screen point outside (0,0)..(1,1) goes through the BVH).
     if (const Accel* accel = m_planeReady.load(std::memory_order_acquire)) {
-        const Accel::PlaneGrid& grid = *accel->gridStorage;
+        const Accel::PlaneGrid& grid = *accel->grid;
         const double u = r.planeU();
         const double v = r.planeV();
         if (grid.contextId == r.context().id && std::fabs(u) <= grid.view && std::fabs(v) <= grid.view) {
@@ -615,7 +614,7 @@ bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
     const Accel& accel = *m_accel;
     if (accel.primitives.empty()) return false;
     const RayContext& ctx = r.context();
-    if (ctx.parallel && !accel.grid.load(std::memory_order_acquire)) {
+    if (ctx.parallel && !m_planeReady.load(std::memory_order_acquire)) {
         prepare(ctx);  // the grid, for this and the next rays of this context
         return intersect(r, h, tmin);
     }

@@ -60,6 +60,16 @@ void checkOutputsAreNotTheInput(const rt::Options& options) {
     }
 }
 
+// One thread per core, but no more than one per 256x256 pixels: a thread can take
+// milliseconds to get a CPU of its own on a virtual machine (renderer.cpp), and a 200x200
+// render measured faster on one thread (bench/README.md). (hardware_concurrency reads sysfs:
+// not worth it when the answer is one anyway.)
+int defaultThreadCount(long long pixels) {
+    const long long forPixels = pixels >> 16;
+    if (forPixels <= 1) return 1;
+    return static_cast<int>(std::min<long long>(forPixels, std::max(1u, std::thread::hardware_concurrency())));
+}
+
 int run(const std::vector<std::string>& args) {
     const rt::Options options = rt::parseCommandLine(args);
     if (options.help) {
@@ -91,18 +101,9 @@ int run(const std::vector<std::string>& args) {
     settings.height = options.height;
     settings.color = options.output.has_value();
     if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
-    // By default one thread per core, but no more than one per 256x256 pixels: a thread can
-    // take milliseconds to get a CPU of its own on a virtual machine (renderer.cpp), and a
-    // 200x200 render measured faster on one thread (bench/README.md).
-    // (hardware_concurrency reads sysfs: not worth it when the answer is one anyway.)
-    const long long threadsForPixels = (static_cast<long long>(options.width) * options.height) >> 16;
-    settings.threads = options.threads > 0 ? options.threads
-                       : threadsForPixels <= 1
-                           ? 1
-                           : static_cast<int>(std::min<long long>(
-                                 threadsForPixels, std::max(1u, std::thread::hardware_concurrency())));
-    settings.progress = ::isatty(STDERR_FILENO) &&
-                        static_cast<long long>(options.width) * options.height >= (1LL << 22);
+    const long long pixels = static_cast<long long>(options.width) * options.height;
+    settings.threads = options.threads > 0 ? options.threads : defaultThreadCount(pixels);
+    settings.progress = ::isatty(STDERR_FILENO) && pixels >= (1LL << 22);
     start = Clock::now();
     const rt::RenderedImages images = rt::render(scene, settings);
     const double renderMs = millisecondsSince(start);

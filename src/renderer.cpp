@@ -51,21 +51,16 @@ DepthMapping::DepthMapping(const DepthRange& range)
     }
 }
 
-uint8_t DepthMapping::decide(const Ray& ray, const Hit& hit, float tmin) const {
-    const RayContext& ctx = ray.context();
-    if (isSinglePrecision(ctx.method))
+uint8_t DepthMapping::roundedByte(IntersectionMethod method, const Hit& hit) const {
+    if (isSinglePrecision(method))
         return clampByte(255.0f * (m_singleDmax - static_cast<float>(hit.getT())) / (m_singleDmax - m_singleDmin));
-    const Bounded q = (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
-    if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || !m_exactPossible)
-        return clampByte(q.value);
+    return clampByte(scaled(hit).value);
+}
 
-    // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
-    const int lo = clampByte(q.value - q.error);
-    const int hi = clampByte(q.value + q.error);
-    if (lo == hi) return static_cast<uint8_t>(lo);
+uint8_t DepthMapping::exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q, int lo, int hi) const {
     // byte >= k  <=>  255 (dmax - t) / (dmax - dmin) >= k  <=>  t <= T_k (dmax > dmin) or
     // t >= T_k (dmax < dmin), with T_k = dmax - k (dmax - dmin) / 255.
-    const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
+    const exact::ExactRay exactRay = ray.context().exactSource->exactRay(ray.sample());
     const auto depth = hit.getObject()->exactDepth(exactRay, tmin);
     if (!depth) return clampByte(q.value);
     const int direction = m_exactDmax > m_exactDmin ? 1 : -1;

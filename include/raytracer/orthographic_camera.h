@@ -53,7 +53,6 @@ public:
 private:
     struct ExactBasis;
 
-
     glm::dvec3 m_center;
     glm::dvec3 m_direction;   // unit
     glm::dvec3 m_up;          // unit, orthogonal to direction

@@ -53,15 +53,14 @@ class Ray {
 public:
     Ray(const glm::dvec3& origin, const glm::dvec3& direction)
         : m_origin(origin), m_direction(direction) {}
-    // A camera's ray. For a context with parallel rays, (planeU, planeV) are its origin's
-    // plane coordinates, each within gamma(4) of its magnitude of the exact ones.
+    // A camera's ray of a context whose rays are not parallel.
     Ray(const glm::dvec3& origin, const glm::dvec3& direction, const RayContext& context,
-        ScreenSample sample, double planeU = 0.0, double planeV = 0.0)
-        : m_origin(origin), m_direction(direction), m_context(&context), m_sample(sample),
-          m_planeU(planeU), m_planeV(planeV) {}
-    // A camera's ray of a context with parallel rays, given by its plane coordinates: its
-    // origin, planeOrigin + planeU axisU + planeV axisV (ParallelRays), is worked out when
-    // first asked for. Most rays that a group's plane grid decides never need it.
+        ScreenSample sample)
+        : m_origin(origin), m_direction(direction), m_context(&context), m_sample(sample) {}
+    // A camera's ray of a context with parallel rays, given by its plane coordinates, each
+    // within gamma(4) of its magnitude of the exact ones: its origin, planeOrigin + planeU
+    // axisU + planeV axisV (ParallelRays), is worked out when first asked for. Most rays that
+    // a group's plane grid decides never need it.
     Ray(const glm::dvec3& direction, const RayContext& context, ScreenSample sample, double planeU,
         double planeV)
         : m_direction(direction), m_context(&context), m_sample(sample), m_planeU(planeU),

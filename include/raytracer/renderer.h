@@ -44,12 +44,14 @@ public:
     explicit DepthMapping(const DepthRange& range);
     // Inline for the common case of the exact method, where the bounds decide the byte.
     uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const {
-        if (ray.context().method == IntersectionMethod::Exact && ray.context().exactSource && m_exactPossible) {
-            const Bounded q = (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
-            const int lo = clampByte(q.value - q.error);
-            if (lo == clampByte(q.value + q.error)) return static_cast<uint8_t>(lo);
-        }
-        return decide(ray, hit, tmin);
+        const RayContext& ctx = ray.context();
+        if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || !m_exactPossible)
+            return roundedByte(ctx.method, hit);
+        // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
+        const Bounded q = scaled(hit);
+        const int lo = clampByte(q.value - q.error);
+        const int hi = clampByte(q.value + q.error);
+        return lo == hi ? static_cast<uint8_t>(lo) : exactByte(ray, hit, tmin, q, lo, hi);
     }
 
 private:
@@ -59,7 +61,12 @@ private:
         if (v >= 255) return 255;
         return static_cast<uint8_t>(v);
     }
-    uint8_t decide(const Ray& ray, const Hit& hit, float tmin) const;
+    // q = 255 (dmax - t) / (dmax - dmin), with its error bound.
+    Bounded scaled(const Hit& hit) const { return (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale; }
+    // The byte as the other methods round it.
+    uint8_t roundedByte(IntersectionMethod method, const Hit& hit) const;
+    // The byte in lo..hi that exact arithmetic picks, q = scaled(hit).
+    uint8_t exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q, int lo, int hi) const;
 
     Bounded m_dmax, m_dmin, m_scale;  // scale = 255 / (dmax - dmin)
     float m_singleDmax, m_singleDmin;  // for the single-precision methods
