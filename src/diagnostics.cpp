@@ -10,4 +10,8 @@ ParseError::ParseError(SourceLoc loc, const std::string& message)
 
 std::string formatParseError(const ParseError& error) { return error.what(); }
 
+InputError cannotWrite(const std::string& path, const std::string& why) {
+    return InputError("cannot write '" + path + "': " + why);
+}
+
 }  // namespace rt

@@ -71,16 +71,15 @@ ImageDestination::ImageDestination(const std::string& path) {
     m_isTga = ext == ".tga";
     if (!m_isTga) {
         if (ext.empty())
-            throw InputError("cannot write '" + path +
-                             "': no file extension to choose an image format by (use .tga)");
+            throw cannotWrite(path, "no file extension to choose an image format by (use .tga)");
         const Module& module = oiioModule();
-        if (!module.error.empty()) throw InputError("cannot write '" + path + "': " + module.error);
+        if (!module.error.empty()) throw cannotWrite(path, module.error);
         if (!module.supports(ext.c_str()))
-            throw InputError("cannot write '" + path + "': unknown image format '" + ext + "'");
+            throw cannotWrite(path, "unknown image format '" + ext + "'");
     }
     struct stat st {};
     if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        throw InputError("cannot write '" + path + "': Is a directory");
+        throw cannotWrite(path, "Is a directory");
     m_file = std::make_unique<OutputFile>(path, m_isTga ? "" : ext);
 }
 
@@ -97,7 +96,7 @@ void ImageDestination::write(const Image& image) {
         size_t size = 0;
         if (module.encode(m_file->temporaryPath().c_str(), ext.c_str(), image.width(),
                           image.height(), image.data(), &encoded, &size, error, sizeof error) != 0)
-            throw InputError("cannot write '" + m_file->path() + "': " + error);
+            throw cannotWrite(m_file->path(), error);
         if (encoded) {
             // Our own writes, so a full disk is seen (OutputFile::write throws).
             std::unique_ptr<unsigned char, RtOiioFreeFn> owned(encoded, module.release);

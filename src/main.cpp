@@ -49,8 +49,7 @@ void checkOutputsAreNotTheInput(const rt::Options& options) {
     for (const std::string* out : {options.output ? &*options.output : nullptr,
                                    options.depth ? &options.depth->path : nullptr})
         if (out && same(*out))
-            throw rt::InputError("cannot write '" + *out + "': it is the input scene '" +
-                                 options.input + "'");
+            throw rt::cannotWrite(*out, "it is the input scene '" + options.input + "'");
     if (options.output && options.depth) {
         struct stat a {}, b {};
         if (::stat(options.output->c_str(), &a) == 0 && ::stat(options.depth->path.c_str(), &b) == 0 &&

@@ -95,7 +95,7 @@ std::string baseNameOf(const std::string& path) {
 
 OutputFile::OutputFile(std::string path, const std::string& suffix) : m_path(std::move(path)) {
     if (m_path.empty() || m_path.back() == '/')
-        throw InputError("cannot write '" + m_path + "': not a file name");
+        throw cannotWrite(m_path, "not a file name");
     // A hidden name beside the target: ".out.tga.XXXXXX<suffix>".
     // Cut the name short if need be, so the temporary's name stays within NAME_MAX (255).
     std::string base = baseNameOf(m_path);
@@ -111,10 +111,10 @@ OutputFile::OutputFile(std::string path, const std::string& suffix) : m_path(std
         if (m_fd >= 0) {
             m_tempPath = std::move(name);
         } else if (errno != EEXIST) {
-            throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+            throw cannotWrite(m_path, std::strerror(errno));
         }
     }
-    if (m_fd < 0) throw InputError("cannot write '" + m_path + "': " + std::strerror(EEXIST));
+    if (m_fd < 0) throw cannotWrite(m_path, std::strerror(EEXIST));
     m_slot = registerTemporary(m_tempPath);
 }
 
@@ -130,8 +130,7 @@ void OutputFile::write(const void* data, size_t size) {
         const ssize_t n = ::write(m_fd, p, size);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0)
-            throw InputError("cannot write '" + m_path + "': " +
-                             std::strerror(n < 0 ? errno : ENOSPC));
+            throw cannotWrite(m_path, std::strerror(n < 0 ? errno : ENOSPC));
         p += n;
         size -= static_cast<size_t>(n);
     }
@@ -147,11 +146,11 @@ void OutputFile::commit() {
         const int fd = m_fd;
         m_fd = -1;
         if (::close(fd) != 0)
-            throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+            throw cannotWrite(m_path, std::strerror(errno));
     }
     if (replaceByExchange()) return;
     if (::rename(m_tempPath.c_str(), m_path.c_str()) != 0)
-        throw InputError("cannot write '" + m_path + "': " + std::strerror(errno));
+        throw cannotWrite(m_path, std::strerror(errno));
     m_committed = true;
 }
 

@@ -40,6 +40,9 @@ public:
     using std::runtime_error::runtime_error;
 };
 
+// "cannot write 'path': why", the one form of every failure to write an output.
+InputError cannotWrite(const std::string& path, const std::string& why);
+
 // "file:line:col: error: message".
 std::string formatParseError(const ParseError& error);
 
