@@ -109,10 +109,10 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
         return NumberStatus::Ok;
     }
     if (significantDigits > kMaxSignificantDigits) return NumberStatus::TooManyDigits;
-    // value = (all significant digits) * 10^exponent; its magnitude is in
-    // [10^(exponent + n - 1), 10^(exponent + n)) for n significant digits.
-    const int64_t fullExponent = exponent;  // the exponent of the last digit written
-    const int64_t magnitude = fullExponent + significantDigits;
+    // value = (all significant digits) * 10^exponent, exponent that of the last digit
+    // written; its magnitude is in [10^(exponent + n - 1), 10^(exponent + n)) for n
+    // significant digits.
+    const int64_t magnitude = exponent + significantDigits;
     // Far out of range: refuse before any arithmetic (the exponent may be huge). Nearer the
     // limits, the check of the rounded double below decides.
     if (magnitude > 310 || magnitude < -310) return NumberStatus::OutOfRange;
@@ -120,15 +120,15 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
     ExactValue exact;
     if (significantDigits <= kMaxInlineDigits) {
         exact = ExactValue::fromDecimal(negative ? -significand : significand,
-                                        static_cast<int32_t>(fullExponent));
+                                        static_cast<int32_t>(exponent));
         // Clinger's fast path: a significand below 2^53 and a power of ten up to 10^22 are
         // both exact doubles, so one multiplication or division rounds correctly.
         static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                              1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                              1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-        if (significand < (int64_t{1} << 53) && fullExponent >= -22 && fullExponent <= 22) {
+        if (significand < (int64_t{1} << 53) && exponent >= -22 && exponent <= 22) {
             const double sig = static_cast<double>(significand);
-            value = fullExponent >= 0 ? sig * kPowers[fullExponent] : sig / kPowers[-fullExponent];
+            value = exponent >= 0 ? sig * kPowers[exponent] : sig / kPowers[-exponent];
         } else if (std::from_chars(unsignedBegin, end, value).ec != std::errc()) {
             return NumberStatus::OutOfRange;
         }
@@ -138,7 +138,7 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
         for (const char* q = unsignedBegin; q != mantissaEnd; ++q)
             if (*q >= '0' && *q <= '9' && !(digits.empty() && *q == '0')) digits.push_back(*q);
         if (std::from_chars(unsignedBegin, end, value).ec != std::errc()) return NumberStatus::OutOfRange;
-        exact = ExactValue::fromLongDecimal(negative, std::move(digits), static_cast<int32_t>(fullExponent));
+        exact = ExactValue::fromLongDecimal(negative, std::move(digits), static_cast<int32_t>(exponent));
     }
     if (negative) value = -value;
     if (!std::isfinite(value) || std::fabs(value) < std::numeric_limits<double>::min())
