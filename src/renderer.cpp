@@ -57,7 +57,9 @@ uint8_t DepthMapping::roundedByte(IntersectionMethod method, const Hit& hit) con
     return clampByte(scaled(hit).value);
 }
 
-uint8_t DepthMapping::exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q, int lo, int hi) const {
+uint8_t DepthMapping::exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q) const {
+    const int lo = clampByte(q.value - q.error);
+    const int hi = clampByte(q.value + q.error);
     // byte >= k  <=>  255 (dmax - t) / (dmax - dmin) >= k  <=>  t <= T_k (dmax > dmin) or
     // t >= T_k (dmax < dmin), with T_k = dmax - k (dmax - dmin) / 255.
     const exact::ExactRay exactRay = ray.context().exactSource->exactRay(ray.sample());

@@ -49,9 +49,9 @@ public:
             return roundedByte(ctx.method, hit);
         // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
         const Bounded q = scaled(hit);
-        const int lo = clampByte(q.value - q.error);
-        const int hi = clampByte(q.value + q.error);
-        return lo == hi ? static_cast<uint8_t>(lo) : exactByte(ray, hit, tmin, q, lo, hi);
+        const uint8_t lo = clampByte(q.value - q.error);
+        if (lo == clampByte(q.value + q.error)) return lo;
+        return exactByte(ray, hit, tmin, q);
     }
 
 private:
@@ -65,8 +65,8 @@ private:
     Bounded scaled(const Hit& hit) const { return (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale; }
     // The byte as the other methods round it.
     uint8_t roundedByte(IntersectionMethod method, const Hit& hit) const;
-    // The byte in lo..hi that exact arithmetic picks, q = scaled(hit).
-    uint8_t exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q, int lo, int hi) const;
+    // The byte in floor(q - e)..floor(q + e) that exact arithmetic picks, q = scaled(hit).
+    uint8_t exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q) const;
 
     Bounded m_dmax, m_dmin, m_scale;  // scale = 255 / (dmax - dmin)
     float m_singleDmax, m_singleDmin;  // for the single-precision methods
