@@ -3,7 +3,7 @@
 // embree_baseline -input scene.txt -size W H [-output out.tga]
 //                 [-depth dmin dmax depth.tga] [-threads N] [-packet 1|8] [-stats]
 //
-// Follows the conventions of shared/conformance/assignment1/README.md: pixel-corner
+// Follows the conventions of shared/conformance/assignment1/README.md: pixel-centre
 // sampling with S = max(W, H), an orthographic camera with tMin = -infinity,
 // colour byte int(255 c), depth byte int(255 (dmax - t) / (dmax - dmin)), 24-bit
 // top-left-origin TGA. All spheres go into one RTC_GEOMETRY_TYPE_SPHERE_POINT
@@ -312,7 +312,7 @@ struct Frame {
     Vec3 d, horizontal, upOrtho;  // camera basis
     double size = 1, shift = 0;   // shift: how far origins move back along -d
     int width = 0, height = 0;
-    double xOffset = 0, yOffset = 0, invS = 1;  // pixel-corner mapping
+    double xOffset = 0, yOffset = 0, invS = 1;  // pixel-centre mapping
 };
 
 class Renderer {
@@ -484,8 +484,8 @@ int main(int argc, char** argv) {
     frame.width = opt.width;
     frame.height = opt.height;
     int s = std::max(opt.width, opt.height);
-    frame.xOffset = (s - opt.width) / 2.0;
-    frame.yOffset = (s - opt.height) / 2.0;
+    frame.xOffset = 0.5 + (s - opt.width) / 2.0;
+    frame.yOffset = 0.5 + (s - opt.height) / 2.0;
     frame.invS = 1.0 / s;
 
     // Smallest shift that puts every sphere in front of every ray origin, plus a

@@ -19,8 +19,8 @@ namespace rt {
 
 ScreenSample pixelSample(int i, int j, int width, int height) {
     const int64_t s = std::max(width, height);
-    // x = (i + (S - W)/2) / S = (2i + S - W) / (2S)
-    return ScreenSample{2 * int64_t{i} + s - width, 2 * int64_t{j} + s - height, 2 * s};
+    // The pixel's centre: x = (i + 1/2 + (S - W)/2) / S = (2i + 1 + S - W) / (2S).
+    return ScreenSample{2 * int64_t{i} + 1 + s - width, 2 * int64_t{j} + 1 + s - height, 2 * s};
 }
 
 namespace {
@@ -33,42 +33,48 @@ bool isSinglePrecision(IntersectionMethod m) {
 }  // namespace
 
 // q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
-// arithmetic. The quotient: |fl(255/w') - 255/w| <= 255/|w'| (u + e_w/|w'|)(1 + ...),
-// bounded generously below by doubling the first-order term.
+// arithmetic. The scale is computed from the exact decimals, not from their doubles: for a
+// window narrower than the doubles' spacing (dmin 1, dmax 1.00000000000000001, or 10^15 and
+// 10^15 + 0.5) the difference of the doubles is far off or even zero. mpq's get_d truncates,
+// so the scale errs by less than 2u of itself.
 DepthMapping::DepthMapping(const DepthRange& range)
     : m_dmax{range.dmax.value, kUnitRoundoff * std::fabs(range.dmax.value)},
       m_dmin{range.dmin.value, kUnitRoundoff * std::fabs(range.dmin.value)},
       m_singleDmax(static_cast<float>(range.dmax.value)),
-      m_singleDmin(static_cast<float>(range.dmin.value)) {
-    const Bounded width = m_dmax - m_dmin;
-    const double scaleValue = 255.0 / width.value;
-    const double relWidthError = width.error / std::fabs(width.value);
-    m_scale = Bounded{scaleValue, roundBoundUp(std::fabs(scaleValue) * (2 * kUnitRoundoff + 2 * relWidthError))};
-    m_exactPossible = relWidthError < 0.25;
-    if (m_exactPossible) {
-        m_exactDmax = exact::toRational(range.dmax);
-        m_exactDmin = exact::toRational(range.dmin);
-    }
+      m_singleDmin(static_cast<float>(range.dmin.value)),
+      m_exactDmax(exact::toRational(range.dmax)),
+      m_exactDmin(exact::toRational(range.dmin)) {
+    const exact::Rational exactScale = exact::Rational(255) / (m_exactDmax - m_exactDmin);
+    const double scaleValue = exactScale.get_d();
+    m_scale = Bounded{scaleValue, roundBoundUp(std::fabs(scaleValue) * 2 * kUnitRoundoff)};
+    // The rounded methods keep rounding the way a renderer in doubles would.
+    m_roundedScale = 255.0 / (range.dmax.value - range.dmin.value);
 }
 
 uint8_t DepthMapping::roundedByte(IntersectionMethod method, const Hit& hit) const {
     if (isSinglePrecision(method))
         return clampByte(255.0f * (m_singleDmax - static_cast<float>(hit.getT())) / (m_singleDmax - m_singleDmin));
-    return clampByte(scaled(hit).value);
+    return clampByte((m_dmax.value - hit.getT()) * m_roundedScale);
 }
 
 uint8_t DepthMapping::exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q) const {
-    const int lo = clampByte(q.value - q.error);
-    const int hi = clampByte(q.value + q.error);
+    int lo = clampByte(q.value - q.error);
+    int hi = clampByte(q.value + q.error);
     // byte >= k  <=>  255 (dmax - t) / (dmax - dmin) >= k  <=>  t <= T_k (dmax > dmin) or
-    // t >= T_k (dmax < dmin), with T_k = dmax - k (dmax - dmin) / 255.
+    // t >= T_k (dmax < dmin), with T_k = dmax - k (dmax - dmin) / 255. The byte is the
+    // largest k in lo..hi for which that holds (it holds for lo): a binary search, since a
+    // narrow window can leave all 256 bytes open.
     const exact::ExactRay exactRay = ray.context().exactSource->exactRay(ray.sample());
     const auto depth = hit.getObject()->exactDepth(exactRay, tmin);
     if (!depth) return clampByte(q.value);
     const int direction = m_exactDmax > m_exactDmin ? 1 : -1;
-    for (int k = hi; k > lo; --k) {
+    while (lo < hi) {
+        const int k = lo + (hi - lo + 1) / 2;
         const exact::Rational threshold = m_exactDmax - exact::Rational(k) * (m_exactDmax - m_exactDmin) / 255;
-        if (exact::compare(exactRay, *depth, threshold) * direction <= 0) return static_cast<uint8_t>(k);
+        if (exact::compare(exactRay, *depth, threshold) * direction <= 0)
+            lo = k;
+        else
+            hi = k - 1;
     }
     return static_cast<uint8_t>(lo);
 }

@@ -31,8 +31,9 @@ struct RenderedImages {
     Image depth;  // empty unless settings.depth
 };
 
-// The screen sample of pixel (i, j), j counted from the bottom row: the pixel's corner
-// ((i + (S - W)/2) / S, (j + (S - H)/2) / S) with S = max(W, H), as exact fractions.
+// The screen sample of pixel (i, j), j counted from the bottom row: the pixel's centre
+// ((i + 1/2 + (S - W)/2) / S, (j + 1/2 + (S - H)/2) / S) with S = max(W, H), as exact
+// fractions (the course's official images sample centres; COURSE.md section 1).
 ScreenSample pixelSample(int i, int j, int width, int height);
 
 // The depth byte int(255 (dmax - t) / (dmax - dmin)), clamped to 0..255, decided exactly.
@@ -45,7 +46,7 @@ public:
     // Inline for the common case of the exact method, where the bounds decide the byte.
     uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const {
         const RayContext& ctx = ray.context();
-        if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource || !m_exactPossible)
+        if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource)
             return roundedByte(ctx.method, hit);
         // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
         const Bounded q = scaled(hit);
@@ -68,10 +69,11 @@ private:
     // The byte in floor(q - e)..floor(q + e) that exact arithmetic picks, q = scaled(hit).
     uint8_t exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q) const;
 
-    Bounded m_dmax, m_dmin, m_scale;  // scale = 255 / (dmax - dmin)
+    Bounded m_dmax, m_dmin;
     float m_singleDmax, m_singleDmin;  // for the single-precision methods
-    bool m_exactPossible;  // the bounds are tight enough for exact decisions to be worth it
     exact::Rational m_exactDmax, m_exactDmin;
+    Bounded m_scale;          // 255 / (dmax - dmin) of the exact decimals, rounded
+    double m_roundedScale;    // 255 / (dmax - dmin) of their doubles, for the rounded methods
 };
 
 // Casts one ray per pixel through the scene's camera. Each pixel depends on nothing but its

@@ -39,8 +39,8 @@ add_manifest_tests(images.stress ${PROJECT_SOURCE_DIR}/tests/stress/scenes/manif
 # from them at exactly those counts.
 set(conformance ${RAYTRACER_SHARED_DIR}/conformance/assignment1)
 if(EXISTS ${conformance}/commands.txt)
-    set(sample_color_errors 0 0 0 2 14 0 3)
-    set(sample_depth_errors 16 0 4 17 26 7 3)
+    set(sample_color_errors 0 0 0 0 0 0 0)
+    set(sample_depth_errors 8 16 0 16 14 0 0)
     file(STRINGS ${conformance}/commands.txt commands)
     set(n 0)
     foreach(command IN LISTS commands)

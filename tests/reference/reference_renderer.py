@@ -222,17 +222,29 @@ class Parser:
             if tok.text == "OrthographicCamera":
                 self.camera(scene)
             elif tok.text == "Background":
+                # Keys optional, in any order, each at most once (as the course's parser
+                # reads them; it keeps the last of a repeated key, we refuse it).
                 self.expect("{")
-                self.expect("color")
-                scene.background = self.vec3("color", colour=True)
+                given = set()
+                while self.peek() in ("color", "ambientLight"):
+                    key = self.next("a key")
+                    if key.text in given:
+                        self.error("second '%s' in 'Background'" % key.text, key)
+                    given.add(key.text)
+                    value = self.vec3(key.text, colour=True)
+                    if key.text == "color":
+                        scene.background = value
                 self.expect("}")
             elif tok.text == "Materials":
                 self.materials(scene)
             else:
                 self.group(scene)
-        for section in ("OrthographicCamera", "Background", "Materials", "Group"):
+        for section in ("OrthographicCamera", "Materials", "Group"):
             if section not in seen:
                 self.error("missing '%s' section" % section)
+        if scene.background is None:
+            half = Fraction(1, 2)
+            scene.background = (half, half, half)  # the course parser's default: grey
         return scene
 
     def camera(self, scene):
@@ -261,7 +273,7 @@ class Parser:
         self.expect("numMaterials")
         n, count_tok = self.count("numMaterials")
         scene.materials = []
-        while self.peek() == "PhongMaterial":
+        while self.peek() in ("PhongMaterial", "Material"):
             self.pos += 1
             self.expect("{")
             colour = (Fraction(1), Fraction(1), Fraction(1))
@@ -271,7 +283,7 @@ class Parser:
             self.expect("}")
             scene.materials.append(colour)
         if self.peek() != "}":
-            self.error("expected 'PhongMaterial' or '}', got %s" % self.describe())
+            self.error("expected 'PhongMaterial', 'Material' or '}', got %s" % self.describe())
         if len(scene.materials) != n:
             self.error("numMaterials is %d but %d material(s) follow"
                        % (n, len(scene.materials)), count_tok)
@@ -502,12 +514,13 @@ class Renderer:
         self.F1 = self.F0.extend(lam)
         self.F2 = self.F1.extend(self.F1.rational(delta))
 
-        # Screen offsets of pixel corners: sx_i = (x_i - 1/2) size, likewise sy_j.
+        # Screen offsets of pixel centres: sx_i = (x_i - 1/2) size with
+        # x_i = (i + 1/2 + (S - W)/2) / S, likewise sy_j.
         S = max(width, height)
         size = scene.size
-        self.sx = [((Fraction(2 * i + S - width, 2 * S)) - Fraction(1, 2)) * size
+        self.sx = [((Fraction(2 * i + 1 + S - width, 2 * S)) - Fraction(1, 2)) * size
                    for i in range(width)]
-        self.sy = [((Fraction(2 * j + S - height, 2 * S)) - Fraction(1, 2)) * size
+        self.sy = [((Fraction(2 * j + 1 + S - height, 2 * S)) - Fraction(1, 2)) * size
                    for j in range(height)]
 
         # Per sphere: cx = p/sqrt(delta lam), cy = q/sqrt(lam), t0 = w/sqrt(delta)

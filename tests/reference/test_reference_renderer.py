@@ -24,8 +24,8 @@ import count_diff  # noqa: E402
 import reference_renderer as rr  # noqa: E402
 
 CONFORMANCE = os.path.normpath(os.path.join(ROOT, "..", "shared", "conformance", "assignment1"))
-COLOUR_DIFFS = [0, 0, 0, 2, 14, 0, 3]
-DEPTH_DIFFS = [16, 0, 4, 17, 26, 7, 3]
+COLOUR_DIFFS = [0, 0, 0, 0, 0, 0, 0]
+DEPTH_DIFFS = [8, 16, 0, 16, 14, 0, 0]
 
 
 class ParseDecimalTest(unittest.TestCase):
@@ -94,16 +94,32 @@ Group { numObjects 2 MaterialIndex 0 Sphere { center -0.7 -0.6 0 radius 0.5 }
         MaterialIndex 1 Sphere { center -1.3 -1.4 0 radius 0.5 } }
 """
 
-    def test_tangent_corner_hits_and_earlier_sphere_wins_the_tie(self):
-        # The 1x1 image samples the corner (-1, -1): tangent to both spheres at t = 5.
+    def test_tangent_centre_hits_and_earlier_sphere_wins_the_tie(self):
+        # With the camera moved to (-1, -1), the 1x1 image's only sample, the pixel centre,
+        # is (-1, -1): tangent to both spheres at t = 5.
+        scene = self.SCENE.replace("center 0 0 5", "center -1 -1 5")
         for exact in (False, True):
-            colour, depth = self.render(self.SCENE, 1, 1, (Fraction(4), Fraction(8)), exact)
+            colour, depth = self.render(scene, 1, 1, (Fraction(4), Fraction(8)), exact)
             self.assertEqual(bytes(colour[0]), bytes((25, 51, 229)))  # B,G,R of 0.9 0.2 0.1
             self.assertEqual(depth[0][0], 191)                        # floor(255 * 3/4)
 
+    def test_pixel_centres_are_sampled(self):
+        # A 2x2 image of a size-2 screen samples (+-0.5, +-0.5). A sphere of radius 0.5
+        # centred on (0.5, -0.5) is hit by the bottom-right pixel alone, at its apex (t = 4.5);
+        # a corner sampler would see it at (0, -1) and (0, 0) only on its silhouette.
+        scene = ("""OrthographicCamera { center 0 0 5 direction 0 0 -1 up 0 1 0 size 2 }
+Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }
+Group { numObjects 1 MaterialIndex 0 Sphere { center 0.5 -0.5 0 radius 0.5 } }
+""")
+        colour, depth = self.render(scene, 2, 2, (Fraction(4), Fraction(5)))
+        grey, red = bytes((127, 127, 127)), bytes((0, 0, 255))  # no Background: grey
+        self.assertEqual([bytes(colour[0][0:3]), bytes(colour[0][3:6]),
+                          bytes(colour[1][0:3]), bytes(colour[1][3:6])], [grey, grey, grey, red])
+        self.assertEqual(depth[1][3], 127)  # floor(255 (5 - 4.5) / (5 - 4))
+
     def test_background_and_depth_zero(self):
         colour, depth = self.render(self.SCENE, 2, 2, (Fraction(4), Fraction(8)))
-        # Top-right pixel (i=1, j=1) samples (0, 0): a miss.
+        # Top-right pixel (i=1, j=1) samples its centre (0.5, 0.5): a miss.
         self.assertEqual(bytes(colour[0][3:6]), bytes((76, 51, 25)))
         self.assertEqual(bytes(depth[0][3:6]), bytes((0, 0, 0)))
 

@@ -12,8 +12,14 @@ byte-for-byte stable and the geometry is exactly what the comments say
 
 Many scenes use a camera whose basis is rational (for example a direction
 along (3, 4, 0) or (2, 3, 6)), so that sphere centres can be placed at exact
-screen coordinates and pixel corners land exactly on silhouettes, contact
-points and equal-depth curves.  Every literal that matters for an exact
+screen coordinates and sample points land exactly on silhouettes, contact
+points and equal-depth curves.  The scenes are designed on the lattice of pixel
+corners (screen offsets (i/S - 1/2) size); the renderer samples pixel centres,
+so Scene.text() moves the written camera by half a pixel against horizontal and
+up' (exactly, where the basis is rational), or, where that is not a finite
+decimal, renders one more row and column over a screen (S+1)/S as large: either
+way the centres sample exactly the designed corner lattice (see
+Scene.sampling).  Every literal that matters for an exact
 boundary is a binary fraction, so a renderer that parses doubles sees the
 same scene (`reference_renderer.py -binary` renders these scenes identically);
 the one exception on purpose is silhouette_345_decimal, whose corners lie on
@@ -60,6 +66,39 @@ def v(*c):
     return tuple(F(x) for x in c)
 
 
+def decimal_literal(q):
+    """Whether q has a finite decimal expansion (a denominator 2^a 5^b)."""
+    den = F(q).denominator
+    for p in (2, 5):
+        while den % p == 0:
+            den //= p
+    return den == 1
+
+
+def rational_sqrt(q):
+    """The rational square root of q >= 0, or None."""
+    q = F(q)
+    from math import isqrt
+    n, d = isqrt(q.numerator), isqrt(q.denominator)
+    return F(n, d) if n * n == q.numerator and d * d == q.denominator else None
+
+
+def rational_basis(direction, up):
+    """(horizontal, up') of the camera, exactly, when both are rational; else None."""
+    D, U = v(*direction), v(*up)
+    delta = sum(c * c for c in D)
+    along = sum(a * b for a, b in zip(U, D)) / delta
+    Up = tuple(U[n] - along * D[n] for n in range(3))
+    lam = sum(c * c for c in Up)
+    rd, rl = rational_sqrt(delta), rational_sqrt(lam)
+    if rd is None or rl is None:
+        return None
+    d = tuple(c / rd for c in D)
+    u = tuple(c / rl for c in Up)
+    hz = (d[1] * u[2] - d[2] * u[1], d[2] * u[0] - d[0] * u[2], d[0] * u[1] - d[1] * u[0])
+    return hz, u
+
+
 def add(*vs):
     return tuple(sum(c) for c in zip(*vs))
 
@@ -95,9 +134,37 @@ class Scene:
 
     def set_camera(self, center, direction, up, size):
         self.camera = (v(*center), v(*direction), v(*up), F(size))
+        self.sampling = None
+
+    def written_camera(self):
+        """(center, size, width, height, how) of the camera as written, with pixel centres
+        on the designed corner lattice.
+
+        Corner i of the design is at screen offset (i/S - 1/2) size (S = max(W, H); a
+        non-square image is the centre crop).  Pixel centres are half a pitch
+        p = size / S further along: moving the camera by -(p/2)(horizontal + up') puts
+        them back on the corners, exactly, when the basis is rational and the move a
+        finite decimal.  Otherwise, an image one pixel wider and taller over a screen of
+        size (S+1)/S size has its centres at (i - W/2) p, the same lattice (one row and
+        column more).  Scenes with an irrational basis are generic, not designed on the
+        lattice: they keep their camera."""
+        center, direction, up, size = self.camera
+        w, h = self.width, self.height
+        S = max(w, h)
+        basis = rational_basis(direction, up)
+        if basis is not None:
+            horizontal, up_orth = basis
+            moved = add(center, mul(-size / (2 * S), add(horizontal, up_orth)))
+            if all(decimal_literal(c) for c in moved):
+                return moved, size, w, h, "camera moved half a pixel"
+            grown = size * (S + 1) / S
+            if decimal_literal(grown):
+                return center, grown, w + 1, h + 1, "one more row and column"
+        return center, size, w, h, "generic camera"
 
     def text(self):
-        center, direction, up, size = self.camera
+        _, direction, up, _ = self.camera
+        center, size, _, _, _ = self.written_camera()
         out = [""]
         out.append("OrthographicCamera {")
         out.append("    center %s" % fmt3(center))
@@ -585,8 +652,9 @@ def main(argv):
         path = os.path.join(out_dir, s.name + ".txt")
         with open(path, "w", newline="\n") as f:
             f.write(s.text())
-        lines.append("# %s" % s.comment)
-        lines.append("%s.txt %d %d %s %s" % (s.name, s.width, s.height, fmt(s.dmin), fmt(s.dmax)))
+        _, _, width, height, how = s.written_camera()
+        lines.append("# %s (%s)" % (s.comment, how))
+        lines.append("%s.txt %d %d %s %s" % (s.name, width, height, fmt(s.dmin), fmt(s.dmax)))
     with open(os.path.join(out_dir, "manifest.txt"), "w", newline="\n") as f:
         f.write("\n".join(lines) + "\n")
     return 0

@@ -207,38 +207,44 @@ TEST(OrthographicCamera, RefusesNonFiniteVectors) {
 Rational screenX(const ScreenSample& s) { return Rational(s.xNumerator) / Rational(s.denominator); }
 Rational screenY(const ScreenSample& s) { return Rational(s.yNumerator) / Rational(s.denominator); }
 
-TEST(PixelSample, SquareImageUsesPixelCorners) {
-    EXPECT_EQ(screenX(pixelSample(0, 0, 200, 200)), Rational(0));
-    EXPECT_EQ(screenY(pixelSample(0, 0, 200, 200)), Rational(0));
-    EXPECT_EQ(screenX(pixelSample(199, 199, 200, 200)), Rational(199, 200));
-    EXPECT_EQ(screenY(pixelSample(199, 199, 200, 200)), Rational(199, 200));
-    EXPECT_EQ(screenX(pixelSample(100, 37, 200, 200)), Rational(1, 2));
-    EXPECT_EQ(screenY(pixelSample(100, 37, 200, 200)), Rational(37, 200));
-    EXPECT_EQ(screenX(pixelSample(0, 0, 1, 1)), Rational(0));
-    EXPECT_EQ(screenY(pixelSample(0, 0, 1, 1)), Rational(0));
+TEST(PixelSample, SquareImageUsesPixelCentres) {
+    // x = (i + 1/2) / W: the course's official images sample pixel centres.
+    EXPECT_EQ(screenX(pixelSample(0, 0, 200, 200)), Rational(1, 400));
+    EXPECT_EQ(screenY(pixelSample(0, 0, 200, 200)), Rational(1, 400));
+    EXPECT_EQ(screenX(pixelSample(199, 199, 200, 200)), Rational(399, 400));
+    EXPECT_EQ(screenY(pixelSample(199, 199, 200, 200)), Rational(399, 400));
+    EXPECT_EQ(screenX(pixelSample(100, 37, 200, 200)), Rational(201, 400));
+    EXPECT_EQ(screenY(pixelSample(100, 37, 200, 200)), Rational(3, 16));  // 75/400
+    // One pixel samples the screen's centre.
+    EXPECT_EQ(screenX(pixelSample(0, 0, 1, 1)), Rational(1, 2));
+    EXPECT_EQ(screenY(pixelSample(0, 0, 1, 1)), Rational(1, 2));
+    // Symmetric: pixel i and pixel W-1-i sample x and 1-x.
+    EXPECT_EQ(screenX(pixelSample(0, 5, 7, 7)) + screenX(pixelSample(6, 5, 7, 7)), Rational(1));
 }
 
-// S = max(W, H); x = (i + (S - W)/2) / S, y = (j + (S - H)/2) / S: the shorter side is centred.
+// S = max(W, H); x = (i + 1/2 + (S - W)/2) / S, y = (j + 1/2 + (S - H)/2) / S: the shorter
+// side is the centre crop of the square.
 TEST(PixelSample, WideImageIsCentredVertically) {
-    EXPECT_EQ(screenX(pixelSample(0, 0, 4, 2)), Rational(0));
-    EXPECT_EQ(screenY(pixelSample(0, 0, 4, 2)), Rational(1, 4));
-    EXPECT_EQ(screenX(pixelSample(3, 1, 4, 2)), Rational(3, 4));
-    EXPECT_EQ(screenY(pixelSample(3, 1, 4, 2)), Rational(1, 2));
-    EXPECT_EQ(screenY(pixelSample(0, 0, 200, 101)), Rational(99, 400));
+    EXPECT_EQ(screenX(pixelSample(0, 0, 4, 2)), Rational(1, 8));
+    EXPECT_EQ(screenY(pixelSample(0, 0, 4, 2)), Rational(3, 8));
+    EXPECT_EQ(screenX(pixelSample(3, 1, 4, 2)), Rational(7, 8));
+    EXPECT_EQ(screenY(pixelSample(3, 1, 4, 2)), Rational(5, 8));
+    EXPECT_EQ(screenY(pixelSample(0, 0, 200, 101)), Rational(1, 4));  // (1/2 + 99/2) / 200
+    EXPECT_EQ(screenY(pixelSample(50, 50, 200, 101)), Rational(1, 2));  // the middle row
 }
 
 TEST(PixelSample, TallImageIsCentredHorizontally) {
-    EXPECT_EQ(screenX(pixelSample(0, 0, 2, 4)), Rational(1, 4));
-    EXPECT_EQ(screenY(pixelSample(0, 0, 2, 4)), Rational(0));
-    EXPECT_EQ(screenX(pixelSample(1, 3, 2, 4)), Rational(1, 2));
-    EXPECT_EQ(screenY(pixelSample(1, 3, 2, 4)), Rational(3, 4));
-    EXPECT_EQ(screenX(pixelSample(0, 0, 1, 65535)), Rational(32767, 65535));
+    EXPECT_EQ(screenX(pixelSample(0, 0, 2, 4)), Rational(3, 8));
+    EXPECT_EQ(screenY(pixelSample(0, 0, 2, 4)), Rational(1, 8));
+    EXPECT_EQ(screenX(pixelSample(1, 3, 2, 4)), Rational(5, 8));
+    EXPECT_EQ(screenY(pixelSample(1, 3, 2, 4)), Rational(7, 8));
+    EXPECT_EQ(screenX(pixelSample(0, 0, 1, 65535)), Rational(1, 2));
 }
 
 TEST(PixelSample, LargestImageDoesNotOverflow) {
     const ScreenSample s = pixelSample(65534, 65534, 65535, 65535);
-    EXPECT_EQ(screenX(s), Rational(65534, 65535));
-    EXPECT_EQ(screenY(s), Rational(65534, 65535));
+    EXPECT_EQ(screenX(s), Rational(2 * 65534 + 1, 2 * 65535));
+    EXPECT_EQ(screenY(s), Rational(2 * 65534 + 1, 2 * 65535));
 }
 
 // exact - value lies in [-error, error]: decided in the ray's field.
