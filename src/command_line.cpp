@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/exact.h"
 #include "raytracer/tga_writer.h"
 
 namespace rt {
@@ -58,7 +59,8 @@ const std::array<OptionSpec, 8>& optionTable() {
          [](Options& o, const auto& v) {
              DepthOutput d{parseNumber("-depth", v[0]), parseNumber("-depth", v[1]),
                            fileName("-depth", "an image file name", v[2])};
-             if (d.dmin.value == d.dmax.value)
+             // Compared as the decimals they are: 1 and 1.00000000000000001 are one double.
+             if (exact::toRational(d.dmin) == exact::toRational(d.dmax))
                  throw UsageError("-depth needs dmin different from dmax, got " + v[0] + " and " + v[1]);
              o.depth = d;
          }},

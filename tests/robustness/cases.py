@@ -420,6 +420,12 @@ CASES = [
     Case("usage.depth_equal_spelled_differently", "command line", "`-depth 0.1 0.10 depth.tga`",
          ["-input", "scene.txt", "-size", "4", "4", "-depth", "0.1", "0.10", "depth.tga"], 2,
          P + "-depth needs dmin different from dmax, got 0.1 and 0.10" + U, scene=GOOD),
+    Case("control.depth_window_below_double_spacing", "command line",
+         "`-depth 1 1.00000000000000001 depth.tga`: one double, two decimals, accepted",
+         ["-input", "scene.txt", "-size", "4", "4", "-depth", "1", "1.00000000000000001", "depth.tga"], 0,
+         scene=GOOD,
+         found="refused as 'dmin different from dmax' because the two decimals round to one "
+               "double; fixed by comparing the decimals exactly (src/command_line.cpp)"),
     Case("usage.threads_zero", "command line", "`-threads 0`", render("-threads", "0"), 2,
          P + "-threads expects a count from 1 to 1024, got '0'" + U, scene=GOOD),
     Case("usage.threads_too_many", "command line", "`-threads 1025`", render("-threads", "1025"), 2,
@@ -647,10 +653,12 @@ CASES = [
                "of type 'int'\" in buildPlaneGrid). Fixed in a255430 by limiting geometry to "
                "1e-100..1e100; regression file fuzz/regressions/scene_parser/ubsan_plane_grid_nan_to_int.txt."),
     Case("control.far_camera_at_the_limit", "scene: numbers",
-         "`center 0 0 1e100 ... size 1e100`, a unit sphere: exactly the centre pixel is lit", render(), 0,
+         "`center 0 0 1e100 ... size 1e100`, a unit sphere, 5x5: exactly the centre pixel is lit",
+         render(size=("5", "5")), 0,
          scene=camera_with(center="0 0 1e100", size="1e100").replace(
-             "Group { numObjects 0 }", "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }"),
-         check=lambda ctx: expect_lit(ctx, "out.tga", "......#.........")),
+             "Group { numObjects 0 }", "Background { color 0 0 0 }\n"
+             "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }"),
+         check=lambda ctx: expect_lit(ctx, "out.tga", "............#............")),
     Case("numbers.in_a_count", "scene: numbers", "`numObjects 1e3`", render(), 1,
          E(3, 20, "expected a non-negative whole number after 'numObjects', found '1e3'"),
          scene=CAM + MAT + "Group { numObjects 1e3 }\n"),

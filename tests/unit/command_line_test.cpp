@@ -208,6 +208,14 @@ TEST(CommandLineError, EqualDepthBounds) {
               "-depth needs dmin different from dmax, got 0 and -0");
 }
 
+TEST(CommandLine, DepthBoundsThatOneDoubleHoldsAreStillDifferent) {
+    // 1 and 1.00000000000000001 round to the same double, but they are different decimals:
+    // the depth bytes between them are well defined (and decided exactly).
+    const Options o = parseCommandLine(with(kGood, {"-depth", "1", "1.00000000000000001", "d.tga"}));
+    ASSERT_TRUE(o.depth);
+    EXPECT_EQ(o.depth->dmin.value, o.depth->dmax.value);
+}
+
 TEST(CommandLineError, NothingToWrite) {
     EXPECT_EQ(errorOf({"-input", "s.txt", "-size", "200", "200"}),
               "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both");

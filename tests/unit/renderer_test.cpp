@@ -29,8 +29,10 @@ struct AxisHit {
     Ray ray;
     Hit hit;
 
-    explicit AxisHit(const char* radius)
-        : sphere(SceneVec3(0, 0, 0), number(radius), &material), ray(camera.generateRay(ScreenSample{1, 1, 2})) {
+    explicit AxisHit(const char* radius, const char* cameraZ = "10")
+        : camera{SceneVec3(number("0"), number("0"), number(cameraZ)), SceneVec3(0, 0, -1), SceneVec3(0, 1, 0),
+                 SceneNumber(2.0)},
+          sphere(SceneVec3(0, 0, 0), number(radius), &material), ray(camera.generateRay(ScreenSample{1, 1, 2})) {
         EXPECT_TRUE(sphere.intersect(ray, hit, camera.getTMin()));
     }
     int depth(const char* dmin, const char* dmax) {
@@ -49,6 +51,19 @@ TEST(DepthByte, ExactWhereTheScaledDepthIsAnInteger) {
     EXPECT_EQ(AxisHit("0.5").depth("-2", "14.5"), 77);  // 255 * 5 / 16.5 = 77.27...
 }
 
+// A window narrower than the spacing of the doubles near it: the decimals decide, not their
+// doubles (which are equal here, or 0.125 apart at 10^15).
+TEST(DepthByte, ExactInAWindowNarrowerThanADouble) {
+    // t = 9; 255 (9.0000000000000002 - 9) / 3e-16 = 170, and reversed 255 (1e-16 / 3e-16) = 85.
+    EXPECT_EQ(AxisHit("1").depth("8.9999999999999999", "9.0000000000000002"), 170);
+    EXPECT_EQ(AxisHit("1").depth("9.0000000000000002", "8.9999999999999999"), 85);
+    EXPECT_EQ(AxisHit("1").depth("8.99999999999999999999", "9.00000000000000000001"), 127);  // 127.5
+    // t = 10^15 - 1: 255 (999999999999999.3 - t) / 0.5 = 153 exactly, and 255 - 1 / 2 = 80.
+    EXPECT_EQ(AxisHit("1", "1e15").depth("999999999999998.8", "999999999999999.3"), 153);
+    EXPECT_EQ(AxisHit("1", "1e15").depth("1e15", "999999999999998.5"), 85);
+    EXPECT_EQ(AxisHit("1", "1e15").depth("999999999999998.7", "999999999999999.2"), 102);
+}
+
 TEST(DepthByte, ReversedRange) {
     // int(255 (9 - t) / (9 - 10)) = int(255 (1 - r))
     EXPECT_EQ(AxisHit("0.2").depth("10", "9"), 204);
@@ -62,7 +77,7 @@ TEST(DepthByte, ClampsToTheByteRange) {
     EXPECT_EQ(AxisHit("0.6").depth("8", "9.4"), 0);     // exactly at dmax
 }
 
-const char* const kScene = R"(OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }
+const char* const kScene = R"(OrthographicCamera { center -0.5 -0.5 10 direction 0 0 -1 up 0 1 0 size 2 }
 Background { color 0.5 0 1 }
 Materials { numMaterials 2
     PhongMaterial { diffuseColor 0.1 0.2 0.3 }
@@ -72,8 +87,8 @@ Group { numObjects 2
     MaterialIndex 1 Sphere { center -1 0 5 radius 0.2 } }
 )";
 
-// 2x2 pixels sample the corners (0,0), (1/2,0), (0,1/2) and (1/2,1/2) of the screen, at ray
-// origins (-1,-1), (0,-1), (-1,0) and (0,0): the top row of the image (j = 1) sees the small
+// 2x2 pixels sample the centres (1/4,1/4), (3/4,1/4), (1/4,3/4) and (3/4,3/4) of the screen,
+// at ray origins (-1,-1), (0,-1), (-1,0) and (0,0) (the camera sits at (-1/2,-1/2)): the top row of the image (j = 1) sees the small
 // white sphere at (-1,0) (t = 4.8, nearer than dmin) and the big one on the axis (t = 9.4).
 TEST(Render, PixelLayoutColoursAndDepth) {
     Scene scene = parseScene(kScene, "scene.txt");
