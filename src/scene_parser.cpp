@@ -19,9 +19,10 @@ namespace {
 //   scene       := ( camera | background | materials | group )*      each at most once
 //   camera      := "OrthographicCamera" "{" "center" vec3 "direction" vec3 "up" vec3
 //                  "size" number "}"
-//   background  := "Background" "{" "color" vec3 "}"
+//   background  := "Background" "{" ( "color" vec3 | "ambientLight" vec3 )* "}"
+//                  each key at most once, in any order (the course's defaults: grey, black)
 //   materials   := "Materials" "{" "numMaterials" count material* "}"
-//   material    := "PhongMaterial" "{" [ "diffuseColor" vec3 ] "}"
+//   material    := ( "PhongMaterial" | "Material" ) "{" [ "diffuseColor" vec3 ] "}"
 //   group       := "Group" "{" "numObjects" count ( materialIndex | sphere | group )* "}"
 //   materialIndex := "MaterialIndex" count
 //   sphere      := "Sphere" "{" "center" vec3 "radius" number "}"
@@ -117,8 +118,24 @@ void SceneParser::parseBackground() {
     const Token keyword = m_tokens.next();
     m_sawBackground = true;
     expectOpen(keyword);
-    const Token colorKw = expectKeyword("color");
-    m_scene.background = Color(parseVec3(colorKw, false));
+    // The course's parser reads keys until '}', each optional, in any order. We are stricter
+    // in one way: a key given twice is an error (the course keeps the last), since a scene
+    // that says two things about its background is more likely a mistake than a choice.
+    bool sawColor = false, sawAmbient = false;
+    while (m_tokens.peek().kind == Token::Kind::Word) {
+        const Token key = m_tokens.next();
+        if (key.text == "color") {
+            if (sawColor) fail(key, "a second 'color' in 'Background'");
+            sawColor = true;
+            m_scene.background = Color(parseVec3(key, false));
+        } else if (key.text == "ambientLight") {
+            if (sawAmbient) fail(key, "a second 'ambientLight' in 'Background'");
+            sawAmbient = true;
+            m_scene.ambientLight = Color(parseVec3(key, false));
+        } else {
+            fail(key, "expected 'color', 'ambientLight' or '}', found " + describe(key));
+        }
+    }
     expectClose(keyword);
 }
 
@@ -130,7 +147,10 @@ void SceneParser::parseMaterials() {
     const int count = parseCount(countKw);
     while (m_tokens.peek().kind == Token::Kind::Word) {
         const Token& t = m_tokens.peek();
-        if (t.text != "PhongMaterial") fail(t, "expected 'PhongMaterial' or '}', found " + describe(t));
+        // The course's scene files write PhongMaterial; its assignment-1 and -2 parsers read
+        // Material. Both mean the same.
+        if (t.text != "PhongMaterial" && t.text != "Material")
+            fail(t, "expected 'PhongMaterial', 'Material' or '}', found " + describe(t));
         if (static_cast<int>(m_scene.materials.size()) == count)
             fail(t, "more materials than numMaterials " + std::to_string(count));
         parseMaterial();

@@ -16,7 +16,10 @@ namespace rt {
 // a few hundred allocations, not a million.
 struct Scene {
     std::unique_ptr<Camera> camera;
-    Color background;
+    // The course parser's defaults: a grey background when the scene gives none, and no
+    // ambient light (assignment 2's shading forces it to white when there are no lights).
+    Color background{SceneVec3(0.5, 0.5, 0.5)};
+    Color ambientLight;
     std::vector<std::unique_ptr<Material>> materials;
     std::deque<Sphere> spheres;
     std::deque<Group> groups;

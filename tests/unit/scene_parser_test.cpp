@@ -173,9 +173,36 @@ TEST(SceneParser, BlocksInAnyOrderAndBackgroundOptional) {
                                    "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }\n" +
                                        camera(),
                                    "scene.txt");
-    EXPECT_EQ(scene.background.bytes, (std::array<uint8_t, 3>{0, 0, 0}));
+    // The course parser's default background is grey (0.5, 0.5, 0.5): 127 each.
+    EXPECT_EQ(scene.background.bytes, (std::array<uint8_t, 3>{127, 127, 127}));
     EXPECT_EQ(scene.spheres.size(), 1u);
     ASSERT_NE(scene.camera, nullptr);
+}
+
+TEST(SceneParser, BackgroundKeysAreOptionalAndInAnyOrder) {
+    const std::string objects = "Materials { numMaterials 0 }\nGroup { numObjects 0 }\n";
+    const Scene empty = parseScene(camera() + "Background { }\n" + objects, "scene.txt");
+    EXPECT_EQ(empty.background.bytes, (std::array<uint8_t, 3>{127, 127, 127}));
+    EXPECT_EQ(empty.ambientLight.bytes, (std::array<uint8_t, 3>{0, 0, 0}));
+    const Scene both = parseScene(
+        camera() + "Background { ambientLight 0.2 0.2 0.2 color 0.1 0.7 1 }\n" + objects, "scene.txt");
+    EXPECT_EQ(both.background.bytes, (std::array<uint8_t, 3>{25, 178, 255}));
+    EXPECT_EQ(both.ambientLight.bytes, (std::array<uint8_t, 3>{51, 51, 51}));
+    const Scene ambientOnly =
+        parseScene(camera() + "Background { ambientLight 1 0 0 }\n" + objects, "scene.txt");
+    EXPECT_EQ(ambientOnly.background.bytes, (std::array<uint8_t, 3>{127, 127, 127}));
+}
+
+TEST(SceneParser, MaterialIsAnotherNameForPhongMaterial) {
+    // The course's assignment-1 and -2 parsers read "Material"; its scene files write
+    // "PhongMaterial". Both are accepted, mixed too.
+    const Scene scene = parseScene(camera() +
+                                       "Materials { numMaterials 2 Material { diffuseColor 0.1 0.2 0.3 }\n"
+                                       "  PhongMaterial { } }\nGroup { numObjects 0 }\n",
+                                   "scene.txt");
+    ASSERT_EQ(scene.materials.size(), 2u);
+    EXPECT_EQ(scene.materials[0]->diffuse().bytes, (std::array<uint8_t, 3>{25, 51, 76}));
+    EXPECT_EQ(scene.materials[1]->diffuse().bytes, (std::array<uint8_t, 3>{255, 255, 255}));
 }
 
 TEST(SceneParser, ConformanceSceneSevenParses) {
@@ -249,7 +276,12 @@ TEST(SceneParserError, MisspelledKeyword) {
                       "    radus 1 } }\n"),
               "scene.txt:3:5: error: expected 'radius', found 'radus'");
     EXPECT_EQ(errorOf(camera("0 0 0", "0 0 -1", "0 1 0", "5") + "Background { colour 1 0 0 }"),
-              "scene.txt:7:14: error: expected 'color', found 'colour'");
+              "scene.txt:7:14: error: expected 'color', 'ambientLight' or '}', found 'colour'");
+    EXPECT_EQ(errorOf(camera("0 0 0", "0 0 -1", "0 1 0", "5") + "Background { color 1 0 0 color 0 0 0 }"),
+              "scene.txt:7:26: error: a second 'color' in 'Background'");
+    EXPECT_EQ(errorOf(camera("0 0 0", "0 0 -1", "0 1 0", "5") +
+                      "Background { ambientLight 1 0 0 ambientLight 0 0 0 }"),
+              "scene.txt:7:33: error: a second 'ambientLight' in 'Background'");
     EXPECT_EQ(errorOf("Materials { numMaterial 1 }"),
               "scene.txt:1:13: error: expected 'numMaterials', found 'numMaterial'");
     EXPECT_EQ(errorOf("Group { numobjects 1 }"),
@@ -281,7 +313,7 @@ TEST(SceneParserError, UnknownObjectInAGroup) {
 
 TEST(SceneParserError, UnknownMaterial) {
     EXPECT_EQ(errorOf("Materials {\n  numMaterials 1\n  Lambert { }\n}"),
-              "scene.txt:3:3: error: expected 'PhongMaterial' or '}', found 'Lambert'");
+              "scene.txt:3:3: error: expected 'PhongMaterial', 'Material' or '}', found 'Lambert'");
 }
 
 TEST(SceneParserError, UnknownMaterialField) {
