@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
+#include "raytracer/plane_grid.h"
 #include "raytracer/sphere.h"
 
 namespace rt {
@@ -24,43 +25,7 @@ struct Group::Accel {
         uint32_t count = 0;  // 0 for an inner node
         int axis = 0;
     };
-    struct Primitive {
-        Object3D* object = nullptr;
-        const Sphere* sphere = nullptr;  // the same object when it is a sphere: no virtual call
-        uint32_t order = 0;              // depth-first index below the group
-    };
-    // For parallel rays (an orthographic camera): every primitive projects to a disc in the
-    // plane of the ray origins. A uniform grid over that plane lists, per cell, the discs that
-    // may cover it, nearest first, so a ray tests only what covers its origin and stops as
-    // soon as the next disc lies behind its nearest hit.
-    struct PlaneEntry {
-        double u, v;       // the disc's centre in the plane
-        double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
-        double tNear;      // no ray hits the primitive at a smaller t
-        uint32_t primitive;
-    };
-    // A sphere as seen by the parallel rays: its depth along them; its centre's plane
-    // coordinates (u, v) are in its PlaneEntry. Each of u, v and z is within coordinateError
-    // of the exact one (see buildPlaneGrid).
-    struct PlaneSphere {
-        double z = 0;
-        double radius2 = 0;          // radius^2 as rounded
-        double coordinateError = 0;  // of u, v and z alike
-        double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
-        bool isSphere = false;
-    };
-    struct PlaneGrid {
-        // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
-        uint64_t contextId = 0;
-        bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
-        std::vector<PlaneSphere> spheres;  // by primitive index
-        double view = 0;         // |u|, |v| <= view for every ray of that context
-        double u0 = 0, v0 = 0, invCell = 0;
-        int nu = 0, nv = 0;
-        double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
-        std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
-        std::vector<PlaneEntry> entries;
-    };
+    using Primitive = FlatPrimitive;
     std::vector<Primitive> primitives;  // depth-first
     BoundingBox bounds;
     // Each structure is built when first needed: an orthographic render never needs the BVH.
@@ -283,177 +248,13 @@ bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& 
 
 }  // namespace
 
-namespace {
-
-// floor(x) clamped to 0..n-1, for any x (a plain cast is undefined beyond int's range).
-int cellIndex(double x, int n) {
-    if (!(x >= 0)) return 0;
-    if (x >= n - 1) return n - 1;
-    return static_cast<int>(x);
-}
-
-// Builds the plane grid of accel's primitives for the parallel rays of context.
-std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& accel,
-                                                         const RayContext& context) {
-    const ParallelRays& rays = *context.parallel;
-    auto grid = std::make_unique<Group::Accel::PlaneGrid>();
-    grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
-    grid->exactKernel = context.method == IntersectionMethod::Exact;
-    const glm::dvec3& c = rays.planeOrigin;
-    const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
-    const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
-                        context.method == IntersectionMethod::FloatGeometric;
-    // Rays start within extent of the plane origin: discs beyond cannot be hit.
-    const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
-    grid->view = view;
-
-    std::vector<Group::Accel::PlaneEntry> entries;
-    entries.reserve(accel.primitives.size());
-    grid->spheres.resize(accel.primitives.size());
-    for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
-        const Group::Accel::Primitive& prim = accel.primitives[i];
-        glm::dvec3 center;
-        double radius;
-        double pMax;
-        if (prim.sphere) {
-            center = prim.sphere->getCenter();
-            radius = prim.sphere->getRadius();
-            pMax = std::max({std::fabs(center.x), std::fabs(center.y), std::fabs(center.z)});
-        } else {
-            // Any other primitive: the sphere around its bounding box.
-            const BoundingBox box = prim.object->boundingBox();
-            if (box.empty()) continue;
-            center = box.center();
-            const glm::dvec3 half = (box.max - box.min) * 0.5;
-            radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
-            pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
-                             std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
-        }
-        const glm::dvec3 rel = center - c;
-        const double u = glm::dot(rel, rays.axisU);
-        const double v = glm::dot(rel, rays.axisV);
-        const double z = glm::dot(rel, rays.direction);
-        // How far the computed plane coordinates (of this centre, and of a ray origin, which
-        // is computed from u and v within originError) may be from the exact ones: the
-        // rounding of the inputs and of the dot products (gamma(4) of the magnitudes) and the
-        // basis error over the distance; quadrupled, since a generous pad costs only a few
-        // extra candidates, which the exact test then rejects.
-        const double distance = std::fabs(rel.x) + std::fabs(rel.y) + std::fabs(rel.z);
-        double pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
-                          gamma(2) * (pMax + cMax) + kUnderflowSlack);
-        if (single)  // single precision errs near silhouettes by about 2^-24 of the magnitudes
-            pad += 0x1p-16 * (pMax + cMax + radius + distance + rays.extent);
-        const double reach = (radius + pad) * (1 + 4 * kUnitRoundoff);
-        if (std::fabs(u) - reach > view || std::fabs(v) - reach > view) continue;
-        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
-        entries.push_back({u, v, reach2, z - reach, i});
-        if (prim.sphere) {
-            // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
-            // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
-            // product (gamma(4) of |rel|), and the basis error over |rel|; with L1 norms for
-            // Euclidean ones and 4 for the factors of sqrt(3), the same for v and z.
-            const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
-            const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
-            const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
-                                                 distance * (rays.basisError + gamma(4))));
-            // The plane kernel's g = r^2 - du^2 - dv^2 (Group::intersect) errs by at most
-            //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
-            // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
-            // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
-            // sums, doubled for the roundings of the bound itself. For every ray of the grid
-            // |u|, |v| <= view and, past its disc test, q <= reach2, so |du|, |dv| <= reach
-            // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
-            const double r2 = radius * radius;
-            const double duMax = reach * (1 + 16 * kUnitRoundoff);
-            const double eu = err + gamma(4) * view + kUnitRoundoff * duMax;
-            const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
-                                                gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
-                                           kUnderflowSlack);
-            grid->spheres[i] = {z, r2, err, eg, true};
-        }
-    }
-    // Nearest first; among equal depths, the depth-first order.
-    std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-        if (a.tNear != b.tNear) return a.tNear < b.tNear;
-        return accel.primitives[a.primitive].order < accel.primitives[b.primitive].order;
-    });
-
-    // About two cells per disc, over the part of the plane the rays cover.
-    double uMin = view, uMax = -view, vMin = view, vMax = -view;
-    for (const auto& e : entries) {
-        const double reach = squareRoot(e.reach2);
-        uMin = std::min(uMin, e.u - reach);
-        uMax = std::max(uMax, e.u + reach);
-        vMin = std::min(vMin, e.v - reach);
-        vMax = std::max(vMax, e.v + reach);
-    }
-    uMin = std::max(uMin, -view);
-    vMin = std::max(vMin, -view);
-    uMax = std::min(uMax, view);
-    vMax = std::min(vMax, view);
-    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
-        grid->nu = grid->nv = 1;
-        grid->nuLimit = grid->nvLimit = 1;
-        grid->u0 = uMin;
-        grid->v0 = vMin;
-        grid->invCell = 0;
-        grid->cellStart = {0, static_cast<uint32_t>(entries.size())};
-        grid->entries = std::move(entries);
-        return grid;
-    }
-    const double width = uMax - uMin, height = vMax - vMin;
-    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
-    // that cover only a corner of its cell.
-    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
-    double cell = squareRoot(width * height / targetCells);
-    cell = std::max({cell, width / 4096, height / 4096});
-    grid->nu = cellIndex(std::ceil(width / cell), 4097);  // 1 to 4096: NaN-safe
-    grid->nv = cellIndex(std::ceil(height / cell), 4097);
-    grid->nu = std::max(grid->nu, 1);
-    grid->nv = std::max(grid->nv, 1);
-    grid->nuLimit = grid->nu;
-    grid->nvLimit = grid->nv;
-    grid->u0 = uMin;
-    grid->v0 = vMin;
-    grid->invCell = 1.0 / cell;
-
-    // Counting sort into cells; a disc goes into every cell its bounding square touches.
-    auto cellRange = [&](const Group::Accel::PlaneEntry& e, int& iu0, int& iu1, int& iv0, int& iv1) {
-        const double reach = squareRoot(e.reach2) * (1 + 4 * kUnitRoundoff);
-        iu0 = cellIndex((e.u - reach - grid->u0) * grid->invCell, grid->nu);
-        iu1 = cellIndex((e.u + reach - grid->u0) * grid->invCell, grid->nu);
-        iv0 = cellIndex((e.v - reach - grid->v0) * grid->invCell, grid->nv);
-        iv1 = cellIndex((e.v + reach - grid->v0) * grid->invCell, grid->nv);
-    };
-    const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
-    std::vector<uint32_t> counts(cells + 1, 0);
-    for (const auto& e : entries) {
-        int iu0, iu1, iv0, iv1;
-        cellRange(e, iu0, iu1, iv0, iv1);
-        for (int iv = iv0; iv <= iv1; ++iv)
-            for (int iu = iu0; iu <= iu1; ++iu) ++counts[static_cast<size_t>(iv) * grid->nu + iu + 1];
-    }
-    std::partial_sum(counts.begin(), counts.end(), counts.begin());
-    grid->cellStart = counts;
-    grid->entries.resize(counts.back());
-    for (const auto& e : entries) {
-        int iu0, iu1, iv0, iv1;
-        cellRange(e, iu0, iu1, iv0, iv1);
-        for (int iv = iv0; iv <= iv1; ++iv)
-            for (int iu = iu0; iu <= iu1; ++iu)
-                grid->entries[counts[static_cast<size_t>(iv) * grid->nu + iu]++] = e;
-    }
-    return grid;
-}
-
-}  // namespace
 
 void Group::prepare(const RayContext& context) {
     build();
     Accel& accel = *m_accel;
     std::lock_guard lock(accel.buildMutex);
     if (context.parallel && !accel.grid) {
-        accel.grid = buildPlaneGrid(accel, context);
+        accel.grid = buildPlaneGrid(accel.primitives, context);
         m_planeReady.store(&accel, std::memory_order_release);
     } else if (!context.parallel && !accel.bvhBuilt.load(std::memory_order_relaxed)) {
         buildBvh(accel);
@@ -513,15 +314,15 @@ private:
 // The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
 // behind the nearest hit. planeFast: decide spheres with the plane kernel below (the exact
 // method with no tmin), else with their own code.
-void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& grid, size_t cell,
+void intersectInPlane(const Group::Accel& accel, const PlaneGrid& grid, size_t cell,
                       double u, double v, bool planeFast, NearestHit& nearest) {
     for (uint32_t k = grid.cellStart[cell]; k < grid.cellStart[cell + 1]; ++k) {
-        const Group::Accel::PlaneEntry& e = grid.entries[k];
+        const PlaneGrid::Entry& e = grid.entries[k];
         if (e.tNear > nearest.best().getT() + nearest.best().getTError()) break;  // all the rest are behind
         const double du = u - e.u, dv = v - e.v;
         const double q = du * du + dv * dv;
         if (q > e.reach2) continue;
-        const Group::Accel::PlaneSphere& ps = grid.spheres[e.primitive];
+        const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
         if (!planeFast || !ps.isSphere) {
             nearest.consider(e.primitive);
             continue;
@@ -588,16 +389,13 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     // The common case first: a ray of the context the plane grid was built for, within the
     // view (a screen point outside (0,0)..(1,1) goes through the BVH).
     if (const Accel* accel = m_planeReady.load(std::memory_order_acquire)) {
-        const Accel::PlaneGrid& grid = *accel->grid;
+        const PlaneGrid& grid = *accel->grid;
         const double u = r.planeU();
         const double v = r.planeV();
         if (grid.contextId == r.context().id && std::fabs(u) <= grid.view && std::fabs(v) <= grid.view) {
             NearestHit nearest(*accel, r, h, tmin);
-            const double fu = (u - grid.u0) * grid.invCell;
-            const double fv = (v - grid.v0) * grid.invCell;
-            if (fu >= 0 && fv >= 0 && fu < grid.nuLimit && fv < grid.nvLimit) {  // false for NaN too
-                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid.nu) +
-                                    static_cast<size_t>(fu);
+            size_t cell;
+            if (grid.cellOf(u, v, cell)) {
                 // The plane kernel computes the exact method's answer for the nearer root;
                 // the other methods, and a finite tmin, keep their own formulas.
                 const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
