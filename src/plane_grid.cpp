@@ -23,6 +23,228 @@ int cellIndex(double x, int n) {
     return static_cast<int>(x);
 }
 
+// nu x nv cells of side cell (1 to 4096 each way) from (u0, v0), over width x height.
+void setLayout(PlaneGrid& grid, double width, double height, double cell) {
+    grid.nu = std::max(cellIndex(std::ceil(width / cell), 4097), 1);  // NaN-safe
+    grid.nv = std::max(cellIndex(std::ceil(height / cell), 4097), 1);
+    grid.nuLimit = grid.nu;
+    grid.nvLimit = grid.nv;
+    grid.invCell = 1.0 / cell;
+}
+
+// The cells a disc is listed in: those its bounding square touches, [iu0, iu1] x [iv0, iv1].
+struct CellRange {
+    int iu0, iu1, iv0, iv1;
+};
+
+CellRange cellRange(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
+    const double reach = squareRoot(e.reach2) * (1 + 4 * kUnitRoundoff);
+    return {cellIndex((e.u - reach - grid.u0) * grid.invCell, grid.nu),
+            cellIndex((e.u + reach - grid.u0) * grid.invCell, grid.nu),
+            cellIndex((e.v - reach - grid.v0) * grid.invCell, grid.nv),
+            cellIndex((e.v + reach - grid.v0) * grid.invCell, grid.nv)};
+}
+
+double spannedRows(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
+    double rows = 0;
+    for (const auto& e : entries) {
+        const CellRange r = cellRange(grid, e);
+        rows += r.iv1 - r.iv0 + 1;
+    }
+    return rows;
+}
+
+// First open slot at or after i, over slots that close one by one (union-find with path
+// halving); the last slot of each run is a sentinel that never closes.
+class NextOpen {
+public:
+    explicit NextOpen(size_t slots) : m_next(slots) { std::iota(m_next.begin(), m_next.end(), uint32_t{0}); }
+    uint32_t find(uint32_t i) {
+        while (m_next[i] != i) {
+            m_next[i] = m_next[m_next[i]];
+            i = m_next[i];
+        }
+        return i;
+    }
+    void close(uint32_t i) { m_next[i] = i + 1; }
+
+private:
+    std::vector<uint32_t> m_next;
+};
+
+// Where a cell's list may end early. A ray reads its cell's entries nearest first and stops
+// at the first whose tNear lies beyond its nearest hit, so a list may leave out
+//  - hidden discs: one that starts (tNear) beyond the farthest point at which a sphere that
+//    certainly covers the whole cell is hit, for every ray there hits that sphere first
+//    (listed, as it starts nearer). That holds for the nearer root only, so only for rays
+//    with tmin = -infinity and the exact method, where every decision is the exact one;
+//  - everything past kMaxPerCell entries, or once the grid holds its budget of entries:
+//    the list then ends in a kContinueInTree entry whose tNear is that of the first disc left
+//    out, and a ray that gets that far goes on in the tree of every disc (buildTree).
+constexpr uint32_t kMaxPerCell = 64;
+
+// The farthest t at which any ray of cell (iu, iv) hits the sphere of e, each such ray
+// certainly hitting it; infinity if some ray of the cell might miss it. A ray is in the
+// cell when its computed (u, v) is, so the bounds are on the computed du, dv and on the
+// plane kernel's g = radius2 - du^2 - dv^2, which errs by at most discriminantError: then
+// g* >= g - discriminantError > 0 and t* = z* - sqrt(g*) <= z + coordinateError -
+// sqrt(g - discriminantError). The 2^-40 margins exceed every rounding here by far.
+double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const PlaneGrid::SphereInPlane& ps,
+                    int iu, int iv, double margin) {
+    const double cell = 1.0 / grid.invCell;
+    const double uLo = grid.u0 + iu * cell - margin, uHi = grid.u0 + (iu + 1) * cell + margin;
+    const double vLo = grid.v0 + iv * cell - margin, vHi = grid.v0 + (iv + 1) * cell + margin;
+    const double du = std::max(std::fabs(uLo - e.u), std::fabs(uHi - e.u));
+    const double dv = std::max(std::fabs(vLo - e.v), std::fabs(vHi - e.v));
+    const double q = (du * du + dv * dv) * (1 + 0x1p-40);
+    const double gLow = ps.radius2 - q - ps.discriminantError - 0x1p-40 * (ps.radius2 + q + ps.discriminantError);
+    if (!(gLow > 0)) return std::numeric_limits<double>::infinity();
+    const double root = squareRoot(gLow) * (1 - 0x1p-40);
+    const double far = ps.z + ps.coordinateError - root;
+    return far + 0x1p-40 * (std::fabs(ps.z) + ps.coordinateError + root) + kUnderflowSlack;
+}
+
+// Lists the discs (nearest first) in the cells they touch, leaving out what may be left out
+// (above; hidden discs only if hideBehindCovers), in time and memory linear in the discs and
+// the cells: each disc visits only the cells still open among those it touches.
+void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, bool hideBehindCovers) {
+    const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
+    const size_t cells = static_cast<size_t>(nu) * nv;
+    const double budget = 8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells);
+    const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
+                                     (std::max(nu, nv) + 1.0) / grid.invCell);
+    const double inf = std::numeric_limits<double>::infinity();
+
+    std::vector<uint32_t> count(cells, 0);
+    std::vector<double> hiddenBeyond(cells, inf);  // discs starting beyond this are hidden
+    std::vector<double> continueFrom(cells, inf);  // the list ends in the BVH from this tNear
+    // Open cells: per row nu slots and a sentinel; open rows: nv slots and a sentinel.
+    NextOpen openInRow(static_cast<size_t>(nv) * (nu + 1));
+    NextOpen openRows(nv + 1);
+    auto slotOf = [&](uint32_t iv, uint32_t iu) { return iv * (nu + 1) + iu; };
+    auto close = [&](uint32_t iv, uint32_t iu) {
+        openInRow.close(slotOf(iv, iu));
+        if (openInRow.find(slotOf(iv, 0)) == slotOf(iv, nu)) openRows.close(iv);
+    };
+    // The cells of each disc in turn: placedCell[placedFrom[k] .. placedFrom[k + 1]).
+    std::vector<uint32_t> placedCell;
+    std::vector<size_t> placedFrom{0};
+    placedFrom.reserve(entries.size() + 1);
+
+    size_t k = 0;
+    for (; k < entries.size() && static_cast<double>(placedCell.size()) < budget; ++k) {
+        const PlaneGrid::Entry& e = entries[k];
+        const CellRange r = cellRange(grid, e);
+        const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
+        const bool mayCover = hideBehindCovers && ps.isSphere;
+        for (uint32_t iv = openRows.find(static_cast<uint32_t>(r.iv0)); iv <= static_cast<uint32_t>(r.iv1);
+             iv = openRows.find(iv + 1)) {
+            const uint32_t last = slotOf(iv, static_cast<uint32_t>(r.iu1));
+            for (uint32_t slot = openInRow.find(slotOf(iv, static_cast<uint32_t>(r.iu0))); slot <= last;
+                 slot = openInRow.find(slot + 1)) {
+                const uint32_t iu = slot - slotOf(iv, 0);
+                const size_t c = static_cast<size_t>(iv) * nu + iu;
+                if (e.tNear > hiddenBeyond[c]) {
+                    grid.leavesOutHidden = true;
+                    close(iv, iu);
+                    continue;
+                }
+                if (count[c] == kMaxPerCell) {
+                    continueFrom[c] = e.tNear;
+                    close(iv, iu);
+                    continue;
+                }
+                ++count[c];
+                placedCell.push_back(static_cast<uint32_t>(c));
+                if (mayCover)
+                    hiddenBeyond[c] = std::min(hiddenBeyond[c], coveredDepth(grid, e, ps, static_cast<int>(iu),
+                                                                             static_cast<int>(iv), margin));
+            }
+        }
+        placedFrom.push_back(placedCell.size());
+    }
+    if (k < entries.size()) {
+        // Out of budget: every open cell's list ends here (or hides the rest).
+        const double from = entries[k].tNear;
+        for (uint32_t iv = openRows.find(0); iv < nv; iv = openRows.find(iv + 1))
+            for (uint32_t slot = openInRow.find(slotOf(iv, 0)); slot < slotOf(iv, nu); slot = openInRow.find(slot + 1)) {
+                const size_t c = static_cast<size_t>(iv) * nu + (slot - slotOf(iv, 0));
+                if (from > hiddenBeyond[c])
+                    grid.leavesOutHidden = true;
+                else
+                    continueFrom[c] = from;
+                close(iv, slot - slotOf(iv, 0));
+            }
+    }
+    hiddenBeyond = {};
+
+    // Counting sort by cell, stable: each cell's discs stay nearest first.
+    grid.cellStart.assign(cells + 1, 0);
+    for (size_t c = 0; c < cells; ++c) {
+        const bool continues = continueFrom[c] != inf;
+        grid.truncated = grid.truncated || continues;
+        grid.cellStart[c + 1] = grid.cellStart[c] + count[c] + (continues ? 1 : 0);
+    }
+    count = {};
+    grid.entries.resize(grid.cellStart[cells]);
+    std::vector<uint64_t> next(grid.cellStart.begin(), grid.cellStart.end() - 1);
+    for (size_t j = 0; j < k; ++j)
+        for (size_t p = placedFrom[j]; p < placedFrom[j + 1]; ++p) grid.entries[next[placedCell[p]]++] = entries[j];
+    for (size_t c = 0; c < cells; ++c)
+        if (continueFrom[c] != inf) grid.entries[next[c]] = {0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree};
+}
+
+// The tree over entries[begin, end): a disc around the centres' box that holds every disc
+// (its reach widened past the roundings of the ray's test, by 2^-40, far more than they
+// err), then halves split at a median: of the wider side of the centres' box, or of tNear
+// where the discs are wider than that box (a stack, shells), since halving in the plane
+// would not shrink them. Returns the node's index.
+uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, std::vector<PlaneGrid::Entry>& entries,
+                   size_t begin, size_t end) {
+    const uint32_t self = static_cast<uint32_t>(nodes.size());
+    nodes.emplace_back();
+    double uLo = entries[begin].u, uHi = uLo, vLo = entries[begin].v, vHi = vLo;
+    double tNear = entries[begin].tNear;
+    for (size_t i = begin + 1; i < end; ++i) {
+        uLo = std::min(uLo, entries[i].u);
+        uHi = std::max(uHi, entries[i].u);
+        vLo = std::min(vLo, entries[i].v);
+        vHi = std::max(vHi, entries[i].v);
+        tNear = std::min(tNear, entries[i].tNear);
+    }
+    const double cu = uLo + (uHi - uLo) * 0.5, cv = vLo + (vHi - vLo) * 0.5;
+    double reach = 0, widest = 0;
+    for (size_t i = begin; i < end; ++i) {
+        const double du = entries[i].u - cu, dv = entries[i].v - cv;
+        const double own = squareRoot(entries[i].reach2);
+        reach = std::max(reach, squareRoot(du * du + dv * dv) + own);
+        widest = std::max(widest, own);
+    }
+    reach = reach * (1 + 0x1p-40) + kUnderflowSlack;
+    nodes[self] = {cu, cv, reach * reach * (1 + 0x1p-40), tNear, static_cast<uint32_t>(begin),
+                   static_cast<uint32_t>(end - begin)};
+    if (end - begin <= 4) return self;
+    const size_t mid = begin + (end - begin) / 2;
+    const int axis = std::max(uHi - uLo, vHi - vLo) <= widest ? 2 : uHi - uLo >= vHi - vLo ? 0 : 1;
+    std::nth_element(entries.begin() + static_cast<ptrdiff_t>(begin), entries.begin() + static_cast<ptrdiff_t>(mid),
+                     entries.begin() + static_cast<ptrdiff_t>(end), [&](const auto& a, const auto& b) {
+                         return axis == 0 ? a.u < b.u : axis == 1 ? a.v < b.v : a.tNear < b.tNear;
+                     });
+    buildTree(nodes, entries, begin, mid);
+    const uint32_t right = buildTree(nodes, entries, mid, end);
+    nodes[self].first = right;
+    nodes[self].count = 0;
+    return self;
+}
+
+// The tree, if some list ends early.
+void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries) {
+    if (!grid.truncated || entries.empty()) return;
+    grid.treeEntries = std::move(entries);
+    grid.tree.reserve(grid.treeEntries.size() / 2 + 1);
+    buildTree(grid.tree, grid.treeEntries, 0, grid.treeEntries.size());
+}
+
 }  // namespace
 
 std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& primitives,
@@ -123,14 +345,15 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     vMin = std::max(vMin, -view);
     uMax = std::min(uMax, view);
     vMax = std::min(vMax, view);
+    grid->u0 = uMin;
+    grid->v0 = vMin;
     if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
+        // One cell for all (invCell 0 puts every ray in it); no disc can be known to cover it.
         grid->nu = grid->nv = 1;
         grid->nuLimit = grid->nvLimit = 1;
-        grid->u0 = uMin;
-        grid->v0 = vMin;
         grid->invCell = 0;
-        grid->cellStart = {0, static_cast<uint32_t>(entries.size())};
-        grid->entries = std::move(entries);
+        fillCells(*grid, entries, false);
+        finish(*grid, std::move(entries));
         return grid;
     }
     const double width = uMax - uMin, height = vMax - vMin;
@@ -139,44 +362,25 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
     double cell = squareRoot(width * height / targetCells);
     cell = std::max({cell, width / 4096, height / 4096});
-    grid->nu = cellIndex(std::ceil(width / cell), 4097);  // 1 to 4096: NaN-safe
-    grid->nv = cellIndex(std::ceil(height / cell), 4097);
-    grid->nu = std::max(grid->nu, 1);
-    grid->nv = std::max(grid->nv, 1);
-    grid->nuLimit = grid->nu;
-    grid->nvLimit = grid->nv;
-    grid->u0 = uMin;
-    grid->v0 = vMin;
-    grid->invCell = 1.0 / cell;
-
-    // Counting sort into cells; a disc goes into every cell its bounding square touches.
-    auto cellRange = [&](const PlaneGrid::Entry& e, int& iu0, int& iu1, int& iv0, int& iv1) {
-        const double reach = squareRoot(e.reach2) * (1 + 4 * kUnitRoundoff);
-        iu0 = cellIndex((e.u - reach - grid->u0) * grid->invCell, grid->nu);
-        iu1 = cellIndex((e.u + reach - grid->u0) * grid->invCell, grid->nu);
-        iv0 = cellIndex((e.v - reach - grid->v0) * grid->invCell, grid->nv);
-        iv1 = cellIndex((e.v + reach - grid->v0) * grid->invCell, grid->nv);
-    };
-    const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
-    std::vector<uint32_t> counts(cells + 1, 0);
-    for (const auto& e : entries) {
-        int iu0, iu1, iv0, iv1;
-        cellRange(e, iu0, iu1, iv0, iv1);
-        for (int iv = iv0; iv <= iv1; ++iv)
-            for (int iu = iu0; iu <= iu1; ++iu) ++counts[static_cast<size_t>(iv) * grid->nu + iu + 1];
+    setLayout(*grid, width, height, cell);
+    // Coarser cells where the discs are large against them: filling the cells walks each
+    // disc's rows (fillCells), so the rows that all discs span together must stay within
+    // a few per disc, whatever their sizes.
+    const double rowBudget = 16.0 * static_cast<double>(entries.size()) + 65536;
+    while (grid->nv > 1 && spannedRows(*grid, entries) > rowBudget) {
+        cell *= 2;
+        setLayout(*grid, width, height, cell);
     }
-    std::partial_sum(counts.begin(), counts.end(), counts.begin());
-    grid->cellStart = counts;
-    grid->entries.resize(counts.back());
-    for (const auto& e : entries) {
-        int iu0, iu1, iv0, iv1;
-        cellRange(e, iu0, iu1, iv0, iv1);
-        for (int iv = iv0; iv <= iv1; ++iv)
-            for (int iu = iu0; iu <= iu1; ++iu)
-                grid->entries[counts[static_cast<size_t>(iv) * grid->nu + iu]++] = e;
-    }
+    // Hidden discs may be left out only where every decision is the exact one (the exact
+    // method, rays that can be rebuilt exactly, spheres, whose exact depths compareDepths
+    // knows) and the nearer root is all that counts (tmin = -infinity, which
+    // Group::intersect checks per ray).
+    const bool exactDecisions =
+        grid->exactKernel && context.exactSource &&
+        std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
+    fillCells(*grid, entries, exactDecisions);
+    finish(*grid, std::move(entries));
     return grid;
 }
-
 
 }  // namespace rt

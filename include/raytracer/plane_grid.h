@@ -13,8 +13,16 @@ namespace rt {
 // For parallel rays (an orthographic camera): every primitive projects to a disc in the
 // plane of the ray origins. A uniform grid over that plane lists, per cell, the discs that
 // may cover it, nearest first, so a ray tests only what covers its origin and stops as soon
-// as the next disc lies behind its nearest hit (the walk is Group::intersect's).
+// as the next disc lies behind its nearest hit (the walk is Group::intersect's). A list may
+// leave out discs hidden behind one that covers the whole cell, and may end early, in the
+// tree of bounding discs (plane_grid.cpp, fillCells): memory and build time stay linear in the discs whatever
+// their shape.
 struct PlaneGrid {
+    // The primitive of an entry that ends a list early: a ray that has not stopped before it
+    // (its tNear is that of the first disc left out) goes on in the tree below. Its reach2
+    // is negative, so no ray takes it for a disc.
+    static constexpr uint32_t kContinueInTree = 0xFFFFFFFF;
+
     struct Entry {
         double u, v;       // the disc's centre in the plane
         double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
@@ -49,8 +57,24 @@ struct PlaneGrid {
     double u0 = 0, v0 = 0, invCell = 0;
     int nu = 0, nv = 0;
     double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
-    std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
+    std::vector<uint64_t> cellStart;  // nu * nv + 1 offsets into entries
     std::vector<Entry> entries;
+    // Some list leaves out discs hidden behind a nearer one: right for tmin = -infinity
+    // only; a ray with a finite tmin takes the BVH.
+    bool leavesOutHidden = false;
+    // Some list ends in kContinueInTree.
+    bool truncated = false;
+
+    // Where lists end early: every disc in a tree of bounding discs in the plane (built only
+    // then). A node holds every disc below it within reach of (u, v); none starts before
+    // tNear. Leaves hold treeEntries[first, first + count); an inner node (count 0) has its
+    // children at the next index and at first.
+    struct TreeNode {
+        double u, v, reach2, tNear;
+        uint32_t first, count;
+    };
+    std::vector<TreeNode> tree;
+    std::vector<Entry> treeEntries;
 };
 
 // The plane grid of primitives for the parallel rays of context (context.parallel set).
