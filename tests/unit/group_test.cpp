@@ -2,10 +2,12 @@
 // BVH against a brute-force loop, and the misuse it refuses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -269,6 +271,141 @@ TEST(Group, BvhFindsWhatBruteForceFindsForCameraRays) {
         }
     }
     EXPECT_GT(hits, 100);
+}
+
+// The plane grid leaves discs out of a cell's list where a sphere hides them, ends long lists
+// in a tree, and sends rays with a finite tmin to the BVH when it left something out; none of
+// it may change a result. Each scene below is answered for a camera's rays (a square of
+// (n + 3)^2 screen points reaching past the screen, so the BVH answers some) by a group and by
+// every sphere tested in file order: the same object, so ties went to the same one, and t
+// within both error bounds (the grid computes it in plane coordinates).
+void expectGroupAgreesWithEachSphere(std::deque<Sphere>& spheres, OrthographicCamera& camera, int n,
+                                     float tmin, ScreenSample from, int64_t step, int& hits) {
+    Group group(static_cast<int>(spheres.size()));
+    for (size_t i = 0; i < spheres.size(); ++i) group.addObject(static_cast<int>(i), &spheres[i]);
+    for (int j = -1; j <= n + 1; ++j) {
+        for (int i = -1; i <= n + 1; ++i) {
+            const ScreenSample s{from.xNumerator + i * step, from.yNumerator + j * step, from.denominator};
+            const Ray ray = camera.generateRay(s);
+            Hit expected;
+            for (Sphere& sphere : spheres) sphere.intersect(ray, expected, tmin);
+            Hit actual;
+            const bool any = group.intersect(ray, actual, tmin);
+            ASSERT_EQ(any, expected.hasHit()) << "screen point " << s.xNumerator << ", " << s.yNumerator;
+            ASSERT_EQ(actual.getObject(), expected.getObject())
+                << "screen point " << s.xNumerator << ", " << s.yNumerator;
+            if (any) {
+                ASSERT_LE(std::fabs(actual.getT() - expected.getT()), actual.getTError() + expected.getTError())
+                    << "screen point " << s.xNumerator << ", " << s.yNumerator;
+            }
+            hits += any;
+        }
+    }
+}
+
+const IntersectionMethod kEveryMethod[] = {
+    IntersectionMethod::Exact,          IntersectionMethod::Robust,
+    IntersectionMethod::DoubleGeometric, IntersectionMethod::FloatGeometric,
+    IntersectionMethod::DoubleAlgebraic, IntersectionMethod::FloatAlgebraic};
+
+// Unit spheres stacked along the view axis, each covering the whole screen middle, with an
+// exact duplicate after every seventh (ties: the earlier wins), wider spheres deep in the
+// stack (only they are seen between radius 1 and 1.5) and a flat sphere just behind the
+// first that is nearer than it near its rim (a disc that starts behind one covering the cell
+// can still be in front of it at some pixels).
+std::deque<Sphere> stackedSpheres(int n) {
+    std::deque<Sphere> spheres;
+    for (int k = 0; k < n; ++k) {
+        spheres.emplace_back(glm::dvec3(0, 0, -k), 1.0, k % 2 ? &red : &green);
+        if (k % 7 == 3) spheres.emplace_back(glm::dvec3(0, 0, -k), 1.0, &blue);
+        if (k % 50 == 20) spheres.emplace_back(glm::dvec3(0, 0, -k - 0.5), 1.5, &blue);
+        if (k == 0) spheres.emplace_back(glm::dvec3(0, 0, -99.5), 100.0, &blue);
+    }
+    return spheres;
+}
+
+TEST(Group, PlaneGridAgreesWithEachSphereOnAStack) {
+    std::deque<Sphere> spheres = stackedSpheres(300);
+    for (IntersectionMethod method : kEveryMethod) {
+        OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 4.0);
+        camera.setIntersectionMethod(method);
+        int hits = 0;
+        expectGroupAgreesWithEachSphere(spheres, camera, 48, camera.getTMin(), ScreenSample{0, 0, 48}, 1, hits);
+        EXPECT_GT(hits, 48 * 48 / 3) << intersectionMethodName(method);
+    }
+}
+
+// A sphere that covers a cell hides what starts beyond the farthest point at which it is hit
+// there, not what merely starts behind its nearest point: a flat sphere (z = 0.6 near the
+// axis) starts behind the unit sphere's front (z = 1) yet is nearer wherever the unit sphere
+// is lower than 0.6, beyond radius 0.8. Dense rays find any cell where it was left out.
+TEST(Group, PlaneGridKeepsADiscThatIsNearerAtSomePixels) {
+    std::deque<Sphere> spheres;
+    spheres.emplace_back(glm::dvec3(0, 0, 0), 1.0, &red);
+    spheres.emplace_back(glm::dvec3(0, 0, 0.6 - 1000), 1000.0, &green);
+    spheres.emplace_back(glm::dvec3(0, 0, -3), 1.0, &blue);
+    OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 2.5);
+    int hits = 0;
+    expectGroupAgreesWithEachSphere(spheres, camera, 150, camera.getTMin(), ScreenSample{0, 0, 150}, 1, hits);
+    EXPECT_EQ(hits, 153 * 153);
+}
+
+// A finite tmin inside the stack: the nearer spheres are behind it, so the ones the grid left
+// out as hidden are what the rays hit (the BVH answers them).
+TEST(Group, PlaneGridAgreesWithEachSphereOnAStackWithATMin) {
+    std::deque<Sphere> spheres = stackedSpheres(200);
+    OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 4.0);
+    for (float tmin : {9.5f, 30.25f}) {
+        int hits = 0;
+        expectGroupAgreesWithEachSphere(spheres, camera, 32, tmin, ScreenSample{0, 0, 32}, 1, hits);
+        EXPECT_GT(hits, 32 * 32 / 3) << "tmin " << tmin;
+    }
+}
+
+// Nearly concentric spheres in random order (centres within 10^-3, radii 1 to 2): every disc
+// covers every cell and none hides the next everywhere, so lists fill up and end in the tree.
+TEST(Group, PlaneGridAgreesWithEachSphereOnNearlyConcentricShells) {
+    std::mt19937_64 rng(10);
+    std::uniform_real_distribution<double> jitter(-1e-3, 1e-3);
+    std::vector<int> order(300);
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    std::deque<Sphere> spheres;
+    for (int k : order)
+        spheres.emplace_back(glm::dvec3(jitter(rng), jitter(rng), jitter(rng)), 1.0 + k / 300.0,
+                             k % 2 ? &red : &green);
+    for (IntersectionMethod method : kEveryMethod) {
+        OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 1.0);
+        camera.setIntersectionMethod(method);
+        int hits = 0;
+        expectGroupAgreesWithEachSphere(spheres, camera, 24, camera.getTMin(), ScreenSample{0, 0, 24}, 1, hits);
+        EXPECT_EQ(hits, 27 * 27) << intersectionMethodName(method);
+    }
+}
+
+// 600 spheres of radius 10^-3 within 10^-2 of one point, before a backdrop: all in one cell
+// of the grid, which lists 64 and leaves the rest to the tree. The rays sample that cell.
+// (In single precision a sphere this small, 10 units away, is hit where it is not and missed
+// where it is, beyond the pad the grid allows for: the grid and the spheres alone disagreed on
+// it before the lists could end early, too. Those methods are left out here.)
+TEST(Group, PlaneGridAgreesWithEachSphereWhenAllAreInOneCell) {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> near(0.0, 1e-2);
+    std::uniform_real_distribution<double> depth(-5.0, 5.0);
+    std::deque<Sphere> spheres;
+    spheres.emplace_back(glm::dvec3(0, 0, -100), 20.0, &blue);
+    for (int k = 0; k < 600; ++k)
+        spheres.emplace_back(glm::dvec3(0.31 + near(rng), 0.17 + near(rng), depth(rng)), 1e-3, k % 2 ? &red : &green);
+    for (IntersectionMethod method : {IntersectionMethod::Exact, IntersectionMethod::Robust,
+                                      IntersectionMethod::DoubleGeometric, IntersectionMethod::DoubleAlgebraic}) {
+        OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 4.0);
+        camera.setIntersectionMethod(method);
+        int hits = 0;
+        // Screen x = 0.5 + u / 4: u from 0.31 to 0.32 is x from 0.5775 to 0.58.
+        expectGroupAgreesWithEachSphere(spheres, camera, 40, camera.getTMin(), ScreenSample{57750, 54250, 100000},
+                                        6, hits);
+        EXPECT_EQ(hits, 43 * 43) << intersectionMethodName(method);
+    }
 }
 
 // The camera's rays are parallel: the group answers them from a grid over the image plane.
