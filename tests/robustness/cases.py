@@ -117,6 +117,26 @@ def noisy_scene(count=3000, seed=7):
     return "\n".join(lines) + "\n"
 
 
+def axis_spheres(count, size, radius=lambda k: "1", center=lambda k: f"0 0 {-k}"):
+    """count spheres under a camera on the z axis of the given size (the issue-10 shapes)."""
+    lines = [f"OrthographicCamera {{ center 0 0 10 direction 0 0 -1 up 0 1 0 size {size} }}", MAT.strip(),
+             f"Group {{ numObjects {count} MaterialIndex 0"]
+    lines += [f"Sphere {{ center {center(k)} radius {radius(k)} }}" for k in range(count)]
+    return "\n".join(lines) + "\n}\n"
+
+
+def shells(count):
+    """count nearly concentric spheres: centres within 10^-3 of the origin, radii 1 to 2."""
+    state = [12345]
+
+    def rnd():
+        state[0] = (state[0] * 6364136223846793005 + 1442695040888963407) & 0xFFFFFFFFFFFFFFFF
+        return (state[0] >> 11) / float(1 << 53)
+
+    return axis_spheres(count, "1", radius=lambda k: f"{1 + k / count:.9f}",
+                        center=lambda k: " ".join(f"{(2 * rnd() - 1) * 1e-3:.6f}" for _ in range(3)))
+
+
 # ---- Special runners -------------------------------------------------------------------------
 
 def _fail(msg):
@@ -746,6 +766,31 @@ CASES = [
              "easy mistake to make. Spheres with identical exact centre and radius have identical "
              "depths everywhere: compare their exact inputs before building towers (or drop the "
              "later duplicate, which can never win a tie)."),
+
+    # ---- degenerate but valid scenes: their shape must not cost quadratic time or memory ----
+    Case("perf.stacked_spheres_46341", "degenerate scenes: shape",
+         "46,341 unit spheres one behind the other on the view axis, camera `size 1`, 200x200, "
+         "under `ulimit -v` 400 MiB, within 10 s", render_both(size=("200", "200")), 0,
+         scene=lambda: axis_spheres(46341, "1"), memory_limit_mb=400, timeout=10, serial=True,
+         found="SIGSEGV after 4.8 s with a temporary left behind: every disc covers every cell of "
+               "the image-plane grid, which copied each disc into every cell it touches, 46,341 x "
+               "92,682 entries with 32-bit counts and offsets: they wrapped past 2^32 and the "
+               "scatter wrote past its buffer (src/group.cpp buildPlaneGrid). Fixed by leaving out "
+               "discs hidden behind a sphere that covers the cell, ending long lists in a tree of "
+               "bounding discs, 64-bit offsets (src/plane_grid.cpp): 0.1 s and 16 MB."),
+    Case("perf.stacked_spheres_8000", "degenerate scenes: shape",
+         "8,000 stacked unit spheres (as above), under `ulimit -v` 400 MiB, within 10 s",
+         render_both(size=("200", "200")), 0,
+         scene=lambda: axis_spheres(8000, "1"), memory_limit_mb=400, timeout=10, serial=True,
+         found="right image, but 21 s and 4.8 GiB to build the grid (8,000 x 16,000 entries) for "
+               "3 ms of rendering; now 0.02 s and 5 MB."),
+    Case("perf.nearly_concentric_shells_20000", "degenerate scenes: shape",
+         "20,000 spheres with centres within 10^-3 of one point and radii 1 to 2, 64x64, under "
+         "`ulimit -v` 400 MiB, within 10 s", render_both(size=("64", "64")), 0,
+         scene=lambda: shells(20000), memory_limit_mb=400, timeout=10, serial=True,
+         found="out of memory (it needed 20,000 x 40,000 grid entries, 32 GB): no sphere hides "
+               "the next one in every cell, so the lists now stop at 64 discs and go on in the "
+               "tree; 0.3 s and 10 MB."),
 
     # ---- file system: input ----
     Case("fs.input_missing", "file system: input", "`-input missing.txt`", render(scene="missing.txt"), 1,
