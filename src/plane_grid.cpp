@@ -104,13 +104,49 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
     return far + 0x1p-40 * (std::fabs(ps.z) + ps.coordinateError + root) + kUnderflowSlack;
 }
 
+// Every disc (nearest first) in every cell it touches, counted, then placed: what the grid
+// holds when that fits the budget (the caller checked) and no cell holds more than
+// kMaxPerCell (false, and nothing placed, if one would).
+bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
+    const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
+    grid.cellStart.assign(cells + 1, 0);
+    for (const auto& e : entries) {
+        const CellRange r = cellRange(grid, e);
+        for (int iv = r.iv0; iv <= r.iv1; ++iv)
+            for (int iu = r.iu0; iu <= r.iu1; ++iu) ++grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu + 1];
+    }
+    if (*std::max_element(grid.cellStart.begin(), grid.cellStart.end()) > kMaxPerCell) {
+        grid.cellStart = {};
+        return false;
+    }
+    std::partial_sum(grid.cellStart.begin(), grid.cellStart.end(), grid.cellStart.begin());
+    grid.entries.resize(grid.cellStart.back());
+    // Each cell's start serves as its next free place, and ends as the next cell's start.
+    for (const auto& e : entries) {
+        const CellRange r = cellRange(grid, e);
+        for (int iv = r.iv0; iv <= r.iv1; ++iv)
+            for (int iu = r.iu0; iu <= r.iu1; ++iu) grid.entries[grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu]++] = e;
+    }
+    std::copy_backward(grid.cellStart.begin(), grid.cellStart.end() - 1, grid.cellStart.end());
+    grid.cellStart[0] = 0;
+    return true;
+}
+
 // Lists the discs (nearest first) in the cells they touch, leaving out what may be left out
 // (above; hidden discs only if hideBehindCovers), in time and memory linear in the discs and
-// the cells: each disc visits only the cells still open among those it touches.
+// the cells: each disc visits only the cells still open among those it touches. Where every
+// list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
+// have always been.
 void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
     const double budget = 8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells);
+    double whole = 0;
+    for (const auto& e : entries) {
+        const CellRange r = cellRange(grid, e);
+        whole += double(r.iu1 - r.iu0 + 1) * double(r.iv1 - r.iv0 + 1);
+    }
+    if (whole <= budget && fillWholeLists(grid, entries)) return;
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
     const double inf = std::numeric_limits<double>::infinity();

@@ -343,7 +343,8 @@ TEST(Group, PlaneGridKeepsADiscThatIsNearerAtSomePixels) {
     std::deque<Sphere> spheres;
     spheres.emplace_back(glm::dvec3(0, 0, 0), 1.0, &red);
     spheres.emplace_back(glm::dvec3(0, 0, 0.6 - 1000), 1000.0, &green);
-    spheres.emplace_back(glm::dvec3(0, 0, -3), 1.0, &blue);
+    // More behind (the grid leaves discs out only where whole lists would not fit its budget).
+    for (int k = 0; k < 8; ++k) spheres.emplace_back(glm::dvec3(0, 0, -3 - k), 1.0, &blue);
     OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 2.5);
     int hits = 0;
     expectGroupAgreesWithEachSphere(spheres, camera, 150, camera.getTMin(), ScreenSample{0, 0, 150}, 1, hits);
