@@ -45,13 +45,19 @@ CellRange cellRange(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
             cellIndex((e.v + reach - grid.v0) * grid.invCell, grid.nv)};
 }
 
-double spannedRows(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
-    double rows = 0;
+// The rows and the cells that all discs' ranges span together.
+struct Spans {
+    double rows = 0, cells = 0;
+};
+
+Spans spans(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
+    Spans total;
     for (const auto& e : entries) {
         const CellRange r = cellRange(grid, e);
-        rows += r.iv1 - r.iv0 + 1;
+        total.rows += r.iv1 - r.iv0 + 1;
+        total.cells += double(r.iu1 - r.iu0 + 1) * double(r.iv1 - r.iv0 + 1);
     }
-    return rows;
+    return total;
 }
 
 // First open slot at or after i, over slots that close one by one (union-find with path
@@ -137,16 +143,12 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
 // the cells: each disc visits only the cells still open among those it touches. Where every
 // list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
 // have always been.
-void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, bool hideBehindCovers) {
+void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, const Spans& spanned,
+               bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
     const double budget = 8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells);
-    double whole = 0;
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
-        whole += double(r.iu1 - r.iu0 + 1) * double(r.iv1 - r.iv0 + 1);
-    }
-    if (whole <= budget && fillWholeLists(grid, entries)) return;
+    if (spanned.cells <= budget && fillWholeLists(grid, entries)) return;
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
     const double inf = std::numeric_limits<double>::infinity();
@@ -388,7 +390,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         grid->nu = grid->nv = 1;
         grid->nuLimit = grid->nvLimit = 1;
         grid->invCell = 0;
-        fillCells(*grid, entries, false);
+        fillCells(*grid, entries, spans(*grid, entries), false);
         finish(*grid, std::move(entries));
         return grid;
     }
@@ -403,9 +405,11 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     // disc's rows (fillCells), so the rows that all discs span together must stay within
     // a few per disc, whatever their sizes.
     const double rowBudget = 16.0 * static_cast<double>(entries.size()) + 65536;
-    while (grid->nv > 1 && spannedRows(*grid, entries) > rowBudget) {
+    Spans spanned = spans(*grid, entries);
+    while (grid->nv > 1 && spanned.rows > rowBudget) {
         cell *= 2;
         setLayout(*grid, width, height, cell);
+        spanned = spans(*grid, entries);
     }
     // Hidden discs may be left out only where every decision is the exact one (the exact
     // method, rays that can be rebuilt exactly, spheres, whose exact depths compareDepths
@@ -414,7 +418,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool exactDecisions =
         grid->exactKernel && context.exactSource &&
         std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
-    fillCells(*grid, entries, exactDecisions);
+    fillCells(*grid, entries, spanned, exactDecisions);
     finish(*grid, std::move(entries));
     return grid;
 }
