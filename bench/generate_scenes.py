@@ -13,6 +13,9 @@ Writes, into the directory given on the command line (default bench/out/scenes):
       Groups nested 8 levels deep, 4 children each: 4^7 = 16384 innermost
       groups of 4 spheres, 4^8 = 65536 leaf spheres, laid out as a jittered
       quadtree so each group is spatially compact.
+  stack_*.txt, shells_*.txt, one_cell_*.txt, stack_with_dust_*.txt
+      Adversarial shapes for the image-plane grid (see write_adversarial), listed in
+      adversarial_manifest.txt; not with --skip-adversarial.
   manifest.txt
       One line per 4096x4096 benchmark case: `name path W H dmin dmax`. The
       seven course scenes are listed by their path in the shared conformance
@@ -22,7 +25,7 @@ Every MaterialIndex that a sphere depends on is written inside the sphere's
 own group, so the scenes do not depend on whether a nested group inherits its
 parent's current material.
 
-Usage: generate_scenes.py [OUTDIR] [--seed N] [--skip-1e6] [--course-dir DIR]
+Usage: generate_scenes.py [OUTDIR] [--seed N] [--skip-1e6] [--skip-adversarial] [--course-dir DIR]
 """
 
 import argparse
@@ -266,6 +269,106 @@ def course_cases(course_dir):
     return cases
 
 
+# ---- Adversarial shapes for the image-plane grid ---------------------------------------
+# Scenes whose shape, not their size, used to make the orthographic grid quadratic (every
+# disc listed in every cell: 8,000 stacked spheres took 18 s and 5 GB, 46,341 overflowed
+# 32-bit counts and crashed). Written by the benchmark step, never committed; listed in
+# adversarial_manifest.txt (`name path W H dmin dmax`), timed by run.py's adversarial section.
+
+AXIS_CAMERA = ("OrthographicCamera {\n    center 0 0 10\n    direction 0 0 -1\n"
+               "    up 0 1 0\n    size %s\n}\n\n")
+
+
+def write_spheres(path, camera_size, spheres, materials=MATERIALS[:2]):
+    """One group of (x, y, z, r, material) spheres under the axis camera."""
+    w = Writer(path)
+    w.put(AXIS_CAMERA % camera_size)
+    w.put("Background { color 0.1 0.1 0.1 }\n\n")
+    w.put("Materials {\n    numMaterials %d\n" % len(materials))
+    for m in materials:
+        w.put("    PhongMaterial { diffuseColor %g %g %g }\n" % m)
+    w.put("}\n\nGroup {\n    numObjects %d\n" % len(spheres))
+    current = -1
+    lines = []
+    for x, y, z, r, m in spheres:
+        if m != current:
+            lines.append("    MaterialIndex %d\n" % m)
+            current = m
+        lines.append("    Sphere { center %s %s %s radius %s }\n" % (x, y, z, r))
+        if len(lines) >= 65536:
+            w.put("".join(lines))
+            lines = []
+    w.put("".join(lines))
+    w.put("}\n")
+    w.close()
+
+
+def stack(n):
+    """n unit spheres on the view axis, one behind the other (`center 0 0 -k`), camera
+    size 1: every disc covers the whole view."""
+    return "1", [("0", "0", "%d" % -k, "1", k % 2) for k in range(n)]
+
+
+def shells(n, seed):
+    """n nearly concentric spheres (centres within 10^-3 of the origin, radii 1 to 2, in
+    random order), camera size 1: each covers the view, none hides the next one everywhere."""
+    rng = random.Random(seed)
+    order = list(range(n))
+    rng.shuffle(order)
+    out = []
+    for k in order:
+        c = ["%.6f" % ((2 * rng.random() - 1) * 1e-3) for _ in range(3)]
+        out.append((c[0], c[1], c[2], "%.9f" % (1 + k / n), k % 2))
+    return "1", out
+
+
+def one_cell(n, seed):
+    """n spheres of radius 10^-4 within 10^-3 of one point, before a backdrop sphere that
+    fills the view (size 10): all of them fall into one cell of the grid."""
+    rng = random.Random(seed)
+    out = [("0", "0", "-100", "20", 0)]
+    for _ in range(n - 1):
+        out.append(("%.7f" % (1.2345 + rng.random() * 1e-3), "%.7f" % (0.5678 + rng.random() * 1e-3),
+                    "%.6f" % ((2 * rng.random() - 1) * 5), "0.0001", 1))
+    return "10", out
+
+
+def stack_with_dust(n, seed):
+    """n / 2 stacked unit spheres and n / 2 specks of dust scattered over the rest of the
+    view (size 4): the dust keeps cells open in every row the stacked discs span."""
+    rng = random.Random(seed)
+    half = n // 2
+    out = [("0", "0", "%d" % -k, "1", 0) for k in range(half)]
+    for _ in range(n - half):
+        out.append(("%.6f" % ((2 * rng.random() - 1) * 2), "%.6f" % ((2 * rng.random() - 1) * 2),
+                    "%.6f" % (2 + rng.random()), "0.001", 1))
+    return "4", out
+
+
+def write_adversarial(outdir, seed):
+    """Writes the adversarial scenes and their manifest; returns the manifest rows."""
+    cases = [
+        ("stack_8000", stack(8000), 200, 9, 11),
+        ("stack_46341", stack(46341), 200, 9, 11),
+        ("shells_46341", shells(46341, seed), 200, 7, 9),
+        ("one_cell_100000", one_cell(100000, seed + 1), 1024, 5, 90),
+        ("stack_with_dust_200000", stack_with_dust(200000, seed + 2), 1024, 5, 11),
+    ]
+    rows = []
+    for name, (size, spheres), pixels, dmin, dmax in cases:
+        path = os.path.join(outdir, name + ".txt")
+        t0 = time.perf_counter()
+        write_spheres(path, size, spheres)
+        rows.append((name, os.path.abspath(path), pixels, pixels, dmin, dmax))
+        print("wrote    %-22s %s: %d spheres, %.1f MB, %.1f s" %
+              (name, path, len(spheres), os.path.getsize(path) / 1e6, time.perf_counter() - t0))
+    with open(os.path.join(outdir, "adversarial_manifest.txt"), "w") as f:
+        f.write("# name path W H dmin dmax (written by bench/generate_scenes.py)\n")
+        for row in rows:
+            f.write("%s %s %d %d %g %g\n" % row)
+    return rows
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdir", nargs="?", default=DEFAULT_OUT)
@@ -273,6 +376,8 @@ def main(argv=None):
     ap.add_argument("--skip-1e6", action="store_true",
                     help="do not write the 10^6-sphere scene")
     ap.add_argument("--course-dir", default=DEFAULT_COURSE_DIR)
+    ap.add_argument("--skip-adversarial", action="store_true",
+                    help="do not write the adversarial scenes (adversarial_manifest.txt)")
     args = ap.parse_args(argv)
 
     os.makedirs(args.outdir, exist_ok=True)
@@ -309,6 +414,8 @@ def main(argv=None):
         for row in manifest:
             f.write("%s %s %d %d %g %g\n" % row)
     print("wrote    manifest       %s: %d cases" % (mpath, len(manifest)))
+    if not args.skip_adversarial:
+        write_adversarial(args.outdir, args.seed * 100 + 70)
     return 0
 
 

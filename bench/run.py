@@ -273,6 +273,8 @@ def generate_scenes(args):
     cmd = [sys.executable, os.path.join(BENCH_DIR, "generate_scenes.py"), SCENE_DIR]
     if args.quick:
         cmd.append("--skip-1e6")
+    if args.skip_adversarial:
+        cmd.append("--skip-adversarial")
     run_checked(cmd)
     cases = []
     with open(os.path.join(SCENE_DIR, "manifest.txt")) as f:
@@ -809,6 +811,8 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
                                     fmt_cmp(ag["depth"])))
         w("")
 
+    write_adversarial_section(w, bench, getattr(bench, "adversarial", []))
+
     # Time against error
     w("## Time against error (`-intersect`)")
     w("")
@@ -864,6 +868,75 @@ def to_json(obj):
         return obj.__dict__
     return str(obj)
 
+# ----------------------------------------------------------------------------
+# Adversarial shapes for the image-plane grid (stacks, shells, one cell)
+# ----------------------------------------------------------------------------
+# Scenes whose shape, not their size, used to make the orthographic grid quadratic; written
+# by generate_scenes.py into adversarial_manifest.txt, timed like the large cases (ours and
+# Embree, both images) and reported in their own section.
+
+ADVERSARIAL_MANIFEST = os.path.join(SCENE_DIR, "adversarial_manifest.txt")
+
+
+def adversarial_cases():
+    cases = []
+    if not os.path.exists(ADVERSARIAL_MANIFEST):
+        return cases
+    with open(ADVERSARIAL_MANIFEST) as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                name, path, w, h, dmin, dmax = line.split()
+                cases.append(dict(name=name, scene=path, w=int(w), h=int(h), dmin=dmin, dmax=dmax))
+    return cases
+
+
+def run_adversarial(bench, cases, runs, warmup, budget):
+    rows = []
+    log("\n== adversarial shapes (%d warm-up + up to %d runs, %.0f s per case)" % (warmup, runs, budget))
+    for case in cases:
+        summary, stems = bench.time_case(case, list(bench.programs), runs, warmup,
+                                         "adversarial_" + case["name"], budget=budget)
+        rows.append(dict(case=case, summary=summary, agree=bench.agreement(stems)))
+        if not bench.args.keep_images:
+            for p in bench.programs:
+                for suffix in (".tga", "_depth.tga"):
+                    try:
+                        os.remove(stems[p] + suffix)
+                    except FileNotFoundError:
+                        pass
+    return rows
+
+
+def write_adversarial_section(w, bench, rows):
+    if not rows:
+        return
+    w("## Adversarial shapes for the image-plane grid")
+    w("")
+    w("Stacks along the view axis, nearly concentric shells, all spheres in one cell, a stack "
+      "among dust (`bench/generate_scenes.py`, `write_adversarial`): before the grid left out "
+      "hidden discs and ended long lists in a tree, 8,000 stacked spheres took 21 s and 4.8 GiB "
+      "and 46,341 crashed.")
+    w("")
+    w("| case | size | program | runs | median | min–max | peak MiB | phases (ms) | "
+      "differing px vs Embree (colour, depth) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for row in rows:
+        c, s, ag = row["case"], row["summary"], row["agree"]
+        for p in bench.programs:
+            x = s[p]
+            size = "%dx%d" % (c["w"], c["h"])
+            if x["median"] is None:
+                w("| %s | %s | %s | 0 | failed: %s | | | | |" % (
+                    c["name"], size, PROGRAM_LABEL[p],
+                    (x["failure"] or "").replace("|", "\\|").replace("\n", " ")[:200]))
+                continue
+            agree = ("%s, %s" % (fmt_cmp(ag["color"]), fmt_cmp(ag["depth"]))
+                     if p == "ours" and ag else "")
+            w("| %s | %s | %s | %d | %s | %s | %.0f | %s | %s |" % (
+                c["name"], size, PROGRAM_LABEL[p], x["runs"], fmt_time(x["median"]),
+                fmt_range(x), x["peak_mib"], fmt_phases(x["phases"]), agree))
+    w("")
+
 
 def main():
     ap = argparse.ArgumentParser(description="Benchmark driver; writes BENCHMARKS.md.")
@@ -895,6 +968,8 @@ def main():
     ap.add_argument("--only", help="run only the 4096x4096 cases whose name matches this regex")
     ap.add_argument("--keep-images", action="store_true",
                     help="keep the 4096x4096 images in bench/out/images")
+    ap.add_argument("--skip-adversarial", action="store_true",
+                    help="no adversarial shapes (stacks, shells, one cell)")
     args = ap.parse_args()
     runs = args.runs if args.runs is not None else (2 if args.quick else 5)
     warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
@@ -914,8 +989,10 @@ def main():
     raytracer = build_renderer(args)
     embree, floor = build_tools(args)
     cases = generate_scenes(args)
+    adversarial = [] if args.skip_adversarial else adversarial_cases()
     if args.only:
         cases = [c for c in cases if re.search(args.only, c["name"])]
+        adversarial = [c for c in adversarial if re.search(args.only, c["name"])]
 
     bench = Bench(args, raytracer, embree, floor)
     bench.plan = dict(warmup=warmup, runs=runs, warmup_1e6=args.warmup_1e6,
@@ -926,6 +1003,7 @@ def main():
 
     small = bench.run_small(small_runs, max(warmup, 1))
     large = bench.run_large(cases, runs, warmup, runs_1e6, args.warmup_1e6, case_budget)
+    bench.adversarial = run_adversarial(bench, adversarial, runs, warmup, case_budget)
     methods = None
     if not args.skip_methods and bench.methods:
         methods = bench.run_methods(
@@ -941,7 +1019,8 @@ def main():
     write_report(args, bench, info, small, large, methods, elapsed, started,
                  (load_start, os.getloadavg()[0]))
     with open(os.path.join(OUT_DIR, "results.json"), "w") as f:
-        json.dump(dict(small=small, large=large, methods=methods, info=info), f, indent=1,
+        json.dump(dict(small=small, large=large, adversarial=bench.adversarial, methods=methods,
+                       info=info), f, indent=1,
                   default=to_json)
     log("total %.1f min" % (elapsed / 60))
     return 0
