@@ -155,7 +155,7 @@ void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, co
 
     std::vector<uint32_t> count(cells, 0);
     std::vector<double> hiddenBeyond(cells, inf);  // discs starting beyond this are hidden
-    std::vector<double> continueFrom(cells, inf);  // the list ends in the BVH from this tNear
+    std::vector<double> continueFrom(cells, inf);  // the list ends in the tree from this tNear
     // Open cells: per row nu slots and a sentinel; open rows: nv slots and a sentinel.
     NextOpen openInRow(static_cast<size_t>(nv) * (nu + 1));
     NextOpen openRows(nv + 1);
@@ -348,7 +348,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
             const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
                                                  distance * (rays.basisError + gamma(4))));
-            // The plane kernel's g = r^2 - du^2 - dv^2 (Group::intersect) errs by at most
+            // The plane kernel's g = r^2 - du^2 - dv^2 (considerInPlane, group.cpp) errs by at most
             //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
             // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
             // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
