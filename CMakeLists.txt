@@ -43,8 +43,10 @@ add_library(raytracer_core STATIC
     src/renderer.cpp
     src/scene_parser.cpp
     src/sphere.cpp
+    src/standard_output.cpp
     src/tga_writer.cpp
     src/tokenizer.cpp
+    src/version.cpp
 )
 target_include_directories(raytracer_core PUBLIC include)
 target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
@@ -78,6 +80,9 @@ endif()
 # Through pkg-config: Debian's CMake package for OpenImageIO names /usr/include/opencv4, which
 # exists only with OpenCV installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# -version names the OpenImageIO it was built against without loading the module.
+target_compile_definitions(raytracer_core PRIVATE
+    RAYTRACER_VERSION="${PROJECT_VERSION}" RAYTRACER_OIIO_VERSION="${OIIO_VERSION}")
 add_library(raytracer_oiio MODULE src/oiio_module.cpp)
 target_link_libraries(raytracer_oiio PRIVATE PkgConfig::OIIO)
 target_include_directories(raytracer_oiio PRIVATE include)

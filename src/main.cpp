@@ -13,6 +13,8 @@
 #include "raytracer/image_output.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
+#include "raytracer/standard_output.h"
+#include "raytracer/version.h"
 
 namespace {
 
@@ -71,13 +73,11 @@ int defaultThreadCount(long long pixels) {
 
 int run(const std::vector<std::string>& args) {
     const rt::Options options = rt::parseCommandLine(args);
-    if (options.help) {
-        // stdio, not iostream: initialising iostreams costs every run a few dozen page faults.
-        const std::string usage = rt::usageText();
-        if (std::fwrite(usage.data(), 1, usage.size(), stdout) != usage.size() || std::fflush(stdout) != 0)
-            return 1;
+    if (options.help || options.version) {
+        rt::finishStandardOutput(options.help ? rt::usageText() : rt::versionText());
         return 0;
     }
+    if (options.rayParameter || options.diff) throw rt::UsageError("-t and -diff are not implemented yet");
     checkImagesFitInMemory(options);
     checkOutputsAreNotTheInput(options);
 

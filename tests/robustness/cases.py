@@ -341,6 +341,47 @@ def make_dir(rel):
     return setup
 
 
+def run_with_stdout(kind, args):
+    """-help or -version with stdout on a full device ("full") or closed ("closed"): the text
+    is lost, which must be said (one line on stderr) and must not exit 0."""
+
+    def runner(case, ctx):
+        from run_case import check_message
+        _fresh(ctx)
+        if kind == "full":
+            stdout, preexec = open("/dev/full", "wb"), None
+        else:
+            stdout, preexec = None, (lambda: os.close(1))
+        try:
+            proc = subprocess.run([str(ctx.raytracer)] + args, cwd=ctx.work, env=ctx.env(), stdout=stdout,
+                                  stderr=subprocess.PIPE, preexec_fn=preexec, timeout=case.timeout)
+        finally:
+            if stdout:
+                stdout.close()
+        if proc.returncode != case.exit:
+            _fail(f"exit {proc.returncode}, expected {case.exit}; stderr {proc.stderr[:500]!r}")
+        check_message(case, proc.stderr)
+        print(f"ok: exit {proc.returncode}, {proc.stderr.decode().strip()}")
+
+    return runner
+
+
+def run_version(case, ctx):
+    """-version prints the program's version and each library's, and exits 0."""
+    _fresh(ctx)
+    proc = subprocess.run([str(ctx.raytracer), "-version"], cwd=ctx.work, env=ctx.env(),
+                          capture_output=True, timeout=case.timeout)
+    lines = proc.stdout.decode().splitlines()
+    if proc.returncode != 0 or proc.stderr:
+        _fail(f"exit {proc.returncode}, stderr {proc.stderr[:500]!r}")
+    import re
+    expected = [r"raytracer \d+\.\d+(\.\d+)*", r"GMP \d+\.\d+\.\d+ .*", r"GLM \d+(\.\d+)+ .*",
+                r"OpenImageIO \d+(\.\d+)+ .*"]
+    if len(lines) != len(expected) or not all(re.fullmatch(e, l) for e, l in zip(expected, lines)):
+        _fail(f"-version printed {lines!r}, expected lines matching {expected!r}")
+    print("ok: " + " | ".join(lines))
+
+
 def make_symlink_loop(ctx):
     os.symlink("loop.txt", ctx.work / "loop.txt")
 
@@ -376,9 +417,10 @@ CASES = [
              "\"not given\" and \"given empty\"); the message should say the name is empty."),
     Case("usage.missing_size", "command line", "no `-size`", ["-input", "scene.txt", "-output", "out.tga"], 2,
          P + "missing -size <width> <height>" + U, scene=GOOD),
-    Case("usage.no_outputs", "command line", "neither `-output` nor `-depth`",
+    Case("usage.no_outputs", "command line", "none of `-output`, `-depth`, `-t`, `-diff`",
          ["-input", "scene.txt", "-size", "4", "4"], 2,
-         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both" + U,
+         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <depth.tga>, "
+             "-t <depth.exr> or -diff <reference> <diff.png>" + U,
          scene=GOOD),
     Case("usage.option_twice", "command line", "`-output a.tga -output b.tga`",
          render("-output", "b.tga"), 2, P + "-output given twice" + U, scene=GOOD),
@@ -440,6 +482,25 @@ CASES = [
              "device and inode with the input's before rendering, as cp and gcc do)."),
 
     # ---- scene syntax: exit 1 ----
+    Case("usage.ray_parameter_tga", "command line", "`-t t.tga`: 8-bit channels cannot hold t",
+         render("-t", "t.tga"), 2,
+         P + "-t writes 32-bit floats, which a .tga cannot hold: use .exr, got 't.tga'" + U, scene=GOOD),
+    Case("usage.ray_parameter_same_file_as_diff", "command line", "`-t x.exr -diff ref.tga x.exr`",
+         render("-t", "x.exr", "-diff", "ref.tga", "x.exr"), 2,
+         P + "-t and -diff name the same file 'x.exr'" + U, scene=GOOD),
+
+    # ---- standard output ----
+    Case("stdout.help_to_full_device", "standard output", "`raytracer -help > /dev/full`", ["-help"], 1,
+         P + "cannot write to standard output: No space left on device", runner=run_with_stdout("full", ["-help"]),
+         found="exit 1 with no message at all: main() (src/main.cpp) returned 1 when fwrite or fflush "
+             "of the usage text failed, without saying why."),
+    Case("stdout.help_to_closed_stdout", "standard output", "`raytracer -help >&-`", ["-help"], 1,
+         P + "cannot write to standard output: Bad file descriptor",
+         runner=run_with_stdout("closed", ["-help"])),
+    Case("stdout.version_to_full_device", "standard output", "`raytracer -version > /dev/full`", ["-version"], 1,
+         P + "cannot write to standard output: No space left on device",
+         runner=run_with_stdout("full", ["-version"])),
+
     Case("syntax.unknown_top_level_keyword", "scene: unknown or misplaced tokens", "`Foo { }`",
          render(), 1, E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
          scene="Foo { }\n"),
@@ -890,6 +951,8 @@ CASES = [
          [], -1, runner=run_signal(signal.SIGHUP), serial=True, timeout=20),
 
     # ---- controls: these must succeed ----
+    Case("control.version", "controls (must succeed)", "`-version`: the version and each library's, exit 0",
+         ["-version"], 0, runner=run_version),
     Case("control.minimal_scene", "controls (must succeed)", "the minimal scene, both outputs",
          render_both(), 0, scene=GOOD),
     Case("control.groups_1000_deep", "controls (must succeed)", "1000 nested groups: the limit",

@@ -169,13 +169,16 @@ def check_message(case, stderr):
 
 
 def output_paths(args):
-    """The output paths a command line names (after -output, and the third value of -depth)."""
+    """The output paths a command line names (after -output and -t, the third value of -depth,
+    the second of -diff)."""
     outs = []
     for i, a in enumerate(args):
-        if a == "-output" and i + 1 < len(args):
+        if a in ("-output", "-t") and i + 1 < len(args):
             outs.append(args[i + 1])
         if a == "-depth" and i + 3 < len(args):
             outs.append(args[i + 3])
+        if a == "-diff" and i + 2 < len(args):
+            outs.append(args[i + 2])
     return outs
 
 

@@ -2,6 +2,8 @@
 // error with its whole message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -104,17 +106,55 @@ TEST(CommandLine, Help) {
     EXPECT_TRUE(parseCommandLine({"--help", "-bogus", "-size", "0", "0"}).help);
 }
 
-TEST(CommandLine, UsageTextListsEveryFlag) {
+// The lines of text, without their newlines.
+std::vector<std::string> linesOf(const std::string& text) {
+    std::vector<std::string> lines;
+    size_t start = 0;
+    for (size_t nl; (nl = text.find('\n', start)) != std::string::npos; start = nl + 1)
+        lines.push_back(text.substr(start, nl - start));
+    return lines;
+}
+
+const char* const kEveryFlag[] = {"-input", "-size", "-output", "-depth", "-t", "-diff",
+                                  "-threads", "-intersect", "-stats", "-help", "-version"};
+
+TEST(CommandLine, UsageSynopsisNamesEveryFlag) {
     const std::string text = usageText();
     EXPECT_EQ(text.rfind("usage: raytracer -input <scene.txt> -size <width> <height> [-output <image.tga>]\n", 0), 0u)
         << text;
-    for (const char* flag : {"  -input <scene.txt>", "  -size <width> <height>", "  -output <image.tga>",
-                             "  -depth <dmin> <dmax> <image.tga>", "  -threads <n>", "  -intersect <method>",
-                             "  -stats ", "  -help "}) {
-        EXPECT_NE(text.find(flag), std::string::npos) << flag;
+    // The synopsis is everything before the line that starts the list of flags.
+    const std::string synopsis = text.substr(0, text.find("Renders a"));
+    for (const std::string flag : {"[-depth <dmin> <dmax> <depth.tga>]", "[-t <depth.exr>]",
+                                   "[-diff <reference> <diff.png>]", "[-threads <n>]",
+                                   "[-intersect <method>]", "[-stats]", "raytracer -help | -version"})
+        EXPECT_NE(synopsis.find(flag), std::string::npos) << flag << " not in\n" << synopsis;
+}
+
+TEST(CommandLine, UsageListsEveryFlagWithItsDescriptionInOneColumn) {
+    const std::vector<std::string> lines = linesOf(usageText());
+    const auto first = std::find_if(lines.begin(), lines.end(),
+                                    [](const std::string& l) { return l.rfind("  -", 0) == 0; });
+    ASSERT_NE(first, lines.end());
+    // The description starts after the widest "-flag <values>" and two spaces.
+    const size_t column = first->find_first_not_of(' ', first->find("  ", 2));
+    std::vector<std::string> listed;
+    for (auto line = first; line != lines.end(); ++line) {
+        EXPECT_LE(line->size(), 80u) << *line;
+        ASSERT_GT(line->size(), column) << *line;
+        EXPECT_NE((*line)[column], ' ') << "description not in column " << column << ": " << *line;
+        EXPECT_EQ((*line)[column - 1], ' ') << *line;
+        if (line->rfind("  -", 0) == 0) listed.push_back(line->substr(2, line->find(' ', 2) - 2));
+        else EXPECT_EQ(line->find_first_not_of(' '), column) << "continuation line: " << *line;
     }
-    EXPECT_NE(text.find("float-algebraic"), std::string::npos);
-    EXPECT_EQ(text.back(), '\n');
+    EXPECT_EQ(listed, std::vector<std::string>(std::begin(kEveryFlag), std::end(kEveryFlag)));
+    EXPECT_NE(usageText().find("float-algebraic"), std::string::npos);
+}
+
+TEST(CommandLine, Version) {
+    // Like -help, -version wins over whatever is missing and stops the parse.
+    EXPECT_TRUE(parseCommandLine({"-version"}).version);
+    EXPECT_TRUE(parseCommandLine({"--version"}).version);
+    EXPECT_TRUE(parseCommandLine({"-input", "s.txt", "-version", "-bogus"}).version);
 }
 
 const Args kGood = {"-input", "s.txt", "-size", "200", "200", "-output", "o.tga"};
@@ -210,7 +250,41 @@ TEST(CommandLineError, EqualDepthBounds) {
 
 TEST(CommandLineError, NothingToWrite) {
     EXPECT_EQ(errorOf({"-input", "s.txt", "-size", "200", "200"}),
-              "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both");
+              "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <depth.tga>, "
+              "-t <depth.exr> or -diff <reference> <diff.png>");
+}
+
+TEST(CommandLine, RayParameterAloneIsSomethingToWrite) {
+    const Options o = parseCommandLine({"-input", "s.txt", "-size", "2", "2", "-t", "t.exr"});
+    ASSERT_TRUE(o.rayParameter.has_value());
+    EXPECT_EQ(*o.rayParameter, "t.exr");
+    EXPECT_FALSE(o.output.has_value());
+}
+
+TEST(CommandLine, DiffTakesAReferenceAndAnImage) {
+    const Options o = parseCommandLine({"-input", "s.txt", "-size", "2", "2", "-diff", "ref.tga", "d.png"});
+    ASSERT_TRUE(o.diff.has_value());
+    EXPECT_EQ(o.diff->reference, "ref.tga");
+    EXPECT_EQ(o.diff->path, "d.png");
+    EXPECT_EQ(errorOf({"-input", "s.txt", "-size", "2", "2", "-diff", "ref.tga"}), "-diff needs 2 values");
+    EXPECT_EQ(errorOf({"-input", "s.txt", "-size", "2", "2", "-diff", "", "d.png"}),
+              "-diff expects a reference image name, got ''");
+}
+
+TEST(CommandLineError, RayParameterInAnEightBitFormat) {
+    for (const char* name : {"t.tga", "dir/T.TGA", "x.Tga"})
+        EXPECT_EQ(errorOf(with(kGood, {"-t", name})),
+                  std::string("-t writes 32-bit floats, which a .tga cannot hold: use .exr, got '") + name + "'");
+    EXPECT_EQ(errorOf(with(kGood, {"-t", ""})), "-t expects an image file name, got ''");
+    EXPECT_EQ(parseCommandLine(with(kGood, {"-t", "tga.d/t.exr"})).rayParameter, "tga.d/t.exr");
+}
+
+TEST(CommandLineError, AnyTwoOutputsTheSameFile) {
+    EXPECT_EQ(errorOf(with(kGood, {"-t", "o.tga.exr", "-diff", "r.tga", "o.tga.exr"})),
+              "-t and -diff name the same file 'o.tga.exr'");
+    EXPECT_EQ(errorOf(with(kGood, {"-diff", "r.tga", "o.tga"})), "-output and -diff name the same file 'o.tga'");
+    EXPECT_EQ(errorOf(with(kGood, {"-depth", "1", "2", "d.exr", "-t", "d.exr"})),
+              "-depth and -t name the same file 'd.exr'");
 }
 
 TEST(CommandLineError, MissingInputOrSize) {

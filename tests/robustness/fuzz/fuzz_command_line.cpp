@@ -55,12 +55,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     } catch (...) {
         finding("parseCommandLine threw a non-std exception");
     }
-    if (options.help) return 0;
+    if (options.help || options.version) return 0;
     if (options.input.empty()) finding("accepted without -input");
     if (options.width < 1 || options.width > rt::kMaxTgaDimension || options.height < 1 ||
         options.height > rt::kMaxTgaDimension)
         finding("accepted a size out of range");
-    if (!options.output && !options.depth) finding("accepted with nothing to write");
+    const auto outputs = rt::outputsOf(options);
+    if (outputs.empty()) finding("accepted with nothing to write");
+    for (size_t a = 0; a < outputs.size(); ++a)
+        for (size_t b = a + 1; b < outputs.size(); ++b)
+            if (outputs[a].path == outputs[b].path) finding("accepted two outputs to one file");
     if (options.depth) {
         if (!std::isfinite(options.depth->dmin.value) || !std::isfinite(options.depth->dmax.value))
             finding("accepted a non-finite depth range");
