@@ -55,8 +55,12 @@ target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX Threads::T
 # identical across compilers and flags). -fno-math-errno: sqrt becomes one instruction
 # instead of a call into libm that also sets errno, which nothing here reads.
 target_compile_options(raytracer_core PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+# Where an installed raytracer finds the module: <prefix>/lib/raytracer, from <prefix>/bin.
+set(RAYTRACER_INSTALL_MODULE_DIR "lib/raytracer")
+file(RELATIVE_PATH module_from_bin "/prefix/bin" "/prefix/${RAYTRACER_INSTALL_MODULE_DIR}")
 target_compile_definitions(raytracer_core PRIVATE
-    RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>")
+    RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>"
+    RAYTRACER_OIIO_MODULE_INSTALL_DIR="${module_from_bin}")
 
 add_executable(raytracer src/main.cpp)
 target_link_libraries(raytracer PRIVATE raytracer_core)
@@ -91,6 +95,31 @@ add_dependencies(raytracer raytracer_oiio)
 # Image comparison through OpenImageIO: used by the tests and the benchmark's error table.
 add_executable(imgcompare tools/imgcompare.cpp)
 target_link_libraries(imgcompare PRIVATE PkgConfig::OIIO)
+
+# ---- Installing and packaging --------------------------------------------------------------
+# cmake --install build --prefix DIR: DIR/bin/raytracer, the module where it looks for it, and
+# the manual page. cpack -G DEB (in build/): the same as a Debian package for /usr.
+add_subdirectory(man)
+install(TARGETS raytracer RUNTIME DESTINATION bin)
+install(TARGETS raytracer_oiio LIBRARY DESTINATION ${RAYTRACER_INSTALL_MODULE_DIR})
+
+set(CPACK_GENERATOR "DEB")
+set(CPACK_PACKAGE_NAME "raytracer")
+set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+set(CPACK_PACKAGE_CONTACT "raytracer developers <dev@example.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "exact ray caster for the MIT 6.837 scene format")
+# CPack puts the summary first; this is the long description under it.
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "Renders the scenes of MIT 6.837's first assignment (an orthographic camera, spheres,
+groups, materials) into colour and depth images, deciding every pixel as exact
+arithmetic would. Formats other than TGA are written through OpenImageIO.")
+set(CPACK_DEBIAN_PACKAGE_SECTION "graphics")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # raytracer_1.0_amd64.deb
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+# Depends from the ELF files themselves (dpkg-shlibdeps): libc6 for the renderer, which has
+# libstdc++ and GMP linked in; OpenImageIO's runtime package and the C++ runtime for the module.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_STRIP_FILES ON)
+include(CPack)
 
 if(RAYTRACER_TESTS)
     enable_testing()

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <limits.h>
 #include <unistd.h>
+#include <vector>
 
 #include "raytracer/diagnostics.h"
 #include "raytracer/oiio_module.h"
@@ -25,7 +26,31 @@ std::string lowerExtensionOf(const std::string& path) {
     return ext;
 }
 
-// The module lives beside the executable (or where RAYTRACER_OIIO_MODULE says).
+// Where the module may be, in order: where RAYTRACER_OIIO_MODULE says; beside the executable
+// (the build tree); or, for an installed copy, in <prefix>/lib/raytracer/ with the executable
+// in <prefix>/bin/ (RAYTRACER_OIIO_MODULE_INSTALL_DIR, relative to the executable's folder).
+// The first that exists is loaded, so that installed copies need nothing on any search path.
+std::vector<std::string> moduleCandidates() {
+    if (const char* env = std::getenv("RAYTRACER_OIIO_MODULE")) return {env};
+    char exe[PATH_MAX];
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    std::string folder;
+    if (n > 0) {
+        exe[n] = '\0';
+        folder = exe;
+        folder = folder.substr(0, folder.rfind('/') + 1);
+    }
+    return {folder + RAYTRACER_OIIO_MODULE_NAME,
+            folder + RAYTRACER_OIIO_MODULE_INSTALL_DIR "/" RAYTRACER_OIIO_MODULE_NAME};
+}
+
+std::string modulePath() {
+    const std::vector<std::string> candidates = moduleCandidates();
+    for (const std::string& path : candidates)
+        if (::access(path.c_str(), F_OK) == 0) return path;
+    return candidates.front();  // dlopen says what is wrong with it
+}
+
 struct Module {
     RtOiioSupportsFn supports = nullptr;
     RtOiioEncodeFn encode = nullptr;
@@ -36,19 +61,7 @@ struct Module {
 const Module& oiioModule() {
     static const Module module = [] {
         Module m;
-        std::string path;
-        if (const char* env = std::getenv("RAYTRACER_OIIO_MODULE")) {
-            path = env;
-        } else {
-            char exe[PATH_MAX];
-            const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-            if (n > 0) {
-                exe[n] = '\0';
-                path = exe;
-                path = path.substr(0, path.rfind('/') + 1);
-            }
-            path += RAYTRACER_OIIO_MODULE_NAME;
-        }
+        const std::string path = modulePath();
         void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
         if (!handle) {
             m.error = "formats other than TGA need the OpenImageIO module, which failed to load: " +
