@@ -34,12 +34,16 @@ add_library(raytracer_core STATIC
     src/decimal.cpp
     src/diagnostics.cpp
     src/exact.cpp
+    src/float_image_output.cpp
     src/group.cpp
+    src/image_diff.cpp
     src/image_output.cpp
     src/intersection_method.cpp
     src/material.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp
+    src/ray_parameter.cpp
+    src/reference_image.cpp
     src/renderer.cpp
     src/scene_parser.cpp
     src/sphere.cpp
@@ -87,7 +91,7 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 # -version names the OpenImageIO it was built against without loading the module.
 target_compile_definitions(raytracer_core PRIVATE
     RAYTRACER_VERSION="${PROJECT_VERSION}" RAYTRACER_OIIO_VERSION="${OIIO_VERSION}")
-add_library(raytracer_oiio MODULE src/oiio_module.cpp)
+add_library(raytracer_oiio MODULE src/oiio_module.cpp src/oiio_module_float.cpp src/oiio_module_read.cpp)
 target_link_libraries(raytracer_oiio PRIVATE PkgConfig::OIIO)
 target_include_directories(raytracer_oiio PRIVATE include)
 add_dependencies(raytracer raytracer_oiio)
@@ -95,6 +99,9 @@ add_dependencies(raytracer raytracer_oiio)
 # Image comparison through OpenImageIO: used by the tests and the benchmark's error table.
 add_executable(imgcompare tools/imgcompare.cpp)
 target_link_libraries(imgcompare PRIVATE PkgConfig::OIIO)
+# Every pixel value of an image, exactly: how the tests read -t's floats and -diff's picture.
+add_executable(imgdump tools/imgdump.cpp)
+target_link_libraries(imgdump PRIVATE PkgConfig::OIIO)
 
 # ---- Installing and packaging --------------------------------------------------------------
 # cmake --install build --prefix DIR: DIR/bin/raytracer, the module where it looks for it, and

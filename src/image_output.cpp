@@ -14,8 +14,6 @@
 
 namespace rt {
 
-namespace {
-
 std::string lowerExtensionOf(const std::string& path) {
     const size_t slash = path.rfind('/');
     const size_t dot = path.rfind('.');
@@ -25,6 +23,8 @@ std::string lowerExtensionOf(const std::string& path) {
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return ext;
 }
+
+namespace {
 
 // Where the module may be, in order: where RAYTRACER_OIIO_MODULE says; beside the executable
 // (the build tree); or, for an installed copy, in <prefix>/lib/raytracer/ with the executable
@@ -55,6 +55,7 @@ struct Module {
     RtOiioSupportsFn supports = nullptr;
     RtOiioEncodeFn encode = nullptr;
     RtOiioFreeFn release = nullptr;
+    void* handle = nullptr;  // for oiioFunction
     std::string error;
 };
 
@@ -68,6 +69,7 @@ const Module& oiioModule() {
                       std::string(::dlerror());
             return m;
         }
+        m.handle = handle;
         m.supports = reinterpret_cast<RtOiioSupportsFn>(::dlsym(handle, "rt_oiio_supports"));
         m.encode = reinterpret_cast<RtOiioEncodeFn>(::dlsym(handle, "rt_oiio_encode"));
         m.release = reinterpret_cast<RtOiioFreeFn>(::dlsym(handle, "rt_oiio_free"));
@@ -78,6 +80,22 @@ const Module& oiioModule() {
 }
 
 }  // namespace
+
+void* oiioFunction(const char* name, std::string& error) {
+    const Module& module = oiioModule();
+    if (!module.error.empty()) {
+        error = module.error;
+        return nullptr;
+    }
+    void* function = ::dlsym(module.handle, name);
+    if (!function) error = "the OpenImageIO module has no " + std::string(name);
+    return function;
+}
+
+RtOiioFreeFn oiioFree() {
+    std::string error;
+    return reinterpret_cast<RtOiioFreeFn>(oiioFunction("rt_oiio_free", error));
+}
 
 ImageDestination::ImageDestination(const std::string& path) {
     const std::string ext = lowerExtensionOf(path);

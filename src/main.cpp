@@ -10,7 +10,10 @@
 
 #include "raytracer/command_line.h"
 #include "raytracer/diagnostics.h"
+#include "raytracer/float_image_output.h"
+#include "raytracer/image_diff.h"
 #include "raytracer/image_output.h"
+#include "raytracer/reference_image.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
 #include "raytracer/standard_output.h"
@@ -26,9 +29,11 @@ double millisecondsSince(Clock::time_point start) {
 
 // Refuses, before allocating, images that cannot fit in this machine's memory.
 void checkImagesFitInMemory(const rt::Options& options) {
-    const unsigned long long images = (options.output ? 1 : 0) + (options.depth ? 1 : 0);
-    const unsigned long long bytes =
-        static_cast<unsigned long long>(options.width) * options.height * 3 * images;
+    // Bytes per pixel: 3 for each 8-bit image, 4 for -t's floats; -diff holds the reference
+    // and the picture, and renders the colour image even without -output.
+    const unsigned long long perPixel = (options.output || options.diff ? 3 : 0) + (options.depth ? 3 : 0) +
+                                        (options.rayParameter ? 4 : 0) + (options.diff ? 6 : 0);
+    const unsigned long long bytes = static_cast<unsigned long long>(options.width) * options.height * perPixel;
     const long pages = ::sysconf(_SC_PHYS_PAGES);
     const long pageSize = ::sysconf(_SC_PAGE_SIZE);
     if (pages <= 0 || pageSize <= 0) return;
@@ -48,17 +53,23 @@ void checkOutputsAreNotTheInput(const rt::Options& options) {
         struct stat st {};
         return ::stat(path.c_str(), &st) == 0 && st.st_dev == input.st_dev && st.st_ino == input.st_ino;
     };
-    for (const std::string* out : {options.output ? &*options.output : nullptr,
-                                   options.depth ? &options.depth->path : nullptr})
-        if (out && same(*out))
-            throw rt::cannotWrite(*out, "it is the input scene '" + options.input + "'");
-    if (options.output && options.depth) {
+    const std::vector<rt::NamedOutput> outputs = rt::outputsOf(options);
+    for (const rt::NamedOutput& out : outputs)
+        if (same(out.path)) throw rt::cannotWrite(out.path, "it is the input scene '" + options.input + "'");
+    auto sameFile = [](const std::string& p, const std::string& q) {
         struct stat a {}, b {};
-        if (::stat(options.output->c_str(), &a) == 0 && ::stat(options.depth->path.c_str(), &b) == 0 &&
-            a.st_dev == b.st_dev && a.st_ino == b.st_ino)
-            throw rt::UsageError("-output '" + *options.output + "' and -depth '" + options.depth->path +
-                                 "' are the same file");
-    }
+        return ::stat(p.c_str(), &a) == 0 && ::stat(q.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+               a.st_ino == b.st_ino;
+    };
+    for (size_t a = 0; a < outputs.size(); ++a)
+        for (size_t b = a + 1; b < outputs.size(); ++b)
+            if (sameFile(outputs[a].path, outputs[b].path))
+                throw rt::UsageError(std::string(outputs[a].flag) + " '" + outputs[a].path + "' and " +
+                                     std::string(outputs[b].flag) + " '" + outputs[b].path + "' are the same file");
+    if (options.diff)
+        for (const rt::NamedOutput& out : outputs)
+            if (out.path == options.diff->reference || sameFile(out.path, options.diff->reference))
+                throw rt::cannotWrite(out.path, "it is the reference image '" + options.diff->reference + "'");
 }
 
 // One thread per core, but no more than one per 256x256 pixels: a thread can take
@@ -77,14 +88,20 @@ int run(const std::vector<std::string>& args) {
         rt::finishStandardOutput(options.help ? rt::usageText() : rt::versionText());
         return 0;
     }
-    if (options.rayParameter || options.diff) throw rt::UsageError("-t and -diff are not implemented yet");
     checkImagesFitInMemory(options);
     checkOutputsAreNotTheInput(options);
 
-    // Open the destinations first: a bad one fails now, not after a long render.
-    std::optional<rt::ImageDestination> colorOut, depthOut;
+    // Open the destinations (and read -diff's reference) first: a bad one fails now, not
+    // after a long render.
+    if (options.diff) rt::checkStandardOutputIsOpen();
+    std::optional<rt::ImageDestination> colorOut, depthOut, diffOut;
+    std::optional<rt::FloatImageDestination> rayParameterOut;
     if (options.output) colorOut.emplace(*options.output);
     if (options.depth) depthOut.emplace(options.depth->path);
+    if (options.rayParameter) rayParameterOut.emplace(*options.rayParameter);
+    if (options.diff) diffOut.emplace(options.diff->path);
+    const rt::Image reference =
+        options.diff ? rt::readReferenceImage(options.diff->reference, options.width, options.height) : rt::Image();
 
     auto start = Clock::now();
     rt::Scene scene = rt::loadScene(options.input);
@@ -98,7 +115,8 @@ int run(const std::vector<std::string>& args) {
     rt::RenderSettings settings;
     settings.width = options.width;
     settings.height = options.height;
-    settings.color = options.output.has_value();
+    settings.color = options.output || options.diff;
+    settings.rayParameter = options.rayParameter.has_value();
     if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
     const long long pixels = static_cast<long long>(options.width) * options.height;
     settings.threads = options.threads > 0 ? options.threads : defaultThreadCount(pixels);
@@ -107,12 +125,20 @@ int run(const std::vector<std::string>& args) {
     const rt::RenderedImages images = rt::render(scene, settings);
     const double renderMs = millisecondsSince(start);
 
-    // Write both, then put both in place: a failure leaves every old file as it was.
+    // Write them all, then put them all in place: a failure leaves every old file as it was.
     start = Clock::now();
     if (colorOut) colorOut->write(images.color);
     if (depthOut) depthOut->write(images.depth);
+    if (rayParameterOut) rayParameterOut->write(images.rayParameter, "Z");
+    std::optional<rt::ImageDiff> diff;
+    if (diffOut) {
+        diff = rt::diffImages(images.color, reference);
+        diffOut->write(diff->picture);
+    }
     if (colorOut) colorOut->commit();
     if (depthOut) depthOut->commit();
+    if (rayParameterOut) rayParameterOut->commit();
+    if (diffOut) diffOut->commit();
     const double writeMs = millisecondsSince(start);
 
     if (options.stats)
@@ -122,6 +148,7 @@ int run(const std::vector<std::string>& args) {
                      parseMs, buildMs, renderMs, writeMs,
                      static_cast<long long>(options.width) * options.height, scene.spheres.size(),
                      settings.threads, std::string(rt::intersectionMethodName(options.method)).c_str());
+    if (diff) rt::finishStandardOutput(rt::describeDiff(*diff));
     return 0;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -13,6 +14,7 @@
 
 #include "raytracer/exact.h"
 #include "raytracer/orthographic_camera.h"
+#include "raytracer/ray_parameter.h"
 #include "raytracer/robust.h"
 
 namespace rt {
@@ -83,6 +85,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     RenderedImages images;
     if (settings.color) images.color = Image(w, h);
     if (settings.depth) images.depth = Image(w, h);
+    if (settings.rayParameter) images.rayParameter = FloatImage(w, h);
     // Built once, before the threads share the group.
     if (scene.root) scene.root->prepare(scene.camera->generateRay(pixelSample(0, 0, w, h)).context());
 
@@ -120,6 +123,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Image* color;
         Image* depth;
         const DepthMapping* depthMapping;
+        FloatImage* rayParameter;
         Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
@@ -127,7 +131,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,
                   settings.depth ? &images.depth : nullptr, depthMapping ? &*depthMapping : nullptr,
-                  shared.get()};
+                  settings.rayParameter ? &images.rayParameter : nullptr, shared.get()};
     auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
         const Job job = sharedJob;  // a copy in this thread's own frame
         Shared& counters = *job.shared;
@@ -142,6 +146,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                     const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
                     uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
                     uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
+                    float* tRow = job.rayParameter ? job.rayParameter->row(y) : nullptr;
                     for (int i = 0; i < job.w; ++i) {
                         const ScreenSample sample = pixelSample(i, j, job.w, job.h);
                         const Ray ray = job.orthographic ? job.orthographic->generateRay(sample)
@@ -158,6 +163,9 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                             const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
                             depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
                         }
+                        if (tRow)
+                            tRow[i] = any ? rayParameterOf(ray, hit, job.tmin)
+                                          : std::numeric_limits<float>::infinity();
                     }
                 }
                 const int done = counters.rowsDone.fetch_add(y1 - y0) + (y1 - y0);

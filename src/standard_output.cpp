@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include "raytracer/diagnostics.h"
 
@@ -20,6 +22,11 @@ void finishStandardOutput(std::string_view text) {
     if (!written || !flushed || !closed)
         throw InputError("cannot write to standard output: " +
                          std::string(error != 0 ? std::strerror(error) : "write error"));
+}
+
+void checkStandardOutputIsOpen() {
+    if (::fcntl(STDOUT_FILENO, F_GETFD) == -1)
+        throw InputError("cannot write to standard output: " + std::string(std::strerror(errno)));
 }
 
 }  // namespace rt

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "raytracer/image.h"
+#include "raytracer/oiio_module.h"
 #include "raytracer/output_file.h"
 
 namespace rt {
@@ -11,6 +12,15 @@ namespace rt {
 // An image destination chosen by the file's extension: ".tga" is written by our own writer;
 // any other extension goes through OpenImageIO, loaded from a module on demand (it costs
 // about 200 ms and 100+ MiB to load, more than a whole small render).
+// ".png" for "dir/x.PNG"; "" if the name has no extension.
+std::string lowerExtensionOf(const std::string& path);
+
+// A function of the OpenImageIO module (src/oiio_module*.cpp), which is loaded on the first
+// call; null, with the reason in error, if the module or the function is not to be had.
+void* oiioFunction(const char* name, std::string& error);
+// The module's rt_oiio_free, for the buffers its functions return (the module loaded).
+RtOiioFreeFn oiioFree();
+
 class ImageDestination {
 public:
     // Opens the temporary file now and, for non-TGA names, checks that the format is known:

@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "raytracer/exact.h"
+#include "raytracer/float_image.h"
 #include "raytracer/hit.h"
 #include "raytracer/image.h"
 #include "raytracer/ray.h"
@@ -22,6 +23,7 @@ struct RenderSettings {
     int height = 0;
     bool color = true;
     std::optional<DepthRange> depth;  // no depth image (nor its work) without it
+    bool rayParameter = false;        // the hit's t as floats (rayParameterOf), +inf on a miss
     int threads = 1;
     bool progress = false;  // report progress on stderr
 };
@@ -29,6 +31,7 @@ struct RenderSettings {
 struct RenderedImages {
     Image color;  // empty unless settings.color
     Image depth;  // empty unless settings.depth
+    FloatImage rayParameter;  // empty unless settings.rayParameter
 };
 
 // The screen sample of pixel (i, j), j counted from the bottom row: the pixel's corner

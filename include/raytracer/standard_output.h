@@ -9,4 +9,8 @@ namespace rt {
 // ..."): a command whose output is lost must not exit 0 as if it had been read.
 void finishStandardOutput(std::string_view text);
 
+// Throws InputError if stdout is closed: a command that will print must say so before it
+// opens a file, which would otherwise get descriptor 1 and the text meant for stdout.
+void checkStandardOutputIsOpen();
+
 }  // namespace rt

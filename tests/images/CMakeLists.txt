@@ -88,3 +88,13 @@ add_test(NAME images.threads_and_formats
 add_test(NAME reference.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer.py)
 set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
+
+# -t: the exact t rounded once to float, one channel Z, +inf on a miss, read back through
+# OpenImageIO (imgdump); -diff: counts, largest difference and the picture, against a
+# reference in TGA, in PNG and with known pixels changed.
+add_test(NAME images.ray_parameter
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ray_parameter.py
+                 $<TARGET_FILE:raytracer> $<TARGET_FILE:imgdump>)
+add_test(NAME images.diff
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_diff.py
+                 $<TARGET_FILE:raytracer> $<TARGET_FILE:imgdump> ${PROJECT_SOURCE_DIR}/scenes/nested_groups.txt)

@@ -342,12 +342,15 @@ def make_dir(rel):
 
 
 def run_with_stdout(kind, args):
-    """-help or -version with stdout on a full device ("full") or closed ("closed"): the text
-    is lost, which must be said (one line on stderr) and must not exit 0."""
+    """args with stdout on a full device ("full") or closed ("closed"): what it prints would be
+    lost, which must be said (one line on stderr), must not exit 0, and leaves no file."""
 
     def runner(case, ctx):
-        from run_case import check_message
+        from run_case import check_message, describe_changes, snapshot
         _fresh(ctx)
+        for rel, content in case.files().items():
+            ctx.write(rel, content)
+        before = snapshot(ctx.work)
         if kind == "full":
             stdout, preexec = open("/dev/full", "wb"), None
         else:
@@ -361,7 +364,10 @@ def run_with_stdout(kind, args):
         if proc.returncode != case.exit:
             _fail(f"exit {proc.returncode}, expected {case.exit}; stderr {proc.stderr[:500]!r}")
         check_message(case, proc.stderr)
-        print(f"ok: exit {proc.returncode}, {proc.stderr.decode().strip()}")
+        changes = describe_changes(before, snapshot(ctx.work))
+        if changes:
+            _fail(f"the failed run changed its directory:\n{changes}")
+        print(f"ok: exit {proc.returncode}, {proc.stderr.decode().strip()}; directory unchanged")
 
     return runner
 
@@ -380,6 +386,12 @@ def run_version(case, ctx):
     if len(lines) != len(expected) or not all(re.fullmatch(e, l) for e, l in zip(expected, lines)):
         _fail(f"-version printed {lines!r}, expected lines matching {expected!r}")
     print("ok: " + " | ".join(lines))
+
+
+def tga(width, height, colour=(10, 20, 30)):
+    """A width x height TGA of one colour (B, G, R bytes)."""
+    header = bytes([0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, width & 255, width >> 8, height & 255, height >> 8, 24, 0x20])
+    return header + bytes(colour) * (width * height)
 
 
 def make_symlink_loop(ctx):
@@ -925,6 +937,35 @@ CASES = [
          P + "cannot write 'full/out.exr': No space left on device",
          runner=run_full_disk("out.exr", 600, noisy_scene, existing=True), serial=True),
 
+    # ---- file system: -t and -diff ----
+    Case("fs.ray_parameter_eight_bit_format", "file system: -t and -diff", "`-t t.png`: PNG holds no 32-bit floats",
+         render("-t", "t.png"), 1,
+         P + "cannot write 't.png': '.png' is not a format OpenImageIO writes 32-bit floats in (use .exr)",
+         scene=GOOD),
+    Case("fs.ray_parameter_missing_directory", "file system: -t and -diff", "`-t nodir/t.exr`",
+         render("-t", "nodir/t.exr"), 1, P + "cannot write 'nodir/t.exr': No such file or directory", scene=GOOD),
+    Case("fs.diff_reference_missing", "file system: -t and -diff", "`-diff nope.tga diff.png`",
+         render("-diff", "nope.tga", "diff.png"), 1,
+         P + "cannot read reference image 'nope.tga': No such file or directory", scene=GOOD),
+    Case("fs.diff_reference_other_size", "file system: -t and -diff", "`-size 4 4 -diff ref.tga diff.png`, ref.tga 3x2",
+         render("-diff", "ref.tga", "diff.png"), 1,
+         P + "reference image 'ref.tga' is 3x2 but the render is 4x4", scene=GOOD, extra={"ref.tga": tga(3, 2)}),
+    Case("fs.diff_reference_not_an_image", "file system: -t and -diff", "`-diff scene.txt diff.png`",
+         render("-diff", "scene.txt", "diff.png"), 1,
+         regex=r"raytracer: error: cannot read reference image 'scene.txt': .+", scene=GOOD),
+    Case("fs.diff_reference_is_a_directory", "file system: -t and -diff", "`-diff refs diff.png`, refs a directory",
+         render("-diff", "refs", "diff.png"), 1,
+         P + "cannot read reference image 'refs': Is a directory", scene=GOOD, setup=make_dir("refs")),
+    Case("fs.diff_over_its_reference", "file system: -t and -diff", "`-diff ref.tga ref.tga`",
+         ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "ref.tga"], 1,
+         P + "cannot write 'ref.tga': it is the reference image 'ref.tga'", scene=GOOD,
+         extra={"ref.tga": tga(4, 4)}),
+    Case("stdout.diff_with_closed_stdout", "standard output",
+         "`-diff ref.tga diff.png >&-`: the line would be lost (or land in an image)",
+         ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "diff.png"], 1,
+         P + "cannot write to standard output: Bad file descriptor", scene=GOOD, extra={"ref.tga": tga(4, 4)},
+         runner=run_with_stdout("closed", ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "diff.png"])),
+
     # ---- memory ----
     Case("memory.image_too_large_both_outputs", "memory", "`-size 65535 65535` with both outputs, `ulimit -v` 1 GiB",
          render_both(size=("65535", "65535")), 1,
@@ -953,6 +994,8 @@ CASES = [
     # ---- controls: these must succeed ----
     Case("control.version", "controls (must succeed)", "`-version`: the version and each library's, exit 0",
          ["-version"], 0, runner=run_version),
+    Case("control.ray_parameter_only", "controls (must succeed)", "`-t t.exr` alone: t through OpenImageIO",
+         ["-input", "scene.txt", "-size", "4", "4", "-t", "t.exr"], 0, scene=GOOD),
     Case("control.minimal_scene", "controls (must succeed)", "the minimal scene, both outputs",
          render_both(), 0, scene=GOOD),
     Case("control.groups_1000_deep", "controls (must succeed)", "1000 nested groups: the limit",

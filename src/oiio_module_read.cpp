@@ -1,0 +1,65 @@
+// The OpenImageIO module's part for -diff: reading a reference image of any format it knows.
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "raytracer/oiio_module.h"
+
+namespace {
+
+void copyMessage(const std::string& message, char* error, size_t errorSize) {
+    if (errorSize == 0) return;
+    std::strncpy(error, message.c_str(), errorSize - 1);
+    error[errorSize - 1] = '\0';
+}
+
+int readRgb(const char* path, int width, int height, unsigned char* rgb, int* actualWidth,
+            int* actualHeight, char* error, size_t errorSize) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        // OpenImageIO's message already names the file; keep only why.
+        std::string why = OIIO::geterror();
+        copyMessage(why.empty() ? "not an image OpenImageIO can read" : why, error, errorSize);
+        return 1;
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    *actualWidth = spec.width;
+    *actualHeight = spec.height;
+    if (spec.width != width || spec.height != height) return 2;
+    const int channels = std::min(spec.nchannels, 3);
+    if (channels < 1) {
+        copyMessage("the image has no channels", error, errorSize);
+        return 1;
+    }
+    const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+    std::vector<unsigned char> read(pixels * static_cast<size_t>(channels));
+    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, read.data())) {
+        copyMessage(in->geterror(), error, errorSize);
+        return 1;
+    }
+    // Grey (and grey with alpha) on all three channels.
+    for (size_t p = 0; p < pixels; ++p)
+        for (int c = 0; c < 3; ++c)
+            rgb[3 * p + static_cast<size_t>(c)] = read[p * static_cast<size_t>(channels) + static_cast<size_t>(channels == 3 ? c : 0)];
+    return 0;
+}
+
+}  // namespace
+
+extern "C" __attribute__((visibility("default"))) int rt_oiio_read_rgb(
+    const char* path, int width, int height, unsigned char* rgb, int* actualWidth, int* actualHeight,
+    char* error, size_t errorSize) noexcept {
+    try {
+        return readRgb(path, width, height, rgb, actualWidth, actualHeight, error, errorSize);
+    } catch (const std::bad_alloc&) {
+        copyMessage("out of memory", error, errorSize);
+    } catch (const std::exception& e) {
+        copyMessage(e.what(), error, errorSize);
+    } catch (...) {
+        copyMessage("OpenImageIO failed", error, errorSize);
+    }
+    return 1;
+}
