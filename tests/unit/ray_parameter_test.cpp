@@ -70,6 +70,7 @@ TEST(RayParameter, OtherMethodsRoundTheirOwnT) {
 
 TEST(RayParameter, RenderWritesTAtHitsAndInfinityElsewhere) {
     Scene scene = parseScene(R"(OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 4 }
+Background { color 0 0 0 }
 Materials { numMaterials 1 PhongMaterial { diffuseColor 1 0 0 } }
 Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 0.999999523162841796874 } }
 )", "scene.txt");
