@@ -77,7 +77,9 @@ target_compile_options(raytracer PRIVATE -Wall -Wextra -Wpedantic)
 option(RAYTRACER_STATIC_RUNTIME "Link libstdc++, libgcc and GMP into the renderer statically" ON)
 find_library(GMP_STATIC_LIBRARY NAMES libgmp.a)
 find_library(GMPXX_STATIC_LIBRARY NAMES libgmpxx.a)
+set(RAYTRACER_LINKS_RUNTIME_STATICALLY OFF)  # what the package test expects of Depends
 if(RAYTRACER_STATIC_RUNTIME AND NOT RAYTRACER_SANITIZE AND GMP_STATIC_LIBRARY AND GMPXX_STATIC_LIBRARY)
+    set(RAYTRACER_LINKS_RUNTIME_STATICALLY ON)
     # Listed before the shared ones that raytracer_core brings, so the linker takes these.
     target_link_libraries(raytracer PRIVATE ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
     target_link_options(raytracer PRIVATE -static-libstdc++ -static-libgcc)

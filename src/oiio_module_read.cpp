@@ -18,7 +18,10 @@ void copyMessage(const std::string& message, char* error, size_t errorSize) {
 
 int readRgb(const char* path, int width, int height, unsigned char* rgb, int* actualWidth,
             int* actualHeight, char* error, size_t errorSize) {
-    auto in = OIIO::ImageInput::open(path);
+    // Colours as stored: OpenImageIO would otherwise multiply them by a PNG's alpha.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
     if (!in) {
         // OpenImageIO's message already names the file; keep only why.
         std::string why = OIIO::geterror();

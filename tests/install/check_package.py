@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """`cpack -G DEB` into a temporary folder, then inspect the package with dpkg-deb.
 
-    check_package.py --cpack CPACK --build BUILD_DIR --imgcompare IMGCOMPARE --scene SCENE
+    check_package.py --cpack CPACK --build BUILD_DIR --imgcompare IMGCOMPARE --scene SCENE [--static-runtime]
 
 Checks the package's name and Depends (the Debian runtime packages dpkg-shlibdeps finds:
-libc6, and for the module OpenImageIO's library package and libstdc++; not GMP, which is
-linked into the renderer), that it holds exactly the renderer, the module and the manual
+libc6, and for the module OpenImageIO's library package and libstdc++; with
+--static-runtime, not GMP, which is then linked into the renderer), that it holds exactly the renderer, the module and the manual
 page under /usr, and that the renderer unpacked from it finds its module and writes a PNG.
 (Installing it with apt-get is left to a person: a test must not change the machine.)
 """
@@ -35,6 +35,8 @@ def main():
     parser.add_argument("--build", type=Path, required=True)
     parser.add_argument("--imgcompare", type=Path, required=True)
     parser.add_argument("--scene", type=Path, required=True)
+    parser.add_argument("--static-runtime", action="store_true",
+                        help="the renderer links GMP and libstdc++ statically (not under the sanitizers)")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="raytracer-deb-") as tmp:
@@ -56,7 +58,7 @@ def main():
                 fail(f"Depends: {fields['Depends']} lacks {needed}")
         if not any(re.fullmatch(r"libopenimageio\d+(\.\d+)*", d) for d in depends):
             fail(f"Depends: {fields['Depends']} lacks OpenImageIO's runtime package")
-        if any(d.startswith("libgmp") for d in depends):
+        if args.static_runtime and any(d.startswith("libgmp") for d in depends):
             fail(f"Depends: {fields['Depends']} names GMP, which the renderer links statically")
         print("control: " + ", ".join(f"{k}: {v}" for k, v in fields.items()))
 

@@ -13,8 +13,10 @@ def fail(message):
 
 
 def run(exe, args, cwd):
-    # Nothing of the build on any path: the copy must find its module by itself.
+    # Nothing of the build on any path: the copy must find its module by itself. (The
+    # sanitizers' settings pass, for a sanitized build: tools/ci-sanitize.)
     env = {"PATH": "/usr/bin:/bin", "LC_ALL": "C"}
+    env.update({k: v for k, v in os.environ.items() if k.split("_")[0] in ("ASAN", "LSAN", "UBSAN")})
     return subprocess.run([str(exe)] + args, cwd=cwd, env=env, capture_output=True, text=True, timeout=60)
 
 

@@ -117,8 +117,9 @@ if(RAYTRACER_FUZZ)
     target_include_directories(raytracer_core_fuzz PUBLIC "${PROJECT_SOURCE_DIR}/include")
     target_link_libraries(raytracer_core_fuzz PUBLIC
         glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
-    target_compile_definitions(raytracer_core_fuzz PRIVATE
-        RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>")
+    # The core's own definitions (the module's name and place, the versions -version prints).
+    get_target_property(core_definitions raytracer_core COMPILE_DEFINITIONS)
+    target_compile_definitions(raytracer_core_fuzz PRIVATE ${core_definitions})
     target_compile_options(raytracer_core_fuzz PRIVATE -fsanitize=fuzzer-no-link -ffp-contract=off -fno-math-errno)
 
     foreach(target IN LISTS FUZZ_TARGETS)
