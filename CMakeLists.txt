@@ -34,18 +34,24 @@ add_library(raytracer_core STATIC
     src/decimal.cpp
     src/diagnostics.cpp
     src/exact.cpp
+    src/float_image_output.cpp
     src/group.cpp
-    src/plane_grid.cpp
+    src/image_diff.cpp
     src/image_output.cpp
     src/intersection_method.cpp
     src/material.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp
+    src/plane_grid.cpp
+    src/ray_parameter.cpp
+    src/reference_image.cpp
     src/renderer.cpp
     src/scene_parser.cpp
     src/sphere.cpp
+    src/standard_output.cpp
     src/tga_writer.cpp
     src/tokenizer.cpp
+    src/version.cpp
 )
 target_include_directories(raytracer_core PUBLIC include)
 target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
@@ -54,8 +60,12 @@ target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX Threads::T
 # identical across compilers and flags). -fno-math-errno: sqrt becomes one instruction
 # instead of a call into libm that also sets errno, which nothing here reads.
 target_compile_options(raytracer_core PRIVATE -Wall -Wextra -Wpedantic -ffp-contract=off -fno-math-errno)
+# Where an installed raytracer finds the module: <prefix>/lib/raytracer, from <prefix>/bin.
+set(RAYTRACER_INSTALL_MODULE_DIR "lib/raytracer")
+file(RELATIVE_PATH module_from_bin "/prefix/bin" "/prefix/${RAYTRACER_INSTALL_MODULE_DIR}")
 target_compile_definitions(raytracer_core PRIVATE
-    RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>")
+    RAYTRACER_OIIO_MODULE_NAME="$<TARGET_FILE_NAME:raytracer_oiio>"
+    RAYTRACER_OIIO_MODULE_INSTALL_DIR="${module_from_bin}")
 
 add_executable(raytracer src/main.cpp)
 target_link_libraries(raytracer PRIVATE raytracer_core)
@@ -68,7 +78,9 @@ target_compile_options(raytracer PRIVATE -Wall -Wextra -Wpedantic)
 option(RAYTRACER_STATIC_RUNTIME "Link libstdc++, libgcc and GMP into the renderer statically" ON)
 find_library(GMP_STATIC_LIBRARY NAMES libgmp.a)
 find_library(GMPXX_STATIC_LIBRARY NAMES libgmpxx.a)
+set(RAYTRACER_LINKS_RUNTIME_STATICALLY OFF)  # what the package test expects of Depends
 if(RAYTRACER_STATIC_RUNTIME AND NOT RAYTRACER_SANITIZE AND GMP_STATIC_LIBRARY AND GMPXX_STATIC_LIBRARY)
+    set(RAYTRACER_LINKS_RUNTIME_STATICALLY ON)
     # Listed before the shared ones that raytracer_core brings, so the linker takes these.
     target_link_libraries(raytracer PRIVATE ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
     target_link_options(raytracer PRIVATE -static-libstdc++ -static-libgcc)
@@ -79,7 +91,10 @@ endif()
 # Through pkg-config: Debian's CMake package for OpenImageIO names /usr/include/opencv4, which
 # exists only with OpenCV installed.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
-add_library(raytracer_oiio MODULE src/oiio_module.cpp)
+# -version names the OpenImageIO it was built against without loading the module.
+target_compile_definitions(raytracer_core PRIVATE
+    RAYTRACER_VERSION="${PROJECT_VERSION}" RAYTRACER_OIIO_VERSION="${OIIO_VERSION}")
+add_library(raytracer_oiio MODULE src/oiio_module.cpp src/oiio_module_float.cpp src/oiio_module_read.cpp)
 target_link_libraries(raytracer_oiio PRIVATE PkgConfig::OIIO)
 target_include_directories(raytracer_oiio PRIVATE include)
 add_dependencies(raytracer raytracer_oiio)
@@ -87,6 +102,34 @@ add_dependencies(raytracer raytracer_oiio)
 # Image comparison through OpenImageIO: used by the tests and the benchmark's error table.
 add_executable(imgcompare tools/imgcompare.cpp)
 target_link_libraries(imgcompare PRIVATE PkgConfig::OIIO)
+# Every pixel value of an image, exactly: how the tests read -t's floats and -diff's picture.
+add_executable(imgdump tools/imgdump.cpp)
+target_link_libraries(imgdump PRIVATE PkgConfig::OIIO)
+
+# ---- Installing and packaging --------------------------------------------------------------
+# cmake --install build --prefix DIR: DIR/bin/raytracer, the module where it looks for it, and
+# the manual page. cpack -G DEB (in build/): the same as a Debian package for /usr.
+add_subdirectory(man)
+install(TARGETS raytracer RUNTIME DESTINATION bin)
+install(TARGETS raytracer_oiio LIBRARY DESTINATION ${RAYTRACER_INSTALL_MODULE_DIR})
+
+set(CPACK_GENERATOR "DEB")
+set(CPACK_PACKAGE_NAME "raytracer")
+set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
+set(CPACK_PACKAGE_CONTACT "raytracer developers <dev@example.invalid>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "exact ray caster for the MIT 6.837 scene format")
+# CPack puts the summary first; this is the long description under it.
+set(CPACK_DEBIAN_PACKAGE_DESCRIPTION "Renders the scenes of MIT 6.837's first assignment (an orthographic camera, spheres,
+groups, materials) into colour and depth images, deciding every pixel as exact
+arithmetic would. Formats other than TGA are written through OpenImageIO.")
+set(CPACK_DEBIAN_PACKAGE_SECTION "graphics")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # raytracer_1.0_amd64.deb
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+# Depends from the ELF files themselves (dpkg-shlibdeps): libc6 for the renderer, which has
+# libstdc++ and GMP linked in; OpenImageIO's runtime package and the C++ runtime for the module.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_STRIP_FILES ON)
+include(CPack)
 
 if(RAYTRACER_TESTS)
     enable_testing()

@@ -6,14 +6,13 @@
 #include <sys/stat.h>
 #include <limits.h>
 #include <unistd.h>
+#include <vector>
 
 #include "raytracer/diagnostics.h"
 #include "raytracer/oiio_module.h"
 #include "raytracer/tga_writer.h"
 
 namespace rt {
-
-namespace {
 
 std::string lowerExtensionOf(const std::string& path) {
     const size_t slash = path.rfind('/');
@@ -25,36 +24,52 @@ std::string lowerExtensionOf(const std::string& path) {
     return ext;
 }
 
-// The module lives beside the executable (or where RAYTRACER_OIIO_MODULE says).
+namespace {
+
+// Where the module may be, in order: where RAYTRACER_OIIO_MODULE says; beside the executable
+// (the build tree); or, for an installed copy, in <prefix>/lib/raytracer/ with the executable
+// in <prefix>/bin/ (RAYTRACER_OIIO_MODULE_INSTALL_DIR, relative to the executable's folder).
+// The first that exists is loaded, so that installed copies need nothing on any search path.
+std::vector<std::string> moduleCandidates() {
+    if (const char* env = std::getenv("RAYTRACER_OIIO_MODULE")) return {env};
+    char exe[PATH_MAX];
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    std::string folder;
+    if (n > 0) {
+        exe[n] = '\0';
+        folder = exe;
+        folder = folder.substr(0, folder.rfind('/') + 1);
+    }
+    return {folder + RAYTRACER_OIIO_MODULE_NAME,
+            folder + RAYTRACER_OIIO_MODULE_INSTALL_DIR "/" RAYTRACER_OIIO_MODULE_NAME};
+}
+
+std::string modulePath() {
+    const std::vector<std::string> candidates = moduleCandidates();
+    for (const std::string& path : candidates)
+        if (::access(path.c_str(), F_OK) == 0) return path;
+    return candidates.front();  // dlopen says what is wrong with it
+}
+
 struct Module {
     RtOiioSupportsFn supports = nullptr;
     RtOiioEncodeFn encode = nullptr;
     RtOiioFreeFn release = nullptr;
+    void* handle = nullptr;  // for oiioFunction
     std::string error;
 };
 
 const Module& oiioModule() {
     static const Module module = [] {
         Module m;
-        std::string path;
-        if (const char* env = std::getenv("RAYTRACER_OIIO_MODULE")) {
-            path = env;
-        } else {
-            char exe[PATH_MAX];
-            const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-            if (n > 0) {
-                exe[n] = '\0';
-                path = exe;
-                path = path.substr(0, path.rfind('/') + 1);
-            }
-            path += RAYTRACER_OIIO_MODULE_NAME;
-        }
+        const std::string path = modulePath();
         void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
         if (!handle) {
             m.error = "formats other than TGA need the OpenImageIO module, which failed to load: " +
                       std::string(::dlerror());
             return m;
         }
+        m.handle = handle;
         m.supports = reinterpret_cast<RtOiioSupportsFn>(::dlsym(handle, "rt_oiio_supports"));
         m.encode = reinterpret_cast<RtOiioEncodeFn>(::dlsym(handle, "rt_oiio_encode"));
         m.release = reinterpret_cast<RtOiioFreeFn>(::dlsym(handle, "rt_oiio_free"));
@@ -65,6 +80,22 @@ const Module& oiioModule() {
 }
 
 }  // namespace
+
+void* oiioFunction(const char* name, std::string& error) {
+    const Module& module = oiioModule();
+    if (!module.error.empty()) {
+        error = module.error;
+        return nullptr;
+    }
+    void* function = ::dlsym(module.handle, name);
+    if (!function) error = "the OpenImageIO module has no " + std::string(name);
+    return function;
+}
+
+RtOiioFreeFn oiioFree() {
+    std::string error;
+    return reinterpret_cast<RtOiioFreeFn>(oiioFunction("rt_oiio_free", error));
+}
 
 ImageDestination::ImageDestination(const std::string& path) {
     const std::string ext = lowerExtensionOf(path);

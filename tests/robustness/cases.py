@@ -361,6 +361,59 @@ def make_dir(rel):
     return setup
 
 
+def run_with_stdout(kind, args):
+    """args with stdout on a full device ("full") or closed ("closed"): what it prints would be
+    lost, which must be said (one line on stderr), must not exit 0, and leaves no file."""
+
+    def runner(case, ctx):
+        from run_case import check_message, describe_changes, snapshot
+        _fresh(ctx)
+        for rel, content in case.files().items():
+            ctx.write(rel, content)
+        before = snapshot(ctx.work)
+        if kind == "full":
+            stdout, preexec = open("/dev/full", "wb"), None
+        else:
+            stdout, preexec = None, (lambda: os.close(1))
+        try:
+            proc = subprocess.run([str(ctx.raytracer)] + args, cwd=ctx.work, env=ctx.env(), stdout=stdout,
+                                  stderr=subprocess.PIPE, preexec_fn=preexec, timeout=case.timeout)
+        finally:
+            if stdout:
+                stdout.close()
+        if proc.returncode != case.exit:
+            _fail(f"exit {proc.returncode}, expected {case.exit}; stderr {proc.stderr[:500]!r}")
+        check_message(case, proc.stderr)
+        changes = describe_changes(before, snapshot(ctx.work))
+        if changes:
+            _fail(f"the failed run changed its directory:\n{changes}")
+        print(f"ok: exit {proc.returncode}, {proc.stderr.decode().strip()}; directory unchanged")
+
+    return runner
+
+
+def run_version(case, ctx):
+    """-version prints the program's version and each library's, and exits 0."""
+    _fresh(ctx)
+    proc = subprocess.run([str(ctx.raytracer), "-version"], cwd=ctx.work, env=ctx.env(),
+                          capture_output=True, timeout=case.timeout)
+    lines = proc.stdout.decode().splitlines()
+    if proc.returncode != 0 or proc.stderr:
+        _fail(f"exit {proc.returncode}, stderr {proc.stderr[:500]!r}")
+    import re
+    expected = [r"raytracer \d+\.\d+(\.\d+)*", r"GMP \d+\.\d+\.\d+ .*", r"GLM \d+(\.\d+)+ .*",
+                r"OpenImageIO \d+(\.\d+)+ .*"]
+    if len(lines) != len(expected) or not all(re.fullmatch(e, l) for e, l in zip(expected, lines)):
+        _fail(f"-version printed {lines!r}, expected lines matching {expected!r}")
+    print("ok: " + " | ".join(lines))
+
+
+def tga(width, height, colour=(10, 20, 30)):
+    """A width x height TGA of one colour (B, G, R bytes)."""
+    header = bytes([0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, width & 255, width >> 8, height & 255, height >> 8, 24, 0x20])
+    return header + bytes(colour) * (width * height)
+
+
 def make_symlink_loop(ctx):
     os.symlink("loop.txt", ctx.work / "loop.txt")
 
@@ -396,9 +449,10 @@ CASES = [
              "\"not given\" and \"given empty\"); the message should say the name is empty."),
     Case("usage.missing_size", "command line", "no `-size`", ["-input", "scene.txt", "-output", "out.tga"], 2,
          P + "missing -size <width> <height>" + U, scene=GOOD),
-    Case("usage.no_outputs", "command line", "neither `-output` nor `-depth`",
+    Case("usage.no_outputs", "command line", "none of `-output`, `-depth`, `-t`, `-diff`",
          ["-input", "scene.txt", "-size", "4", "4"], 2,
-         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both" + U,
+         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <depth.tga>, "
+             "-t <depth.exr> or -diff <reference> <diff.png>" + U,
          scene=GOOD),
     Case("usage.option_twice", "command line", "`-output a.tga -output b.tga`",
          render("-output", "b.tga"), 2, P + "-output given twice" + U, scene=GOOD),
@@ -466,6 +520,25 @@ CASES = [
              "device and inode with the input's before rendering, as cp and gcc do)."),
 
     # ---- scene syntax: exit 1 ----
+    Case("usage.ray_parameter_tga", "command line", "`-t t.tga`: 8-bit channels cannot hold t",
+         render("-t", "t.tga"), 2,
+         P + "-t writes 32-bit floats, which a .tga cannot hold: use .exr, got 't.tga'" + U, scene=GOOD),
+    Case("usage.ray_parameter_same_file_as_diff", "command line", "`-t x.exr -diff ref.tga x.exr`",
+         render("-t", "x.exr", "-diff", "ref.tga", "x.exr"), 2,
+         P + "-t and -diff name the same file 'x.exr'" + U, scene=GOOD),
+
+    # ---- standard output ----
+    Case("stdout.help_to_full_device", "standard output", "`raytracer -help > /dev/full`", ["-help"], 1,
+         P + "cannot write to standard output: No space left on device", runner=run_with_stdout("full", ["-help"]),
+         found="exit 1 with no message at all: main() (src/main.cpp) returned 1 when fwrite or fflush "
+             "of the usage text failed, without saying why."),
+    Case("stdout.help_to_closed_stdout", "standard output", "`raytracer -help >&-`", ["-help"], 1,
+         P + "cannot write to standard output: Bad file descriptor",
+         runner=run_with_stdout("closed", ["-help"])),
+    Case("stdout.version_to_full_device", "standard output", "`raytracer -version > /dev/full`", ["-version"], 1,
+         P + "cannot write to standard output: No space left on device",
+         runner=run_with_stdout("full", ["-version"])),
+
     Case("syntax.unknown_top_level_keyword", "scene: unknown or misplaced tokens", "`Foo { }`",
          render(), 1, E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
          scene="Foo { }\n"),
@@ -917,6 +990,35 @@ CASES = [
          P + "cannot write 'full/out.exr': No space left on device",
          runner=run_full_disk("out.exr", 600, noisy_scene, existing=True), serial=True),
 
+    # ---- file system: -t and -diff ----
+    Case("fs.ray_parameter_eight_bit_format", "file system: -t and -diff", "`-t t.png`: PNG holds no 32-bit floats",
+         render("-t", "t.png"), 1,
+         P + "cannot write 't.png': '.png' is not a format OpenImageIO writes 32-bit floats in (use .exr)",
+         scene=GOOD),
+    Case("fs.ray_parameter_missing_directory", "file system: -t and -diff", "`-t nodir/t.exr`",
+         render("-t", "nodir/t.exr"), 1, P + "cannot write 'nodir/t.exr': No such file or directory", scene=GOOD),
+    Case("fs.diff_reference_missing", "file system: -t and -diff", "`-diff nope.tga diff.png`",
+         render("-diff", "nope.tga", "diff.png"), 1,
+         P + "cannot read reference image 'nope.tga': No such file or directory", scene=GOOD),
+    Case("fs.diff_reference_other_size", "file system: -t and -diff", "`-size 4 4 -diff ref.tga diff.png`, ref.tga 3x2",
+         render("-diff", "ref.tga", "diff.png"), 1,
+         P + "reference image 'ref.tga' is 3x2 but the render is 4x4", scene=GOOD, extra={"ref.tga": tga(3, 2)}),
+    Case("fs.diff_reference_not_an_image", "file system: -t and -diff", "`-diff scene.txt diff.png`",
+         render("-diff", "scene.txt", "diff.png"), 1,
+         regex=r"raytracer: error: cannot read reference image 'scene.txt': .+", scene=GOOD),
+    Case("fs.diff_reference_is_a_directory", "file system: -t and -diff", "`-diff refs diff.png`, refs a directory",
+         render("-diff", "refs", "diff.png"), 1,
+         P + "cannot read reference image 'refs': Is a directory", scene=GOOD, setup=make_dir("refs")),
+    Case("fs.diff_over_its_reference", "file system: -t and -diff", "`-diff ref.tga ref.tga`",
+         ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "ref.tga"], 1,
+         P + "cannot write 'ref.tga': it is the reference image 'ref.tga'", scene=GOOD,
+         extra={"ref.tga": tga(4, 4)}),
+    Case("stdout.diff_with_closed_stdout", "standard output",
+         "`-diff ref.tga diff.png >&-`: the line would be lost (or land in an image)",
+         ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "diff.png"], 1,
+         P + "cannot write to standard output: Bad file descriptor", scene=GOOD, extra={"ref.tga": tga(4, 4)},
+         runner=run_with_stdout("closed", ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "diff.png"])),
+
     # ---- memory ----
     Case("memory.image_too_large_both_outputs", "memory", "`-size 65535 65535` with both outputs, `ulimit -v` 1 GiB",
          render_both(size=("65535", "65535")), 1,
@@ -943,6 +1045,10 @@ CASES = [
          [], -1, runner=run_signal(signal.SIGHUP), serial=True, timeout=20),
 
     # ---- controls: these must succeed ----
+    Case("control.version", "controls (must succeed)", "`-version`: the version and each library's, exit 0",
+         ["-version"], 0, runner=run_version),
+    Case("control.ray_parameter_only", "controls (must succeed)", "`-t t.exr` alone: t through OpenImageIO",
+         ["-input", "scene.txt", "-size", "4", "4", "-t", "t.exr"], 0, scene=GOOD),
     Case("control.minimal_scene", "controls (must succeed)", "the minimal scene, both outputs",
          render_both(), 0, scene=GOOD),
     Case("control.groups_1000_deep", "controls (must succeed)", "1000 nested groups: the limit",
