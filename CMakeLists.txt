@@ -26,28 +26,40 @@ endif()
 find_package(glm REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+# MPFR: the correctly rounded sines, cosines and tangents of a scene's angles.
+pkg_check_modules(MPFR REQUIRED IMPORTED_TARGET mpfr)
 find_package(Threads REQUIRED)
 
 # The renderer's library: everything but main(), so tests and fuzzers link the same code.
 add_library(raytracer_core STATIC
+    src/camera_basis.cpp
     src/command_line.cpp
+    src/correctly_rounded.cpp
     src/decimal.cpp
     src/diagnostics.cpp
     src/exact.cpp
     src/group.cpp
     src/image_output.cpp
     src/intersection_method.cpp
+    src/light.cpp
     src/material.cpp
+    src/matrix.cpp
+    src/obj_reader.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp
+    src/perspective_camera.cpp
+    src/plane.cpp
     src/renderer.cpp
     src/scene_parser.cpp
+    src/shading.cpp
     src/sphere.cpp
     src/tga_writer.cpp
     src/tokenizer.cpp
+    src/transform.cpp
+    src/triangle.cpp
 )
 target_include_directories(raytracer_core PUBLIC include)
-target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(raytracer_core PUBLIC glm::glm PkgConfig::GMPXX PkgConfig::MPFR Threads::Threads ${CMAKE_DL_LIBS})
 # -ffp-contract=off: no fused multiply-adds behind our back; the error bounds assume every
 # operation rounds as written (fusing would only shrink errors, but keeps the images
 # identical across compilers and flags). -fno-math-errno: sqrt becomes one instruction
@@ -64,12 +76,14 @@ target_compile_options(raytracer PRIVATE -Wall -Wextra -Wpedantic)
 # ~2.3 ms a 1x1 render took (bench/README.md). Linked in statically they cost nothing at start.
 # Not under the sanitizers, whose runtimes need the shared C++ library. The OpenImageIO module
 # brings its own shared libstdc++; nothing of C++ crosses its C interface (oiio_module.h).
-option(RAYTRACER_STATIC_RUNTIME "Link libstdc++, libgcc and GMP into the renderer statically" ON)
+option(RAYTRACER_STATIC_RUNTIME "Link libstdc++, libgcc, MPFR and GMP into the renderer statically" ON)
 find_library(GMP_STATIC_LIBRARY NAMES libgmp.a)
 find_library(GMPXX_STATIC_LIBRARY NAMES libgmpxx.a)
-if(RAYTRACER_STATIC_RUNTIME AND NOT RAYTRACER_SANITIZE AND GMP_STATIC_LIBRARY AND GMPXX_STATIC_LIBRARY)
+find_library(MPFR_STATIC_LIBRARY NAMES libmpfr.a)
+if(RAYTRACER_STATIC_RUNTIME AND NOT RAYTRACER_SANITIZE AND GMP_STATIC_LIBRARY AND GMPXX_STATIC_LIBRARY
+   AND MPFR_STATIC_LIBRARY)
     # Listed before the shared ones that raytracer_core brings, so the linker takes these.
-    target_link_libraries(raytracer PRIVATE ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
+    target_link_libraries(raytracer PRIVATE ${MPFR_STATIC_LIBRARY} ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
     target_link_options(raytracer PRIVATE -static-libstdc++ -static-libgcc)
 endif()
 

@@ -44,8 +44,8 @@ struct OptionSpec {
     std::function<void(Options&, const std::vector<std::string>&)> apply;
 };
 
-const std::array<OptionSpec, 8>& optionTable() {
-    static const std::array<OptionSpec, 8> table{{
+const std::array<OptionSpec, 10>& optionTable() {
+    static const std::array<OptionSpec, 10> table{{
         {"-input", 1, "<scene.txt>          the scene to render (required)",
          [](Options& o, const auto& v) { o.input = fileName("-input", "a scene file name", v[0]); }},
         {"-size", 2, "<width> <height>      image size in pixels, 1 to 65535 (required)",
@@ -64,6 +64,10 @@ const std::array<OptionSpec, 8>& optionTable() {
                  throw UsageError("-depth needs dmin different from dmax, got " + v[0] + " and " + v[1]);
              o.depth = d;
          }},
+        {"-normals", 1, "<image.tga>        the normals image: |x|, |y|, |z| of the unit normal",
+         [](Options& o, const auto& v) { o.normals = fileName("-normals", "an image file name", v[0]); }},
+        {"-shade_back", 0, "                shade back faces too (with the normal flipped); else they are black",
+         [](Options& o, const auto&) { o.shadeBack = true; }},
         {"-threads", 1, "<n>                  render threads, 1 to 1024 (default: one per core, one per 65536 pixels at most)",
          [](Options& o, const auto& v) { o.threads = parseInt("-threads", "a count", v[0], 1, 1024); }},
         {"-intersect", 1, "<method>           exact (default), robust, double-geometric,\n"
@@ -112,8 +116,13 @@ Options parseCommandLine(const std::vector<std::string>& args) {
     if (options.width == 0) throw UsageError("missing -size <width> <height>");
     if (options.output && options.depth && *options.output == options.depth->path)
         throw UsageError("-output and -depth name the same file '" + *options.output + "'");
-    if (!options.output && !options.depth)
-        throw UsageError("nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both");
+    if (options.normals && options.output && *options.output == *options.normals)
+        throw UsageError("-output and -normals name the same file '" + *options.output + "'");
+    if (options.normals && options.depth && options.depth->path == *options.normals)
+        throw UsageError("-depth and -normals name the same file '" + *options.normals + "'");
+    if (!options.output && !options.depth && !options.normals)
+        throw UsageError("nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, "
+                         "-normals <image.tga>, or more");
     return options;
 }
 

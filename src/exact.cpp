@@ -1,5 +1,6 @@
 #include "raytracer/exact.h"
 
+#include <algorithm>
 #include <cassert>
 #include <optional>
 #include <stdexcept>
@@ -123,6 +124,52 @@ Number Tower::mulAt(int level, const Rational* a, const Rational* b) const {
     }
     if (!aLoZero && !bHiZero) accumulate(half, mulAt(level - 1, aLo, bHi));
     if (!aHiZero && !bLoZero) accumulate(half, mulAt(level - 1, aHi, bLo));
+    return r;
+}
+
+Number Tower::inverse(const Number& a) const {
+    if (sign(a) == 0) throw std::domain_error("exact: division by zero");
+    return inverseAt(levels(), a.data());
+}
+
+// 1 / (lo + hi sqrt(R)) = (lo - hi sqrt(R)) / (lo^2 - hi^2 R), the norm one level down. Where
+// sqrt(R) is rational (or R is 0) the element is one of the level below, whose inverse it is:
+// its norm may vanish although it does not.
+Number Tower::inverseAt(int level, const Rational* a) const {
+    if (level == 0) return Number{1 / a[0]};
+    const size_t half = size_t{1} << (level - 1);
+    const Level& top = m_levels[static_cast<size_t>(level - 1)];
+    const Rational* lo = a;
+    const Rational* hi = a + half;
+    Number r(2 * half);
+    if (top.isZero || top.rationalRoot || allZero(hi, half)) {
+        Number folded(lo, lo + half);
+        if (top.rationalRoot)
+            for (size_t i = 0; i < half; ++i) folded[i] += hi[i] * *top.rationalRoot;
+        const Number inv = inverseAt(level - 1, folded.data());
+        std::copy(inv.begin(), inv.end(), r.begin());
+        return r;
+    }
+    Number norm = mulAt(level - 1, lo, lo);
+    const Number hi2 = mulAt(level - 1, hi, hi);
+    const Number hi2R = mulAt(level - 1, hi2.data(), m_radicands[static_cast<size_t>(level - 1)].data());
+    for (size_t i = 0; i < half; ++i) norm[i] -= hi2R[i];
+    if (signAt(level - 1, norm.data()) == 0) {
+        // sqrt(R) lies in the level below after all (R = 8 over sqrt(2), say): then
+        // sqrt(R) = lo / hi, and a = 2 lo, the other choice of sign being a = 0.
+        Number twice(lo, lo + half);
+        for (auto& c : twice) c *= 2;
+        const Number inv = inverseAt(level - 1, twice.data());
+        std::copy(inv.begin(), inv.end(), r.begin());
+        return r;
+    }
+    const Number invNorm = inverseAt(level - 1, norm.data());
+    const Number newLo = mulAt(level - 1, lo, invNorm.data());
+    const Number newHi = mulAt(level - 1, hi, invNorm.data());
+    for (size_t i = 0; i < half; ++i) {
+        r[i] = newLo[i];
+        r[half + i] = -newHi[i];
+    }
     return r;
 }
 

@@ -62,7 +62,10 @@ struct Group::Accel {
         std::vector<PlaneEntry> entries;
     };
     std::vector<Primitive> primitives;  // depth-first
-    BoundingBox bounds;
+    // Primitives that reach to infinity (planes): neither structure can place them, so every
+    // ray tests them, after the structure's walk (ties still go to the earlier one).
+    std::vector<uint32_t> unbounded;
+    BoundingBox bounds;  // of the bounded primitives
     // Each structure is built when first needed: an orthographic render never needs the BVH.
     std::atomic<bool> bvhBuilt{false};
     std::vector<Node> nodes;
@@ -144,18 +147,28 @@ void Group::buildOnce() {
                                          static_cast<uint32_t>(accel->primitives.size())});
         }
     }
-    for (const auto& prim : accel->primitives) accel->bounds.extend(prim.object->boundingBox());
+    for (uint32_t i = 0; i < accel->primitives.size(); ++i) {
+        const BoundingBox box = accel->primitives[i].object->boundingBox();
+        if (box.unbounded())
+            accel->unbounded.push_back(i);
+        else
+            accel->bounds.extend(box);
+    }
     m_accel = std::move(accel);
 }
 
 namespace {
 
 void buildBvh(Group::Accel& accel) {
-    std::vector<BuildItem> items(accel.primitives.size());
-    for (size_t i = 0; i < items.size(); ++i) {
-        items[i].box = accel.primitives[i].object->boundingBox();
-        items[i].centroid = items[i].box.center();
-        items[i].index = static_cast<uint32_t>(i);
+    std::vector<BuildItem> items;
+    items.reserve(accel.primitives.size());
+    for (size_t i = 0; i < accel.primitives.size(); ++i) {
+        BuildItem item;
+        item.box = accel.primitives[i].object->boundingBox();
+        if (item.box.unbounded()) continue;  // in accel.unbounded
+        item.centroid = item.box.center();
+        item.index = static_cast<uint32_t>(i);
+        items.push_back(item);
     }
     if (!items.empty()) {
         accel.nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
@@ -322,7 +335,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
         } else {
             // Any other primitive: the sphere around its bounding box.
             const BoundingBox box = prim.object->boundingBox();
-            if (box.empty()) continue;
+            if (box.empty() || box.unbounded()) continue;  // unbounded: in accel.unbounded
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
             radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
@@ -603,6 +616,7 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
                 const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
                 intersectInPlane(*accel, grid, cell, u, v, planeFast, nearest);
             }
+            for (const uint32_t i : accel->unbounded) nearest.consider(i);
             return nearest.changed();
         }
     }
@@ -620,7 +634,8 @@ bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
     }
     NearestHit nearest(accel, r, h, tmin);
     if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
-    intersectBvh(accel, r, tmin, nearest);
+    if (!accel.nodes.empty()) intersectBvh(accel, r, tmin, nearest);
+    for (const uint32_t i : accel.unbounded) nearest.consider(i);
     return nearest.changed();
 }
 
@@ -629,6 +644,11 @@ BoundingBox Group::boundingBox() const {
     for (const Object3D* child : m_objects)
         if (child) box.extend(child->boundingBox());
     return box;
+}
+
+glm::dvec3 Group::normalAt(const Ray&, const Hit&, float) const {
+    // A hit always names the primitive it was found on, never a group.
+    return glm::dvec3(0.0);
 }
 
 std::optional<exact::Depth> Group::exactDepth(const exact::ExactRay&, float) const {

@@ -24,7 +24,7 @@ double millisecondsSince(Clock::time_point start) {
 
 // Refuses, before allocating, images that cannot fit in this machine's memory.
 void checkImagesFitInMemory(const rt::Options& options) {
-    const unsigned long long images = (options.output ? 1 : 0) + (options.depth ? 1 : 0);
+    const unsigned long long images = (options.output ? 1 : 0) + (options.depth ? 1 : 0) + (options.normals ? 1 : 0);
     const unsigned long long bytes =
         static_cast<unsigned long long>(options.width) * options.height * 3 * images;
     const long pages = ::sysconf(_SC_PHYS_PAGES);
@@ -47,7 +47,8 @@ void checkOutputsAreNotTheInput(const rt::Options& options) {
         return ::stat(path.c_str(), &st) == 0 && st.st_dev == input.st_dev && st.st_ino == input.st_ino;
     };
     for (const std::string* out : {options.output ? &*options.output : nullptr,
-                                   options.depth ? &options.depth->path : nullptr})
+                                   options.depth ? &options.depth->path : nullptr,
+                                   options.normals ? &*options.normals : nullptr})
         if (out && same(*out))
             throw rt::cannotWrite(*out, "it is the input scene '" + options.input + "'");
     if (options.output && options.depth) {
@@ -82,9 +83,10 @@ int run(const std::vector<std::string>& args) {
     checkOutputsAreNotTheInput(options);
 
     // Open the destinations first: a bad one fails now, not after a long render.
-    std::optional<rt::ImageDestination> colorOut, depthOut;
+    std::optional<rt::ImageDestination> colorOut, depthOut, normalsOut;
     if (options.output) colorOut.emplace(*options.output);
     if (options.depth) depthOut.emplace(options.depth->path);
+    if (options.normals) normalsOut.emplace(*options.normals);
 
     auto start = Clock::now();
     rt::Scene scene = rt::loadScene(options.input);
@@ -100,6 +102,8 @@ int run(const std::vector<std::string>& args) {
     settings.height = options.height;
     settings.color = options.output.has_value();
     if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
+    settings.normals = options.normals.has_value();
+    settings.shadeBack = options.shadeBack;
     const long long pixels = static_cast<long long>(options.width) * options.height;
     settings.threads = options.threads > 0 ? options.threads : defaultThreadCount(pixels);
     settings.progress = ::isatty(STDERR_FILENO) && pixels >= (1LL << 22);
@@ -111,8 +115,10 @@ int run(const std::vector<std::string>& args) {
     start = Clock::now();
     if (colorOut) colorOut->write(images.color);
     if (depthOut) depthOut->write(images.depth);
+    if (normalsOut) normalsOut->write(images.normals);
     if (colorOut) colorOut->commit();
     if (depthOut) depthOut->commit();
+    if (normalsOut) normalsOut->commit();
     const double writeMs = millisecondsSince(start);
 
     if (options.stats)

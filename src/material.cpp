@@ -23,6 +23,7 @@ uint8_t colorByte(const SceneNumber& c) {
 Color::Color(const SceneVec3& c)
     : value(static_cast<float>(c.x.value), static_cast<float>(c.y.value),
             static_cast<float>(c.z.value)),
+      precise(c.x.value, c.y.value, c.z.value),
       bytes{colorByte(c.x), colorByte(c.y), colorByte(c.z)} {}
 
 }  // namespace rt

@@ -14,19 +14,8 @@ namespace rt {
 
 // The camera as the scene wrote it, in exact arithmetic (see exact.h for the field K).
 struct OrthographicCamera::ExactBasis {
-    exact::Rational center[3];
-    exact::Rational direction[3];  // D, not normalised
+    CameraBasis basis;
     exact::Rational size;
-    exact::Rational delta;         // D.D
-    exact::Rational lambda;        // U'.U'
-    exact::Rational upOrth[3];     // U' = U - (U.D / D.D) D
-    exact::Rational horizontal[3]; // H = D x U', |H|^2 = delta lambda
-    // Q(sqrt(delta), sqrt(lambda)), with a level only for a root that is not rational: an
-    // axis-aligned camera's field is Q itself, where exact arithmetic is cheapest.
-    exact::Tower field;
-    // The centre and the unit basis d = D / sqrt(delta), up' = U' / sqrt(lambda),
-    // h = H / (sqrt(delta) sqrt(lambda)), with coordinates in the field.
-    exact::PlaneFrame frame;
 };
 
 namespace {
@@ -42,102 +31,22 @@ OrthographicCamera::OrthographicCamera(const glm::dvec3& center, const glm::dvec
 OrthographicCamera::~OrthographicCamera() = default;
 
 OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3& direction,
-                                       const SceneVec3& up, const SceneNumber& size)
-    : m_exact(std::make_unique<ExactBasis>()) {
-    const glm::dvec3 c(center.x.value, center.y.value, center.z.value);
-    const glm::dvec3 d(direction.x.value, direction.y.value, direction.z.value);
-    const glm::dvec3 u(up.x.value, up.y.value, up.z.value);
-    for (int i = 0; i < 3; ++i) {
-        const char* what = !isGeometryMagnitude(c[i])   ? "center"
-                           : !isGeometryMagnitude(d[i]) ? "direction"
-                           : !isGeometryMagnitude(u[i]) ? "up"
-                                                        : nullptr;
-        if (what)
-            throw InvalidCamera(what[0] == 'c'   ? InvalidCamera::Field::Center
-                                : what[0] == 'd' ? InvalidCamera::Field::Direction
-                                                 : InvalidCamera::Field::Up,
-                                std::string("camera ") + what +
-                                    " coordinates must be 0 or of magnitude 1e-100 to 1e100");
-    }
+                                       const SceneVec3& up, const SceneNumber& size) {
+    CameraBasis basis(center, direction, up);  // validates center, direction and up first
     if (!(size.value > 0) || !isGeometryMagnitude(size.value))
         throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive, at most 1e100");
-
-    // Exact basis first: it decides what is degenerate.
-    ExactBasis& e = *m_exact;
-    exact::Rational U[3];
-    for (int i = 0; i < 3; ++i) {
-        e.center[i] = exact::toRational(center[i]);
-        e.direction[i] = exact::toRational(direction[i]);
-        U[i] = exact::toRational(up[i]);
-    }
-    e.size = exact::toRational(size);
-    if (e.size <= 0)
+    m_exact = std::make_unique<ExactBasis>(ExactBasis{std::move(basis), exact::toRational(size)});
+    const CameraBasis& b = m_exact->basis;
+    if (m_exact->size <= 0)
         throw InvalidCamera(InvalidCamera::Field::Size, "camera size must be positive, at most 1e100");
-    e.delta = e.direction[0] * e.direction[0] + e.direction[1] * e.direction[1] +
-              e.direction[2] * e.direction[2];
-    if (e.delta == 0) throw InvalidCamera(InvalidCamera::Field::Direction, "camera direction must not be zero");
-    const exact::Rational upAlong =
-        (U[0] * e.direction[0] + U[1] * e.direction[1] + U[2] * e.direction[2]) / e.delta;
-    for (int i = 0; i < 3; ++i) e.upOrth[i] = U[i] - upAlong * e.direction[i];
-    e.lambda = e.upOrth[0] * e.upOrth[0] + e.upOrth[1] * e.upOrth[1] + e.upOrth[2] * e.upOrth[2];
-    if (e.lambda == 0) throw InvalidCamera(InvalidCamera::Field::Up, "camera up must not be zero or parallel to direction");
-    e.horizontal[0] = e.direction[1] * e.upOrth[2] - e.direction[2] * e.upOrth[1];
-    e.horizontal[1] = e.direction[2] * e.upOrth[0] - e.direction[0] * e.upOrth[2];
-    e.horizontal[2] = e.direction[0] * e.upOrth[1] - e.direction[1] * e.upOrth[0];
-    // sqrt(delta) and sqrt(lambda) as elements of the field: rational, or the basis element
-    // sqrt(R) of the level added for them (level k's is coefficient 2^k).
-    auto rootOf = [&e](const exact::Rational& r) {
-        if (auto root = exact::rationalSqrt(r)) return exact::Number{*root};
-        e.field.extend(exact::Number{r});
-        exact::Number basisElement(size_t{1} << e.field.levels());
-        basisElement[size_t{1} << (e.field.levels() - 1)] = 1;
-        return basisElement;
-    };
-    const exact::Number rootDelta = rootOf(e.delta);
-    const exact::Number rootLambda = e.field.lift(rootOf(e.lambda));
-    const exact::Number rootDeltaLambda = e.field.mul(e.field.lift(rootDelta), rootLambda);
-    const exact::Rational deltaLambda = e.delta * e.lambda;
-    e.frame.id = newRayContextId();
-    e.frame.direction.root = e.field.lift(rootDelta);
-    e.frame.axisV.root = rootLambda;
-    e.frame.axisU.root = rootDeltaLambda;
-    for (int i = 0; i < 3; ++i) {
-        e.frame.center[i] = e.center[i];
-        e.frame.direction.rational[i] = e.direction[i] / e.delta;
-        e.frame.axisV.rational[i] = e.upOrth[i] / e.lambda;
-        e.frame.axisU.rational[i] = e.horizontal[i] / deltaLambda;
-    }
-
-    // The double basis the fast path uses: the Gram-Schmidt basis of the assignment, taken
-    // from a 512-bit evaluation of the exact one and rounded to double. (Gram-Schmidt in double
-    // itself cancels when up is nearly parallel to direction, leaving a basis that is neither
-    // orthogonal nor unit.) The bounds then measure the remaining distance from the exact
-    // basis; the evaluation's own error (below 2^-500 relative) the 2^-200 slack covers.
+    const glm::dvec3& c = b.centerDouble;
     m_center = c;
     m_size = size.value;
-    mpf_class sqrtDelta(0, 512), sqrtLambda(0, 512);
-    sqrtDelta = sqrt(mpf_class(e.delta, 512));
-    sqrtLambda = sqrt(mpf_class(e.lambda, 512));
-    mpf_class dExact[3], upExact[3], hExact[3];
-    for (int i = 0; i < 3; ++i) {
-        dExact[i] = mpf_class(mpf_class(e.direction[i], 512) / sqrtDelta, 512);
-        upExact[i] = mpf_class(mpf_class(e.upOrth[i], 512) / sqrtLambda, 512);
-        hExact[i] = mpf_class(mpf_class(e.horizontal[i], 512) / (sqrtDelta * sqrtLambda), 512);
-        m_direction[i] = dExact[i].get_d();
-        m_up[i] = upExact[i].get_d();
-        m_horizontal[i] = hExact[i].get_d();
-    }
-    double basisError = 0.0;
-    double directionError = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        const double dErr = std::fabs(mpf_class(mpf_class(m_direction[i], 512) - dExact[i]).get_d());
-        const double uErr = std::fabs(mpf_class(mpf_class(m_up[i], 512) - upExact[i]).get_d());
-        const double hErr = std::fabs(mpf_class(mpf_class(m_horizontal[i], 512) - hExact[i]).get_d());
-        directionError = std::max(directionError, dErr);
-        basisError = std::max({basisError, dErr, uErr, hErr});
-    }
-    basisError = basisError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
-    directionError = directionError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
+    m_direction = b.direction;
+    m_up = b.up;
+    m_horizontal = b.horizontal;
+    const double basisError = b.basisError;
+    const double directionError = b.directionError;
 
     // The origin center + u h + v up' with |u|, |v| <= size/2 (see generateRay): each product
     // errs by |u| (gamma(5) (1 + e_basis) + e_basis), the two sums and the rounded inputs by
@@ -186,7 +95,7 @@ exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
         q.canonicalize();
         return q;
     };
-    return exact::ExactRay(e.field, e.frame, planeCoordinate(s.xNumerator), planeCoordinate(s.yNumerator));
+    return exact::ExactRay(e.basis.field, e.basis.frame, planeCoordinate(s.xNumerator), planeCoordinate(s.yNumerator));
 }
 
 }  // namespace rt

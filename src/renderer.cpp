@@ -14,6 +14,7 @@
 #include "raytracer/exact.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/robust.h"
+#include "raytracer/shading.h"
 
 namespace rt {
 
@@ -89,6 +90,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     RenderedImages images;
     if (settings.color) images.color = Image(w, h);
     if (settings.depth) images.depth = Image(w, h);
+    if (settings.normals) images.normals = Image(w, h);
     // Built once, before the threads share the group.
     if (scene.root) scene.root->prepare(scene.camera->generateRay(pixelSample(0, 0, w, h)).context());
 
@@ -125,15 +127,20 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Group* root;
         Image* color;
         Image* depth;
+        Image* normals;
         const DepthMapping* depthMapping;
+        const Shader* shader;
+        bool needNormal;
         Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
     if (settings.depth) depthMapping.emplace(*settings.depth);
+    const Shader shader(scene.lights, scene.ambientLight.precise, settings.shadeBack);
+    const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,
-                  settings.depth ? &images.depth : nullptr, depthMapping ? &*depthMapping : nullptr,
-                  shared.get()};
+                  settings.depth ? &images.depth : nullptr, settings.normals ? &images.normals : nullptr,
+                  depthMapping ? &*depthMapping : nullptr, &shader, needNormal, shared.get()};
     auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
         const Job job = sharedJob;  // a copy in this thread's own frame
         Shared& counters = *job.shared;
@@ -148,17 +155,30 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                     const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
                     uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
                     uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
+                    uint8_t* normalRow = job.normals ? job.normals->row(y) : nullptr;
                     for (int i = 0; i < job.w; ++i) {
                         const ScreenSample sample = pixelSample(i, j, job.w, job.h);
                         const Ray ray = job.orthographic ? job.orthographic->generateRay(sample)
                                                          : job.camera->generateRay(sample);
                         Hit hit;
                         const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
+                        glm::dvec3 normal(0.0);
+                        if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
                         if (colorRow) {
-                            const auto& c = any ? hit.getMaterial()->diffuse().bytes : job.background;
+                            const std::array<uint8_t, 3> c =
+                                !any             ? job.background
+                                : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
+                                                 : Shader::flatBytes(*hit.getMaterial());
                             colorRow[3 * i] = c[0];
                             colorRow[3 * i + 1] = c[1];
                             colorRow[3 * i + 2] = c[2];
+                        }
+                        if (normalRow) {
+                            const std::array<uint8_t, 3> n =
+                                any ? Shader::normalBytes(normal) : std::array<uint8_t, 3>{0, 0, 0};
+                            normalRow[3 * i] = n[0];
+                            normalRow[3 * i + 1] = n[1];
+                            normalRow[3 * i + 2] = n[2];
                         }
                         if (depthRow) {
                             const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;

@@ -7,25 +7,47 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "raytracer/correctly_rounded.h"
 #include "raytracer/diagnostics.h"
+#include "raytracer/matrix.h"
+#include "raytracer/obj_reader.h"
 #include "raytracer/orthographic_camera.h"
+#include "raytracer/perspective_camera.h"
+#include "raytracer/plane.h"
 #include "raytracer/tokenizer.h"
+#include "raytracer/transform.h"
 
 namespace rt {
 
 namespace {
 
+bool parseObjectKeyword(std::string_view k) {
+    return k == "Sphere" || k == "Group" || k == "Plane" || k == "Triangle" || k == "TriangleMesh" ||
+           k == "Transform";
+}
+
 // The grammar, one member function per rule:
-//   scene       := ( camera | background | materials | group )*      each at most once
+//   scene       := ( camera | background | lights | materials | group )*   each at most once
 //   camera      := "OrthographicCamera" "{" "center" vec3 "direction" vec3 "up" vec3
 //                  "size" number "}"
+//                | "PerspectiveCamera" "{" "center" vec3 "direction" vec3 "up" vec3
+//                  "angle" number "}"                                       (degrees)
 //   background  := "Background" "{" ( "color" vec3 | "ambientLight" vec3 )* "}"
 //                  each key at most once, in any order (the course's defaults: grey, black)
+//   lights      := "Lights" "{" "numLights" count light* "}"
+//   light       := "DirectionalLight" "{" "direction" vec3 "color" vec3 "}"
 //   materials   := "Materials" "{" "numMaterials" count material* "}"
 //   material    := ( "PhongMaterial" | "Material" ) "{" [ "diffuseColor" vec3 ] "}"
-//   group       := "Group" "{" "numObjects" count ( materialIndex | sphere | group )* "}"
+//   group       := "Group" "{" "numObjects" count ( materialIndex | object )* "}"
+//   object      := sphere | plane | triangle | triangleMesh | group | transform
 //   materialIndex := "MaterialIndex" count
 //   sphere      := "Sphere" "{" "center" vec3 "radius" number "}"
+//   plane       := "Plane" "{" "normal" vec3 "offset" number "}"
+//   triangle    := "Triangle" "{" "vertex0" vec3 "vertex1" vec3 "vertex2" vec3 "}"
+//   triangleMesh := "TriangleMesh" "{" "obj_file" name "}"
+//   transform   := "Transform" "{" ( "Scale" vec3 | "UniformScale" number | "Translate" vec3
+//                  | "XRotate" number | "YRotate" number | "ZRotate" number
+//                  | "Rotate" "{" vec3 number "}" | "Matrix" "{" number^16 "}" )* object "}"
 class SceneParser {
 public:
     SceneParser(std::string_view text, const std::string& fileName) : m_tokens(text, fileName) {}
@@ -35,11 +57,21 @@ public:
 private:
     void parseCamera();
     void parseBackground();
+    void parseLights();
     void parseMaterials();
     void parseMaterial();
     Group& parseGroup(int depth);
+    // One object of a group or a transform, named by the current token; nullptr if that is no
+    // object keyword.
+    Object3D* parseObject(int depth);
     void parseMaterialIndex();
     Sphere& parseSphere();
+    Object3D& parsePlane();
+    Object3D& parseTriangle();
+    Group& parseTriangleMesh();
+    Object3D& parseTransform(int depth);
+    // The material of the next primitive: fails at keyword if no MaterialIndex came before.
+    const Material* currentMaterial(const Token& keyword) const;
     // geometry: a coordinate, radius or size, limited to kMinGeometryMagnitude to
     // kMaxGeometryMagnitude (colours may be any finite number: they are only clamped).
     SceneVec3 parseVec3(const Token& after, bool geometry = true);
@@ -57,18 +89,25 @@ private:
     Scene m_scene;
     const Material* m_currentMaterial = nullptr;
     bool m_sawBackground = false;
+    bool m_sawLights = false;
     bool m_sawMaterials = false;
 };
+
+constexpr const char* kTopLevel =
+    "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found ";
+constexpr const char* kObjects = "'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform'";
+
 
 Scene SceneParser::parseScene() {
     while (m_tokens.peek().kind != Token::Kind::End) {
         const Token& t = m_tokens.peek();
-        if (t.kind != Token::Kind::Word)
-            fail(t, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found " +
-                        describe(t));
-        if (t.text == "OrthographicCamera") {
-            if (m_scene.camera) fail(t, "a second 'OrthographicCamera': a scene has one camera");
+        if (t.kind != Token::Kind::Word) fail(t, kTopLevel + describe(t));
+        if (t.text == "OrthographicCamera" || t.text == "PerspectiveCamera") {
+            if (m_scene.camera) fail(t, "a second camera '" + std::string(t.text) + "': a scene has one camera");
             parseCamera();
+        } else if (t.text == "Lights") {
+            if (m_sawLights) fail(t, "a second 'Lights' block");
+            parseLights();
         } else if (t.text == "Background") {
             if (m_sawBackground) fail(t, "a second 'Background'");
             parseBackground();
@@ -79,18 +118,18 @@ Scene SceneParser::parseScene() {
             if (m_scene.root) fail(t, "a second top-level 'Group': a scene has one");
             m_scene.root = &parseGroup(1);
         } else {
-            fail(t, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found " +
-                        describe(t));
+            fail(t, kTopLevel + describe(t));
         }
     }
     const Token end = m_tokens.peek();
-    if (!m_scene.camera) fail(end, "the scene has no 'OrthographicCamera'");
+    if (!m_scene.camera) fail(end, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
     if (!m_scene.root) fail(end, "the scene has no 'Group'");
     return std::move(m_scene);
 }
 
 void SceneParser::parseCamera() {
     const Token keyword = m_tokens.next();
+    const bool perspective = keyword.text == "PerspectiveCamera";
     expectOpen(keyword);
     const Token centerKw = expectKeyword("center");
     const SceneVec3 center = parseVec3(centerKw);
@@ -98,19 +137,55 @@ void SceneParser::parseCamera() {
     const SceneVec3 direction = parseVec3(directionKw);
     const Token upKw = expectKeyword("up");
     const SceneVec3 up = parseVec3(upKw);
-    const Token sizeKw = expectKeyword("size");
-    const Token sizeToken = m_tokens.peek();
-    const SceneNumber size = parseNumber(sizeKw);
-    if (!(size.value > 0)) fail(sizeToken, "camera size must be positive, found " + describe(sizeToken));
+    const Token lastKw = expectKeyword(perspective ? "angle" : "size");
+    const Token lastToken = m_tokens.peek();
+    const SceneNumber last = parseNumber(lastKw);
+    if (!perspective && !(last.value > 0))
+        fail(lastToken, "camera size must be positive, found " + describe(lastToken));
     try {
-        m_scene.camera = std::make_unique<OrthographicCamera>(center, direction, up, size);
+        if (perspective) {
+            m_scene.camera = std::make_unique<PerspectiveCamera>(center, direction, up, last);
+            m_scene.backFacesPossible = true;  // tmin 0: from inside, a sphere's far side
+        } else {
+            m_scene.camera = std::make_unique<OrthographicCamera>(center, direction, up, last);
+        }
     } catch (const InvalidCamera& e) {
         const Token& at = e.field() == InvalidCamera::Field::Direction ? directionKw
                           : e.field() == InvalidCamera::Field::Up      ? upKw
-                          : e.field() == InvalidCamera::Field::Size    ? sizeKw
+                          : e.field() == InvalidCamera::Field::Size    ? lastKw
+                          : e.field() == InvalidCamera::Field::Angle   ? lastToken
                                                                         : centerKw;
         fail(at, e.what());
     }
+    expectClose(keyword);
+}
+
+void SceneParser::parseLights() {
+    const Token keyword = m_tokens.next();
+    m_sawLights = true;
+    expectOpen(keyword);
+    const Token countKw = expectKeyword("numLights");
+    const int count = parseCount(countKw);
+    while (m_tokens.peek().kind == Token::Kind::Word) {
+        const Token light = m_tokens.next();
+        if (light.text != "DirectionalLight") fail(light, "expected 'DirectionalLight' or '}', found " + describe(light));
+        if (static_cast<int>(m_scene.lights.size()) == count)
+            fail(light, "more lights than numLights " + std::to_string(count));
+        expectOpen(light);
+        const Token directionKw = expectKeyword("direction");
+        const SceneVec3 direction = parseVec3(directionKw);
+        const Token colorKw = expectKeyword("color");
+        const SceneVec3 color = parseVec3(colorKw, false);
+        try {
+            m_scene.lights.push_back(makeDirectionalLight(direction, color));
+        } catch (const std::invalid_argument& e) {
+            fail(directionKw, e.what());
+        }
+        expectClose(light);
+    }
+    if (static_cast<int>(m_scene.lights.size()) != count)
+        fail(m_tokens.peek(), "numLights is " + std::to_string(count) + " but " +
+                                  std::to_string(m_scene.lights.size()) + " lights are given");
     expectClose(keyword);
 }
 
@@ -191,12 +266,11 @@ Group& SceneParser::parseGroup(int depth) {
             parseMaterialIndex();
             continue;
         }
-        if (t.text != "Sphere" && t.text != "Group")
-            fail(t, "expected 'Sphere', 'Group', 'MaterialIndex' or '}', found " + describe(t));
-        if (filled == count)
-            fail(t, "more objects than numObjects " + std::to_string(count));
-        Object3D* object = t.text == "Sphere" ? static_cast<Object3D*>(&parseSphere())
-                                              : static_cast<Object3D*>(&parseGroup(depth + 1));
+        const Token objectKw = t;
+        if (filled == count && parseObjectKeyword(objectKw.text))
+            fail(objectKw, "more objects than numObjects " + std::to_string(count));
+        Object3D* object = parseObject(depth);
+        if (!object) fail(objectKw, std::string("expected ") + kObjects + ", 'MaterialIndex' or '}', found " + describe(objectKw));
         group.addObject(filled++, object);
     }
     if (filled != count)
@@ -204,6 +278,158 @@ Group& SceneParser::parseGroup(int depth) {
                                   std::to_string(filled) + " objects are given");
     expectClose(keyword);
     return group;
+}
+
+Object3D* SceneParser::parseObject(int depth) {
+    const std::string_view k = m_tokens.peek().text;
+    if (k == "Sphere") return &parseSphere();
+    if (k == "Group") return &parseGroup(depth + 1);
+    if (k == "Plane") return &parsePlane();
+    if (k == "Triangle") return &parseTriangle();
+    if (k == "TriangleMesh") return &parseTriangleMesh();
+    if (k == "Transform") return &parseTransform(depth);
+    return nullptr;
+}
+
+const Material* SceneParser::currentMaterial(const Token& keyword) const {
+    if (!m_currentMaterial) fail(keyword, "a '" + std::string(keyword.text) + "' before any 'MaterialIndex'");
+    return m_currentMaterial;
+}
+
+Object3D& SceneParser::parsePlane() {
+    const Token keyword = m_tokens.next();
+    const Material* material = currentMaterial(keyword);
+    expectOpen(keyword);
+    const Token normalKw = expectKeyword("normal");
+    const SceneVec3 normal = parseVec3(normalKw);
+    const Token offsetKw = expectKeyword("offset");
+    const SceneNumber offset = parseNumber(offsetKw);
+    expectClose(keyword);
+    try {
+        m_scene.otherObjects.push_back(std::make_unique<Plane>(normal, offset, material));
+    } catch (const std::invalid_argument& e) {
+        fail(normalKw, e.what());
+    }
+    m_scene.backFacesPossible = true;
+    return *m_scene.otherObjects.back();
+}
+
+Object3D& SceneParser::parseTriangle() {
+    const Token keyword = m_tokens.next();
+    const Material* material = currentMaterial(keyword);
+    expectOpen(keyword);
+    const SceneVec3 a = parseVec3(expectKeyword("vertex0"));
+    const SceneVec3 b = parseVec3(expectKeyword("vertex1"));
+    const SceneVec3 c = parseVec3(expectKeyword("vertex2"));
+    expectClose(keyword);
+    m_scene.backFacesPossible = true;
+    return m_scene.triangles.emplace_back(a, b, c, material);
+}
+
+Group& SceneParser::parseTriangleMesh() {
+    const Token keyword = m_tokens.next();
+    const Material* material = currentMaterial(keyword);
+    expectOpen(keyword);
+    const Token fileKw = expectKeyword("obj_file");
+    const Token nameToken = m_tokens.next();
+    if (nameToken.kind != Token::Kind::Word) fail(nameToken, "expected a file name after 'obj_file', found " + describe(nameToken));
+    const std::string name(nameToken.text);
+    // The course opens it from the working directory; a scene kept beside its meshes works
+    // from anywhere: the scene's own directory first, then the working directory.
+    std::string path = name;
+    if (name[0] != '/') {
+        const size_t slash = m_tokens.fileName().rfind('/');
+        const std::string besideScene = slash == std::string::npos ? name : m_tokens.fileName().substr(0, slash + 1) + name;
+        struct stat st {};
+        path = ::stat(besideScene.c_str(), &st) == 0 ? besideScene : name;
+    }
+    ObjMesh mesh;
+    try {
+        mesh = loadObj(path);
+    } catch (const InputError& e) {
+        fail(nameToken, e.what());
+    }
+    expectClose(keyword);
+    Group& group = m_scene.groups.emplace_back(static_cast<int>(mesh.faces.size()));
+    int index = 0;
+    for (const auto& f : mesh.faces)
+        group.addObject(index++, &m_scene.triangles.emplace_back(mesh.vertices[f[0]], mesh.vertices[f[1]],
+                                                                 mesh.vertices[f[2]], material));
+    m_scene.backFacesPossible = true;
+    (void)fileKw;
+    return group;
+}
+
+Object3D& SceneParser::parseTransform(int depth) {
+    const Token keyword = m_tokens.next();
+    if (depth + 1 > kMaxGroupNesting)
+        fail(keyword, "groups nested more than " + std::to_string(kMaxGroupNesting) + " deep");
+    expectOpen(keyword);
+    // The course's order: each transform listed is multiplied on the right, so the last one
+    // is applied to the object first; a Matrix is multiplied on the left (COURSE.md 2.2).
+    ExactMatrix m = ExactMatrix::identity();
+    auto rational = [](const SceneNumber& n) { return exact::toRational(n); };
+    for (;;) {
+        const Token t = m_tokens.peek();
+        if (t.kind != Token::Kind::Word) fail(t, std::string("expected a transformation or an object (") + kObjects + "), found " + describe(t));
+        if (t.text == "Scale") {
+            const Token kw = m_tokens.next();
+            const SceneVec3 v = parseVec3(kw);
+            m = m * ExactMatrix::scale(rational(v.x), rational(v.y), rational(v.z));
+        } else if (t.text == "UniformScale") {
+            const Token kw = m_tokens.next();
+            const exact::Rational f = rational(parseNumber(kw));
+            m = m * ExactMatrix::scale(f, f, f);
+        } else if (t.text == "Translate") {
+            const Token kw = m_tokens.next();
+            const SceneVec3 v = parseVec3(kw);
+            m = m * ExactMatrix::translate(rational(v.x), rational(v.y), rational(v.z));
+        } else if (t.text == "XRotate" || t.text == "YRotate" || t.text == "ZRotate") {
+            const Token kw = m_tokens.next();
+            const SineCosine sc = sineCosineOfDegrees(parseNumber(kw, false));
+            m = m * (kw.text[0] == 'X'   ? ExactMatrix::rotateX(sc.sine, sc.cosine)
+                     : kw.text[0] == 'Y' ? ExactMatrix::rotateY(sc.sine, sc.cosine)
+                                         : ExactMatrix::rotateZ(sc.sine, sc.cosine));
+        } else if (t.text == "Rotate") {
+            const Token kw = m_tokens.next();
+            expectOpen(kw);
+            const Token axisToken = m_tokens.peek();
+            const SceneVec3 axis = parseVec3(kw);
+            const SceneNumber angle = parseNumber(kw, false);
+            expectClose(kw);
+            // The axis normalised (COURSE.md section 9, rule 5), rounded once.
+            const exact::Rational ax = rational(axis.x), ay = rational(axis.y), az = rational(axis.z);
+            const exact::Rational length2 = ax * ax + ay * ay + az * az;
+            if (length2 == 0) fail(axisToken, "rotation axis must not be zero");
+            const mpf_class length(sqrt(mpf_class(length2, 512)), 512);
+            const glm::dvec3 unit(mpf_class(mpf_class(ax, 512) / length, 512).get_d(),
+                                  mpf_class(mpf_class(ay, 512) / length, 512).get_d(),
+                                  mpf_class(mpf_class(az, 512) / length, 512).get_d());
+            const SineCosine sc = sineCosineOfDegrees(angle);
+            m = m * ExactMatrix::rotate(unit, sc.sine, sc.cosine);
+        } else if (t.text == "Matrix") {
+            const Token kw = m_tokens.next();
+            expectOpen(kw);
+            ExactMatrix given;
+            for (int row = 0; row < 4; ++row)
+                for (int column = 0; column < 4; ++column) given.at(row, column) = rational(parseNumber(kw));
+            expectClose(kw);
+            m = given * m;
+        } else {
+            break;
+        }
+    }
+    const Token objectKw = m_tokens.peek();
+    Object3D* child = parseObject(depth);
+    if (!child) fail(objectKw, std::string("expected a transformation or an object (") + kObjects + "), found " + describe(objectKw));
+    expectClose(keyword);
+    try {
+        m_scene.otherObjects.push_back(std::make_unique<Transform>(m, child));
+    } catch (const std::invalid_argument& e) {
+        fail(keyword, e.what());
+    }
+    m_scene.backFacesPossible = true;
+    return *m_scene.otherObjects.back();
 }
 
 void SceneParser::parseMaterialIndex() {
@@ -222,7 +448,7 @@ void SceneParser::parseMaterialIndex() {
 
 Sphere& SceneParser::parseSphere() {
     const Token keyword = m_tokens.next();
-    if (!m_currentMaterial) fail(keyword, "a 'Sphere' before any 'MaterialIndex'");
+    const Material* material = currentMaterial(keyword);
     expectOpen(keyword);
     const Token centerKw = expectKeyword("center");
     const SceneVec3 center = parseVec3(centerKw);
@@ -231,7 +457,7 @@ Sphere& SceneParser::parseSphere() {
     const SceneNumber radius = parseNumber(radiusKw);
     if (!(radius.value > 0)) fail(radiusToken, "sphere radius must be positive, found " + describe(radiusToken));
     expectClose(keyword);
-    return m_scene.spheres.emplace_back(center, radius, m_currentMaterial);
+    return m_scene.spheres.emplace_back(center, radius, material);
 }
 
 SceneVec3 SceneParser::parseVec3(const Token& after, bool geometry) {

@@ -284,6 +284,13 @@ bool Sphere::intersect(const Ray& r, Hit& h, float tmin) {
     return true;
 }
 
+glm::dvec3 Sphere::normalAt(const Ray& ray, const Hit& hit, float) const {
+    // (p - c) / r, normalised again: p is the rounded hit point.
+    const glm::dvec3 n = ray.pointAtParameter(hit.getT()) - m_center;
+    const double length = std::sqrt(glm::dot(n, n));
+    return length > 0 ? n / length : glm::dvec3(0.0);
+}
+
 int compareDepths(const Ray& ray, Bounded tA, const Object3D& a, const Hit& h, float tmin) {
     if (!h.hasHit()) return -1;
     const int s = certainSignOfDifference(tA, Bounded{h.getT(), h.getTError()});

@@ -18,6 +18,21 @@ struct BoundingBox {
         }
     }
     bool empty() const { return min.x > max.x; }
+    // Reaches to infinity (a plane's): no accelerator can place it, every ray tests it.
+    bool unbounded() const {
+        if (empty()) return false;
+        for (int i = 0; i < 3; ++i)
+            if (!(min[i] > -std::numeric_limits<double>::infinity()) ||
+                !(max[i] < std::numeric_limits<double>::infinity()))
+                return true;
+        return false;
+    }
+    static BoundingBox everything() {
+        BoundingBox b;
+        b.min = glm::dvec3(-std::numeric_limits<double>::infinity());
+        b.max = glm::dvec3(std::numeric_limits<double>::infinity());
+        return b;
+    }
     glm::dvec3 center() const { return (min + max) * 0.5; }
     double surfaceArea() const {
         if (empty()) return 0.0;

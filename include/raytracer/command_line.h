@@ -22,6 +22,8 @@ struct Options {
     int height = 0;
     std::optional<std::string> output;
     std::optional<DepthOutput> depth;
+    std::optional<std::string> normals;
+    bool shadeBack = false;
     int threads = 0;  // 0: one per core
     IntersectionMethod method = IntersectionMethod::Exact;
     bool stats = false;

@@ -58,11 +58,16 @@ public:
     Number sub(const Number& a, const Number& b) const;
     Number mul(const Number& a, const Number& b) const;
     Number scale(const Number& a, const Rational& q) const;
+    // 1 / a for a != 0 (the caller decides that first): a t that needs a division (a plane's,
+    // a triangle's, a perspective ray's unit direction) stays an element of the field.
+    Number inverse(const Number& a) const;
+    Number div(const Number& a, const Number& b) const { return mul(a, inverse(b)); }
     int sign(const Number& a) const;
 
 private:
     Number mulAt(int level, const Rational* a, const Rational* b) const;
     int signAt(int level, const Rational* a) const;
+    Number inverseAt(int level, const Rational* a) const;
 
     // What is known of each level's radicand, to take shortcuts with it.
     struct Level {

@@ -31,6 +31,7 @@ public:
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
+    glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
                                            float tmin) const override;
 

@@ -19,6 +19,11 @@ public:
     const Material* getMaterial() const { return m_material; }
     const Object3D* getObject() const { return m_object; }
     const glm::dvec3& getIntersectionPoint() const { return m_point; }
+    // The unit surface normal at the hit, facing as the primitive defines it (outward for a
+    // sphere, the normal as given for a plane, counter-clockwise for a triangle); set for the
+    // final hit only (Object3D::normalAt), since most hits found along a ray are replaced.
+    const glm::dvec3& getNormal() const { return m_normal; }
+    void setNormal(const glm::dvec3& normal) { m_normal = normal; }
     bool hasHit() const { return m_object != nullptr; }
 
     void set(double t, double tError, const Material* material, const Object3D* object,
@@ -36,6 +41,7 @@ private:
     const Material* m_material = nullptr;
     const Object3D* m_object = nullptr;
     glm::dvec3 m_point{0.0};
+    glm::dvec3 m_normal{0.0};
 };
 
 }  // namespace rt

@@ -13,6 +13,7 @@ namespace rt {
 // gives 51, where single precision would give 50).
 struct Color {
     glm::vec3 value{0.0f};
+    glm::dvec3 precise{0.0};  // the doubles nearest to the values written, for shading
     std::array<uint8_t, 3> bytes{0, 0, 0};
 
     Color() = default;

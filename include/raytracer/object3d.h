@@ -35,6 +35,9 @@ public:
         return std::nullopt;
     }
 
+    // The unit normal, in the ray's space, at hit (a hit this object recorded on ray with tmin).
+    virtual glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const = 0;
+
     const Material* getMaterial() const { return m_material; }
 
 protected:

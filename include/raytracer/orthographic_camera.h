@@ -5,6 +5,7 @@
 #include <string>
 
 #include "raytracer/camera.h"
+#include "raytracer/camera_basis.h"
 #include "raytracer/exact.h"
 #include "raytracer/scene_number.h"
 
@@ -13,19 +14,7 @@ namespace rt {
 // Parallel rays along direction, their origins on a size x size square centred on center.
 // The basis: d = normalize(direction), up' = normalize(up - (up.d) d) (Gram-Schmidt),
 // horizontal = d x up'; screen point (x, y) starts at center + (x - 1/2) size horizontal +
-// (y - 1/2) size up'. tmin is minus infinity: what lies behind the centre is seen too.
-// Which input made a camera invalid, so the parser can point at it.
-class InvalidCamera : public std::invalid_argument {
-public:
-    enum class Field { Center, Direction, Up, Size };
-    InvalidCamera(Field field, const std::string& message)
-        : std::invalid_argument(message), m_field(field) {}
-    Field field() const { return m_field; }
-
-private:
-    Field m_field;
-};
-
+// (y - 1/2) size up' (CameraBasis). tmin is minus infinity: what lies behind the centre is seen too.
 class OrthographicCamera final : public Camera, public exact::RaySource {
 public:
     // Throws InvalidCamera if direction is zero, up is parallel to it, size is not

@@ -22,6 +22,8 @@ struct RenderSettings {
     int height = 0;
     bool color = true;
     std::optional<DepthRange> depth;  // no depth image (nor its work) without it
+    bool normals = false;             // the normals image
+    bool shadeBack = false;           // shade back faces (flipped) instead of painting them black
     int threads = 1;
     bool progress = false;  // report progress on stderr
 };
@@ -29,6 +31,7 @@ struct RenderSettings {
 struct RenderedImages {
     Image color;  // empty unless settings.color
     Image depth;  // empty unless settings.depth
+    Image normals;  // empty unless settings.normals
 };
 
 // The screen sample of pixel (i, j), j counted from the bottom row: the pixel's centre

@@ -66,6 +66,15 @@ inline Bounded operator*(Bounded a, Bounded b) {
                             a.error * b.error + kUnitRoundoff * std::fabs(p))};
 }
 
+// a / b for a divisor certainly away from zero (|b.value| > b.error; the caller checks):
+// |a/b - a'/b'| <= (|a - a'| + |q| |b - b'|) / (|b| - |b - b'|), plus the rounding of q.
+inline Bounded operator/(Bounded a, Bounded b) {
+    const double q = a.value / b.value;
+    const double gap = std::fabs(b.value) - b.error;
+    return {q, roundBoundUp((a.error + std::fabs(q) * b.error) / gap * (1 + 4 * kUnitRoundoff) +
+                            kUnitRoundoff * std::fabs(q))};
+}
+
 // sqrt of a value whose exact counterpart is known to be >= 0 (the caller decided it).
 // |sqrt(x) - sqrt(x')| <= min(|x - x'| / sqrt(x'), sqrt(|x - x'|)) for x, x' >= 0; a negative
 // computed value means the exact one lies in [0, error].

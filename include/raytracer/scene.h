@@ -6,8 +6,10 @@
 
 #include "raytracer/camera.h"
 #include "raytracer/group.h"
+#include "raytracer/light.h"
 #include "raytracer/material.h"
 #include "raytracer/sphere.h"
+#include "raytracer/triangle.h"
 
 namespace rt {
 
@@ -21,9 +23,15 @@ struct Scene {
     Color background{SceneVec3(0.5, 0.5, 0.5)};
     Color ambientLight;
     std::vector<std::unique_ptr<Material>> materials;
+    std::vector<DirectionalLight> lights;
     std::deque<Sphere> spheres;
+    std::deque<Triangle> triangles;  // a mesh's are many: in blocks too
     std::deque<Group> groups;
+    std::vector<std::unique_ptr<Object3D>> otherObjects;  // planes, transforms
     Group* root = nullptr;
+    // Whether any hit may be back-facing: not for spheres alone under an orthographic camera,
+    // whose rays always meet the near, outward-facing side.
+    bool backFacesPossible = false;
 };
 
 }  // namespace rt

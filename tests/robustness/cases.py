@@ -378,7 +378,7 @@ CASES = [
          P + "missing -size <width> <height>" + U, scene=GOOD),
     Case("usage.no_outputs", "command line", "neither `-output` nor `-depth`",
          ["-input", "scene.txt", "-size", "4", "4"], 2,
-         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both" + U,
+         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, -normals <image.tga>, or more" + U,
          scene=GOOD),
     Case("usage.option_twice", "command line", "`-output a.tga -output b.tga`",
          render("-output", "b.tga"), 2, P + "-output given twice" + U, scene=GOOD),
@@ -447,7 +447,7 @@ CASES = [
 
     # ---- scene syntax: exit 1 ----
     Case("syntax.unknown_top_level_keyword", "scene: unknown or misplaced tokens", "`Foo { }`",
-         render(), 1, E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
+         render(), 1, E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'Foo'"),
          scene="Foo { }\n"),
     Case("syntax.misspelt_camera_field", "scene: unknown or misplaced tokens", "`centre` for `center`",
          render(), 1, E(1, 22, "expected 'center', found 'centre'"),
@@ -462,27 +462,27 @@ CASES = [
          render(), 1, E(2, 63, "expected '}' to close 'PhongMaterial' (line 2), found 'specularColor'"),
          scene=CAM + "Materials { numMaterials 1 PhongMaterial { diffuseColor 1 0 0 specularColor 1 1 1 } }\n"
                + "Group { numObjects 0 }\n"),
-    Case("syntax.unknown_object", "scene: unknown or misplaced tokens", "`Plane { ... }` in a group",
-         render(), 1, E(3, 38, "expected 'Sphere', 'Group', 'MaterialIndex' or '}', found 'Plane'"),
-         scene=CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 1 0 offset 0 } }\n"),
+    Case("syntax.unknown_object", "scene: unknown or misplaced tokens", "`Cone { ... }` in a group",
+         render(), 1, E(3, 38, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Cone'"),
+         scene=CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Cone { normal 0 1 0 offset 0 } }\n"),
     Case("syntax.sphere_at_top_level", "scene: unknown or misplaced tokens", "`Sphere` outside any group",
-         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Sphere'"),
+         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'Sphere'"),
          scene=CAM + MAT + "Sphere { center 0 0 0 radius 1 }\n"),
     Case("syntax.material_outside_materials", "scene: unknown or misplaced tokens",
          "`PhongMaterial` inside a group", render(), 1,
-         E(3, 22, "expected 'Sphere', 'Group', 'MaterialIndex' or '}', found 'PhongMaterial'"),
+         E(3, 22, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found 'PhongMaterial'"),
          scene=CAM + MAT + "Group { numObjects 0 PhongMaterial { } }\n"),
     Case("syntax.missing_open_brace", "scene: unknown or misplaced tokens", "`Group numObjects 0 }`",
          render(), 1, E(3, 7, "expected '{' after 'Group', found 'numObjects'"),
          scene=CAM + MAT + "Group numObjects 0 }\n"),
     Case("syntax.stray_close_brace", "scene: unknown or misplaced tokens", "one `}` too many at the end",
-         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found '}'"),
+         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found '}'"),
          scene=CAM + MAT + "Group { numObjects 0 } }\n"),
     Case("syntax.trailing_tokens", "scene: unknown or misplaced tokens", "a word after the last block",
-         render(), 1, E(4, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'trailing'"),
+         render(), 1, E(4, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'trailing'"),
          scene=GOOD + "trailing\n"),
     Case("syntax.second_camera", "scene: unknown or misplaced tokens", "two cameras", render(), 1,
-         E(2, 1, "a second 'OrthographicCamera': a scene has one camera"), scene=CAM + GOOD),
+         E(2, 1, "a second camera 'OrthographicCamera': a scene has one camera"), scene=CAM + GOOD),
     Case("syntax.second_group", "scene: unknown or misplaced tokens", "two top-level groups", render(), 1,
          E(4, 1, "a second top-level 'Group': a scene has one"), scene=GOOD + "Group { numObjects 0 }\n"),
     Case("syntax.second_background", "scene: unknown or misplaced tokens", "two backgrounds", render(), 1,
@@ -492,11 +492,11 @@ CASES = [
          E(3, 1, "a second 'Materials' block"), scene=CAM + MAT + MAT + "Group { numObjects 0 }\n"),
     Case("syntax.utf8_byte_order_mark", "scene: unknown or misplaced tokens", "a UTF-8 BOM before the camera",
          render(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found "
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found "
                  "'\\xef\\xbb\\xbfOrthographicCamera'"),
          scene=b"\xef\xbb\xbf" + GOOD.encode()),
     Case("syntax.nul_bytes", "scene: unknown or misplaced tokens", "a NUL byte inside a keyword",
-         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found "
+         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found "
                               "'Gr\\x00oup'"),
          scene=(CAM + MAT).encode() + b"Gr\x00oup { numObjects 0 }\n"),
 
@@ -693,13 +693,13 @@ CASES = [
 
     # ---- missing parts ----
     Case("missing.camera", "scene: missing camera or group", "no `OrthographicCamera`", render(), 1,
-         E(3, 1, "the scene has no 'OrthographicCamera'"), scene=MAT + "Group { numObjects 0 }\n"),
+         E(3, 1, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')"), scene=MAT + "Group { numObjects 0 }\n"),
     Case("missing.group", "scene: missing camera or group", "no `Group`", render(), 1,
          E(3, 1, "the scene has no 'Group'"), scene=CAM + MAT),
     Case("missing.empty_file", "scene: missing camera or group", "an empty file", render(), 1,
-         E(1, 1, "the scene has no 'OrthographicCamera'"), scene=""),
+         E(1, 1, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')"), scene=""),
     Case("missing.whitespace_only", "scene: missing camera or group", "only spaces, tabs, CR and LF",
-         render(), 1, E(3, 4, "the scene has no 'OrthographicCamera'"), scene=" \t\r\n\n\t \r"),
+         render(), 1, E(3, 4, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')"), scene=" \t\r\n\n\t \r"),
 
     # ---- nesting ----
     Case("nesting.groups_100000_deep", "scene: nesting", "100,000 nested groups (generated)", render(), 1,
@@ -720,7 +720,7 @@ CASES = [
          scene=lambda: CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Sphere { center "
                + "x" * (16 << 20) + " 0 0 radius 1 } }\n", serial=True),
     Case("size.keyword_16mb", "scene: size", "a 16 MB unknown keyword at the top", render(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found '"
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found '"
                + "G" * 40 + "' (16777216 bytes, shown in part)"),
          scene=lambda: "G" * (16 << 20) + "\n", serial=True),
     Case("size.number_16mb_digits", "scene: size", "a radius of 16 MB of digits (1.000...0001)", render(), 1,
@@ -731,8 +731,8 @@ CASES = [
              "it was accepted and took 29 s to render at 16x16 (minutes at 200x200): every pixel "
              "the float filter could not decide rebuilt exact rationals of millions of digits."),
     Case("size.binary_garbage_1mb", "scene: size", "1 MiB of seeded random bytes", render(), 1,
-         regex=r"raytracer: scene\.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' "
-               r"or 'Group', found '[ -~]*'( \(\d+ bytes, shown in part\))?",
+         regex=r"raytracer: scene\.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', "
+               r"'Background', 'Lights', 'Materials' or 'Group', found '[ -~]*'( \(\d+ bytes, shown in part\))?",
          scene=lambda: xorshift_bytes(0x9E3779B97F4A7C15, 1 << 20), serial=True),
     Case("size.binary_garbage_after_camera", "scene: size", "a valid camera, then 64 KiB of random bytes",
          render(), 1, regex=r"raytracer: scene\.txt:2:\d+: error: .*",
@@ -819,7 +819,7 @@ CASES = [
          P + "-output expects an image file name, got ''" + U, scene=GOOD),
     Case("fs.output_bad_scene_keeps_existing", "file system: output",
          "a scene error with good images already at both outputs", render_both(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'Foo'"),
          scene="Foo\n"),
     Case("fs.output_name_255_bytes", "file system: output", "`-output aaa...a.tga`, a 255-byte name (NAME_MAX)",
          ["-input", "scene.txt", "-size", "4", "4", "-output", "a" * 251 + ".tga"], 0, scene=GOOD,

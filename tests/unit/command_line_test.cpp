@@ -218,7 +218,7 @@ TEST(CommandLine, DepthBoundsThatOneDoubleHoldsAreStillDifferent) {
 
 TEST(CommandLineError, NothingToWrite) {
     EXPECT_EQ(errorOf({"-input", "s.txt", "-size", "200", "200"}),
-              "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both");
+              "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, -normals <image.tga>, or more");
 }
 
 TEST(CommandLineError, MissingInputOrSize) {

@@ -164,6 +164,7 @@ public:
         return false;
     }
     BoundingBox boundingBox() const override { return BoundingBox{{-1, -1, -1}, {1, 1, 1}}; }
+    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return glm::dvec3(0, 0, 1); }
 };
 
 // A worker that throws stops the render and its exception reaches the caller, whichever

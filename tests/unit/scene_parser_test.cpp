@@ -289,26 +289,26 @@ TEST(SceneParserError, MisspelledKeyword) {
 }
 
 TEST(SceneParserError, UnknownTopLevelKeyword) {
-    EXPECT_EQ(errorOf("PerspectiveCamera { }"),
-              "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found 'PerspectiveCamera'");
+    EXPECT_EQ(errorOf("SpotLight { }"),
+              "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found 'SpotLight'");
     EXPECT_EQ(errorOf(withGroup("Group { numObjects 0 }\n  Light { }\n")),
-              "scene.txt:9:3: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found 'Light'");
+              "scene.txt:9:3: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found 'Light'");
     EXPECT_EQ(errorOf("  {"),
-              "scene.txt:1:3: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '{'");
+              "scene.txt:1:3: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found '{'");
 }
 
 TEST(SceneParserError, TrailingTokenAfterTheScene) {
     EXPECT_EQ(errorOf(withGroup("Group { numObjects 0 }\n}\n")),
-              "scene.txt:9:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '}'");
+              "scene.txt:9:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found '}'");
 }
 
 TEST(SceneParserError, UnknownObjectInAGroup) {
     EXPECT_EQ(errorOf(withGroup("Group {\n    numObjects 1\n    MaterialIndex 0\n    Cube { }\n}\n")),
-              "scene.txt:11:5: error: expected 'Sphere', 'Group', 'MaterialIndex' or '}', found 'Cube'");
+              "scene.txt:11:5: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Cube'");
 }
 
 TEST(SceneParserError, UnknownMaterial) {
@@ -502,9 +502,9 @@ TEST(SceneParserError, RadiusNotPositive) {
 TEST(SceneParserError, MissingCamera) {
     EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { } }\n"
                       "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }\n"),
-              "scene.txt:3:1: error: the scene has no 'OrthographicCamera'");
-    EXPECT_EQ(errorOf(""), "scene.txt:1:1: error: the scene has no 'OrthographicCamera'");
-    EXPECT_EQ(errorOf("  \n\t \r\n   "), "scene.txt:3:4: error: the scene has no 'OrthographicCamera'");
+              "scene.txt:3:1: error: the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
+    EXPECT_EQ(errorOf(""), "scene.txt:1:1: error: the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
+    EXPECT_EQ(errorOf("  \n\t \r\n   "), "scene.txt:3:4: error: the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
 }
 
 TEST(SceneParserError, MissingGroup) {
@@ -514,7 +514,7 @@ TEST(SceneParserError, MissingGroup) {
 
 TEST(SceneParserError, DuplicateBlocks) {
     EXPECT_EQ(errorOf(camera() + camera()),
-              "scene.txt:7:1: error: a second 'OrthographicCamera': a scene has one camera");
+              "scene.txt:7:1: error: a second camera 'OrthographicCamera': a scene has one camera");
     EXPECT_EQ(errorOf("Background { color 0 0 0 }\n  Background { color 1 1 1 }"),
               "scene.txt:2:3: error: a second 'Background'");
     EXPECT_EQ(errorOf("Materials { numMaterials 0 } Materials { numMaterials 0 }"),
@@ -579,8 +579,8 @@ TEST(SceneParserError, HugeCountWithFewObjects) {
 TEST(SceneParserError, MegabyteTokenIsCutShort) {
     const std::string token(1 << 20, 'a');
     EXPECT_EQ(errorOf(token),
-              "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '" + std::string(40, 'a') + "' (1048576 bytes, shown in part)");
+              "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found '" + std::string(40, 'a') + "' (1048576 bytes, shown in part)");
     const std::string digits(1 << 20, '7');
     EXPECT_EQ(errorOf(camera("0 0 " + digits)),
               "scene.txt:2:16: error: number '" + std::string(40, '7') +
@@ -599,7 +599,7 @@ TEST(SceneParserError, MegabyteTokenIsCutShort) {
 // Up to 40 bytes a token is shown whole; from 41 it is cut to 40 and its length stated.
 TEST(SceneParserError, LongTokenBoundary) {
     const std::string prefix =
-        "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found '";
+        "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found '";
     EXPECT_EQ(errorOf(std::string(40, 'b')), prefix + std::string(40, 'b') + "'");
     EXPECT_EQ(errorOf(std::string(41, 'b')),
               prefix + std::string(40, 'b') + "' (41 bytes, shown in part)");
@@ -620,17 +620,17 @@ TEST(SceneParserError, TooManySignificantDigits) {
 
 TEST(SceneParserError, BinaryGarbageIsEscaped) {
     EXPECT_EQ(errorOf(std::string("\x01\xff\x00zz\x7f", 6)),
-              "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '\\x01\\xff\\x00zz\\x7f'");
+              "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found '\\x01\\xff\\x00zz\\x7f'");
     EXPECT_EQ(errorOf("Group { numObjects 1 'it\\s' }"),
-              "scene.txt:1:22: error: expected 'Sphere', 'Group', 'MaterialIndex' or '}', found "
+              "scene.txt:1:22: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found "
               "'\\x27it\\x5cs\\x27'");
     EXPECT_EQ(errorOf(camera("0 0 d\xc3\xa9j\xc3\xa0")),
               "scene.txt:2:16: error: expected a number after 'center', found 'd\\xc3\\xa9j\\xc3\\xa0'");
     // A NUL byte does not end the text or the token.
     EXPECT_EQ(errorOf(camera() + std::string("Group { numObjects 0 }\0", 23)),
-              "scene.txt:7:23: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '\\x00'");
+              "scene.txt:7:23: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials' or 'Group', found '\\x00'");
 }
 
 // ---- loadScene ----

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "raytracer/scene_number.h"
+
+namespace rt {
+
+// A triangle mesh as an .obj file gives it: vertices, and faces as three 0-based indices.
+struct ObjMesh {
+    std::vector<SceneVec3> vertices;
+    std::vector<std::array<uint32_t, 3>> faces;
+};
+
+// Reads the .obj subset the course's meshes use, line by line (COURSE.md section 9, rule 10):
+// "v x y z" and "f i j k" with 1-based indices ("i/j/k" forms use the first number), comment
+// lines starting with '#', empty lines. Anything else is a ParseError naming the .obj file,
+// line and column, as are indices out of range and numbers that are not numbers.
+ObjMesh parseObj(std::string_view text, const std::string& fileName);
+
+// Reads and parses a file; throws InputError if it cannot be read.
+ObjMesh loadObj(const std::string& path);
+
+}  // namespace rt

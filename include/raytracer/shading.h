@@ -1,0 +1,41 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <vector>
+
+#include "raytracer/light.h"
+#include "raytracer/material.h"
+
+namespace rt {
+
+// Between intersection and film: what colour a hit shows. Assignment 2's diffuse model,
+//   c = ambient * k + sum over lights of max(N.L, 0) * light * k     (componentwise),
+// truncated to bytes at the end only (int(255 c), clamped): nothing is clamped before. A
+// scene without lights has ambient 1, so it shows its flat diffuse colours (the assignment-1
+// pictures). A back-facing hit (dot(ray direction, N) > 0, strictly) is black unless back
+// faces are shaded, and then with the normal flipped (COURSE.md section 6).
+class Shader {
+public:
+    Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack);
+
+    // Whether the colour depends on the normal at all (it does not for flat colours of
+    // front faces only, which a scene of spheres under an orthographic camera always shows).
+    bool needsNormal(bool backFacesPossible) const { return !m_lights.empty() || backFacesPossible; }
+
+    std::array<uint8_t, 3> colorBytes(const Material& material, const glm::dvec3& normal,
+                                      const glm::dvec3& rayDirection) const;
+    // The colour of a hit when no normal is needed: the material's own bytes (exact).
+    static const std::array<uint8_t, 3>& flatBytes(const Material& material) { return material.diffuse().bytes; }
+
+    // The normals image: (|n_x|, |n_y|, |n_z|) of the unit normal, as bytes.
+    static std::array<uint8_t, 3> normalBytes(const glm::dvec3& normal);
+
+private:
+    std::vector<DirectionalLight> m_lights;
+    glm::dvec3 m_ambient;
+    bool m_shadeBack;
+};
+
+}  // namespace rt

@@ -1,0 +1,99 @@
+#include "raytracer/perspective_camera.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "raytracer/correctly_rounded.h"
+#include "raytracer/ray.h"
+#include "raytracer/robust.h"
+
+namespace rt {
+
+PerspectiveCamera::PerspectiveCamera(const SceneVec3& center, const SceneVec3& direction,
+                                     const SceneVec3& up, const SceneNumber& angleDegrees)
+    : m_basis(std::make_unique<CameraBasis>(center, direction, up)) {
+    const exact::Rational angle = exact::toRational(angleDegrees);
+    if (angle <= 0 || angle >= 180)
+        throw InvalidCamera(InvalidCamera::Field::Angle,
+                            "camera angle must be between 0 and 180 degrees (exclusive)");
+    m_tanHalf = tanOfHalfDegrees(angleDegrees);
+    if (!(m_tanHalf > 0) || !std::isfinite(m_tanHalf) || m_tanHalf > 1e100)
+        throw InvalidCamera(InvalidCamera::Field::Angle, "camera angle is too close to 0 or 180 degrees");
+    mpq_set_d(m_exactTanHalf.get_mpq_t(), m_tanHalf);
+
+    // Origin: the centre, rounded once by the parser. Direction: w = d + a h + b up' with
+    // |a|, |b| <= T = tan(angle/2) (screen points in the view), each coordinate of the basis
+    // within e of the exact one, a and b within 2u of theirs: |w_i - exact| <= (1 + 2T)(e +
+    // gamma(6)). The exact |w| >= 1 (d, h, up' orthonormal), and normalising maps an error
+    // of |dw| to at most 2 |dw| / |w|, in the Euclidean norm (<= sqrt(3) of the component
+    // bound); the normalisation itself rounds a few more times. 4 sqrt(3) < 8.
+    const CameraBasis& b = *m_basis;
+    const double cMax = std::max({std::fabs(b.centerDouble.x), std::fabs(b.centerDouble.y),
+                                  std::fabs(b.centerDouble.z)});
+    m_context.originError = roundBoundUp(kUnitRoundoff * cMax);
+    const double T = m_tanHalf * (1 + 4 * kUnitRoundoff);
+    m_context.directionError = roundBoundUp(8 * (1 + 2 * T) * (b.basisError + gamma(6)) + gamma(8));
+    m_context.method = IntersectionMethod::Exact;
+    m_context.exactSource = this;
+    m_context.parallel = nullptr;
+    m_context.id = newRayContextId();
+}
+
+PerspectiveCamera::~PerspectiveCamera() = default;
+
+Ray PerspectiveCamera::generateRay(const ScreenSample& s) const {
+    const CameraBasis& b = *m_basis;
+    const double inv = 1.0 / static_cast<double>(s.denominator);
+    const double a = static_cast<double>(2 * s.xNumerator - s.denominator) * inv * m_tanHalf;
+    const double c = static_cast<double>(2 * s.yNumerator - s.denominator) * inv * m_tanHalf;
+    glm::dvec3 w = b.direction + a * b.horizontal + c * b.up;
+    const double length = squareRoot(w.x * w.x + w.y * w.y + w.z * w.z);
+    w /= length;
+    return Ray(b.centerDouble, w, m_context, s);
+}
+
+Ray PerspectiveCamera::generateRay(glm::vec2 point) {
+    const CameraBasis& b = *m_basis;
+    const double a = (2.0 * point.x - 1.0) * m_tanHalf;
+    const double c = (2.0 * point.y - 1.0) * m_tanHalf;
+    glm::dvec3 w = b.direction + a * b.horizontal + c * b.up;
+    w /= squareRoot(w.x * w.x + w.y * w.y + w.z * w.z);
+    return Ray(b.centerDouble, w);
+}
+
+void PerspectiveCamera::setIntersectionMethod(IntersectionMethod method) {
+    m_context.method = method;
+    m_context.id = newRayContextId();
+}
+
+exact::ExactRay PerspectiveCamera::exactRay(const ScreenSample& s) const {
+    const CameraBasis& b = *m_basis;
+    exact::Tower field = b.field;
+    auto screen = [&s](int64_t numerator) {  // 2x - 1 for x = numerator / denominator
+        exact::Rational q(mpz_class(static_cast<long>(2 * numerator - s.denominator)),
+                          mpz_class(static_cast<long>(s.denominator)));
+        q.canonicalize();
+        return q;
+    };
+    const exact::Rational a = screen(s.xNumerator) * m_exactTanHalf;
+    const exact::Rational c = screen(s.yNumerator) * m_exactTanHalf;
+    exact::Vec3 w;
+    for (int i = 0; i < 3; ++i)
+        w[i] = field.add(field.add(b.frame.direction.coordinate(field, i),
+                                   field.scale(b.frame.axisU.coordinate(field, i), a)),
+                         field.scale(b.frame.axisV.coordinate(field, i), c));
+    // |w|^2 >= 1: its root is the new level; the unit direction is w sqrt(|w|^2) / |w|^2.
+    const exact::Number length2 = field.add(field.add(field.mul(w[0], w[0]), field.mul(w[1], w[1])), field.mul(w[2], w[2]));
+    field.extend(length2);
+    exact::Number root(size_t{1} << field.levels());
+    root[size_t{1} << (field.levels() - 1)] = 1;
+    const exact::Number scale = field.mul(root, field.inverse(field.lift(length2)));
+    exact::Vec3 origin, direction;
+    for (int i = 0; i < 3; ++i) {
+        origin[i] = field.constant(b.center[i]);
+        direction[i] = field.mul(field.lift(w[i]), scale);
+    }
+    return exact::ExactRay(std::move(field), std::move(origin), std::move(direction));
+}
+
+}  // namespace rt

@@ -1,0 +1,104 @@
+#include "raytracer/plane.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "raytracer/depth_order.h"
+#include "raytracer/hit.h"
+
+namespace rt {
+
+Plane::Plane(const SceneVec3& normal, const SceneNumber& offset, const Material* material)
+    : Object3D(material), m_offset(offset.value), m_exactOffset(exact::toRational(offset)) {
+    for (int i = 0; i < 3; ++i) m_normal[i] = exact::toRational(normal[i]);
+    m_normalLength2 = m_normal[0] * m_normal[0] + m_normal[1] * m_normal[1] + m_normal[2] * m_normal[2];
+    if (m_normalLength2 == 0) throw std::invalid_argument("plane normal must not be zero");
+    // n / |n| at 512 bits, rounded: within u of each coordinate (and 2^-200 of slack).
+    mpf_class length(0, 512);
+    length = sqrt(mpf_class(m_normalLength2, 512));
+    double error = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const mpf_class unit(mpf_class(m_normal[i], 512) / length, 512);
+        m_unitNormal[i] = unit.get_d();
+        error = std::max(error, std::fabs(mpf_class(mpf_class(m_unitNormal[i], 512) - unit).get_d()));
+    }
+    m_unitNormalError = error * (1 + 4 * kUnitRoundoff) + 0x1p-200;
+}
+
+// t = (offset - o.n) / (d.n) with n the unit normal: every input is within its bound of the
+// exact one (the ray's from its context, the normal's and the offset's from their rounding),
+// and each operation's rounding adds u of its result (robust.h). A divisor that may be zero is
+// decided exactly: a parallel ray misses.
+std::optional<Bounded> Plane::parameter(const Ray& r, float tmin) const {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    Bounded dn = exactly(0.0), on = exactly(0.0);
+    for (int i = 0; i < 3; ++i) {
+        const Bounded n{m_unitNormal[i], m_unitNormalError};
+        dn = dn + Bounded{d[i], ctx.directionError} * n;
+        on = on + Bounded{o[i], ctx.originError} * n;
+    }
+    bool grazing = false;  // the divisor's sign was decided exactly; its bound is useless
+    if (!dn.certainlyPositive() && !dn.certainlyNegative()) {
+        if (ctx.exactSource && ctx.method == IntersectionMethod::Exact) {
+            if (!exactDepth(ctx.exactSource->exactRay(r.sample()), tmin)) return std::nullopt;
+        }
+        if (dn.value == 0) return std::nullopt;  // parallel as far as doubles can tell
+        grazing = true;
+    }
+    Bounded t = grazing ? Bounded{(m_offset - on.value) / dn.value, 0.0}
+                        : (Bounded{m_offset, kUnitRoundoff * std::fabs(m_offset)} - on) / dn;
+    // A grazing hit's t is a rough value: infinite error sends every decision about it to
+    // exact arithmetic (or, without it, to the doubles as they are).
+    if (grazing) t.error = std::numeric_limits<double>::infinity();
+    if (tmin == -std::numeric_limits<float>::infinity()) return t;
+    const int s = certainSignOfDifference(t, exactly(static_cast<double>(tmin)));
+    if (s > 0) return t;
+    if (s < 0) return std::nullopt;
+    if (ctx.exactSource && ctx.method == IntersectionMethod::Exact)
+        return exactDepth(ctx.exactSource->exactRay(r.sample()), tmin) ? std::optional<Bounded>(t) : std::nullopt;
+    return t.value >= tmin ? std::optional<Bounded>(t) : std::nullopt;
+}
+
+bool Plane::intersect(const Ray& r, Hit& h, float tmin) {
+    const auto t = parameter(r, tmin);
+    if (!t || compareDepths(r, *t, *this, h, tmin) >= 0) return false;
+    h.set(t->value, t->error, m_material, this, r.pointAtParameter(t->value));
+    return true;
+}
+
+// t = (offset |n| - o.n) / (d.n) = -(o.n)/(d.n) + (offset / (d.n)) sqrt(n.n).
+std::optional<exact::Depth> Plane::exactDepth(const exact::ExactRay& ray, float tmin) const {
+    const exact::Tower& K = ray.field;
+    const exact::Vec3& o = ray.origin();
+    const exact::Vec3& d = ray.direction();
+    exact::Number dn = K.constant(0), on = K.constant(0);
+    for (int i = 0; i < 3; ++i) {
+        dn = K.add(dn, K.scale(d[i], m_normal[i]));
+        on = K.add(on, K.scale(o[i], m_normal[i]));
+    }
+    if (K.sign(dn) == 0) return std::nullopt;  // parallel: a miss
+    const exact::Number inverse = K.inverse(dn);
+    exact::Depth depth;
+    depth.base = K.scale(K.mul(on, inverse), -1);
+    if (const auto root = exact::rationalSqrt(m_normalLength2)) {
+        depth.base = K.add(depth.base, K.scale(inverse, m_exactOffset * *root));
+        depth.radicand = K.constant(0);
+        depth.rootSign = 0;
+    } else {
+        const exact::Number c = K.scale(inverse, m_exactOffset);  // the root's coefficient
+        depth.radicand = K.scale(K.mul(c, c), m_normalLength2);
+        depth.rootSign = K.sign(c);
+    }
+    if (tmin != -std::numeric_limits<float>::infinity()) {
+        exact::Rational q;
+        mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));
+        if (exact::compare(ray, depth, q) < 0) return std::nullopt;
+    }
+    return depth;
+}
+
+}  // namespace rt

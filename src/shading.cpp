@@ -1,0 +1,44 @@
+#include "raytracer/shading.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace rt {
+
+namespace {
+
+uint8_t byteOf(double c) {
+    const double v = 255.0 * c;
+    if (!(v >= 0)) return 0;  // NaN too
+    if (v >= 255) return 255;
+    return static_cast<uint8_t>(v);
+}
+
+}  // namespace
+
+Shader::Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack)
+    : m_lights(lights), m_ambient(lights.empty() ? glm::dvec3(1.0) : ambientLight), m_shadeBack(shadeBack) {}
+
+std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::dvec3& normal,
+                                          const glm::dvec3& rayDirection) const {
+    glm::dvec3 n = normal;
+    if (glm::dot(rayDirection, n) > 0) {
+        if (!m_shadeBack) return {0, 0, 0};
+        n = -n;
+    }
+    if (m_lights.empty()) return material.diffuse().bytes;
+    const glm::dvec3 k = material.diffuse().precise;
+    glm::dvec3 c = m_ambient * k;
+    for (const DirectionalLight& light : m_lights) {
+        const double d = glm::dot(n, light.towardLight);
+        if (d > 0) c += d * light.colorValue * k;
+    }
+    return {byteOf(c.x), byteOf(c.y), byteOf(c.z)};
+}
+
+std::array<uint8_t, 3> Shader::normalBytes(const glm::dvec3& n) {
+    return {byteOf(std::fabs(n.x)), byteOf(std::fabs(n.y)), byteOf(std::fabs(n.z))};
+}
+
+}  // namespace rt
