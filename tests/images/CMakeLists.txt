@@ -88,3 +88,27 @@ add_test(NAME images.threads_and_formats
 add_test(NAME reference.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer.py)
 set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
+
+# Assignment 2: every sample command of the course's page, run as printed, against the
+# official images (assignment2_expected.txt gives the differing pixels of each).
+set(assignment2 ${RAYTRACER_SHARED_DIR}/conformance/assignment2)
+if(EXISTS ${assignment2}/commands.txt)
+    file(STRINGS ${assignment2}/commands.txt a2_commands)
+    set(n 0)
+    foreach(command IN LISTS a2_commands)
+        if(command STREQUAL "")
+            continue()
+        endif()
+        math(EXPR n "${n} + 1")
+        separate_arguments(args UNIX_COMMAND "${command}")
+        list(GET args 2 scene)
+        get_filename_component(name ${scene} NAME_WE)
+        add_test(NAME images.assignment2.${n}_${name}
+                 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_command.py
+                         --raytracer $<TARGET_FILE:raytracer> --imgcompare $<TARGET_FILE:imgcompare>
+                         --folder ${assignment2} --line ${n}
+                         --expected ${CMAKE_CURRENT_SOURCE_DIR}/assignment2_expected.txt)
+    endforeach()
+else()
+    message(WARNING "no ${assignment2}/commands.txt: no assignment-2 conformance tests")
+endif()

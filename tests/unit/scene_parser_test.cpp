@@ -678,3 +678,59 @@ TEST(LoadScene, MissingFileAndDirectory) {
 
 }  // namespace
 }  // namespace rt
+
+// ---- Assignment 2's grammar. ----
+
+namespace rt {
+namespace {
+
+const char* const kPerspective = "PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 30 }\n";
+const char* const kOneMaterial = "Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }\n";
+
+TEST(SceneParserAssignment2, EveryNewBlockParses) {
+    const Scene scene = parseScene(std::string(kPerspective) +
+                                       "Lights { numLights 2 DirectionalLight { direction -1 -1 -1 color 1 1 1 }\n"
+                                       "  DirectionalLight { direction 0 0 -1 color 0.5 0 0 } }\n"
+                                       "Background { color 0 0 0 ambientLight 0.1 0.1 0.1 }\n" + kOneMaterial +
+                                       "Group { numObjects 4 MaterialIndex 0\n"
+                                       "  Plane { normal 0 1 0 offset -1 }\n"
+                                       "  Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 }\n"
+                                       "  Transform { Translate 1 2 3 Scale 1 2 1 XRotate 30 Rotate { 1 1 0 45 }\n"
+                                       "    UniformScale 0.5 Matrix { 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 }\n"
+                                       "    Sphere { center 0 0 0 radius 1 } }\n"
+                                       "  Transform { Group { numObjects 0 } } }\n",
+                                   "scene.txt");
+    EXPECT_EQ(scene.lights.size(), 2u);
+    EXPECT_NEAR(scene.lights[0].towardLight.x, 1 / std::sqrt(3.0), 1e-15);
+    EXPECT_EQ(scene.otherObjects.size(), 3u);  // the plane and two transforms
+    EXPECT_EQ(scene.triangles.size(), 1u);
+    EXPECT_TRUE(scene.backFacesPossible);
+    EXPECT_EQ(scene.camera->getTMin(), 0.0f);
+}
+
+TEST(SceneParserAssignment2, Errors) {
+    EXPECT_EQ(errorOf("PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 180 }"),
+              "scene.txt:1:67: error: camera angle must be between 0 and 180 degrees (exclusive)");
+    EXPECT_EQ(errorOf("Lights { numLights 2 DirectionalLight { direction 0 0 -1 color 1 1 1 } }"),
+              "scene.txt:1:72: error: numLights is 2 but 1 lights are given");
+    EXPECT_EQ(errorOf("Lights { numLights 1 DirectionalLight { direction 0 0 0 color 1 1 1 } }"),
+              "scene.txt:1:41: error: light direction must not be zero");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n"
+                                                  "  Transform { Scale 1 0 1 Sphere { center 0 0 0 radius 1 } } }"),
+              "scene.txt:3:3: error: the transform's matrix is singular");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  Transform { Scale 1 1 1 } }"),
+              "scene.txt:3:27: error: expected a transformation or an object ('Sphere', 'Plane', 'Triangle', "
+              "'TriangleMesh', 'Group', 'Transform'), found '}'");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  Plane { normal 0 0 0 offset 1 } }"),
+              "scene.txt:3:11: error: plane normal must not be zero");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1\n  Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 } }"),
+              "scene.txt:3:3: error: a 'Triangle' before any 'MaterialIndex'");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  TriangleMesh { obj_file no_such_mesh.obj } }"),
+              "scene.txt:3:27: error: cannot open mesh 'no_such_mesh.obj': No such file or directory");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n"
+                                                  "  Transform { Rotate { 0 0 0 30 } Sphere { center 0 0 0 radius 1 } } }"),
+              "scene.txt:3:24: error: rotation axis must not be zero");
+}
+
+}  // namespace
+}  // namespace rt
