@@ -30,12 +30,15 @@ constexpr const char* kFileName = "fuzz.txt";
 // "fuzz.txt:L:C: error: ..." with L, C >= 1, printable ASCII only (describe() escapes the rest).
 void checkParseError(const rt::ParseError& e, std::string_view text) {
     const std::string message = e.what();
-    const std::string prefix = std::string(kFileName) + ":" + std::to_string(e.loc().line) + ":" +
+    const std::string prefix = e.loc().file + ":" + std::to_string(e.loc().line) + ":" +
                                std::to_string(e.loc().column) + ": error: ";
     if (message.compare(0, prefix.size(), prefix) != 0)
         finding("ParseError message does not start with '" + prefix + "': " + message);
-    if (e.loc().file != kFileName) finding("ParseError names file '" + e.loc().file + "'");
     if (e.loc().line < 1 || e.loc().column < 1) finding("ParseError location below 1: " + message);
+    for (unsigned char c : message)
+        if (c < 0x20 || c >= 0x7f) finding("ParseError message is not one printable line");
+    // An error inside a mesh file the scene named (TriangleMesh) names that file instead.
+    if (e.loc().file != kFileName) return;
     // The location must lie inside the text or at its very end.
     size_t lines = 1;
     for (char c : text) lines += c == '\n';
@@ -79,6 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const double dmax = (size % 2 == 0) ? 10.0 : -40.0;
     settings.depth = rt::DepthRange{dmin, dmax};
     settings.threads = 1;
+    settings.normals = (size & 1) != 0;  // the normals image and both back-face rules too
+    settings.shadeBack = (size & 2) != 0;
     try {
         const rt::RenderedImages images = rt::render(*scene, settings);
         if (images.color.width() != 4 || images.depth.height() != 4) finding("wrong image size");
