@@ -44,8 +44,8 @@ struct OptionSpec {
     std::function<void(Options&, const std::vector<std::string>&)> apply;
 };
 
-const std::array<OptionSpec, 10>& optionTable() {
-    static const std::array<OptionSpec, 10> table{{
+const std::array<OptionSpec, 14>& optionTable() {
+    static const std::array<OptionSpec, 14> table{{
         {"-input", 1, "<scene.txt>          the scene to render (required)",
          [](Options& o, const auto& v) { o.input = fileName("-input", "a scene file name", v[0]); }},
         {"-size", 2, "<width> <height>      image size in pixels, 1 to 65535 (required)",
@@ -68,6 +68,18 @@ const std::array<OptionSpec, 10>& optionTable() {
          [](Options& o, const auto& v) { o.normals = fileName("-normals", "an image file name", v[0]); }},
         {"-shade_back", 0, "                shade back faces too (with the normal flipped); else they are black",
          [](Options& o, const auto&) { o.shadeBack = true; }},
+        {"-specular_fix", 0, "              the specular term times max(N.L, 0) (the course's optional fix)",
+         [](Options& o, const auto&) { o.specularFix = true; }},
+        {"-gui", 0, "                       (the course's OpenGL preview: accepted, not part of this program)",
+         [](Options& o, const auto&) { o.previewFlags = true; }},
+        {"-tessellation", 2, "<theta> <phi> (the course's OpenGL preview: accepted, not part of this program)",
+         [](Options& o, const auto& v) {
+             parseInt("-tessellation", "a count", v[0], 1, 1000000);
+             parseInt("-tessellation", "a count", v[1], 1, 1000000);
+             o.previewFlags = true;
+         }},
+        {"-gouraud", 0, "                   (the course's OpenGL preview: accepted, not part of this program)",
+         [](Options& o, const auto&) { o.previewFlags = true; }},
         {"-threads", 1, "<n>                  render threads, 1 to 1024 (default: one per core, one per 65536 pixels at most)",
          [](Options& o, const auto& v) { o.threads = parseInt("-threads", "a count", v[0], 1, 1024); }},
         {"-intersect", 1, "<method>           exact (default), robust, double-geometric,\n"

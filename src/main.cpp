@@ -79,6 +79,9 @@ int run(const std::vector<std::string>& args) {
             return 1;
         return 0;
     }
+    if (options.previewFlags)
+        std::fprintf(stderr, "raytracer: note: -gui, -tessellation and -gouraud drive the course's OpenGL "
+                             "preview, which is not part of this program; rendering as usual\n");
     checkImagesFitInMemory(options);
     checkOutputsAreNotTheInput(options);
 
@@ -104,6 +107,7 @@ int run(const std::vector<std::string>& args) {
     if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
     settings.normals = options.normals.has_value();
     settings.shadeBack = options.shadeBack;
+    settings.specularFix = options.specularFix;
     const long long pixels = static_cast<long long>(options.width) * options.height;
     settings.threads = options.threads > 0 ? options.threads : defaultThreadCount(pixels);
     settings.progress = ::isatty(STDERR_FILENO) && pixels >= (1LL << 22);

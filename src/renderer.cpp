@@ -135,7 +135,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     };
     std::optional<DepthMapping> depthMapping;
     if (settings.depth) depthMapping.emplace(*settings.depth);
-    const Shader shader(scene.lights, scene.ambientLight.precise, settings.shadeBack);
+    const Shader shader(scene.lights, scene.ambientLight.precise, settings.shadeBack, settings.specularFix);
     const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,

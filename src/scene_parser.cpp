@@ -37,7 +37,8 @@ bool parseObjectKeyword(std::string_view k) {
 //   lights      := "Lights" "{" "numLights" count light* "}"
 //   light       := "DirectionalLight" "{" "direction" vec3 "color" vec3 "}"
 //   materials   := "Materials" "{" "numMaterials" count material* "}"
-//   material    := ( "PhongMaterial" | "Material" ) "{" [ "diffuseColor" vec3 ] "}"
+//   material    := ( "PhongMaterial" | "Material" ) "{" ( "diffuseColor" vec3
+//                  | "specularColor" vec3 | "exponent" number )* "}"     each at most once
 //   group       := "Group" "{" "numObjects" count ( materialIndex | object )* "}"
 //   object      := sphere | plane | triangle | triangleMesh | group | transform
 //   materialIndex := "MaterialIndex" count
@@ -240,14 +241,36 @@ void SceneParser::parseMaterials() {
 void SceneParser::parseMaterial() {
     const Token keyword = m_tokens.next();
     expectOpen(keyword);
+    // Keys optional, in any order, each at most once (the course reads them until '}').
     Color diffuse(glm::vec3(1.0f));  // white unless given
-    const Token& t = m_tokens.peek();
-    if (t.kind == Token::Kind::Word && t.text == "diffuseColor") {
-        const Token kw = m_tokens.next();
-        diffuse = Color(parseVec3(kw, false));
+    Color specular;                  // black
+    double exponent = 1.0;
+    bool sawDiffuse = false, sawSpecular = false, sawExponent = false;
+    while (m_tokens.peek().kind == Token::Kind::Word) {
+        const Token key = m_tokens.next();
+        auto once = [&](bool& seen) {
+            if (seen) fail(key, "a second '" + std::string(key.text) + "' in '" + std::string(keyword.text) + "'");
+            seen = true;
+        };
+        if (key.text == "diffuseColor") {
+            once(sawDiffuse);
+            diffuse = Color(parseVec3(key, false));
+        } else if (key.text == "specularColor") {
+            once(sawSpecular);
+            specular = Color(parseVec3(key, false));
+        } else if (key.text == "exponent") {
+            once(sawExponent);
+            const Token value = m_tokens.peek();
+            const SceneNumber e = parseNumber(key, false);
+            if (!(e.value >= 0) || e.value > 1e6)
+                fail(value, "exponent must be from 0 to 1000000, found " + describe(value));
+            exponent = e.value;
+        } else {
+            fail(key, "expected 'diffuseColor', 'specularColor', 'exponent' or '}', found " + describe(key));
+        }
     }
     expectClose(keyword);
-    m_scene.materials.push_back(std::make_unique<Material>(diffuse));
+    m_scene.materials.push_back(std::make_unique<Material>(diffuse, specular, exponent));
 }
 
 Group& SceneParser::parseGroup(int depth) {

@@ -17,8 +17,12 @@ uint8_t byteOf(double c) {
 
 }  // namespace
 
-Shader::Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack)
-    : m_lights(lights), m_ambient(lights.empty() ? glm::dvec3(1.0) : ambientLight), m_shadeBack(shadeBack) {}
+Shader::Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack,
+               bool specularFix)
+    : m_lights(lights),
+      m_ambient(lights.empty() ? glm::dvec3(1.0) : ambientLight),
+      m_shadeBack(shadeBack),
+      m_specularFix(specularFix) {}
 
 std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::dvec3& normal,
                                           const glm::dvec3& rayDirection) const {
@@ -29,10 +33,23 @@ std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::d
     }
     if (m_lights.empty()) return material.diffuse().bytes;
     const glm::dvec3 k = material.diffuse().precise;
+    const glm::dvec3 ks = material.specular().precise;
+    const bool specular = material.hasSpecular();
+    const glm::dvec3 view = -rayDirection;
     glm::dvec3 c = m_ambient * k;
     for (const DirectionalLight& light : m_lights) {
         const double d = glm::dot(n, light.towardLight);
-        if (d > 0) c += d * light.colorValue * k;
+        if (!(d > 0)) continue;  // no diffuse, and (as the course's images show) no highlight
+        glm::dvec3 term = d * k;
+        if (specular) {
+            const glm::dvec3 half = light.towardLight + view;
+            const double length = std::sqrt(glm::dot(half, half));
+            const double nh = length > 0 ? glm::dot(n, half) / length : 0.0;
+            double spec = nh > 0 ? std::pow(nh, material.exponent()) : 0.0;
+            if (m_specularFix) spec *= d;
+            term += spec * ks;
+        }
+        c += light.colorValue * term;
     }
     return {byteOf(c.x), byteOf(c.y), byteOf(c.z)};
 }

@@ -24,6 +24,10 @@ struct Options {
     std::optional<DepthOutput> depth;
     std::optional<std::string> normals;
     bool shadeBack = false;
+    bool specularFix = false;
+    // -gui, -tessellation, -gouraud: they drive the course's OpenGL preview, which this
+    // program does not have; accepted so the course's command lines run as printed.
+    bool previewFlags = false;
     int threads = 0;  // 0: one per core
     IntersectionMethod method = IntersectionMethod::Exact;
     bool stats = false;

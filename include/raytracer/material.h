@@ -21,17 +21,27 @@ struct Color {
     explicit Color(glm::vec3 c) : Color(SceneVec3(c.x, c.y, c.z)) {}
 };
 
-// What a surface looks like. For now only its diffuse colour; shading will grow it.
+// What a surface looks like: assignment 3's Phong material (the course's defaults: white
+// diffuse, no specular, exponent 1).
 class Material {
 public:
     explicit Material(const Color& diffuse) : m_diffuse(diffuse) {}
     explicit Material(glm::vec3 diffuse) : m_diffuse(diffuse) {}
+    Material(const Color& diffuse, const Color& specular, double exponent)
+        : m_diffuse(diffuse), m_specular(specular), m_exponent(exponent) {}
 
     const glm::vec3& getDiffuseColor() const { return m_diffuse.value; }
     const Color& diffuse() const { return m_diffuse; }
+    const Color& specular() const { return m_specular; }
+    double exponent() const { return m_exponent; }
+    bool hasSpecular() const {
+        return m_specular.precise.x != 0 || m_specular.precise.y != 0 || m_specular.precise.z != 0;
+    }
 
 private:
     Color m_diffuse;
+    Color m_specular;
+    double m_exponent = 1.0;
 };
 
 }  // namespace rt

@@ -24,6 +24,7 @@ struct RenderSettings {
     std::optional<DepthRange> depth;  // no depth image (nor its work) without it
     bool normals = false;             // the normals image
     bool shadeBack = false;           // shade back faces (flipped) instead of painting them black
+    bool specularFix = false;         // the specular term times max(N.L, 0) (shading.h)
     int threads = 1;
     bool progress = false;  // report progress on stderr
 };

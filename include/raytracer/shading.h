@@ -10,15 +10,20 @@
 
 namespace rt {
 
-// Between intersection and film: what colour a hit shows. Assignment 2's diffuse model,
-//   c = ambient * k + sum over lights of max(N.L, 0) * light * k     (componentwise),
-// truncated to bytes at the end only (int(255 c), clamped): nothing is clamped before. A
-// scene without lights has ambient 1, so it shows its flat diffuse colours (the assignment-1
-// pictures). A back-facing hit (dot(ray direction, N) > 0, strictly) is black unless back
-// faces are shaded, and then with the normal flipped (COURSE.md section 6).
+// Between intersection and film: what colour a hit shows. Assignment 3's Blinn-Phong model,
+// as the course computes it (assignment 2's diffuse model is its special case ks = 0):
+//   c = ambient * kd + sum over lights of light * (kd max(N.L, 0) + ks spec),
+//   spec = max(N.H, 0)^exponent with H = normalize(L + V), V = -(ray direction),
+// componentwise, with spec = 0 wherever N.L <= 0; with the "specular lobe fix" spec is also
+// multiplied by max(N.L, 0). Truncated to bytes at the end only (int(255 c), clamped): nothing
+// is clamped before. A scene without lights has ambient 1, so it shows its flat diffuse
+// colours (the assignment-1 pictures). A back-facing hit (dot(ray direction, N) > 0,
+// strictly) is black unless back faces are shaded, and then with the normal flipped
+// (COURSE.md section 6).
 class Shader {
 public:
-    Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack);
+    Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack,
+           bool specularFix = false);
 
     // Whether the colour depends on the normal at all (it does not for flat colours of
     // front faces only, which a scene of spheres under an orthographic camera always shows).
@@ -36,6 +41,7 @@ private:
     std::vector<DirectionalLight> m_lights;
     glm::dvec3 m_ambient;
     bool m_shadeBack;
+    bool m_specularFix;
 };
 
 }  // namespace rt

@@ -89,13 +89,18 @@ add_test(NAME reference.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer.py)
 set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
 
-# Assignment 2: every sample command of the course's page, run as printed, against the
-# official images (assignment2_expected.txt gives the differing pixels of each).
-set(assignment2 ${RAYTRACER_SHARED_DIR}/conformance/assignment2)
-if(EXISTS ${assignment2}/commands.txt)
-    file(STRINGS ${assignment2}/commands.txt a2_commands)
+# Assignments 2 and 3: every sample command of the course's pages, run as printed, against the
+# official images (assignment<N>_expected.txt gives the differing pixels of each); for
+# assignment 3 also the three "specular lobe fix" images, the same commands with -specular_fix.
+function(add_assignment_tests number)
+    set(folder ${RAYTRACER_SHARED_DIR}/conformance/assignment${number})
+    if(NOT EXISTS ${folder}/commands.txt)
+        message(WARNING "no ${folder}/commands.txt: no assignment-${number} conformance tests")
+        return()
+    endif()
+    file(STRINGS ${folder}/commands.txt commands)
     set(n 0)
-    foreach(command IN LISTS a2_commands)
+    foreach(command IN LISTS commands)
         if(command STREQUAL "")
             continue()
         endif()
@@ -103,12 +108,18 @@ if(EXISTS ${assignment2}/commands.txt)
         separate_arguments(args UNIX_COMMAND "${command}")
         list(GET args 2 scene)
         get_filename_component(name ${scene} NAME_WE)
-        add_test(NAME images.assignment2.${n}_${name}
-                 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_command.py
-                         --raytracer $<TARGET_FILE:raytracer> --imgcompare $<TARGET_FILE:imgcompare>
-                         --folder ${assignment2} --line ${n}
-                         --expected ${CMAKE_CURRENT_SOURCE_DIR}/assignment2_expected.txt)
+        set(run ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_command.py
+                --raytracer $<TARGET_FILE:raytracer> --imgcompare $<TARGET_FILE:imgcompare>
+                --folder ${folder} --line ${n}
+                --expected ${CMAKE_CURRENT_SOURCE_DIR}/assignment${number}_expected.txt)
+        add_test(NAME images.assignment${number}.${n}_${name} COMMAND ${run})
+        foreach(fixed IN LISTS ARGN)
+            if(name MATCHES "^scene${number}_${fixed}_")
+                add_test(NAME images.assignment${number}.${n}_${name}_fix
+                         COMMAND ${run} --extra=-specular_fix --suffix _fix)
+            endif()
+        endforeach()
     endforeach()
-else()
-    message(WARNING "no ${assignment2}/commands.txt: no assignment-2 conformance tests")
-endif()
+endfunction()
+add_assignment_tests(2)
+add_assignment_tests(3 09 10 12)

@@ -6,6 +6,10 @@ expecting exactly the number of differing pixels that expected.txt gives for it,
 most --max-error steps per channel.
 
   check_command.py --raytracer R --imgcompare C --folder DIR --line N --expected FILE
+                   [--extra FLAG] [--suffix S]
+
+--extra adds a flag to the command (-specular_fix), --suffix renames the images it writes
+and compares (output3_09.tga becomes output3_09_fix.tga).
 """
 import argparse
 import os
@@ -36,6 +40,8 @@ def main():
     p.add_argument("--line", type=int, required=True, help="1-based line of commands.txt")
     p.add_argument("--expected", required=True)
     p.add_argument("--max-error", type=int, default=1)
+    p.add_argument("--extra", action="append", default=[])
+    p.add_argument("--suffix", default="")
     a = p.parse_args()
 
     with open(os.path.join(a.folder, "commands.txt")) as f:
@@ -45,7 +51,11 @@ def main():
     images = []
     for i, w in enumerate(words):
         if w in IMAGE_FLAGS:
-            images.append(words[i + IMAGE_FLAGS[w]])
+            j = i + IMAGE_FLAGS[w]
+            stem, ext = os.path.splitext(words[j])
+            words[j] = stem + a.suffix + ext
+            images.append(words[j])
+    words += a.extra
     with tempfile.TemporaryDirectory() as tmp:
         # The page's commands name the scene and its meshes by bare names: run them where
         # those resolve (copies in the scratch directory), and write the images there.

@@ -217,7 +217,9 @@ def run_standard(case, ctx):
             if changes:
                 raise Failure(f"{where}\na failed run changed its directory:\n{changes}")
         else:
-            if proc.stderr:
+            if case.message is not None or case.regex is not None:
+                check_message(case, proc.stderr)  # a success that says one thing (a note)
+            elif proc.stderr:
                 raise Failure(f"{where}\nunexpected stderr: {proc.stderr[:1000]!r}")
             for out in output_paths(case.args):
                 if not (ctx.work / out).is_file() or (ctx.work / out).stat().st_size == 0:

@@ -253,3 +253,19 @@ TEST(CommandLineError, BadThreads) {
 
 }  // namespace
 }  // namespace rt
+
+namespace rt {
+namespace {
+
+TEST(CommandLineAssignment3, PreviewFlagsAreAcceptedAndSpecularFixParsed) {
+    const Options o = parseCommandLine({"-input", "s.txt", "-size", "300", "300", "-output", "o.tga", "-gui",
+                                        "-tessellation", "100", "50", "-gouraud", "-specular_fix"});
+    EXPECT_TRUE(o.previewFlags);
+    EXPECT_TRUE(o.specularFix);
+    const Options plain = parseCommandLine({"-input", "s.txt", "-size", "3", "3", "-output", "o.tga"});
+    EXPECT_FALSE(plain.previewFlags);
+    EXPECT_FALSE(plain.specularFix);
+}
+
+}  // namespace
+}  // namespace rt

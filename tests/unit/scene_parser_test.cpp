@@ -317,9 +317,9 @@ TEST(SceneParserError, UnknownMaterial) {
 }
 
 TEST(SceneParserError, UnknownMaterialField) {
-    EXPECT_EQ(errorOf("Materials {\n  numMaterials 1\n  PhongMaterial {\n    specularColor 1 1 1\n  }\n}"),
-              "scene.txt:4:5: error: expected '}' to close 'PhongMaterial' (line 3), found "
-              "'specularColor'");
+    EXPECT_EQ(errorOf("Materials {\n  numMaterials 1\n  PhongMaterial {\n    shininess 1\n  }\n}"),
+              "scene.txt:4:5: error: expected 'diffuseColor', 'specularColor', 'exponent' or '}', found "
+              "'shininess'");
 }
 
 TEST(SceneParserError, MissingBrace) {
@@ -730,6 +730,33 @@ TEST(SceneParserAssignment2, Errors) {
     EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n"
                                                   "  Transform { Rotate { 0 0 0 30 } Sphere { center 0 0 0 radius 1 } } }"),
               "scene.txt:3:24: error: rotation axis must not be zero");
+}
+
+}  // namespace
+}  // namespace rt
+
+namespace rt {
+namespace {
+
+TEST(SceneParserAssignment3, PhongMaterialKeysInAnyOrderWithDefaults) {
+    const Scene scene = parseScene(camera() +
+                                       "Materials { numMaterials 3\n"
+                                       "  PhongMaterial { exponent 20 specularColor 0.5 0.5 0.5 diffuseColor 1 0 0 }\n"
+                                       "  PhongMaterial { specularColor 1 1 1 }\n"
+                                       "  Material { } }\nGroup { numObjects 0 }\n",
+                                   "scene.txt");
+    EXPECT_EQ(scene.materials[0]->exponent(), 20.0);
+    EXPECT_EQ(scene.materials[0]->specular().bytes, (std::array<uint8_t, 3>{127, 127, 127}));
+    EXPECT_EQ(scene.materials[1]->diffuse().bytes, (std::array<uint8_t, 3>{255, 255, 255}));
+    EXPECT_EQ(scene.materials[1]->exponent(), 1.0);
+    EXPECT_FALSE(scene.materials[2]->hasSpecular());
+    EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { exponent 2 exponent 3 } }"),
+              "scene.txt:1:55: error: a second 'exponent' in 'PhongMaterial'");
+    EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { exponent -1 } }"),
+              "scene.txt:1:53: error: exponent must be from 0 to 1000000, found '-1'");
+    EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { reflectiveColor 1 1 1 } }"),
+              "scene.txt:1:44: error: expected 'diffuseColor', 'specularColor', 'exponent' or '}', found "
+              "'reflectiveColor'");
 }
 
 }  // namespace
