@@ -33,11 +33,15 @@ find_package(Threads REQUIRED)
 # The renderer's library: everything but main(), so tests and fuzzers link the same code.
 add_library(raytracer_core STATIC
     src/camera_basis.cpp
+    src/capped_quadric.cpp
     src/command_line.cpp
+    src/cone.cpp
     src/correctly_rounded.cpp
+    src/cylinder.cpp
     src/decimal.cpp
     src/diagnostics.cpp
     src/exact.cpp
+    src/fog.cpp
     src/group.cpp
     src/image_output.cpp
     src/intersection_method.cpp

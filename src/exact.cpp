@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 
@@ -173,6 +174,18 @@ Number Tower::inverseAt(int level, const Rational* a) const {
     return r;
 }
 
+double Tower::approximate(const Number& a) const { return approximateAt(levels(), a.data()).get_d(); }
+
+mpf_class Tower::approximateAt(int level, const Rational* a) const {
+    if (level == 0) return mpf_class(a[0], 256);
+    const size_t half = size_t{1} << (level - 1);
+    const mpf_class lo = approximateAt(level - 1, a);
+    if (allZero(a + half, half) || m_levels[static_cast<size_t>(level - 1)].isZero) return lo;
+    mpf_class radicand = approximateAt(level - 1, m_radicands[static_cast<size_t>(level - 1)].data());
+    if (radicand < 0) radicand = 0;  // a rounding of an exact 0
+    return mpf_class(lo + approximateAt(level - 1, a + half) * mpf_class(sqrt(radicand), 256), 256);
+}
+
 int Tower::sign(const Number& a) const { return signAt(levels(), a.data()); }
 
 int Tower::signAt(int level, const Rational* a) const {
@@ -274,6 +287,13 @@ int compare(const ExactRay& ray, const Depth& a, const Rational& q) {
     const Depth* depths[] = {&a};
     const int weights[] = {1};
     return signOfCombination(ray, depths, weights, 1, Rational(-q));
+}
+
+double approximate(const ExactRay& ray, const Depth& a) {
+    const double base = ray.field.approximate(a.base);
+    if (a.rootSign == 0) return base;
+    const double radicand = std::max(0.0, ray.field.approximate(a.radicand));
+    return base + a.rootSign * std::sqrt(radicand);
 }
 
 }  // namespace rt::exact

@@ -24,6 +24,7 @@ Color::Color(const SceneVec3& c)
     : value(static_cast<float>(c.x.value), static_cast<float>(c.y.value),
             static_cast<float>(c.z.value)),
       precise(c.x.value, c.y.value, c.z.value),
+      exact{exact::toRational(c.x), exact::toRational(c.y), exact::toRational(c.z)},
       bytes{colorByte(c.x), colorByte(c.y), colorByte(c.z)} {}
 
 }  // namespace rt

@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "raytracer/exact.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/robust.h"
@@ -131,6 +133,9 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         const DepthMapping* depthMapping;
         const Shader* shader;
         bool needNormal;
+        const Fog* fog;
+        glm::dvec3 viewDirection;
+        bool shadeBack;
         Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
@@ -140,7 +145,8 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,
                   settings.depth ? &images.depth : nullptr, settings.normals ? &images.normals : nullptr,
-                  depthMapping ? &*depthMapping : nullptr, &shader, needNormal, shared.get()};
+                  depthMapping ? &*depthMapping : nullptr, &shader, needNormal,
+                  scene.fog ? &*scene.fog : nullptr, camera.viewDirection(), settings.shadeBack, shared.get()};
     auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
         const Job job = sharedJob;  // a copy in this thread's own frame
         Shared& counters = *job.shared;
@@ -165,10 +171,23 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         glm::dvec3 normal(0.0);
                         if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
                         if (colorRow) {
-                            const std::array<uint8_t, 3> c =
+                            std::array<uint8_t, 3> c =
                                 !any             ? job.background
                                 : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
                                                  : Shader::flatBytes(*hit.getMaterial());
+                            if (any && job.fog) {
+                                // (1 - f) c + f fog at the hit's distance from the image plane.
+                                const bool flat = !job.needNormal || job.shader->isFlat();
+                                // A back face painted black stays black before the fog.
+                                const bool black = job.needNormal && !job.shadeBack &&
+                                                   glm::dot(ray.getDirection(), normal) > 0;
+                                const glm::dvec3 surface =
+                                    black ? glm::dvec3(0.0)
+                                    : flat ? hit.getMaterial()->diffuse().precise
+                                           : job.shader->color(*hit.getMaterial(), normal, ray.getDirection());
+                                c = job.fog->bytes(ray, hit, job.tmin, job.viewDirection, surface,
+                                                   flat && !black ? &hit.getMaterial()->diffuse() : nullptr);
+                            }
                             colorRow[3 * i] = c[0];
                             colorRow[3 * i + 1] = c[1];
                             colorRow[3 * i + 2] = c[2];

@@ -7,7 +7,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "raytracer/cone.h"
 #include "raytracer/correctly_rounded.h"
+#include "raytracer/cylinder.h"
 #include "raytracer/diagnostics.h"
 #include "raytracer/matrix.h"
 #include "raytracer/obj_reader.h"
@@ -23,11 +25,11 @@ namespace {
 
 bool parseObjectKeyword(std::string_view k) {
     return k == "Sphere" || k == "Group" || k == "Plane" || k == "Triangle" || k == "TriangleMesh" ||
-           k == "Transform";
+           k == "Transform" || k == "Cylinder" || k == "Cone";
 }
 
 // The grammar, one member function per rule:
-//   scene       := ( camera | background | lights | materials | group )*   each at most once
+//   scene       := ( camera | background | lights | materials | fog | group )*   each at most once
 //   camera      := "OrthographicCamera" "{" "center" vec3 "direction" vec3 "up" vec3
 //                  "size" number "}"
 //                | "PerspectiveCamera" "{" "center" vec3 "direction" vec3 "up" vec3
@@ -40,12 +42,15 @@ bool parseObjectKeyword(std::string_view k) {
 //   material    := ( "PhongMaterial" | "Material" ) "{" ( "diffuseColor" vec3
 //                  | "specularColor" vec3 | "exponent" number )* "}"     each at most once
 //   group       := "Group" "{" "numObjects" count ( materialIndex | object )* "}"
-//   object      := sphere | plane | triangle | triangleMesh | group | transform
+//   object      := sphere | plane | triangle | triangleMesh | cylinder | cone | group | transform
 //   materialIndex := "MaterialIndex" count
 //   sphere      := "Sphere" "{" "center" vec3 "radius" number "}"
 //   plane       := "Plane" "{" "normal" vec3 "offset" number "}"
 //   triangle    := "Triangle" "{" "vertex0" vec3 "vertex1" vec3 "vertex2" vec3 "}"
 //   triangleMesh := "TriangleMesh" "{" "obj_file" name "}"
+//   cylinder    := "Cylinder" "{" "base" vec3 "top" vec3 "radius" number "}"
+//   cone        := "Cone" "{" "base" vec3 "apex" vec3 "radius" number "}"
+//   fog         := "Fog" "{" "color" vec3 "near" number "far" number "}"
 //   transform   := "Transform" "{" ( "Scale" vec3 | "UniformScale" number | "Translate" vec3
 //                  | "XRotate" number | "YRotate" number | "ZRotate" number
 //                  | "Rotate" "{" vec3 number "}" | "Matrix" "{" number^16 "}" )* object "}"
@@ -71,6 +76,8 @@ private:
     Object3D& parseTriangle();
     Group& parseTriangleMesh();
     Object3D& parseTransform(int depth);
+    Object3D& parseCappedQuadric();  // Cylinder, Cone
+    void parseFog();
     // The material of the next primitive: fails at keyword if no MaterialIndex came before.
     const Material* currentMaterial(const Token& keyword) const;
     // geometry: a coordinate, radius or size, limited to kMinGeometryMagnitude to
@@ -91,12 +98,13 @@ private:
     const Material* m_currentMaterial = nullptr;
     bool m_sawBackground = false;
     bool m_sawLights = false;
+    bool m_sawFog = false;
     bool m_sawMaterials = false;
 };
 
 constexpr const char* kTopLevel =
-    "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found ";
-constexpr const char* kObjects = "'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform'";
+    "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found ";
+constexpr const char* kObjects = "'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform'";
 
 
 Scene SceneParser::parseScene() {
@@ -106,6 +114,9 @@ Scene SceneParser::parseScene() {
         if (t.text == "OrthographicCamera" || t.text == "PerspectiveCamera") {
             if (m_scene.camera) fail(t, "a second camera '" + std::string(t.text) + "': a scene has one camera");
             parseCamera();
+        } else if (t.text == "Fog") {
+            if (m_sawFog) fail(t, "a second 'Fog' block");
+            parseFog();
         } else if (t.text == "Lights") {
             if (m_sawLights) fail(t, "a second 'Lights' block");
             parseLights();
@@ -311,6 +322,7 @@ Object3D* SceneParser::parseObject(int depth) {
     if (k == "Triangle") return &parseTriangle();
     if (k == "TriangleMesh") return &parseTriangleMesh();
     if (k == "Transform") return &parseTransform(depth);
+    if (k == "Cylinder" || k == "Cone") return &parseCappedQuadric();
     return nullptr;
 }
 
@@ -381,6 +393,51 @@ Group& SceneParser::parseTriangleMesh() {
     m_scene.backFacesPossible = true;
     (void)fileKw;
     return group;
+}
+
+Object3D& SceneParser::parseCappedQuadric() {
+    const Token keyword = m_tokens.next();
+    const bool cylinder = keyword.text == "Cylinder";
+    const Material* material = currentMaterial(keyword);
+    expectOpen(keyword);
+    const Token baseKw = expectKeyword("base");
+    const SceneVec3 base = parseVec3(baseKw);
+    const Token endKw = expectKeyword(cylinder ? "top" : "apex");
+    const SceneVec3 end = parseVec3(endKw);
+    const Token radiusKw = expectKeyword("radius");
+    const Token radiusToken = m_tokens.peek();
+    const SceneNumber radius = parseNumber(radiusKw);
+    if (!(radius.value > 0))
+        fail(radiusToken, std::string(cylinder ? "cylinder" : "cone") + " radius must be positive, found " +
+                              describe(radiusToken));
+    expectClose(keyword);
+    try {
+        if (cylinder)
+            m_scene.otherObjects.push_back(std::make_unique<Cylinder>(base, end, radius, material));
+        else
+            m_scene.otherObjects.push_back(std::make_unique<Cone>(base, end, radius, material));
+    } catch (const std::invalid_argument& e) {
+        fail(endKw, e.what());
+    }
+    m_scene.backFacesPossible = true;
+    return *m_scene.otherObjects.back();
+}
+
+void SceneParser::parseFog() {
+    const Token keyword = m_tokens.next();
+    m_sawFog = true;
+    expectOpen(keyword);
+    const Token colorKw = expectKeyword("color");
+    const SceneVec3 color = parseVec3(colorKw, false);
+    const Token nearKw = expectKeyword("near");
+    const SceneNumber nearValue = parseNumber(nearKw);
+    const Token farKw = expectKeyword("far");
+    const Token farToken = m_tokens.peek();
+    const SceneNumber farValue = parseNumber(farKw);
+    if (exact::toRational(nearValue) == exact::toRational(farValue))
+        fail(farToken, "fog near must differ from far, both are " + describe(farToken));
+    expectClose(keyword);
+    m_scene.fog = Fog{Color(color), nearValue, farValue};
 }
 
 Object3D& SceneParser::parseTransform(int depth) {

@@ -24,14 +24,24 @@ Shader::Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& am
       m_shadeBack(shadeBack),
       m_specularFix(specularFix) {}
 
+std::array<uint8_t, 3> Shader::bytesOf(const glm::dvec3& c) { return {byteOf(c.x), byteOf(c.y), byteOf(c.z)}; }
+
 std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::dvec3& normal,
                                           const glm::dvec3& rayDirection) const {
+    const bool back = glm::dot(rayDirection, normal) > 0;
+    if (back && !m_shadeBack) return {0, 0, 0};
+    // Flat colours keep their exact bytes (0.1 gives 25, where a double product could not).
+    if (m_lights.empty()) return material.diffuse().bytes;
+    return bytesOf(color(material, normal, rayDirection));
+}
+
+glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, const glm::dvec3& rayDirection) const {
     glm::dvec3 n = normal;
     if (glm::dot(rayDirection, n) > 0) {
-        if (!m_shadeBack) return {0, 0, 0};
+        if (!m_shadeBack) return glm::dvec3(0.0);
         n = -n;
     }
-    if (m_lights.empty()) return material.diffuse().bytes;
+    if (m_lights.empty()) return material.diffuse().precise;
     const glm::dvec3 k = material.diffuse().precise;
     const glm::dvec3 ks = material.specular().precise;
     const bool specular = material.hasSpecular();
@@ -51,7 +61,7 @@ std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::d
         }
         c += light.colorValue * term;
     }
-    return {byteOf(c.x), byteOf(c.y), byteOf(c.z)};
+    return c;
 }
 
 std::array<uint8_t, 3> Shader::normalBytes(const glm::dvec3& n) {

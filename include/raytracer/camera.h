@@ -1,6 +1,7 @@
 #pragma once
 
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 #include "raytracer/ray.h"
 
@@ -17,6 +18,9 @@ public:
     virtual Ray generateRay(const ScreenSample& sample) const = 0;
     // Intersections before this ray parameter do not count.
     virtual float getTMin() const = 0;
+    // The unit direction the camera looks along (d of its basis): distances from the image
+    // plane are measured along it (fog).
+    virtual glm::dvec3 viewDirection() const = 0;
     // How the rays it makes are intersected (the default is exact).
     virtual void setIntersectionMethod(IntersectionMethod method) = 0;
 };

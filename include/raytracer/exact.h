@@ -62,12 +62,16 @@ public:
     // a triangle's, a perspective ray's unit direction) stays an element of the field.
     Number inverse(const Number& a) const;
     Number div(const Number& a, const Number& b) const { return mul(a, inverse(b)); }
+    // a's value to about 200 bits, rounded to double (for a hit whose decisions were exact
+    // but whose t the filter could not give: its position, its normal).
+    double approximate(const Number& a) const;
     int sign(const Number& a) const;
 
 private:
     Number mulAt(int level, const Rational* a, const Rational* b) const;
     int signAt(int level, const Rational* a) const;
     Number inverseAt(int level, const Rational* a) const;
+    mpf_class approximateAt(int level, const Rational* a) const;
 
     // What is known of each level's radicand, to take shortcuts with it.
     struct Level {
@@ -145,5 +149,7 @@ struct Depth {
 int compare(const ExactRay& ray, const Depth& a, const Depth& b);
 // sign(a - q).
 int compare(const ExactRay& ray, const Depth& a, const Rational& q);
+// a's value, rounded to double (about 200 bits first).
+double approximate(const ExactRay& ray, const Depth& a);
 
 }  // namespace rt::exact

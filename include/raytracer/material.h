@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 
+#include "raytracer/exact.h"
 #include "raytracer/scene_number.h"
 
 namespace rt {
@@ -14,6 +15,7 @@ namespace rt {
 struct Color {
     glm::vec3 value{0.0f};
     glm::dvec3 precise{0.0};  // the doubles nearest to the values written, for shading
+    std::array<exact::Rational, 3> exact;  // the values written
     std::array<uint8_t, 3> bytes{0, 0, 0};
 
     Color() = default;

@@ -28,6 +28,7 @@ public:
     Ray generateRay(glm::vec2 point) override;
     Ray generateRay(const ScreenSample& sample) const override;
     float getTMin() const override;
+    glm::dvec3 viewDirection() const override { return m_direction; }
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
 
     void setIntersectionMethod(IntersectionMethod method) override;

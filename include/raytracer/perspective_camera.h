@@ -26,6 +26,7 @@ public:
     Ray generateRay(glm::vec2 point) override;
     Ray generateRay(const ScreenSample& sample) const override;
     float getTMin() const override { return 0.0f; }
+    glm::dvec3 viewDirection() const override { return m_basis->direction; }
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
     void setIntersectionMethod(IntersectionMethod method) override;
 

@@ -2,9 +2,11 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "raytracer/camera.h"
+#include "raytracer/fog.h"
 #include "raytracer/group.h"
 #include "raytracer/light.h"
 #include "raytracer/material.h"
@@ -22,6 +24,7 @@ struct Scene {
     // ambient light (assignment 2's shading forces it to white when there are no lights).
     Color background{SceneVec3(0.5, 0.5, 0.5)};
     Color ambientLight;
+    std::optional<Fog> fog;
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<DirectionalLight> lights;
     std::deque<Sphere> spheres;

@@ -28,9 +28,14 @@ public:
     // Whether the colour depends on the normal at all (it does not for flat colours of
     // front faces only, which a scene of spheres under an orthographic camera always shows).
     bool needsNormal(bool backFacesPossible) const { return !m_lights.empty() || backFacesPossible; }
+    // Without lights a front face shows its diffuse colour as written.
+    bool isFlat() const { return m_lights.empty(); }
 
+    // The colour before quantisation, and its bytes.
+    glm::dvec3 color(const Material& material, const glm::dvec3& normal, const glm::dvec3& rayDirection) const;
     std::array<uint8_t, 3> colorBytes(const Material& material, const glm::dvec3& normal,
                                       const glm::dvec3& rayDirection) const;
+    static std::array<uint8_t, 3> bytesOf(const glm::dvec3& c);
     // The colour of a hit when no normal is needed: the material's own bytes (exact).
     static const std::array<uint8_t, 3>& flatBytes(const Material& material) { return material.diffuse().bytes; }
 

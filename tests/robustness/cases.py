@@ -455,7 +455,7 @@ CASES = [
 
     # ---- scene syntax: exit 1 ----
     Case("syntax.unknown_top_level_keyword", "scene: unknown or misplaced tokens", "`Foo { }`",
-         render(), 1, E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'Foo'"),
+         render(), 1, E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'Foo'"),
          scene="Foo { }\n"),
     Case("syntax.misspelt_camera_field", "scene: unknown or misplaced tokens", "`centre` for `center`",
          render(), 1, E(1, 22, "expected 'center', found 'centre'"),
@@ -466,28 +466,28 @@ CASES = [
     Case("syntax.extra_camera_field", "scene: unknown or misplaced tokens", "`radius 2` inside the camera",
          render(), 1, E(1, 69, "expected '}' to close 'OrthographicCamera' (line 1), found 'radius'"),
          scene=CAM.replace("size 5 }", "size 5 radius 2 }") + MAT + "Group { numObjects 0 }\n"),
-    Case("syntax.unknown_material_field", "scene: unknown or misplaced tokens", "`specularColor` (assignment 3)",
-         render(), 1, E(2, 63, "expected '}' to close 'PhongMaterial' (line 2), found 'specularColor'"),
-         scene=CAM + "Materials { numMaterials 1 PhongMaterial { diffuseColor 1 0 0 specularColor 1 1 1 } }\n"
+    Case("syntax.unknown_material_field", "scene: unknown or misplaced tokens", "`reflectiveColor` (assignment 4)",
+         render(), 1, E(2, 63, "expected 'diffuseColor', 'specularColor', 'exponent' or '}', found 'reflectiveColor'"),
+         scene=CAM + "Materials { numMaterials 1 PhongMaterial { diffuseColor 1 0 0 reflectiveColor 1 1 1 } }\n"
                + "Group { numObjects 0 }\n"),
-    Case("syntax.unknown_object", "scene: unknown or misplaced tokens", "`Cone { ... }` in a group",
-         render(), 1, E(3, 38, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Cone'"),
-         scene=CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Cone { normal 0 1 0 offset 0 } }\n"),
+    Case("syntax.unknown_object", "scene: unknown or misplaced tokens", "`Torus { ... }` in a group",
+         render(), 1, E(3, 38, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Torus'"),
+         scene=CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Torus { normal 0 1 0 offset 0 } }\n"),
     Case("syntax.sphere_at_top_level", "scene: unknown or misplaced tokens", "`Sphere` outside any group",
-         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'Sphere'"),
+         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'Sphere'"),
          scene=CAM + MAT + "Sphere { center 0 0 0 radius 1 }\n"),
     Case("syntax.material_outside_materials", "scene: unknown or misplaced tokens",
          "`PhongMaterial` inside a group", render(), 1,
-         E(3, 22, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found 'PhongMaterial'"),
+         E(3, 22, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found 'PhongMaterial'"),
          scene=CAM + MAT + "Group { numObjects 0 PhongMaterial { } }\n"),
     Case("syntax.missing_open_brace", "scene: unknown or misplaced tokens", "`Group numObjects 0 }`",
          render(), 1, E(3, 7, "expected '{' after 'Group', found 'numObjects'"),
          scene=CAM + MAT + "Group numObjects 0 }\n"),
     Case("syntax.stray_close_brace", "scene: unknown or misplaced tokens", "one `}` too many at the end",
-         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found '}'"),
+         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '}'"),
          scene=CAM + MAT + "Group { numObjects 0 } }\n"),
     Case("syntax.trailing_tokens", "scene: unknown or misplaced tokens", "a word after the last block",
-         render(), 1, E(4, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'trailing'"),
+         render(), 1, E(4, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'trailing'"),
          scene=GOOD + "trailing\n"),
     Case("syntax.second_camera", "scene: unknown or misplaced tokens", "two cameras", render(), 1,
          E(2, 1, "a second camera 'OrthographicCamera': a scene has one camera"), scene=CAM + GOOD),
@@ -500,11 +500,11 @@ CASES = [
          E(3, 1, "a second 'Materials' block"), scene=CAM + MAT + MAT + "Group { numObjects 0 }\n"),
     Case("syntax.utf8_byte_order_mark", "scene: unknown or misplaced tokens", "a UTF-8 BOM before the camera",
          render(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found "
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found "
                  "'\\xef\\xbb\\xbfOrthographicCamera'"),
          scene=b"\xef\xbb\xbf" + GOOD.encode()),
     Case("syntax.nul_bytes", "scene: unknown or misplaced tokens", "a NUL byte inside a keyword",
-         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found "
+         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found "
                               "'Gr\\x00oup'"),
          scene=(CAM + MAT).encode() + b"Gr\x00oup { numObjects 0 }\n"),
 
@@ -728,7 +728,7 @@ CASES = [
          scene=lambda: CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Sphere { center "
                + "x" * (16 << 20) + " 0 0 radius 1 } }\n", serial=True),
     Case("size.keyword_16mb", "scene: size", "a 16 MB unknown keyword at the top", render(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found '"
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '"
                + "G" * 40 + "' (16777216 bytes, shown in part)"),
          scene=lambda: "G" * (16 << 20) + "\n", serial=True),
     Case("size.number_16mb_digits", "scene: size", "a radius of 16 MB of digits (1.000...0001)", render(), 1,
@@ -740,7 +740,7 @@ CASES = [
              "the float filter could not decide rebuilt exact rationals of millions of digits."),
     Case("size.binary_garbage_1mb", "scene: size", "1 MiB of seeded random bytes", render(), 1,
          regex=r"raytracer: scene\.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', "
-               r"'Background', 'Lights', 'Materials' or 'Group', found '[ -~]*'( \(\d+ bytes, shown in part\))?",
+               r"'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '[ -~]*'( \(\d+ bytes, shown in part\))?",
          scene=lambda: xorshift_bytes(0x9E3779B97F4A7C15, 1 << 20), serial=True),
     Case("size.binary_garbage_after_camera", "scene: size", "a valid camera, then 64 KiB of random bytes",
          render(), 1, regex=r"raytracer: scene\.txt:2:\d+: error: .*",
@@ -827,7 +827,7 @@ CASES = [
          P + "-output expects an image file name, got ''" + U, scene=GOOD),
     Case("fs.output_bad_scene_keeps_existing", "file system: output",
          "a scene error with good images already at both outputs", render_both(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found 'Foo'"),
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'Foo'"),
          scene="Foo\n"),
     Case("fs.output_name_255_bytes", "file system: output", "`-output aaa...a.tga`, a 255-byte name (NAME_MAX)",
          ["-input", "scene.txt", "-size", "4", "4", "-output", "a" * 251 + ".tga"], 0, scene=GOOD,

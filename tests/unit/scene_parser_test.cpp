@@ -291,24 +291,24 @@ TEST(SceneParserError, MisspelledKeyword) {
 TEST(SceneParserError, UnknownTopLevelKeyword) {
     EXPECT_EQ(errorOf("SpotLight { }"),
               "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found 'SpotLight'");
+              "'Materials', 'Fog' or 'Group', found 'SpotLight'");
     EXPECT_EQ(errorOf(withGroup("Group { numObjects 0 }\n  Light { }\n")),
               "scene.txt:9:3: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found 'Light'");
+              "'Materials', 'Fog' or 'Group', found 'Light'");
     EXPECT_EQ(errorOf("  {"),
               "scene.txt:1:3: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found '{'");
+              "'Materials', 'Fog' or 'Group', found '{'");
 }
 
 TEST(SceneParserError, TrailingTokenAfterTheScene) {
     EXPECT_EQ(errorOf(withGroup("Group { numObjects 0 }\n}\n")),
               "scene.txt:9:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found '}'");
+              "'Materials', 'Fog' or 'Group', found '}'");
 }
 
 TEST(SceneParserError, UnknownObjectInAGroup) {
     EXPECT_EQ(errorOf(withGroup("Group {\n    numObjects 1\n    MaterialIndex 0\n    Cube { }\n}\n")),
-              "scene.txt:11:5: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Cube'");
+              "scene.txt:11:5: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Cube'");
 }
 
 TEST(SceneParserError, UnknownMaterial) {
@@ -580,7 +580,7 @@ TEST(SceneParserError, MegabyteTokenIsCutShort) {
     const std::string token(1 << 20, 'a');
     EXPECT_EQ(errorOf(token),
               "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found '" + std::string(40, 'a') + "' (1048576 bytes, shown in part)");
+              "'Materials', 'Fog' or 'Group', found '" + std::string(40, 'a') + "' (1048576 bytes, shown in part)");
     const std::string digits(1 << 20, '7');
     EXPECT_EQ(errorOf(camera("0 0 " + digits)),
               "scene.txt:2:16: error: number '" + std::string(40, '7') +
@@ -599,7 +599,7 @@ TEST(SceneParserError, MegabyteTokenIsCutShort) {
 // Up to 40 bytes a token is shown whole; from 41 it is cut to 40 and its length stated.
 TEST(SceneParserError, LongTokenBoundary) {
     const std::string prefix =
-        "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials' or 'Group', found '";
+        "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '";
     EXPECT_EQ(errorOf(std::string(40, 'b')), prefix + std::string(40, 'b') + "'");
     EXPECT_EQ(errorOf(std::string(41, 'b')),
               prefix + std::string(40, 'b') + "' (41 bytes, shown in part)");
@@ -621,16 +621,16 @@ TEST(SceneParserError, TooManySignificantDigits) {
 TEST(SceneParserError, BinaryGarbageIsEscaped) {
     EXPECT_EQ(errorOf(std::string("\x01\xff\x00zz\x7f", 6)),
               "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found '\\x01\\xff\\x00zz\\x7f'");
+              "'Materials', 'Fog' or 'Group', found '\\x01\\xff\\x00zz\\x7f'");
     EXPECT_EQ(errorOf("Group { numObjects 1 'it\\s' }"),
-              "scene.txt:1:22: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Group', 'Transform', 'MaterialIndex' or '}', found "
+              "scene.txt:1:22: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found "
               "'\\x27it\\x5cs\\x27'");
     EXPECT_EQ(errorOf(camera("0 0 d\xc3\xa9j\xc3\xa0")),
               "scene.txt:2:16: error: expected a number after 'center', found 'd\\xc3\\xa9j\\xc3\\xa0'");
     // A NUL byte does not end the text or the token.
     EXPECT_EQ(errorOf(camera() + std::string("Group { numObjects 0 }\0", 23)),
               "scene.txt:7:23: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
-              "'Materials' or 'Group', found '\\x00'");
+              "'Materials', 'Fog' or 'Group', found '\\x00'");
 }
 
 // ---- loadScene ----
@@ -720,7 +720,7 @@ TEST(SceneParserAssignment2, Errors) {
               "scene.txt:3:3: error: the transform's matrix is singular");
     EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  Transform { Scale 1 1 1 } }"),
               "scene.txt:3:27: error: expected a transformation or an object ('Sphere', 'Plane', 'Triangle', "
-              "'TriangleMesh', 'Group', 'Transform'), found '}'");
+              "'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform'), found '}'");
     EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  Plane { normal 0 0 0 offset 1 } }"),
               "scene.txt:3:11: error: plane normal must not be zero");
     EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1\n  Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 } }"),

@@ -1,0 +1,79 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "raytracer/object3d.h"
+#include "raytracer/robust.h"
+#include "raytracer/scene_number.h"
+
+namespace rt {
+
+// A number of the ray's field, for writing one formula for both the exact path and (with
+// Bounded) the filtered one.
+struct FieldScalar {
+    const exact::Tower* field;
+    exact::Number value;
+};
+inline FieldScalar operator+(const FieldScalar& a, const FieldScalar& b) { return {a.field, a.field->add(a.value, b.value)}; }
+inline FieldScalar operator-(const FieldScalar& a, const FieldScalar& b) { return {a.field, a.field->sub(a.value, b.value)}; }
+inline FieldScalar operator*(const FieldScalar& a, const FieldScalar& b) { return {a.field, a.field->mul(a.value, b.value)}; }
+
+// The shared machinery of a solid bounded by a quadric side and flat caps perpendicular to its
+// axis (a cylinder, a cone), with rational data: axis a = end - base, and along the ray
+// o + t d, with w = o - base, the axial coordinate s(t) = (w + t d) . a, which runs from 0 at
+// the base to a.a at the far end. The side is the zero set of A t^2 + 2 B t + C (coefficients
+// from the dot products d.d, d.a, w.d, w.a, w.w, defined by the solid) with 0 <= s <= a.a;
+// each cap is the disc at s = s_k of squared radius r_k^2: |w + t d|^2 a.a - s_k^2 <= r_k^2 a.a.
+// All of them are closed sets: a ray through the rim hits.
+//
+// The nearest hit at t >= tmin is decided in Bounded arithmetic where its bounds can, and
+// exactly in the ray's field where they cannot (the decisions are signs of polynomials in the
+// scene's decimals and the ray's coordinates, and t is a root of a quadratic: an exact::Depth).
+class CappedQuadric : public Object3D {
+public:
+    bool intersect(const Ray& r, Hit& h, float tmin) override;
+    BoundingBox boundingBox() const override;
+    std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
+    glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
+
+protected:
+    // base and end as written; capSquaredRadii[k] for the cap at s = 0 (k = 0) and s = a.a
+    // (k = 1), negative for no cap there. boundRadius bounds the distance of any point of the
+    // solid from its axis.
+    CappedQuadric(const SceneVec3& base, const SceneVec3& end, const Material* material);
+    void setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2, double boundRadius);
+
+    struct Coefficients {
+        Bounded a, b, c;
+    };
+    struct ExactCoefficients {
+        FieldScalar a, b, c;
+    };
+    // The side's quadratic from the dot products (dd = d.d, da = d.a, wd = w.d, wa = w.a,
+    // ww = w.w), in both number types.
+    virtual Coefficients side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const = 0;
+    virtual ExactCoefficients side(const FieldScalar& dd, const FieldScalar& da, const FieldScalar& wd,
+                                   const FieldScalar& wa, const FieldScalar& ww) const = 0;
+    // The side's outward normal (not normalised) at a point p of it, w = p - base.
+    virtual glm::dvec3 sideNormal(const glm::dvec3& w) const = 0;
+
+    glm::dvec3 m_base, m_axis;  // rounded; axis = end - base
+    double m_axis2 = 0;         // a.a rounded
+    exact::Rational m_exactBase[3], m_exactAxis[3], m_exactAxis2;
+    exact::Rational m_cap2[2];  // squared cap radii, < 0: no cap
+    double m_cap2Double[2] = {-1, -1};
+    double m_boundRadius = 0;
+
+private:
+    // Which candidate (0, 1: the side's smaller and larger root; 2, 3: the caps) is the nearest
+    // at t >= tmin; nullopt for a miss. The filtered path may also answer "unsure".
+    enum class Verdict { Hit, Miss, Unsure };
+    Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const;
+    // tied, if given, receives every candidate at exactly the nearest t.
+    std::optional<std::pair<int, exact::Depth>> exactNearest(const exact::ExactRay& ray, float tmin,
+                                                             std::vector<int>* tied = nullptr) const;
+};
+
+}  // namespace rt

@@ -1,0 +1,300 @@
+#include "raytracer/capped_quadric.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "raytracer/depth_order.h"
+#include "raytracer/hit.h"
+
+namespace rt {
+
+namespace {
+
+constexpr float kNoTMin = -std::numeric_limits<float>::infinity();
+// The candidates in the order they are tried.
+constexpr int kTieOrder[4] = {0, 1, 2, 3};
+
+// -1, 0, +1, or 2 for "the bounds cannot tell".
+int signOf(const Bounded& b) {
+    if (b.certainlyPositive()) return 1;
+    if (b.certainlyNegative()) return -1;
+    if (b.value == 0 && b.error == 0) return 0;
+    return 2;
+}
+
+Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+double nearest(const exact::Rational& q) {
+    // mpq's get_d truncates; the nearest double is within half an ulp, so take the better of
+    // the truncation and its neighbour away from zero.
+    const double t = q.get_d();
+    const double away = std::nextafter(t, q > 0 ? std::numeric_limits<double>::infinity()
+                                                 : -std::numeric_limits<double>::infinity());
+    exact::Rational et, ea;
+    mpq_set_d(et.get_mpq_t(), t);
+    mpq_set_d(ea.get_mpq_t(), away);
+    return abs(q - et) <= abs(q - ea) ? t : away;
+}
+
+}  // namespace
+
+CappedQuadric::CappedQuadric(const SceneVec3& base, const SceneVec3& end, const Material* material)
+    : Object3D(material) {
+    for (int i = 0; i < 3; ++i) {
+        m_exactBase[i] = exact::toRational(base[i]);
+        m_exactAxis[i] = exact::toRational(end[i]) - m_exactBase[i];
+        m_base[i] = base[i].value;
+        m_axis[i] = nearest(m_exactAxis[i]);
+    }
+    m_exactAxis2 = m_exactAxis[0] * m_exactAxis[0] + m_exactAxis[1] * m_exactAxis[1] + m_exactAxis[2] * m_exactAxis[2];
+    m_axis2 = nearest(m_exactAxis2);
+}
+
+void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2, double boundRadius) {
+    m_cap2[0] = baseCap2;
+    m_cap2[1] = endCap2;
+    for (int k = 0; k < 2; ++k) m_cap2Double[k] = m_cap2[k] < 0 ? -1.0 : nearest(m_cap2[k]);
+    m_boundRadius = boundRadius;
+}
+
+BoundingBox CappedQuadric::boundingBox() const {
+    BoundingBox box;
+    for (int i = 0; i < 3; ++i) {
+        const double lo = std::min(m_base[i], m_base[i] + m_axis[i]);
+        const double hi = std::max(m_base[i], m_base[i] + m_axis[i]);
+        const double pad = m_boundRadius * (1 + 1e-12) +
+                           1e-12 * (std::fabs(lo) + std::fabs(hi) + m_boundRadius) + 1e-300;
+        box.min[i] = lo - pad;
+        box.max[i] = hi + pad;
+    }
+    return box;
+}
+
+CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& dir = r.getDirection();
+    Bounded w[3], d[3], a[3];
+    for (int i = 0; i < 3; ++i) {
+        w[i] = Bounded{o[i], ctx.originError} - Bounded{m_base[i], kUnitRoundoff * std::fabs(m_base[i])};
+        d[i] = Bounded{dir[i], ctx.directionError};
+        a[i] = Bounded{m_axis[i], kUnitRoundoff * std::fabs(m_axis[i])};
+    }
+    const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
+    const Bounded dd = dot(d, d), da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
+    const Coefficients q = side(dd, da, wd, wa, ww);
+
+    std::array<std::optional<Bounded>, 4> t;  // the candidates that are hits
+    // The side's roots, where the axial coordinate is within the solid.
+    const int sa = signOf(q.a);
+    if (sa == 2) return Verdict::Unsure;
+    std::array<std::optional<Bounded>, 2> roots;
+    if (sa != 0) {
+        const Bounded disc = q.b * q.b - q.a * q.c;
+        const int sd = signOf(disc);
+        if (sd == 2) return Verdict::Unsure;
+        if (sd >= 0) {
+            const Bounded root = sqrtOfNonNegative(disc);
+            const Bounded lo = (-q.b - root) / q.a, hi = (-q.b + root) / q.a;
+            roots = sa > 0 ? std::array<std::optional<Bounded>, 2>{lo, hi} : std::array<std::optional<Bounded>, 2>{hi, lo};
+        }
+    } else {
+        const int sb = signOf(q.b);
+        if (sb == 2) return Verdict::Unsure;
+        if (sb != 0) roots[0] = -q.c / (q.b + q.b);
+    }
+    for (int k = 0; k < 2; ++k) {
+        if (!roots[k]) continue;
+        const Bounded s = wa + *roots[k] * da;
+        const int lo = signOf(s), hi = signOf(aa - s);
+        if (lo == 2 || hi == 2) return Verdict::Unsure;
+        if (lo >= 0 && hi >= 0) t[k] = roots[k];
+    }
+    // The caps.
+    const int sda = signOf(da);
+    if (sda == 2) return Verdict::Unsure;
+    if (sda != 0) {
+        for (int k = 0; k < 2; ++k) {
+            if (m_cap2Double[k] < 0) continue;
+            const Bounded sk = k == 0 ? exactly(0.0) : aa;
+            const Bounded tk = (sk - wa) / da;
+            Bounded p[3];
+            for (int i = 0; i < 3; ++i) p[i] = w[i] + tk * d[i];
+            const Bounded radial = dot(p, p) * aa - sk * sk -
+                                   Bounded{m_cap2Double[k], kUnitRoundoff * m_cap2Double[k]} * aa;
+            const int sr = signOf(radial);
+            if (sr == 2) return Verdict::Unsure;
+            if (sr <= 0) t[2 + k] = tk;
+        }
+    }
+    // At or after tmin, and the nearest (on the rim a cap and the side meet at the same t:
+    // the exact path tells, and normalAt picks the face the ray sees).
+    candidate = -1;
+    for (const int k : kTieOrder) {
+        if (!t[k]) continue;
+        if (tmin != kNoTMin) {
+            const int s = certainSignOfDifference(*t[k], exactly(static_cast<double>(tmin)));
+            if (s == 0) return Verdict::Unsure;
+            if (s < 0) continue;
+        }
+        if (candidate < 0) {
+            candidate = k;
+            tBest = *t[k];
+            continue;
+        }
+        const int s = certainSignOfDifference(*t[k], tBest);
+        if (s == 0) return Verdict::Unsure;  // too close to tell (or equal: the rim)
+        if (s < 0) {
+            candidate = k;
+            tBest = *t[k];
+        }
+    }
+    return candidate < 0 ? Verdict::Miss : Verdict::Hit;
+}
+
+std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const exact::ExactRay& ray, float tmin,
+                                                                        std::vector<int>* tied) const {
+    const exact::Tower& K = ray.field;
+    auto constant = [&K](const exact::Rational& q) { return FieldScalar{&K, K.constant(q)}; };
+    FieldScalar w[3], d[3], a[3];
+    for (int i = 0; i < 3; ++i) {
+        w[i] = FieldScalar{&K, ray.origin()[i]} - constant(m_exactBase[i]);
+        d[i] = FieldScalar{&K, ray.direction()[i]};
+        a[i] = constant(m_exactAxis[i]);
+    }
+    auto dot3 = [](const FieldScalar* x, const FieldScalar* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    const FieldScalar aa = constant(m_exactAxis2);
+    const FieldScalar dd = dot3(d, d), da = dot3(d, a), wd = dot3(w, d), wa = dot3(w, a), ww = dot3(w, w);
+    const ExactCoefficients q = side(dd, da, wd, wa, ww);
+    auto rational = [&K](const FieldScalar& x) {
+        exact::Depth depth;
+        depth.base = x.value;
+        depth.radicand = K.constant(0);
+        depth.rootSign = 0;
+        return depth;
+    };
+
+    std::array<std::optional<exact::Depth>, 4> t;
+    std::array<std::optional<exact::Depth>, 2> roots;
+    const int sa = K.sign(q.a.value);
+    if (sa != 0) {
+        const FieldScalar disc = q.b * q.b - q.a * q.c;
+        if (K.sign(disc.value) >= 0) {
+            const exact::Number inverse = K.inverse(q.a.value);
+            exact::Depth lo;
+            lo.base = K.scale(K.mul(q.b.value, inverse), -1);
+            lo.radicand = K.mul(disc.value, K.mul(inverse, inverse));
+            lo.rootSign = -1;
+            exact::Depth hi = lo;
+            hi.rootSign = 1;
+            roots = {lo, hi};
+        }
+    } else if (K.sign(q.b.value) != 0) {
+        roots[0] = rational(FieldScalar{&K, K.scale(K.div(q.c.value, q.b.value), exact::Rational(-1, 2))});
+    }
+    const int sda = K.sign(da.value);
+    for (int k = 0; k < 2; ++k) {
+        if (!roots[k]) continue;
+        bool inside;
+        if (sda == 0) {
+            inside = K.sign(wa.value) >= 0 && K.sign((aa - wa).value) >= 0;
+        } else {
+            const exact::Number inverse = K.inverse(da.value);
+            const exact::Depth t0 = rational(FieldScalar{&K, K.scale(K.mul(wa.value, inverse), -1)});
+            const exact::Depth t1 = rational(FieldScalar{&K, K.mul((aa - wa).value, inverse)});
+            inside = exact::compare(ray, *roots[k], t0) * sda >= 0 && exact::compare(ray, *roots[k], t1) * sda <= 0;
+        }
+        if (inside) t[k] = roots[k];
+    }
+    if (sda != 0) {
+        const exact::Number inverse = K.inverse(da.value);
+        for (int k = 0; k < 2; ++k) {
+            if (m_cap2[k] < 0) continue;
+            const FieldScalar sk = k == 0 ? constant(0) : aa;
+            const FieldScalar tk{&K, K.mul((sk - wa).value, inverse)};
+            FieldScalar p[3];
+            for (int i = 0; i < 3; ++i) p[i] = w[i] + tk * d[i];
+            const FieldScalar radial = dot3(p, p) * aa - sk * sk - constant(m_cap2[k]) * aa;
+            if (K.sign(radial.value) <= 0) t[2 + k] = rational(tk);
+        }
+    }
+    int best = -1;
+    exact::Rational tminQ;
+    if (tmin != kNoTMin) mpq_set_d(tminQ.get_mpq_t(), static_cast<double>(tmin));
+    for (const int k : kTieOrder) {
+        if (!t[k]) continue;
+        if (tmin != kNoTMin && exact::compare(ray, *t[k], tminQ) < 0) continue;
+        if (best < 0 || exact::compare(ray, *t[k], *t[best]) < 0) best = k;
+    }
+    if (best < 0) return std::nullopt;
+    if (tied) {
+        tied->clear();
+        for (int k = 0; k < 4; ++k)
+            if (t[k] && (tmin == kNoTMin || exact::compare(ray, *t[k], tminQ) >= 0) &&
+                exact::compare(ray, *t[k], *t[best]) == 0)
+                tied->push_back(k);
+    }
+    return std::make_pair(best, *t[best]);
+}
+
+std::optional<exact::Depth> CappedQuadric::exactDepth(const exact::ExactRay& ray, float tmin) const {
+    auto nearestHit = exactNearest(ray, tmin);
+    if (!nearestHit) return std::nullopt;
+    return nearestHit->second;
+}
+
+bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
+    int candidate = -1;
+    Bounded t;
+    const Verdict v = filtered(r, tmin, candidate, t);
+    if (v == Verdict::Miss) return false;
+    if (v == Verdict::Unsure) {
+        const RayContext& ctx = r.context();
+        if (!ctx.exactSource || ctx.method != IntersectionMethod::Exact) return false;
+        const exact::ExactRay ray = ctx.exactSource->exactRay(r.sample());
+        const auto exactHit = exactNearest(ray, tmin);
+        if (!exactHit) return false;
+        // The decisions were exact; t itself is their exact root, rounded (its error is not
+        // bounded here: an infinite bound sends whatever depends on it to exact arithmetic).
+        t = Bounded{exact::approximate(ray, exactHit->second), std::numeric_limits<double>::infinity()};
+    }
+    if (compareDepths(r, t, *this, h, tmin) >= 0) return false;
+    h.set(t.value, t.error, m_material, this, r.pointAtParameter(t.value));
+    return true;
+}
+
+glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) const {
+    // Which surface was hit; on a rim (a cap and the side at exactly the same t) the one whose
+    // face the ray sees, so a closed solid shows no black rim.
+    std::vector<int> candidates;
+    int candidate = -1;
+    Bounded t;
+    if (filtered(ray, tmin, candidate, t) == Verdict::Hit) {
+        candidates.push_back(candidate);
+    } else {
+        const RayContext& ctx = ray.context();
+        if (ctx.exactSource && ctx.method == IntersectionMethod::Exact)
+            exactNearest(ctx.exactSource->exactRay(ray.sample()), tmin, &candidates);
+    }
+    const glm::dvec3 unitAxis = m_axis / std::sqrt(m_axis2);
+    auto normalOf = [&](int k) -> glm::dvec3 {
+        if (k == 2) return -unitAxis;
+        if (k == 3) return unitAxis;
+        const glm::dvec3 n = sideNormal(ray.pointAtParameter(hit.getT()) - m_base);
+        const double length = std::sqrt(glm::dot(n, n));
+        // No gradient only at a cone's apex, where outward is along the axis.
+        return length > 0 ? n / length : unitAxis;
+    };
+    if (candidates.empty()) candidates.push_back(0);
+    for (const int k : candidates) {
+        const glm::dvec3 n = normalOf(k);
+        if (glm::dot(n, ray.getDirection()) <= 0) return n;
+    }
+    return normalOf(candidates.front());
+}
+
+}  // namespace rt
