@@ -57,8 +57,8 @@ struct OptionSpec {
     std::function<void(Options&, const std::vector<std::string>&)> apply;
 };
 
-const std::array<OptionSpec, 11>& optionTable() {
-    static const std::array<OptionSpec, 11> table{{
+const std::array<OptionSpec, 17>& optionTable() {
+    static const std::array<OptionSpec, 17> table{{
         {"-input", "<scene.txt>", 1, true, "the scene to render",
          [](Options& o, const auto& v) { o.input = fileName("-input", "a scene file name", v[0]); }},
         {"-size", "<width> <height>", 2, true, "image size in pixels, 1 to 65535 each",
@@ -93,6 +93,23 @@ const std::array<OptionSpec, 11>& optionTable() {
              o.diff = DiffOutput{fileName("-diff", "a reference image name", v[0]),
                                  fileName("-diff", "an image file name", v[1])};
          }},
+        {"-normals", "<normals.tga>", 1, false,
+         "the normals image: |x|, |y|, |z| of the unit normal at each visible hit, black elsewhere",
+         [](Options& o, const auto& v) { o.normals = fileName("-normals", "an image file name", v[0]); }},
+        {"-shade_back", "", 0, false, "shade back faces too, with the normal flipped (else they are black)",
+         [](Options& o, const auto&) { o.shadeBack = true; }},
+        {"-specular_fix", "", 0, false, "multiply the specular term by max(N.L, 0) (the course's optional fix)",
+         [](Options& o, const auto&) { o.specularFix = true; }},
+        {"-gui", "", 0, false, "accepted for the course's command lines: its OpenGL preview is not part of this program",
+         [](Options& o, const auto&) { o.previewFlags = true; }},
+        {"-tessellation", "<theta> <phi>", 2, false, "accepted with -gui (the preview's sphere tessellation)",
+         [](Options& o, const auto& v) {
+             parseInt("-tessellation", "a count", v[0], 1, 1000000);
+             parseInt("-tessellation", "a count", v[1], 1, 1000000);
+             o.previewFlags = true;
+         }},
+        {"-gouraud", "", 0, false, "accepted with -gui (the preview's Gouraud shading)",
+         [](Options& o, const auto&) { o.previewFlags = true; }},
         {"-threads", "<n>", 1, false, "render threads, 1 to 1024 (default: one per core, but at most one per "
                                       "65536 pixels)",
          [](Options& o, const auto& v) { o.threads = parseInt("-threads", "a count", v[0], 1, 1024); }},
@@ -121,6 +138,7 @@ std::vector<NamedOutput> outputsOf(const Options& options) {
     std::vector<NamedOutput> outputs;
     if (options.output) outputs.push_back({"-output", *options.output});
     if (options.depth) outputs.push_back({"-depth", options.depth->path});
+    if (options.normals) outputs.push_back({"-normals", *options.normals});
     if (options.rayParameter) outputs.push_back({"-t", *options.rayParameter});
     if (options.diff) outputs.push_back({"-diff", options.diff->path});
     return outputs;
@@ -157,7 +175,7 @@ Options parseCommandLine(const std::vector<std::string>& args) {
     const std::vector<NamedOutput> outputs = outputsOf(options);
     if (outputs.empty())
         throw UsageError("nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <depth.tga>, "
-                         "-t <depth.exr> or -diff <reference> <diff.png>");
+                         "-normals <normals.tga>, -t <depth.exr> or -diff <reference> <diff.png>");
     for (size_t a = 0; a < outputs.size(); ++a)
         for (size_t b = a + 1; b < outputs.size(); ++b)
             if (outputs[a].path == outputs[b].path)

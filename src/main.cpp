@@ -29,9 +29,9 @@ double millisecondsSince(Clock::time_point start) {
 
 // Refuses, before allocating, images that cannot fit in this machine's memory.
 void checkImagesFitInMemory(const rt::Options& options) {
-    // Bytes per pixel: 3 for each 8-bit image, 4 for -t's floats; -diff holds the reference
+    // Bytes per pixel: 3 for each 8-bit image (colour, depth, normals), 4 for -t's floats; -diff holds the reference
     // and the picture, and renders the colour image even without -output.
-    const unsigned long long perPixel = (options.output || options.diff ? 3 : 0) + (options.depth ? 3 : 0) +
+    const unsigned long long perPixel = (options.output || options.diff ? 3 : 0) + (options.depth ? 3 : 0) + (options.normals ? 3 : 0) +
                                         (options.rayParameter ? 4 : 0) + (options.diff ? 6 : 0);
     const unsigned long long bytes = static_cast<unsigned long long>(options.width) * options.height * perPixel;
     const long pages = ::sysconf(_SC_PHYS_PAGES);
@@ -88,16 +88,20 @@ int run(const std::vector<std::string>& args) {
         rt::finishStandardOutput(options.help ? rt::usageText() : rt::versionText());
         return 0;
     }
+    if (options.previewFlags)
+        std::fprintf(stderr, "raytracer: note: -gui, -tessellation and -gouraud drive the course's OpenGL "
+                             "preview, which is not part of this program; rendering as usual\n");
     checkImagesFitInMemory(options);
     checkOutputsAreNotTheInput(options);
 
     // Open the destinations (and read -diff's reference) first: a bad one fails now, not
     // after a long render.
     if (options.diff) rt::checkStandardOutputIsOpen();
-    std::optional<rt::ImageDestination> colorOut, depthOut, diffOut;
+    std::optional<rt::ImageDestination> colorOut, depthOut, normalsOut, diffOut;
     std::optional<rt::FloatImageDestination> rayParameterOut;
     if (options.output) colorOut.emplace(*options.output);
     if (options.depth) depthOut.emplace(options.depth->path);
+    if (options.normals) normalsOut.emplace(*options.normals);
     if (options.rayParameter) rayParameterOut.emplace(*options.rayParameter);
     if (options.diff) diffOut.emplace(options.diff->path);
     const rt::Image reference =
@@ -118,6 +122,9 @@ int run(const std::vector<std::string>& args) {
     settings.color = options.output || options.diff;
     settings.rayParameter = options.rayParameter.has_value();
     if (options.depth) settings.depth = rt::DepthRange{options.depth->dmin, options.depth->dmax};
+    settings.normals = options.normals.has_value();
+    settings.shadeBack = options.shadeBack;
+    settings.specularFix = options.specularFix;
     const long long pixels = static_cast<long long>(options.width) * options.height;
     settings.threads = options.threads > 0 ? options.threads : defaultThreadCount(pixels);
     settings.progress = ::isatty(STDERR_FILENO) && pixels >= (1LL << 22);
@@ -129,6 +136,7 @@ int run(const std::vector<std::string>& args) {
     start = Clock::now();
     if (colorOut) colorOut->write(images.color);
     if (depthOut) depthOut->write(images.depth);
+    if (normalsOut) normalsOut->write(images.normals);
     if (rayParameterOut) rayParameterOut->write(images.rayParameter, "Z");
     std::optional<rt::ImageDiff> diff;
     if (diffOut) {
@@ -137,6 +145,7 @@ int run(const std::vector<std::string>& args) {
     }
     if (colorOut) colorOut->commit();
     if (depthOut) depthOut->commit();
+    if (normalsOut) normalsOut->commit();
     if (rayParameterOut) rayParameterOut->commit();
     if (diffOut) diffOut->commit();
     const double writeMs = millisecondsSince(start);

@@ -314,7 +314,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         } else {
             // Any other primitive: the sphere around its bounding box.
             const BoundingBox box = prim.object->boundingBox();
-            if (box.empty()) continue;
+            if (box.empty() || box.unbounded()) continue;  // unbounded: in the group's own list
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
             radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);

@@ -12,10 +12,13 @@
 #include <thread>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "raytracer/exact.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/ray_parameter.h"
 #include "raytracer/robust.h"
+#include "raytracer/shading.h"
 
 namespace rt {
 
@@ -92,6 +95,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     if (settings.color) images.color = Image(w, h);
     if (settings.depth) images.depth = Image(w, h);
     if (settings.rayParameter) images.rayParameter = FloatImage(w, h);
+    if (settings.normals) images.normals = Image(w, h);
     // Built once, before the threads share the group.
     if (scene.root) scene.root->prepare(scene.camera->generateRay(pixelSample(0, 0, w, h)).context());
 
@@ -128,16 +132,26 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Group* root;
         Image* color;
         Image* depth;
+        Image* normals;
         const DepthMapping* depthMapping;
         FloatImage* rayParameter;
+        const Shader* shader;
+        bool needNormal;
+        const Fog* fog;
+        glm::dvec3 viewDirection;
+        bool shadeBack;
         Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
     if (settings.depth) depthMapping.emplace(*settings.depth);
+    const Shader shader(scene.lights, scene.ambientLight.precise, settings.shadeBack, settings.specularFix);
+    const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,
-                  settings.depth ? &images.depth : nullptr, depthMapping ? &*depthMapping : nullptr,
-                  settings.rayParameter ? &images.rayParameter : nullptr, shared.get()};
+                  settings.depth ? &images.depth : nullptr, settings.normals ? &images.normals : nullptr,
+                  depthMapping ? &*depthMapping : nullptr, settings.rayParameter ? &images.rayParameter : nullptr,
+                  &shader, needNormal, scene.fog ? &*scene.fog : nullptr, camera.viewDirection(), settings.shadeBack,
+                  shared.get()};
     auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
         const Job job = sharedJob;  // a copy in this thread's own frame
         Shared& counters = *job.shared;
@@ -153,17 +167,43 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                     uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
                     uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
                     float* tRow = job.rayParameter ? job.rayParameter->row(y) : nullptr;
+                    uint8_t* normalRow = job.normals ? job.normals->row(y) : nullptr;
                     for (int i = 0; i < job.w; ++i) {
                         const ScreenSample sample = pixelSample(i, j, job.w, job.h);
                         const Ray ray = job.orthographic ? job.orthographic->generateRay(sample)
                                                          : job.camera->generateRay(sample);
                         Hit hit;
                         const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
+                        glm::dvec3 normal(0.0);
+                        if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
                         if (colorRow) {
-                            const auto& c = any ? hit.getMaterial()->diffuse().bytes : job.background;
+                            std::array<uint8_t, 3> c =
+                                !any             ? job.background
+                                : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
+                                                 : Shader::flatBytes(*hit.getMaterial());
+                            if (any && job.fog) {
+                                // (1 - f) c + f fog at the hit's distance from the image plane.
+                                const bool flat = !job.needNormal || job.shader->isFlat();
+                                // A back face painted black stays black before the fog.
+                                const bool black = job.needNormal && !job.shadeBack &&
+                                                   glm::dot(ray.getDirection(), normal) > 0;
+                                const glm::dvec3 surface =
+                                    black ? glm::dvec3(0.0)
+                                    : flat ? hit.getMaterial()->diffuse().precise
+                                           : job.shader->color(*hit.getMaterial(), normal, ray.getDirection());
+                                c = job.fog->bytes(ray, hit, job.tmin, job.viewDirection, surface,
+                                                   flat && !black ? &hit.getMaterial()->diffuse() : nullptr);
+                            }
                             colorRow[3 * i] = c[0];
                             colorRow[3 * i + 1] = c[1];
                             colorRow[3 * i + 2] = c[2];
+                        }
+                        if (normalRow) {
+                            const std::array<uint8_t, 3> n =
+                                any ? Shader::normalBytes(normal) : std::array<uint8_t, 3>{0, 0, 0};
+                            normalRow[3 * i] = n[0];
+                            normalRow[3 * i + 1] = n[1];
+                            normalRow[3 * i + 2] = n[2];
                         }
                         if (depthRow) {
                             const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;

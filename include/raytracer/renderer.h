@@ -24,6 +24,9 @@ struct RenderSettings {
     bool color = true;
     std::optional<DepthRange> depth;  // no depth image (nor its work) without it
     bool rayParameter = false;        // the hit's t as floats (rayParameterOf), +inf on a miss
+    bool normals = false;             // the normals image
+    bool shadeBack = false;           // shade back faces (flipped) instead of painting them black
+    bool specularFix = false;         // the specular term times max(N.L, 0) (shading.h)
     int threads = 1;
     bool progress = false;  // report progress on stderr
 };
@@ -32,6 +35,7 @@ struct RenderedImages {
     Image color;  // empty unless settings.color
     Image depth;  // empty unless settings.depth
     FloatImage rayParameter;  // empty unless settings.rayParameter
+    Image normals;  // empty unless settings.normals
 };
 
 // The screen sample of pixel (i, j), j counted from the bottom row: the pixel's centre

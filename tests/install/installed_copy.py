@@ -42,7 +42,7 @@ def listed_flags(exe):
     done = run(exe, ["-help"], "/")
     if done.returncode != 0:
         fail(f"{exe} -help: exit {done.returncode}")
-    flags = re.findall(r"^  (-[a-z]+)", done.stdout, re.M)
+    flags = re.findall(r"^  (-[a-z_]+)", done.stdout, re.M)
     if len(flags) < 10:
         fail(f"-help lists only {flags}")
     return flags
@@ -51,4 +51,4 @@ def listed_flags(exe):
 def documented_flags(page_text):
     """The flags the formatted manual page's OPTIONS section describes (its tagged paragraphs)."""
     options = page_text.split("\nOPTIONS\n", 1)[-1].split("\nSCENE FORMAT\n", 1)[0]
-    return set(re.findall(r"^ {7}(-[a-z]+)", options, re.M)) | set(re.findall(r"^ {7}-[a-z]+, (-[a-z]+)", options, re.M))
+    return set(re.findall(r"^ {7}(-[a-z_]+)", options, re.M)) | set(re.findall(r"^ {7}-[a-z_]+, (-[a-z_]+)", options, re.M))

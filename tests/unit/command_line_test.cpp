@@ -115,7 +115,8 @@ std::vector<std::string> linesOf(const std::string& text) {
     return lines;
 }
 
-const char* const kEveryFlag[] = {"-input", "-size", "-output", "-depth", "-t", "-diff",
+const char* const kEveryFlag[] = {"-input", "-size", "-output", "-depth", "-t", "-diff", "-normals",
+                                  "-shade_back", "-specular_fix", "-gui", "-tessellation", "-gouraud",
                                   "-threads", "-intersect", "-stats", "-help", "-version"};
 
 TEST(CommandLine, UsageSynopsisNamesEveryFlag) {
@@ -259,7 +260,7 @@ TEST(CommandLine, DepthBoundsThatOneDoubleHoldsAreStillDifferent) {
 TEST(CommandLineError, NothingToWrite) {
     EXPECT_EQ(errorOf({"-input", "s.txt", "-size", "200", "200"}),
               "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <depth.tga>, "
-              "-t <depth.exr> or -diff <reference> <diff.png>");
+              "-normals <normals.tga>, -t <depth.exr> or -diff <reference> <diff.png>");
 }
 
 TEST(CommandLine, RayParameterAloneIsSomethingToWrite) {
@@ -323,6 +324,22 @@ TEST(CommandLineError, BadThreads) {
     }
     EXPECT_EQ(parseCommandLine(with(kGood, {"-threads", "1024"})).threads, 1024);
     EXPECT_EQ(parseCommandLine(with(kGood, {"-threads", "1"})).threads, 1);
+}
+
+}  // namespace
+}  // namespace rt
+
+namespace rt {
+namespace {
+
+TEST(CommandLineAssignment3, PreviewFlagsAreAcceptedAndSpecularFixParsed) {
+    const Options o = parseCommandLine({"-input", "s.txt", "-size", "300", "300", "-output", "o.tga", "-gui",
+                                        "-tessellation", "100", "50", "-gouraud", "-specular_fix"});
+    EXPECT_TRUE(o.previewFlags);
+    EXPECT_TRUE(o.specularFix);
+    const Options plain = parseCommandLine({"-input", "s.txt", "-size", "3", "3", "-output", "o.tga"});
+    EXPECT_FALSE(plain.previewFlags);
+    EXPECT_FALSE(plain.specularFix);
 }
 
 }  // namespace
