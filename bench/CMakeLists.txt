@@ -18,13 +18,23 @@ add_executable(write_two_tgas write_two_tgas.c)
 # Launcher that measures a command's wall time and its own peak RSS (see the file).
 add_executable(measure_child measure_child.c)
 
+# The Embree baseline needs Embree 3 and TBB (Debian: apt-get install libembree-dev,
+# which brings libtbb-dev); without them it is left out.
 find_package(embree 3 QUIET)
+find_package(TBB QUIET)
 find_package(Threads REQUIRED)
-if(embree_FOUND)
-  message(STATUS "Embree ${embree_VERSION} found: building embree_baseline")
-  add_executable(embree_baseline embree_baseline.cpp)
-  target_link_libraries(embree_baseline PRIVATE embree Threads::Threads)
-  target_compile_options(embree_baseline PRIVATE -Wall -Wextra)
+# Embree picks its widest kernels (AVX-512 here) at run time; the baseline's own
+# intersector is compiled for the machine it runs on, so that it is not the weak part.
+option(EMBREE_BASELINE_NATIVE "Compile embree_baseline with -march=native" ON)
+if(embree_FOUND AND TBB_FOUND)
+  message(STATUS "Embree ${embree_VERSION} and TBB found: building embree_baseline")
+  add_executable(embree_baseline embree_baseline.cpp embree_scene.cpp
+                 embree_sphere_order.cpp)
+  target_link_libraries(embree_baseline PRIVATE embree TBB::tbb Threads::Threads)
+  target_compile_options(embree_baseline PRIVATE -Wall -Wextra -fno-math-errno)
+  if(EMBREE_BASELINE_NATIVE)
+    target_compile_options(embree_baseline PRIVATE -march=native)
+  endif()
 else()
-  message(STATUS "Embree 3 not found: embree_baseline is not built")
+  message(STATUS "Embree 3 or TBB not found: embree_baseline is not built")
 endif()

@@ -1,31 +1,50 @@
-// Embree 3 baseline for the assignment-1 ray caster benchmark.
+// Embree 3 baseline for the assignment-1 ray caster benchmark: the fastest use of
+// Embree we know for these scenes, so that the ratios we publish are honest.
 //
 // embree_baseline -input scene.txt -size W H [-output out.tga]
-//                 [-depth dmin dmax depth.tga] [-threads N] [-packet 1|8] [-stats]
+//                 [-depth dmin dmax depth.tga] [-threads N] [-stats]
+//                 [-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high]
 //
 // Follows the conventions of shared/conformance/assignment1/README.md: pixel-centre
-// sampling with S = max(W, H), an orthographic camera with tMin = -infinity,
-// colour byte int(255 c), depth byte int(255 (dmax - t) / (dmax - dmin)), 24-bit
-// top-left-origin TGA. All spheres go into one RTC_GEOMETRY_TYPE_SPHERE_POINT
-// geometry (groups flattened in file order); the primitive id indexes a per-sphere
-// material table. Embree works in single precision and ignores hits with
-// t < tnear >= 0, so two things are done to stay faithful:
-//   - Coordinates are made relative to the camera centre (in double) before they
-//     are rounded to float.
-//   - tMin = -infinity is emulated by moving every ray origin back along -d by
-//     `shift`, far enough to be behind every sphere, and subtracting `shift` from
-//     the hit distance. Every ray origin lies in the plane through the camera
-//     centre perpendicular to d, so (c - o).d is the same for all of them and the
-//     smallest sufficient shift is max(0, max_i(r_i - (c_i - centre).d)).
-// Ties between spheres at the same t and float rounding at silhouettes are
-// decided by Embree, so a few pixels may differ from an exact renderer.
+// sampling x = (i + 0.5 + (S - W)/2) / S with S = max(W, H), an orthographic camera
+// with tMin = -infinity, colour byte int(255 c), depth byte
+// int(255 (dmax - t) / (dmax - dmin)) (0 for the background), both clamped, 24-bit
+// TGA (type 2, descriptor 0x20) with rows from the top.
+//
+// What makes it fast (the defaults):
+//   - The scene is moved into the camera's frame while it is read (in double, then
+//     rounded to float once): x along `horizontal`, y along `up`, z along the view.
+//     Every ray is then (px, py, -shift) + t (0, 0, 1).
+//   - `-geometry user`: the spheres are one Embree user geometry whose intersector
+//     takes one sphere and a whole packet (16 rays), in the camera frame a handful of
+//     vector instructions. `-geometry sphere-point` uses Embree's own
+//     RTC_GEOMETRY_TYPE_SPHERE_POINT on the same float4 records, for comparison.
+//   - Build quality low (Embree's Morton builder), unless `-quality` says otherwise.
+//   - `-packet 16`: rtcIntersect16 on 4x4 tiles (coherent); `-packet 1`: rtcIntersect1.
+//   - The scene file is memory-mapped and read by parallel chunks (embree_scene.cpp);
+//     the parallel loops are TBB's, the same pool that Embree builds with.
+//
+// tMin = -infinity: Embree ignores hits at t < tnear >= 0, so every ray origin is
+// moved back along the view by `shift`, far enough to be behind every sphere
+// (all origins lie in the camera plane z = 0, so the smallest sufficient shift is
+// max(0, max_i(r_i - z_i)), plus a margin), and the hit distance is measured from
+// the camera plane. The depth of the sphere that Embree found is recomputed in double
+// from its float record, so the shift costs no precision; which sphere is hit, and
+// whether a ray at a silhouette hits at all, is Embree's single-precision decision,
+// so a few pixels may differ from an exact renderer.
 
 #include <embree3/rtcore.h>
+#include <fcntl.h>
 #include <pmmintrin.h>
+#include <unistd.h>
 #include <xmmintrin.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
-#include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -34,215 +53,48 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
-#include <stdexcept>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <thread>
 #include <vector>
 
+#include "embree_scene.h"
+#include "embree_sphere_order.h"
+#include <sys/resource.h>
+
 namespace {
 
-// Minimal Definitions
-
-struct Vec3 {
-    double x = 0, y = 0, z = 0;
-};
-
-Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 operator*(double s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
-double dot(const Vec3& a, const Vec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-Vec3 normalize(const Vec3& a) { return (1.0 / std::sqrt(dot(a, a))) * a; }
-
-struct SphereRecord {
-    Vec3 center;
-    double radius = 1;
-    int material = 0;
-};
-
-struct SceneDescription {
-    Vec3 center, direction, up;
-    double size = 1;
-    Vec3 background;
-    std::vector<Vec3> diffuse;          // one colour per material
-    std::vector<SphereRecord> spheres;  // all groups flattened in file order
-};
+using embree_baseline::BgrBytes;
+using embree_baseline::CameraSphere;
+using embree_baseline::SceneDescription;
 
 [[noreturn]] void fail(const std::string& msg) {
     std::fprintf(stderr, "embree_baseline: error: %s\n", msg.c_str());
     std::exit(1);
 }
 
-// Scene Parser (valid scenes only; the renderer under test does the validation)
-
-class Tokenizer {
-public:
-    explicit Tokenizer(std::string text) : m_text(std::move(text)) {}
-
-    std::string_view next() {
-        const char* s = m_text.data();
-        size_t n = m_text.size();
-        while (m_pos < n && static_cast<unsigned char>(s[m_pos]) <= ' ') ++m_pos;
-        if (m_pos >= n) fail("unexpected end of scene file");
-        size_t start = m_pos;
-        while (m_pos < n && static_cast<unsigned char>(s[m_pos]) > ' ') ++m_pos;
-        return {s + start, m_pos - start};
-    }
-
-    void expect(std::string_view word) {
-        std::string_view t = next();
-        if (t != word) fail("expected '" + std::string(word) + "', got '" + std::string(t) + "'");
-    }
-
-    double number() {
-        std::string_view t = next();
-        double v = 0;
-        auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-        if (ec != std::errc() || end != t.data() + t.size())
-            fail("expected a number, got '" + std::string(t) + "'");
-        return v;
-    }
-
-    Vec3 vec3() {
-        Vec3 v;
-        v.x = number();
-        v.y = number();
-        v.z = number();
-        return v;
-    }
-
-private:
-    std::string m_text;
-    size_t m_pos = 0;
-};
-
-std::string readFile(const char* path) {
-    FILE* f = std::fopen(path, "rb");
-    if (!f) fail(std::string("cannot open '") + path + "'");
-    std::string text;
-    char buf[1 << 16];
-    size_t got;
-    while ((got = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, got);
-    std::fclose(f);
-    return text;
-}
-
-// The current material persists across nested groups, as in the course's parser.
-void parseGroup(Tokenizer& tok, SceneDescription& scene, int& material) {
-    tok.expect("{");
-    tok.expect("numObjects");
-    long count = std::lround(tok.number());
-    long seen = 0;
-    for (;;) {
-        std::string_view t = tok.next();
-        if (t == "}") break;
-        if (t == "MaterialIndex") {
-            material = static_cast<int>(std::lround(tok.number()));
-        } else if (t == "Sphere") {
-            SphereRecord s;
-            tok.expect("{");
-            tok.expect("center");
-            s.center = tok.vec3();
-            tok.expect("radius");
-            s.radius = tok.number();
-            tok.expect("}");
-            s.material = material;
-            scene.spheres.push_back(s);
-            ++seen;
-        } else if (t == "Group") {
-            parseGroup(tok, scene, material);
-            ++seen;
-        } else {
-            fail("unknown object '" + std::string(t) + "'");
-        }
-    }
-    if (seen != count) fail("numObjects does not match the group's contents");
-}
-
-SceneDescription parseScene(const char* path) {
-    Tokenizer tok(readFile(path));
-    SceneDescription scene;
-    tok.expect("OrthographicCamera");
-    tok.expect("{");
-    tok.expect("center");
-    scene.center = tok.vec3();
-    tok.expect("direction");
-    scene.direction = tok.vec3();
-    tok.expect("up");
-    scene.up = tok.vec3();
-    tok.expect("size");
-    scene.size = tok.number();
-    tok.expect("}");
-    tok.expect("Background");
-    tok.expect("{");
-    tok.expect("color");
-    scene.background = tok.vec3();
-    tok.expect("}");
-    tok.expect("Materials");
-    tok.expect("{");
-    tok.expect("numMaterials");
-    long n = std::lround(tok.number());
-    for (long i = 0; i < n; ++i) {
-        tok.expect("PhongMaterial");
-        tok.expect("{");
-        tok.expect("diffuseColor");
-        scene.diffuse.push_back(tok.vec3());
-        tok.expect("}");
-    }
-    tok.expect("}");
-    tok.expect("Group");
-    int material = 0;
-    parseGroup(tok, scene, material);
-    for (const SphereRecord& s : scene.spheres)
-        if (s.material < 0 || s.material >= static_cast<int>(scene.diffuse.size()))
-            fail("material index out of range");
-    return scene;
-}
-
-// Image Output
-
-uint8_t colorByte(double c) {
-    double v = 255.0 * c;
-    if (!(v > 0)) return 0;  // also maps NaN to 0
-    if (v >= 255) return 255;
-    return static_cast<uint8_t>(v);
-}
-
-void writeTga(const std::string& path, int w, int h, const std::vector<uint8_t>& bgr) {
-    uint8_t header[18] = {};
-    header[2] = 2;  // uncompressed true-colour
-    header[12] = static_cast<uint8_t>(w & 0xff);
-    header[13] = static_cast<uint8_t>(w >> 8);
-    header[14] = static_cast<uint8_t>(h & 0xff);
-    header[15] = static_cast<uint8_t>(h >> 8);
-    header[16] = 24;
-    header[17] = 32;  // top-left origin
-    FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f) fail("cannot write '" + path + "'");
-    bool ok = std::fwrite(header, 1, sizeof header, f) == sizeof header &&
-              std::fwrite(bgr.data(), 1, bgr.size(), f) == bgr.size();
-    if (std::fclose(f) != 0 || !ok) fail("cannot write '" + path + "'");
-}
-
 // Command Line
+
+enum class GeometryKind { User, SpherePoint };
 
 struct Options {
     std::string input, output, depthOutput;
     int width = 0, height = 0;
     double dmin = 0, dmax = 1;
     int threads = 0;
-    int packet = 8;
+    int packet = 16;
+    GeometryKind geometry = GeometryKind::User;
+    RTCBuildQuality quality = RTC_BUILD_QUALITY_LOW;
     bool stats = false;
+    bool sortSpheres = true;
 };
 
 [[noreturn]] void usage(const std::string& msg) {
     std::fprintf(stderr,
                  "embree_baseline: %s\nusage: embree_baseline -input scene.txt -size W H "
-                 "[-output out.tga] [-depth dmin dmax depth.tga] [-threads N] "
-                 "[-packet 1|8] [-stats]\n",
+                 "[-output out.tga] [-depth dmin dmax depth.tga] [-threads N] [-stats] "
+                 "[-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high] [-order morton|file]\n",
                  msg.c_str());
     std::exit(2);
 }
@@ -257,7 +109,7 @@ double argNumber(int argc, char** argv, int i) {
     return v;
 }
 
-const char* argString(int argc, char** argv, int i) {
+std::string_view argString(int argc, char** argv, int i) {
     if (i >= argc) usage(std::string("missing value after '") + argv[i - 1] + "'");
     return argv[i];
 }
@@ -281,6 +133,22 @@ Options parseOptions(int argc, char** argv) {
             o.threads = static_cast<int>(argNumber(argc, argv, ++i));
         } else if (a == "-packet") {
             o.packet = static_cast<int>(argNumber(argc, argv, ++i));
+        } else if (a == "-geometry") {
+            std::string_view g = argString(argc, argv, ++i);
+            if (g == "user") o.geometry = GeometryKind::User;
+            else if (g == "sphere-point") o.geometry = GeometryKind::SpherePoint;
+            else usage("-geometry must be user or sphere-point");
+        } else if (a == "-quality") {
+            std::string_view q = argString(argc, argv, ++i);
+            if (q == "low") o.quality = RTC_BUILD_QUALITY_LOW;
+            else if (q == "medium") o.quality = RTC_BUILD_QUALITY_MEDIUM;
+            else if (q == "high") o.quality = RTC_BUILD_QUALITY_HIGH;
+            else usage("-quality must be low, medium or high");
+        } else if (a == "-order") {
+            std::string_view g = argString(argc, argv, ++i);
+            if (g == "morton") o.sortSpheres = true;
+            else if (g == "file") o.sortSpheres = false;
+            else usage("-order must be morton or file");
         } else if (a == "-stats") {
             o.stats = true;
         } else {
@@ -290,8 +158,8 @@ Options parseOptions(int argc, char** argv) {
     if (o.input.empty()) usage("-input is required");
     if (o.width <= 0 || o.height <= 0 || o.width > 65535 || o.height > 65535)
         usage("-size W H is required (1..65535)");
-    if (o.packet != 1 && o.packet != 8) usage("-packet must be 1 or 8");
-    if (o.threads <= 0) o.threads = std::max(1u, std::thread::hardware_concurrency());
+    if (o.packet != 1 && o.packet != 16) usage("-packet must be 1 or 16");
+    if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     return o;
 }
 
@@ -300,138 +168,277 @@ double msSince(std::chrono::steady_clock::time_point t0) {
         .count();
 }
 
+double cpuMs() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 +
+           (u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-3;
+}
+
 void embreeError(void*, RTCError code, const char* str) {
     std::fprintf(stderr, "embree_baseline: embree error %d: %s\n", static_cast<int>(code),
                  str ? str : "");
     std::exit(1);
 }
 
-// Renderer
+// User-Geometry Spheres
 
-struct Frame {
-    Vec3 d, horizontal, upOrtho;  // camera basis
-    double size = 1, shift = 0;   // shift: how far origins move back along -d
-    int width = 0, height = 0;
-    double xOffset = 0, yOffset = 0, invS = 1;  // pixel-centre mapping
+void sphereBounds(const RTCBoundsFunctionArguments* args) {
+    const CameraSphere& s = static_cast<const CameraSphere*>(args->geometryUserPtr)[args->primID];
+    RTCBounds* b = args->bounds_o;
+    b->lower_x = s.x - s.r;
+    b->lower_y = s.y - s.r;
+    b->lower_z = s.z - s.r;
+    b->upper_x = s.x + s.r;
+    b->upper_y = s.y + s.r;
+    b->upper_z = s.z + s.r;
+}
+
+// One sphere against K rays stored as Embree's SOA packet (RTCRayHit16 and friends
+// share this layout). Every ray points along +z in the camera frame, so the distance
+// to the near side is (z - oz) - sqrt(r^2 - dx^2 - dy^2): no quadratic, no
+// cancellation. Written without branches so the compiler vectorises the K lanes.
+template <typename RayHitK, int K>
+void intersectPacket(const RTCIntersectFunctionNArguments* args) {
+    const CameraSphere s = static_cast<const CameraSphere*>(args->geometryUserPtr)[args->primID];
+    RayHitK* rh = reinterpret_cast<RayHitK*>(args->rayhit);
+    const int* valid = args->valid;
+    const unsigned prim = args->primID, geom = args->geomID;
+    const unsigned inst = args->context->instID[0];
+    const float r2 = s.r * s.r;
+    for (int k = 0; k < K; ++k) {
+        const float dx = s.x - rh->ray.org_x[k], dy = s.y - rh->ray.org_y[k];
+        const float disc = r2 - dx * dx - dy * dy;
+        const float t = (s.z - rh->ray.org_z[k]) - std::sqrt(std::max(disc, 0.0f));
+        const bool hit = valid[k] != 0 && disc >= 0.0f && t >= rh->ray.tnear[k] &&
+                         t < rh->ray.tfar[k];
+        rh->ray.tfar[k] = hit ? t : rh->ray.tfar[k];
+        rh->hit.primID[k] = hit ? prim : rh->hit.primID[k];
+        rh->hit.geomID[k] = hit ? geom : rh->hit.geomID[k];
+        rh->hit.instID[0][k] = hit ? inst : rh->hit.instID[0][k];
+    }
+}
+
+// Any other width (a single ray from rtcIntersect1, or a width Embree chooses itself),
+// through the generic accessors.
+void intersectAny(const RTCIntersectFunctionNArguments* args) {
+    const CameraSphere s = static_cast<const CameraSphere*>(args->geometryUserPtr)[args->primID];
+    RTCRayHitN* rh = args->rayhit;
+    RTCRayN* ray = RTCRayHitN_RayN(rh, args->N);
+    RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
+    const unsigned N = args->N;
+    for (unsigned k = 0; k < N; ++k) {
+        if (!args->valid[k]) continue;
+        const float dx = s.x - RTCRayN_org_x(ray, N, k), dy = s.y - RTCRayN_org_y(ray, N, k);
+        const float disc = s.r * s.r - dx * dx - dy * dy;
+        if (!(disc >= 0.0f)) continue;
+        const float t = (s.z - RTCRayN_org_z(ray, N, k)) - std::sqrt(disc);
+        if (t >= RTCRayN_tnear(ray, N, k) && t < RTCRayN_tfar(ray, N, k)) {
+            RTCRayN_tfar(ray, N, k) = t;
+            RTCHitN_primID(hit, N, k) = args->primID;
+            RTCHitN_geomID(hit, N, k) = args->geomID;
+            RTCHitN_instID(hit, N, k, 0) = args->context->instID[0];
+        }
+    }
+}
+
+void intersectSpheres(const RTCIntersectFunctionNArguments* args) {
+    switch (args->N) {
+        case 16: intersectPacket<RTCRayHit16, 16>(args); break;
+        case 8: intersectPacket<RTCRayHit8, 8>(args); break;
+        case 4: intersectPacket<RTCRayHit4, 4>(args); break;
+        default: intersectAny(args); break;
+    }
+}
+
+// Embree asks for an occlusion function too; nothing here casts shadow rays.
+void occludedSpheres(const RTCOccludedFunctionNArguments*) {}
+
+RTCScene buildScene(RTCDevice device, const SceneDescription& scene, const Options& opt) {
+    RTCScene rtc = rtcNewScene(device);
+    rtcSetSceneBuildQuality(rtc, opt.quality);
+    if (std::getenv("EB_DYNAMIC")) rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_DYNAMIC);
+    if (!scene.spheres.empty()) {
+        RTCGeometry geom;
+        const size_t n = scene.spheres.size();
+        if (opt.geometry == GeometryKind::User) {
+            geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+            rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(n));
+            rtcSetGeometryUserData(geom, const_cast<CameraSphere*>(scene.spheres.data()));
+            rtcSetGeometryBoundsFunction(geom, sphereBounds, nullptr);
+            rtcSetGeometryIntersectFunction(geom, intersectSpheres);
+            rtcSetGeometryOccludedFunction(geom, occludedSpheres);
+        } else {
+            // The float4 records are Embree's vertex format: shared, not copied.
+            geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+            rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                       scene.spheres.data(), 0, sizeof(CameraSphere), n);
+        }
+        rtcSetGeometryBuildQuality(geom, opt.quality);
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(rtc, geom);
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(rtc);
+    return rtc;
+}
+
+// Image Output: streamed by bands of rows
+
+constexpr size_t kTgaHeader = 18;
+
+// A TGA file written band by band (pwrite at the band's offset) from any thread, so
+// that neither image is ever held whole: at 4096x4096 that is 96 MiB not resident.
+class TgaStream {
+public:
+    TgaStream(const std::string& path, int w, int h) : m_path(path) {
+        m_fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (m_fd < 0) fail("cannot write '" + path + "': " + std::strerror(errno));
+        uint8_t hd[kTgaHeader] = {};
+        hd[2] = 2;  // uncompressed true-colour
+        hd[12] = static_cast<uint8_t>(w & 0xff);
+        hd[13] = static_cast<uint8_t>(w >> 8);
+        hd[14] = static_cast<uint8_t>(h & 0xff);
+        hd[15] = static_cast<uint8_t>(h >> 8);
+        hd[16] = 24;
+        hd[17] = 0x20;  // rows from the top
+        writeAt(hd, sizeof hd, 0);
+    }
+    TgaStream(const TgaStream&) = delete;
+    TgaStream& operator=(const TgaStream&) = delete;
+
+    // Pixels `firstPixel` onwards (counted from the top-left, row by row).
+    void writePixels(const uint8_t* bgr, size_t pixels, size_t firstPixel) const {
+        writeAt(bgr, pixels * 3, kTgaHeader + firstPixel * 3);
+    }
+
+    void close() {
+        if (::close(m_fd) != 0) fail("cannot write '" + m_path + "': " + std::strerror(errno));
+        m_fd = -1;
+    }
+
+private:
+    void writeAt(const uint8_t* p, size_t n, size_t offset) const {
+        while (n > 0) {
+            const ssize_t k = ::pwrite(m_fd, p, n, static_cast<off_t>(offset));
+            if (k < 0 && errno == EINTR) continue;
+            if (k <= 0) fail("cannot write '" + m_path + "': " + std::strerror(errno));
+            p += k;
+            n -= static_cast<size_t>(k);
+            offset += static_cast<size_t>(k);
+        }
+    }
+
+    std::string m_path;
+    int m_fd = -1;
 };
+
+// Renderer
 
 class Renderer {
 public:
-    Renderer(const SceneDescription& scene, const Options& opt, RTCScene rtc, Frame frame)
-        : m_opt(opt), m_rtc(rtc), m_frame(frame) {
-        size_t n = static_cast<size_t>(frame.width) * frame.height * 3;
-        if (!opt.output.empty()) m_color.assign(n, 0);
-        if (!opt.depthOutput.empty()) m_depth.assign(n, 0);
-        // BGR background bytes
-        m_bg[0] = colorByte(scene.background.z);
-        m_bg[1] = colorByte(scene.background.y);
-        m_bg[2] = colorByte(scene.background.x);
-        for (const Vec3& c : scene.diffuse)
-            m_materialBgr.push_back({colorByte(c.z), colorByte(c.y), colorByte(c.x)});
-        m_sphereMaterial.reserve(scene.spheres.size());
-        for (const SphereRecord& s : scene.spheres) m_sphereMaterial.push_back(s.material);
+    static constexpr int kBandRows = 16;  // rows rendered, then written, by one task
+
+    Renderer(const SceneDescription& scene, const Options& opt, RTCScene rtc, double shift)
+        : m_scene(scene), m_opt(opt), m_rtc(rtc), m_shift(shift) {
+        const int w = opt.width, h = opt.height, s = std::max(w, h);
+        // Camera-plane coordinates of the pixel centres: column i, row `row` from the top.
+        m_px.resize(w);
+        m_py.resize(h);
+        for (int i = 0; i < w; ++i)
+            m_px[i] = ((i + 0.5 + (s - w) / 2.0) / s - 0.5) * scene.camera.size;
+        for (int row = 0; row < h; ++row) {
+            const int j = h - 1 - row;  // j counts from the bottom
+            m_py[row] = ((j + 0.5 + (s - h) / 2.0) / s - 0.5) * scene.camera.size;
+        }
+        m_depthScale = 255.0 / (opt.dmax - opt.dmin);
+        if (!opt.output.empty()) m_color = std::make_unique<TgaStream>(opt.output, w, h);
+        if (!opt.depthOutput.empty())
+            m_depth = std::make_unique<TgaStream>(opt.depthOutput, w, h);
     }
 
-    void run(int threads) {
-        std::atomic<int> nextRow{0};
-        auto worker = [&] {
-            // Embree asks for flush-to-zero and denormals-are-zero in every thread.
-            _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-            _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-            // Rows are handed out in pairs: an 8-ray packet covers 4x2 pixels.
-            for (;;) {
-                int row = 2 * nextRow.fetch_add(1, std::memory_order_relaxed);
-                if (row >= m_frame.height) break;
-                if (m_opt.packet == 8) {
-                    renderRows8(row);
-                } else {
-                    renderRow1(row);
-                    if (row + 1 < m_frame.height) renderRow1(row + 1);
-                }
-            }
-        };
-        std::vector<std::thread> pool;
-        for (int k = 1; k < threads; ++k) pool.emplace_back(worker);
-        worker();
-        for (std::thread& t : pool) t.join();
+    void run() {
+        const int bands = (m_opt.height + kBandRows - 1) / kBandRows;
+        tbb::parallel_for(tbb::blocked_range<int>(0, bands, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                              // Embree asks for flush-to-zero and denormals-are-zero.
+                              _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+                              _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+                              Band band(m_opt.width, kBandRows);
+                              for (int k = r.begin(); k != r.end(); ++k) renderBand(band, k * kBandRows);
+                          });
     }
 
-    const std::vector<uint8_t>& color() const { return m_color; }
-    const std::vector<uint8_t>& depth() const { return m_depth; }
+    void close() {
+        if (m_color) m_color->close();
+        if (m_depth) m_depth->close();
+    }
 
 private:
-    // Ray origin relative to the camera centre, already moved back by `shift`.
-    Vec3 origin(int i, int j) const {
-        const Frame& f = m_frame;
-        double x = (i + f.xOffset) * f.invS, y = (j + f.yOffset) * f.invS;
-        return ((x - 0.5) * f.size) * f.horizontal + ((y - 0.5) * f.size) * f.upOrtho +
-               (-f.shift) * f.d;
+    // One task's pixels: kBandRows rows of both images.
+    struct Band {
+        Band(int w, int rows) : color(size_t(w) * rows * 3), depth(size_t(w) * rows * 3) {}
+        std::vector<uint8_t> color, depth;
+    };
+
+    void renderBand(Band& band, int row0) {
+        const int rows = std::min(kBandRows, m_opt.height - row0);
+        for (int r = 0; r < rows; r += 4) {
+            if (m_opt.packet == 16) renderStrip16(band, row0, r, std::min(4, rows - r));
+            else renderStrip1(band, row0, r, std::min(4, rows - r));
+        }
+        const size_t pixels = size_t(rows) * size_t(m_opt.width);
+        const size_t first = size_t(row0) * size_t(m_opt.width);
+        if (m_color) m_color->writePixels(band.color.data(), pixels, first);
+        if (m_depth) m_depth->writePixels(band.depth.data(), pixels, first);
     }
 
-    // Store one pixel: `row` counts from the top, `t` is the Embree distance.
-    void shade(int row, int i, unsigned primId, float tfar) {
-        size_t k = (static_cast<size_t>(row) * m_frame.width + i) * 3;
-        if (primId == RTC_INVALID_GEOMETRY_ID) {
-            if (!m_color.empty()) std::memcpy(&m_color[k], m_bg, 3);
-            return;  // depth stays 0 for background
+    // Store one pixel of the band: row `r` of the band, column i. The depth is
+    // recomputed in double from the sphere's float record.
+    void shade(Band& band, int row0, int r, int i, unsigned geomID, unsigned primID) const {
+        const size_t k = (size_t(r) * size_t(m_opt.width) + size_t(i)) * 3;
+        uint8_t* c = band.color.data() + k;
+        uint8_t* d = band.depth.data() + k;
+        if (geomID == RTC_INVALID_GEOMETRY_ID) {
+            c[0] = m_scene.background.b;
+            c[1] = m_scene.background.g;
+            c[2] = m_scene.background.r;
+            d[0] = d[1] = d[2] = 0;
+            return;
         }
-        if (!m_color.empty()) std::memcpy(&m_color[k], m_materialBgr[m_sphereMaterial[primId]].b, 3);
-        if (!m_depth.empty()) {
-            double t = static_cast<double>(tfar) - m_frame.shift;
-            uint8_t v = colorByte((m_opt.dmax - t) / (m_opt.dmax - m_opt.dmin));
-            m_depth[k] = m_depth[k + 1] = m_depth[k + 2] = v;
-        }
-    }
-
-    void renderRow1(int row) {
-        int j = m_frame.height - 1 - row;  // j counts from the bottom
-        RTCIntersectContext context;
-        rtcInitIntersectContext(&context);
-        for (int i = 0; i < m_frame.width; ++i) {
-            Vec3 o = origin(i, j);
-            RTCRayHit rh;
-            rh.ray.org_x = static_cast<float>(o.x);
-            rh.ray.org_y = static_cast<float>(o.y);
-            rh.ray.org_z = static_cast<float>(o.z);
-            rh.ray.dir_x = static_cast<float>(m_frame.d.x);
-            rh.ray.dir_y = static_cast<float>(m_frame.d.y);
-            rh.ray.dir_z = static_cast<float>(m_frame.d.z);
-            rh.ray.tnear = 0.0f;
-            rh.ray.tfar = std::numeric_limits<float>::infinity();
-            rh.ray.time = 0.0f;
-            rh.ray.mask = 0xffffffffu;
-            rh.ray.id = 0;
-            rh.ray.flags = 0;
-            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-            rtcIntersect1(m_rtc, &context, &rh);
-            shade(row, i, rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID
-                                                                   : rh.hit.primID,
-                  rh.ray.tfar);
+        const BgrBytes& m = m_scene.materials[m_scene.sphereMaterial[primID]];
+        c[0] = m.b;
+        c[1] = m.g;
+        c[2] = m.r;
+        if (m_depth) {
+            const CameraSphere& s = m_scene.spheres[primID];
+            const double dx = s.x - m_px[i], dy = s.y - m_py[row0 + r];
+            const double disc = double(s.r) * s.r - dx * dx - dy * dy;
+            const double t = s.z - std::sqrt(std::max(disc, 0.0));
+            const double v = (m_opt.dmax - t) * m_depthScale;
+            d[0] = d[1] = d[2] = !(v > 0) ? 0 : v >= 255 ? 255 : static_cast<uint8_t>(v);
         }
     }
 
-    // Packets of 8 rays covering 4x2 pixels (rows `row` and `row + 1` from the top);
-    // the rays are parallel, so the packet is coherent.
-    void renderRows8(int row) {
+    // Packets of 16 rays over 4x4 pixels: band rows r .. r + rows - 1.
+    void renderStrip16(Band& band, int row0, int r, int rows) {
         RTCIntersectContext context;
         rtcInitIntersectContext(&context);
         context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-        alignas(32) int valid[8];
-        alignas(32) RTCRayHit8 rh;
-        for (int i0 = 0; i0 < m_frame.width; i0 += 4) {
-            for (int k = 0; k < 8; ++k) {
-                int i = i0 + (k & 3), r = row + (k >> 2);
-                valid[k] = (i < m_frame.width && r < m_frame.height) ? -1 : 0;
-                Vec3 o = origin(std::min(i, m_frame.width - 1),
-                                m_frame.height - 1 - std::min(r, m_frame.height - 1));
-                rh.ray.org_x[k] = static_cast<float>(o.x);
-                rh.ray.org_y[k] = static_cast<float>(o.y);
-                rh.ray.org_z[k] = static_cast<float>(o.z);
-                rh.ray.dir_x[k] = static_cast<float>(m_frame.d.x);
-                rh.ray.dir_y[k] = static_cast<float>(m_frame.d.y);
-                rh.ray.dir_z[k] = static_cast<float>(m_frame.d.z);
+        const int w = m_opt.width;
+        alignas(64) int valid[16];
+        alignas(64) RTCRayHit16 rh;
+        const float oz = static_cast<float>(-m_shift);
+        for (int i0 = 0; i0 < w; i0 += 4) {
+            for (int k = 0; k < 16; ++k) {
+                const int i = i0 + (k & 3), dr = k >> 2;
+                valid[k] = (i < w && dr < rows) ? -1 : 0;
+                rh.ray.org_x[k] = static_cast<float>(m_px[std::min(i, w - 1)]);
+                rh.ray.org_y[k] = static_cast<float>(m_py[row0 + r + std::min(dr, rows - 1)]);
+                rh.ray.org_z[k] = oz;
+                rh.ray.dir_x[k] = 0.0f;
+                rh.ray.dir_y[k] = 0.0f;
+                rh.ray.dir_z[k] = 1.0f;
                 rh.ray.tnear[k] = 0.0f;
                 rh.ray.tfar[k] = std::numeric_limits<float>::infinity();
                 rh.ray.time[k] = 0.0f;
@@ -439,105 +446,93 @@ private:
                 rh.ray.id[k] = static_cast<unsigned>(k);
                 rh.ray.flags[k] = 0;
                 rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-                rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
                 rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
             }
-            rtcIntersect8(valid, m_rtc, &context, &rh);
-            for (int k = 0; k < 8; ++k) {
-                if (!valid[k]) continue;
-                shade(row + (k >> 2), i0 + (k & 3),
-                      rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID ? RTC_INVALID_GEOMETRY_ID
-                                                                  : rh.hit.primID[k],
-                      rh.ray.tfar[k]);
+            rtcIntersect16(valid, m_rtc, &context, &rh);
+            for (int k = 0; k < 16; ++k)
+                if (valid[k])
+                    shade(band, row0, r + (k >> 2), i0 + (k & 3), rh.hit.geomID[k],
+                          rh.hit.primID[k]);
+        }
+    }
+
+    void renderStrip1(Band& band, int row0, int r, int rows) {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        const int w = m_opt.width;
+        for (int dr = 0; dr < rows; ++dr) {
+            for (int i = 0; i < w; ++i) {
+                RTCRayHit rh;
+                rh.ray.org_x = static_cast<float>(m_px[i]);
+                rh.ray.org_y = static_cast<float>(m_py[row0 + r + dr]);
+                rh.ray.org_z = static_cast<float>(-m_shift);
+                rh.ray.dir_x = 0.0f;
+                rh.ray.dir_y = 0.0f;
+                rh.ray.dir_z = 1.0f;
+                rh.ray.tnear = 0.0f;
+                rh.ray.tfar = std::numeric_limits<float>::infinity();
+                rh.ray.time = 0.0f;
+                rh.ray.mask = 0xffffffffu;
+                rh.ray.id = 0;
+                rh.ray.flags = 0;
+                rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                rtcIntersect1(m_rtc, &context, &rh);
+                shade(band, row0, r + dr, i, rh.hit.geomID, rh.hit.primID);
             }
         }
     }
 
-    struct Bgr {
-        uint8_t b[3];
-    };
+    const SceneDescription& m_scene;
     const Options& m_opt;
     RTCScene m_rtc;
-    Frame m_frame;
-    uint8_t m_bg[3];
-    std::vector<Bgr> m_materialBgr;
-    std::vector<int> m_sphereMaterial;
-    std::vector<uint8_t> m_color, m_depth;
+    double m_shift;
+    double m_depthScale = 1;
+    std::vector<double> m_px, m_py;
+    std::unique_ptr<TgaStream> m_color, m_depth;  // null when not asked for
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    Options opt = parseOptions(argc, argv);
+    const Options opt = parseOptions(argc, argv);
+    // One pool for everything: our parallel loops and Embree's builder.
+    tbb::global_control pool(tbb::global_control::max_allowed_parallelism,
+                             static_cast<size_t>(opt.threads));
 
-    // Parse the scene
     auto t0 = std::chrono::steady_clock::now();
-    SceneDescription scene = parseScene(opt.input.c_str());
-    double parseMs = msSince(t0);
-
-    // Camera basis, as in the conformance README
-    Frame frame;
-    frame.d = normalize(scene.direction);
-    frame.upOrtho = normalize(scene.up - dot(scene.up, frame.d) * frame.d);
-    frame.horizontal = cross(frame.d, frame.upOrtho);
-    frame.size = scene.size;
-    frame.width = opt.width;
-    frame.height = opt.height;
-    int s = std::max(opt.width, opt.height);
-    frame.xOffset = 0.5 + (s - opt.width) / 2.0;
-    frame.yOffset = 0.5 + (s - opt.height) / 2.0;
-    frame.invS = 1.0 / s;
+    SceneDescription scene = embree_baseline::readScene(opt.input, opt.threads);
+    const double parseMs = msSince(t0);
+    const double parseCpu = cpuMs();
 
     // Smallest shift that puts every sphere in front of every ray origin, plus a
-    // margin so no origin touches a sphere.
-    double behind = -std::numeric_limits<double>::infinity(), maxRadius = 0;
-    for (const SphereRecord& sp : scene.spheres) {
-        behind = std::max(behind, sp.radius - dot(sp.center - scene.center, frame.d));
-        maxRadius = std::max(maxRadius, sp.radius);
-    }
-    frame.shift = behind > -1e-3 * maxRadius ? behind + 1e-3 * (maxRadius + std::fabs(behind))
-                                              : 0.0;
+    // margin so that no origin touches a sphere.
+    const double behind = scene.farthestBehind, maxRadius = scene.largestRadius;
+    const double shift = behind > -1e-3 * maxRadius
+                             ? behind + 1e-3 * (maxRadius + std::fabs(behind))
+                             : 0.0;
 
-    // Build the Embree scene: one point-sphere geometry, camera-relative floats
     t0 = std::chrono::steady_clock::now();
+    if (opt.sortSpheres) embree_baseline::sortSpheresByMortonCode(scene);
     std::string config = "threads=" + std::to_string(opt.threads);
     if (const char* extra = std::getenv("EMBREE_BASELINE_CONFIG")) config += std::string(",") + extra;
     RTCDevice device = rtcNewDevice(config.c_str());
     if (!device) fail("rtcNewDevice failed");
     rtcSetDeviceErrorFunction(device, embreeError, nullptr);
-    RTCScene rtc = rtcNewScene(device);
-    if (std::getenv("EMBREE_BASELINE_HIGH")) rtcSetSceneBuildQuality(rtc, RTC_BUILD_QUALITY_HIGH);
-    if (!scene.spheres.empty()) {
-        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_SPHERE_POINT);
-        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float),
-            scene.spheres.size()));
-        for (size_t k = 0; k < scene.spheres.size(); ++k) {
-            Vec3 c = scene.spheres[k].center - scene.center;
-            v[4 * k + 0] = static_cast<float>(c.x);
-            v[4 * k + 1] = static_cast<float>(c.y);
-            v[4 * k + 2] = static_cast<float>(c.z);
-            v[4 * k + 3] = static_cast<float>(scene.spheres[k].radius);
-        }
-        rtcCommitGeometry(geom);
-        rtcAttachGeometry(rtc, geom);
-        rtcReleaseGeometry(geom);
-    }
-    rtcCommitScene(rtc);
-    double buildMs = msSince(t0);
+    RTCScene rtc = buildScene(device, scene, opt);
+    const double buildMs = msSince(t0);
+    const double buildCpu = cpuMs();
 
-    // Render
     t0 = std::chrono::steady_clock::now();
-    Renderer renderer(scene, opt, rtc, frame);
-    renderer.run(opt.threads);
-    double renderMs = msSince(t0);
+    Renderer renderer(scene, opt, rtc, shift);
+    renderer.run();
+    const double renderMs = msSince(t0);
+    const double renderCpu = cpuMs();
 
-    // Write
     t0 = std::chrono::steady_clock::now();
-    if (!opt.output.empty()) writeTga(opt.output, opt.width, opt.height, renderer.color());
-    if (!opt.depthOutput.empty())
-        writeTga(opt.depthOutput, opt.width, opt.height, renderer.depth());
-    double writeMs = msSince(t0);
+    renderer.close();
+    const double writeMs = msSince(t0);
+    const double writeCpu = cpuMs();
 
     if (opt.stats)
         std::fprintf(stderr,
@@ -545,9 +540,14 @@ int main(int argc, char** argv) {
                      "rays=%lld spheres=%zu shift=%g\n",
                      parseMs, buildMs, renderMs, writeMs,
                      static_cast<long long>(opt.width) * opt.height, scene.spheres.size(),
-                     frame.shift);
-
-    rtcReleaseScene(rtc);
-    rtcReleaseDevice(device);
-    return 0;
+                     shift);
+    // Processor time (user + system, all threads) by phase: on a shared machine it
+    // moves less than the wall time does.
+    if (opt.stats)
+        std::fprintf(stderr, "cpu: parse_ms=%.1f build_ms=%.1f render_ms=%.1f write_ms=%.1f\n",
+                     parseCpu, buildCpu - parseCpu, renderCpu - buildCpu, writeCpu - renderCpu);
+    // The process ends here: the operating system takes the memory back faster than
+    // freeing the BVH and the images one by one would.
+    std::fflush(nullptr);
+    std::_Exit(0);
 }
