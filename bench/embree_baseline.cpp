@@ -4,6 +4,7 @@
 // embree_baseline -input scene.txt -size W H [-output out.tga]
 //                 [-depth dmin dmax depth.tga] [-threads N] [-stats]
 //                 [-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high]
+//                 [-order morton|file]
 //
 // Follows the conventions of shared/conformance/assignment1/README.md: pixel-centre
 // sampling x = (i + 0.5 + (S - W)/2) / S with S = max(W, H), an orthographic camera
@@ -19,10 +20,15 @@
 //     takes one sphere and a whole packet (16 rays), in the camera frame a handful of
 //     vector instructions. `-geometry sphere-point` uses Embree's own
 //     RTC_GEOMETRY_TYPE_SPHERE_POINT on the same float4 records, for comparison.
-//   - Build quality low (Embree's Morton builder), unless `-quality` says otherwise.
+//   - Build quality low, unless `-quality` says otherwise.
+//   - `-order morton`: the spheres are put in Morton order of their centres before
+//     the build (embree_sphere_order.h), so the intersector's loads of the sphere
+//     records hit the cache; `-order file` keeps the file's order.
 //   - `-packet 16`: rtcIntersect16 on 4x4 tiles (coherent); `-packet 1`: rtcIntersect1.
 //   - The scene file is memory-mapped and read by parallel chunks (embree_scene.cpp);
 //     the parallel loops are TBB's, the same pool that Embree builds with.
+//   - The images are never held whole: each task renders a band of rows and writes
+//     it to both files at its offset (so the `write` phase is only the closing).
 //
 // tMin = -infinity: Embree ignores hits at t < tnear >= 0, so every ray origin is
 // moved back along the view by `shift`, far enough to be behind every sphere
@@ -257,7 +263,6 @@ void occludedSpheres(const RTCOccludedFunctionNArguments*) {}
 RTCScene buildScene(RTCDevice device, const SceneDescription& scene, const Options& opt) {
     RTCScene rtc = rtcNewScene(device);
     rtcSetSceneBuildQuality(rtc, opt.quality);
-    if (std::getenv("EB_DYNAMIC")) rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_DYNAMIC);
     if (!scene.spheres.empty()) {
         RTCGeometry geom;
         const size_t n = scene.spheres.size();

@@ -50,6 +50,10 @@ METHOD_TIMING_CASES_QUICK = ["random_1e3", "nested_8x4"]
 
 PROGRAM_LABEL = {"ours": "ours", "embree": "Embree", "floor": "two-TGA floor"}
 
+# "Embree" is embree_baseline in its fastest configuration (bench/README.md, "The Embree
+# baseline"), named in full so that a change of the program's defaults cannot weaken it.
+EMBREE_ARGS = ["-geometry", "user", "-packet", "16", "-quality", "low", "-order", "morton"]
+
 
 def log(msg=""):
     print(msg, flush=True)
@@ -338,6 +342,8 @@ class Bench:
             argv += ["-threads", self.threads]
         if program == "embree" or self.ours_stats:
             argv.append("-stats")
+        if program == "embree":
+            argv += EMBREE_ARGS
         if program == "ours" and method is not None:
             argv += ["-intersect", method]
         return argv
@@ -718,6 +724,7 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
     w("- Software: %s; %s; renderer commit %s." % (
         info.get("compiler", "?"), info.get("embree", "Embree not found"),
         info.get("commit", "?")))
+    w("- Embree: `bench/embree_baseline.cpp` run as `embree_baseline %s`." % " ".join(EMBREE_ARGS))
     w("- Load average (1 min) at start %.2f, at end %.2f: the machine is shared, so only "
       "ratios measured in the same loop are meaningful." % load)
     w("- Both programs get `-threads %s` in the 4096x4096 cases; the 200x200 cases run the "
