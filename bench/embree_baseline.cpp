@@ -94,13 +94,14 @@ struct Options {
     RTCBuildQuality quality = RTC_BUILD_QUALITY_LOW;
     bool stats = false;
     bool sortSpheres = true;
+    int spheresPerPrimitive = 1;
 };
 
 [[noreturn]] void usage(const std::string& msg) {
     std::fprintf(stderr,
                  "embree_baseline: %s\nusage: embree_baseline -input scene.txt -size W H "
                  "[-output out.tga] [-depth dmin dmax depth.tga] [-threads N] [-stats] "
-                 "[-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high] [-order morton|file]\n",
+                 "[-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high] [-order morton|file] [-cluster K]\n",
                  msg.c_str());
     std::exit(2);
 }
@@ -150,6 +151,10 @@ Options parseOptions(int argc, char** argv) {
             else if (q == "medium") o.quality = RTC_BUILD_QUALITY_MEDIUM;
             else if (q == "high") o.quality = RTC_BUILD_QUALITY_HIGH;
             else usage("-quality must be low, medium or high");
+        } else if (a == "-cluster") {
+            o.spheresPerPrimitive = static_cast<int>(argNumber(argc, argv, ++i));
+            if (o.spheresPerPrimitive < 1 || o.spheresPerPrimitive > 64)
+                usage("-cluster must be 1 to 64");
         } else if (a == "-order") {
             std::string_view g = argString(argc, argv, ++i);
             if (g == "morton") o.sortSpheres = true;
@@ -189,61 +194,87 @@ void embreeError(void*, RTCError code, const char* str) {
 
 // User-Geometry Spheres
 
+// What the user geometry's callbacks see: primitive p is the `perPrimitive`
+// consecutive spheres from p * perPrimitive on (in Morton order, so they are close).
+// More than one sphere per primitive gives Embree fewer primitives to bound and sort
+// and fewer callbacks; the leaves' boxes grow a little.
+struct SphereClusters {
+    const CameraSphere* spheres = nullptr;
+    unsigned count = 0;
+    unsigned perPrimitive = 1;
+
+    unsigned primitives() const { return (count + perPrimitive - 1) / perPrimitive; }
+    unsigned first(unsigned prim) const { return prim * perPrimitive; }
+    unsigned last(unsigned prim) const { return std::min(count, first(prim) + perPrimitive); }
+};
+
 void sphereBounds(const RTCBoundsFunctionArguments* args) {
-    const CameraSphere& s = static_cast<const CameraSphere*>(args->geometryUserPtr)[args->primID];
+    const SphereClusters& c = *static_cast<const SphereClusters*>(args->geometryUserPtr);
     RTCBounds* b = args->bounds_o;
-    b->lower_x = s.x - s.r;
-    b->lower_y = s.y - s.r;
-    b->lower_z = s.z - s.r;
-    b->upper_x = s.x + s.r;
-    b->upper_y = s.y + s.r;
-    b->upper_z = s.z + s.r;
+    b->lower_x = b->lower_y = b->lower_z = std::numeric_limits<float>::infinity();
+    b->upper_x = b->upper_y = b->upper_z = -std::numeric_limits<float>::infinity();
+    for (unsigned i = c.first(args->primID); i < c.last(args->primID); ++i) {
+        const CameraSphere& s = c.spheres[i];
+        b->lower_x = std::min(b->lower_x, s.x - s.r);
+        b->lower_y = std::min(b->lower_y, s.y - s.r);
+        b->lower_z = std::min(b->lower_z, s.z - s.r);
+        b->upper_x = std::max(b->upper_x, s.x + s.r);
+        b->upper_y = std::max(b->upper_y, s.y + s.r);
+        b->upper_z = std::max(b->upper_z, s.z + s.r);
+    }
 }
 
-// One sphere against K rays stored as Embree's SOA packet (RTCRayHit16 and friends
-// share this layout). Every ray points along +z in the camera frame, so the distance
-// to the near side is (z - oz) - sqrt(r^2 - dx^2 - dy^2): no quadratic, no
+// A primitive's spheres against K rays stored as Embree's SOA packet (RTCRayHit16 and
+// friends share this layout). Every ray points along +z in the camera frame, so the
+// distance to the near side is (z - oz) - sqrt(r^2 - dx^2 - dy^2): no quadratic, no
 // cancellation. Written without branches so the compiler vectorises the K lanes.
+// The hit's primID is the sphere's index, not the primitive's.
 template <typename RayHitK, int K>
 void intersectPacket(const RTCIntersectFunctionNArguments* args) {
-    const CameraSphere s = static_cast<const CameraSphere*>(args->geometryUserPtr)[args->primID];
+    const SphereClusters& c = *static_cast<const SphereClusters*>(args->geometryUserPtr);
     RayHitK* rh = reinterpret_cast<RayHitK*>(args->rayhit);
     const int* valid = args->valid;
-    const unsigned prim = args->primID, geom = args->geomID;
+    const unsigned geom = args->geomID;
     const unsigned inst = args->context->instID[0];
-    const float r2 = s.r * s.r;
-    for (int k = 0; k < K; ++k) {
-        const float dx = s.x - rh->ray.org_x[k], dy = s.y - rh->ray.org_y[k];
-        const float disc = r2 - dx * dx - dy * dy;
-        const float t = (s.z - rh->ray.org_z[k]) - std::sqrt(std::max(disc, 0.0f));
-        const bool hit = valid[k] != 0 && disc >= 0.0f && t >= rh->ray.tnear[k] &&
-                         t < rh->ray.tfar[k];
-        rh->ray.tfar[k] = hit ? t : rh->ray.tfar[k];
-        rh->hit.primID[k] = hit ? prim : rh->hit.primID[k];
-        rh->hit.geomID[k] = hit ? geom : rh->hit.geomID[k];
-        rh->hit.instID[0][k] = hit ? inst : rh->hit.instID[0][k];
+    for (unsigned i = c.first(args->primID); i < c.last(args->primID); ++i) {
+        const CameraSphere s = c.spheres[i];
+        const float r2 = s.r * s.r;
+        for (int k = 0; k < K; ++k) {
+            const float dx = s.x - rh->ray.org_x[k], dy = s.y - rh->ray.org_y[k];
+            const float disc = r2 - dx * dx - dy * dy;
+            const float t = (s.z - rh->ray.org_z[k]) - std::sqrt(std::max(disc, 0.0f));
+            const bool hit = valid[k] != 0 && disc >= 0.0f && t >= rh->ray.tnear[k] &&
+                             t < rh->ray.tfar[k];
+            rh->ray.tfar[k] = hit ? t : rh->ray.tfar[k];
+            rh->hit.primID[k] = hit ? i : rh->hit.primID[k];
+            rh->hit.geomID[k] = hit ? geom : rh->hit.geomID[k];
+            rh->hit.instID[0][k] = hit ? inst : rh->hit.instID[0][k];
+        }
     }
 }
 
 // Any other width (a single ray from rtcIntersect1, or a width Embree chooses itself),
 // through the generic accessors.
 void intersectAny(const RTCIntersectFunctionNArguments* args) {
-    const CameraSphere s = static_cast<const CameraSphere*>(args->geometryUserPtr)[args->primID];
+    const SphereClusters& c = *static_cast<const SphereClusters*>(args->geometryUserPtr);
     RTCRayHitN* rh = args->rayhit;
-    RTCRayN* ray = RTCRayHitN_RayN(rh, args->N);
-    RTCHitN* hit = RTCRayHitN_HitN(rh, args->N);
     const unsigned N = args->N;
-    for (unsigned k = 0; k < N; ++k) {
-        if (!args->valid[k]) continue;
-        const float dx = s.x - RTCRayN_org_x(ray, N, k), dy = s.y - RTCRayN_org_y(ray, N, k);
-        const float disc = s.r * s.r - dx * dx - dy * dy;
-        if (!(disc >= 0.0f)) continue;
-        const float t = (s.z - RTCRayN_org_z(ray, N, k)) - std::sqrt(disc);
-        if (t >= RTCRayN_tnear(ray, N, k) && t < RTCRayN_tfar(ray, N, k)) {
-            RTCRayN_tfar(ray, N, k) = t;
-            RTCHitN_primID(hit, N, k) = args->primID;
-            RTCHitN_geomID(hit, N, k) = args->geomID;
-            RTCHitN_instID(hit, N, k, 0) = args->context->instID[0];
+    RTCRayN* ray = RTCRayHitN_RayN(rh, N);
+    RTCHitN* hit = RTCRayHitN_HitN(rh, N);
+    for (unsigned i = c.first(args->primID); i < c.last(args->primID); ++i) {
+        const CameraSphere s = c.spheres[i];
+        for (unsigned k = 0; k < N; ++k) {
+            if (!args->valid[k]) continue;
+            const float dx = s.x - RTCRayN_org_x(ray, N, k), dy = s.y - RTCRayN_org_y(ray, N, k);
+            const float disc = s.r * s.r - dx * dx - dy * dy;
+            if (!(disc >= 0.0f)) continue;
+            const float t = (s.z - RTCRayN_org_z(ray, N, k)) - std::sqrt(disc);
+            if (t >= RTCRayN_tnear(ray, N, k) && t < RTCRayN_tfar(ray, N, k)) {
+                RTCRayN_tfar(ray, N, k) = t;
+                RTCHitN_primID(hit, N, k) = i;
+                RTCHitN_geomID(hit, N, k) = args->geomID;
+                RTCHitN_instID(hit, N, k, 0) = args->context->instID[0];
+            }
         }
     }
 }
@@ -260,7 +291,9 @@ void intersectSpheres(const RTCIntersectFunctionNArguments* args) {
 // Embree asks for an occlusion function too; nothing here casts shadow rays.
 void occludedSpheres(const RTCOccludedFunctionNArguments*) {}
 
-RTCScene buildScene(RTCDevice device, const SceneDescription& scene, const Options& opt) {
+// `clusters` must outlive the scene.
+RTCScene buildScene(RTCDevice device, const SceneDescription& scene, const Options& opt,
+                    SphereClusters& clusters) {
     RTCScene rtc = rtcNewScene(device);
     rtcSetSceneBuildQuality(rtc, opt.quality);
     if (!scene.spheres.empty()) {
@@ -268,8 +301,10 @@ RTCScene buildScene(RTCDevice device, const SceneDescription& scene, const Optio
         const size_t n = scene.spheres.size();
         if (opt.geometry == GeometryKind::User) {
             geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-            rtcSetGeometryUserPrimitiveCount(geom, static_cast<unsigned>(n));
-            rtcSetGeometryUserData(geom, const_cast<CameraSphere*>(scene.spheres.data()));
+            clusters = {scene.spheres.data(), static_cast<unsigned>(n),
+                        static_cast<unsigned>(opt.spheresPerPrimitive)};
+            rtcSetGeometryUserPrimitiveCount(geom, clusters.primitives());
+            rtcSetGeometryUserData(geom, &clusters);
             rtcSetGeometryBoundsFunction(geom, sphereBounds, nullptr);
             rtcSetGeometryIntersectFunction(geom, intersectSpheres);
             rtcSetGeometryOccludedFunction(geom, occludedSpheres);
@@ -524,7 +559,8 @@ int main(int argc, char** argv) {
     RTCDevice device = rtcNewDevice(config.c_str());
     if (!device) fail("rtcNewDevice failed");
     rtcSetDeviceErrorFunction(device, embreeError, nullptr);
-    RTCScene rtc = buildScene(device, scene, opt);
+    SphereClusters clusters;
+    RTCScene rtc = buildScene(device, scene, opt, clusters);
     const double buildMs = msSince(t0);
     const double buildCpu = cpuMs();
 
