@@ -170,7 +170,13 @@ Options parseOptions(int argc, char** argv) {
     if (o.width <= 0 || o.height <= 0 || o.width > 65535 || o.height > 65535)
         usage("-size W H is required (1..65535)");
     if (o.packet != 1 && o.packet != 16) usage("-packet must be 1 or 16");
-    if (o.threads <= 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    // Without -threads: one per core, but at most one per 65536 pixels, the rule our
+    // renderer follows; a small image is done before a second thread would have started.
+    if (o.threads <= 0) {
+        const long long perPixels = std::max(1LL, (long long)o.width * o.height / 65536);
+        o.threads = static_cast<int>(std::min<long long>(
+            std::max(1u, std::thread::hardware_concurrency()), perPixels));
+    }
     return o;
 }
 
