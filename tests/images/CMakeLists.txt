@@ -133,3 +133,13 @@ function(add_assignment_tests number)
 endfunction()
 add_assignment_tests(2)
 add_assignment_tests(3 09 10 12)
+
+# The example scenes of scenes/examples/ (assignments 2 and 3, the extra credit) keep parsing
+# and rendering, with 1 and 3 threads alike (images byte for byte the same).
+file(GLOB example_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/examples/*.txt)
+foreach(scene IN LISTS example_scenes)
+    get_filename_component(name ${scene} NAME_WE)
+    add_test(NAME images.examples.${name}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_example.py
+                     $<TARGET_FILE:raytracer> ${scene})
+endforeach()
