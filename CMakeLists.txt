@@ -39,6 +39,7 @@ add_library(raytracer_core STATIC
     src/correctly_rounded.cpp
     src/cylinder.cpp
     src/decimal.cpp
+    src/depth_order.cpp
     src/diagnostics.cpp
     src/exact.cpp
     src/float_image_output.cpp
@@ -63,6 +64,7 @@ add_library(raytracer_core STATIC
     src/shading.cpp
     src/sphere.cpp
     src/standard_output.cpp
+    src/text_file.cpp
     src/tga_writer.cpp
     src/tokenizer.cpp
     src/transform.cpp

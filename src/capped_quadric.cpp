@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -42,7 +44,8 @@ double nearest(const exact::Rational& q) {
 
 }  // namespace
 
-CappedQuadric::CappedQuadric(const SceneVec3& base, const SceneVec3& end, const Material* material)
+CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
+                             const SceneNumber& radius, const Material* material)
     : Object3D(material) {
     for (int i = 0; i < 3; ++i) {
         m_exactBase[i] = exact::toRational(base[i]);
@@ -52,13 +55,18 @@ CappedQuadric::CappedQuadric(const SceneVec3& base, const SceneVec3& end, const 
     }
     m_exactAxis2 = m_exactAxis[0] * m_exactAxis[0] + m_exactAxis[1] * m_exactAxis[1] + m_exactAxis[2] * m_exactAxis[2];
     m_axis2 = nearest(m_exactAxis2);
+    if (m_exactAxis2 == 0) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
+    const exact::Rational r = exact::toRational(radius);
+    if (r <= 0) throw std::invalid_argument(std::string(what) + " radius must be positive");
+    m_radius2 = r * r;
+    m_radius2Double = nearest(m_radius2);
+    m_boundRadius = std::fabs(radius.value) * (1 + 1e-15);
 }
 
-void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2, double boundRadius) {
+void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2) {
     m_cap2[0] = baseCap2;
     m_cap2[1] = endCap2;
     for (int k = 0; k < 2; ++k) m_cap2Double[k] = m_cap2[k] < 0 ? -1.0 : nearest(m_cap2[k]);
-    m_boundRadius = boundRadius;
 }
 
 BoundingBox CappedQuadric::boundingBox() const {
@@ -262,9 +270,7 @@ bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
         // bounded here: an infinite bound sends whatever depends on it to exact arithmetic).
         t = Bounded{exact::approximate(ray, exactHit->second), std::numeric_limits<double>::infinity()};
     }
-    if (compareDepths(r, t, *this, h, tmin) >= 0) return false;
-    h.set(t.value, t.error, m_material, this, r.pointAtParameter(t.value));
-    return true;
+    return recordIfNearer(r, h, t, *this, m_material, tmin);
 }
 
 glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) const {

@@ -8,30 +8,8 @@
 namespace rt {
 
 Cone::Cone(const SceneVec3& base, const SceneVec3& apex, const SceneNumber& radius, const Material* material)
-    : CappedQuadric(base, apex, material) {
-    if (m_exactAxis2 == 0) throw std::invalid_argument("cone base and apex must differ");
-    const exact::Rational r = exact::toRational(radius);
-    if (r <= 0) throw std::invalid_argument("cone radius must be positive");
-    m_radius2 = r * r;
-    m_radius2Double = m_radius2.get_d();
-    setCaps(m_radius2, exact::Rational(-1), std::fabs(radius.value) * (1 + 1e-15));
-}
-
-CappedQuadric::Coefficients Cone::side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const {
-    Coefficients q;
-    const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
-    const Bounded r2{m_radius2Double, 2 * kUnitRoundoff * m_radius2Double};
-    coefficients(dd, da, wd, wa, ww, aa, r2, q.a, q.b, q.c);
-    return q;
-}
-
-CappedQuadric::ExactCoefficients Cone::side(const FieldScalar& dd, const FieldScalar& da, const FieldScalar& wd,
-                                            const FieldScalar& wa, const FieldScalar& ww) const {
-    const exact::Tower& K = *dd.field;
-    ExactCoefficients q{dd, dd, dd};
-    coefficients(dd, da, wd, wa, ww, FieldScalar{&K, K.constant(m_exactAxis2)}, FieldScalar{&K, K.constant(m_radius2)},
-                 q.a, q.b, q.c);
-    return q;
+    : CappedQuadricOf<Cone>("cone", "apex", base, apex, radius, material) {
+    setCaps(m_radius2, exact::Rational(-1));
 }
 
 // The gradient of a.a (|w|^2 a.a - (w.a)^2) - r^2 (a.a - w.a)^2, which points outward.

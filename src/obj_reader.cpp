@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/text_file.h"
 
 namespace rt {
 
@@ -123,37 +124,6 @@ ObjMesh parseObj(std::string_view text, const std::string& fileName) {
     return mesh;
 }
 
-ObjMesh loadObj(const std::string& path) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd < 0) throw InputError("cannot open mesh '" + path + "': " + std::strerror(errno));
-    struct stat st {};
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        const bool isDir = S_ISDIR(st.st_mode);
-        ::close(fd);
-        throw InputError("cannot read mesh '" + path + "': " + (isDir ? "it is a directory" : "not a regular file"));
-    }
-    constexpr long long kMaxMeshBytes = 4LL << 30;
-    if (st.st_size > kMaxMeshBytes) {
-        ::close(fd);
-        throw InputError("cannot read mesh '" + path + "': it is larger than " + std::to_string(kMaxMeshBytes >> 20) +
-                         " MiB");
-    }
-    std::string text(static_cast<size_t>(st.st_size), '\0');
-    size_t got = 0;
-    while (got < text.size()) {
-        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) {
-            const int err = errno;
-            ::close(fd);
-            throw InputError("cannot read mesh '" + path + "': " + std::strerror(err));
-        }
-        if (n == 0) break;
-        got += static_cast<size_t>(n);
-    }
-    ::close(fd);
-    text.resize(got);
-    return parseObj(text, path);
-}
+ObjMesh loadObj(const std::string& path) { return parseObj(readTextFile(path, "mesh"), path); }
 
 }  // namespace rt

@@ -54,20 +54,11 @@ std::optional<Bounded> Plane::parameter(const Ray& r, float tmin) const {
     // A grazing hit's t is a rough value: infinite error sends every decision about it to
     // exact arithmetic (or, without it, to the doubles as they are).
     if (grazing) t.error = std::numeric_limits<double>::infinity();
-    if (tmin == -std::numeric_limits<float>::infinity()) return t;
-    const int s = certainSignOfDifference(t, exactly(static_cast<double>(tmin)));
-    if (s > 0) return t;
-    if (s < 0) return std::nullopt;
-    if (ctx.exactSource && ctx.method == IntersectionMethod::Exact)
-        return exactDepth(ctx.exactSource->exactRay(r.sample()), tmin) ? std::optional<Bounded>(t) : std::nullopt;
-    return t.value >= tmin ? std::optional<Bounded>(t) : std::nullopt;
+    return atOrAfterTMin(r, *this, t, tmin);
 }
 
 bool Plane::intersect(const Ray& r, Hit& h, float tmin) {
-    const auto t = parameter(r, tmin);
-    if (!t || compareDepths(r, *t, *this, h, tmin) >= 0) return false;
-    h.set(t->value, t->error, m_material, this, r.pointAtParameter(t->value));
-    return true;
+    return recordIfNearer(r, h, parameter(r, tmin), *this, m_material, tmin);
 }
 
 // t = (offset |n| - o.n) / (d.n) = -(o.n)/(d.n) + (offset / (d.n)) sqrt(n.n).

@@ -16,6 +16,7 @@
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/perspective_camera.h"
 #include "raytracer/plane.h"
+#include "raytracer/text_file.h"
 #include "raytracer/tokenizer.h"
 #include "raytracer/transform.h"
 
@@ -607,43 +608,6 @@ Scene parseScene(std::string_view text, const std::string& fileName) {
     return SceneParser(text, fileName).parseScene();
 }
 
-Scene loadScene(const std::string& path) {
-    // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below).
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-    if (fd < 0) throw InputError("cannot open scene '" + path + "': " + std::strerror(errno));
-    struct stat st {};
-    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        const bool isDir = S_ISDIR(st.st_mode);
-        ::close(fd);
-        throw InputError("cannot read scene '" + path + "': " +
-                         (isDir ? "it is a directory" : "not a regular file"));
-    }
-    // A scene is text: a million spheres take under 100 MB. Anything near the size of memory
-    // is refused before a byte is read.
-    constexpr long long kMaxSceneBytes = 4LL << 30;
-    if (st.st_size > kMaxSceneBytes) {
-        ::close(fd);
-        throw InputError("cannot read scene '" + path + "': it is " +
-                         std::to_string(st.st_size >> 20) + " MiB, and scenes are limited to " +
-                         std::to_string(kMaxSceneBytes >> 20) + " MiB");
-    }
-    std::string text;
-    text.resize(static_cast<size_t>(st.st_size));
-    size_t got = 0;
-    while (got < text.size()) {
-        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) {
-            const int err = errno;
-            ::close(fd);
-            throw InputError("cannot read scene '" + path + "': " + std::strerror(err));
-        }
-        if (n == 0) break;
-        got += static_cast<size_t>(n);
-    }
-    ::close(fd);
-    text.resize(got);
-    return parseScene(text, path);
-}
+Scene loadScene(const std::string& path) { return parseScene(readTextFile(path, "scene"), path); }
 
 }  // namespace rt

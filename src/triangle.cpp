@@ -122,20 +122,11 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     } else {
         t = Bounded{num.value / dn.value, std::numeric_limits<double>::infinity()};  // grazing: rough
     }
-    if (tmin == -std::numeric_limits<float>::infinity()) return t;
-    const int s = certainSignOfDifference(t, exactly(static_cast<double>(tmin)));
-    if (s > 0) return t;
-    if (s < 0) return std::nullopt;
-    if (exactAvailable)
-        return exactDepth(ctx.exactSource->exactRay(r.sample()), tmin) ? std::optional<Bounded>(t) : std::nullopt;
-    return t.value >= tmin ? std::optional<Bounded>(t) : std::nullopt;
+    return atOrAfterTMin(r, *this, t, tmin);
 }
 
 bool Triangle::intersect(const Ray& r, Hit& h, float tmin) {
-    const auto t = parameter(r, tmin);
-    if (!t || compareDepths(r, *t, *this, h, tmin) >= 0) return false;
-    h.set(t->value, t->error, m_material, this, r.pointAtParameter(t->value));
-    return true;
+    return recordIfNearer(r, h, parameter(r, tmin), *this, m_material, tmin);
 }
 
 // The exact hit test and t = ((a - o) . N) / (d . N), both in the ray's field.

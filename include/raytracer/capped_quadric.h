@@ -42,8 +42,11 @@ protected:
     // base and end as written; capSquaredRadii[k] for the cap at s = 0 (k = 0) and s = a.a
     // (k = 1), negative for no cap there. boundRadius bounds the distance of any point of the
     // solid from its axis.
-    CappedQuadric(const SceneVec3& base, const SceneVec3& end, const Material* material);
-    void setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2, double boundRadius);
+    // Throws std::invalid_argument (naming what) if base equals end or radius is not positive.
+    CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
+                  const SceneNumber& radius, const Material* material);
+    // Squared cap radii at s = 0 and at s = a.a, negative for no cap there.
+    void setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2);
 
     struct Coefficients {
         Bounded a, b, c;
@@ -60,6 +63,8 @@ protected:
     virtual glm::dvec3 sideNormal(const glm::dvec3& w) const = 0;
 
     glm::dvec3 m_base, m_axis;  // rounded; axis = end - base
+    exact::Rational m_radius2;  // the solid's radius squared (at its base)
+    double m_radius2Double = 0;
     double m_axis2 = 0;         // a.a rounded
     exact::Rational m_exactBase[3], m_exactAxis[3], m_exactAxis2;
     exact::Rational m_cap2[2];  // squared cap radii, < 0: no cap
@@ -74,6 +79,31 @@ private:
     // tied, if given, receives every candidate at exactly the nearest t.
     std::optional<std::pair<int, exact::Depth>> exactNearest(const exact::ExactRay& ray, float tmin,
                                                              std::vector<int>* tied = nullptr) const;
+};
+
+// A solid whose side's quadratic Derived::coefficients(dd, da, wd, wa, ww, aa, r2, a, b, c)
+// gives once, for any number type: this writes CappedQuadric's two side() overloads with it.
+template <typename Derived>
+class CappedQuadricOf : public CappedQuadric {
+protected:
+    using CappedQuadric::CappedQuadric;
+
+private:
+    Coefficients side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const override {
+        Coefficients q;
+        const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
+        const Bounded r2{m_radius2Double, 2 * kUnitRoundoff * m_radius2Double};
+        Derived::coefficients(dd, da, wd, wa, ww, aa, r2, q.a, q.b, q.c);
+        return q;
+    }
+    ExactCoefficients side(const FieldScalar& dd, const FieldScalar& da, const FieldScalar& wd,
+                           const FieldScalar& wa, const FieldScalar& ww) const override {
+        const exact::Tower& K = *dd.field;
+        ExactCoefficients q{dd, dd, dd};
+        Derived::coefficients(dd, da, wd, wa, ww, FieldScalar{&K, K.constant(m_exactAxis2)},
+                              FieldScalar{&K, K.constant(m_radius2)}, q.a, q.b, q.c);
+        return q;
+    }
 };
 
 }  // namespace rt

@@ -8,12 +8,12 @@ namespace rt {
 // a point at apex. With a = apex - base and w = p - base, its side is
 // a.a (|w|^2 a.a - (w.a)^2) = r^2 (a.a - w.a)^2 with 0 <= w.a <= a.a, and the base disc closes
 // it. Throws std::invalid_argument if base equals apex or the radius is not positive.
-class Cone final : public CappedQuadric {
+class Cone final : public CappedQuadricOf<Cone> {
 public:
     Cone(const SceneVec3& base, const SceneVec3& apex, const SceneNumber& radius, const Material* material);
 
-private:
-    // A = aa^2 dd - aa da^2 - r^2 da^2, B = aa^2 wd - aa wa da + r^2 (aa - wa) da,
+    // The side's quadratic A t^2 + 2 B t + C, for CappedQuadricOf: the equation above with
+    // w + t d for w, A = aa^2 dd - aa da^2 - r^2 da^2, B = aa^2 wd - aa wa da + r^2 (aa - wa) da,
     // C = aa^2 ww - aa wa^2 - r^2 (aa - wa)^2.
     template <typename T>
     static void coefficients(const T& dd, const T& da, const T& wd, const T& wa, const T& ww, const T& aa,
@@ -24,13 +24,9 @@ private:
         b = aa2 * wd - aa * wa * da + r2 * rest * da;
         c = aa2 * ww - aa * wa * wa - r2 * rest * rest;
     }
-    Coefficients side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const override;
-    ExactCoefficients side(const FieldScalar& dd, const FieldScalar& da, const FieldScalar& wd,
-                           const FieldScalar& wa, const FieldScalar& ww) const override;
-    glm::dvec3 sideNormal(const glm::dvec3& w) const override;
 
-    exact::Rational m_radius2;
-    double m_radius2Double;
+private:
+    glm::dvec3 sideNormal(const glm::dvec3& w) const override;
 };
 
 }  // namespace rt

@@ -8,12 +8,12 @@ namespace rt {
 // top (the seed's extra credit): the side |w - (w.a / a.a) a|^2 = r^2 with 0 <= w.a <= a.a,
 // and both caps. Throws std::invalid_argument if base equals top or the radius is not
 // positive.
-class Cylinder final : public CappedQuadric {
+class Cylinder final : public CappedQuadricOf<Cylinder> {
 public:
     Cylinder(const SceneVec3& base, const SceneVec3& top, const SceneNumber& radius, const Material* material);
 
-private:
-    // Times a.a: A = dd aa - da^2, B = wd aa - wa da, C = ww aa - wa^2 - r^2 aa.
+    // The side's quadratic A t^2 + 2 B t + C, for CappedQuadricOf, times a.a:
+    // A = dd aa - da^2, B = wd aa - wa da, C = ww aa - wa^2 - r^2 aa.
     template <typename T>
     static void coefficients(const T& dd, const T& da, const T& wd, const T& wa, const T& ww, const T& aa,
                              const T& r2, T& a, T& b, T& c) {
@@ -21,13 +21,9 @@ private:
         b = wd * aa - wa * da;
         c = ww * aa - wa * wa - r2 * aa;
     }
-    Coefficients side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const override;
-    ExactCoefficients side(const FieldScalar& dd, const FieldScalar& da, const FieldScalar& wd,
-                           const FieldScalar& wa, const FieldScalar& ww) const override;
-    glm::dvec3 sideNormal(const glm::dvec3& w) const override;
 
-    exact::Rational m_radius2;
-    double m_radius2Double;
+private:
+    glm::dvec3 sideNormal(const glm::dvec3& w) const override;
 };
 
 }  // namespace rt

@@ -1,0 +1,51 @@
+#include "raytracer/text_file.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "raytracer/diagnostics.h"
+
+namespace rt {
+
+std::string readTextFile(const std::string& path, const char* what) {
+    const std::string named = std::string(what) + " '" + path + "'";
+    // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below).
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) throw InputError("cannot open " + named + ": " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        const bool isDir = S_ISDIR(st.st_mode);
+        ::close(fd);
+        throw InputError("cannot read " + named + ": " + (isDir ? "it is a directory" : "not a regular file"));
+    }
+    // A scene is text: a million spheres take under 100 MB. Anything near the size of memory
+    // is refused before a byte is read.
+    constexpr long long kMaxBytes = 4LL << 30;
+    if (st.st_size > kMaxBytes) {
+        ::close(fd);
+        throw InputError("cannot read " + named + ": it is " + std::to_string(st.st_size >> 20) + " MiB, and " +
+                         what + "s are limited to " + std::to_string(kMaxBytes >> 20) + " MiB");
+    }
+    std::string text;
+    text.resize(static_cast<size_t>(st.st_size));
+    size_t got = 0;
+    while (got < text.size()) {
+        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int err = errno;
+            ::close(fd);
+            throw InputError("cannot read " + named + ": " + std::strerror(err));
+        }
+        if (n == 0) break;
+        got += static_cast<size_t>(n);
+    }
+    ::close(fd);
+    text.resize(got);
+    return text;
+}
+
+}  // namespace rt
