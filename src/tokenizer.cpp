@@ -1,8 +1,10 @@
 #include "raytracer/tokenizer.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 
 namespace rt {
 
@@ -52,16 +54,37 @@ void Tokenizer::advance() {
 }
 
 SourceLoc Tokenizer::locOf(const Token& token) const {
-    const size_t offset = static_cast<size_t>(token.text.data() - m_text.data());
-    int line = 1;
-    size_t lineStart = 0;
-    for (size_t i = 0; i < offset && i < m_text.size(); ++i) {
-        if (m_text[i] == '\n') {
-            ++line;
-            lineStart = i + 1;
+    return positionOf(m_text, static_cast<size_t>(token.text.data() - m_text.data()), m_fileName);
+}
+
+SourceLoc positionOf(std::string_view text, size_t offset, const std::string& fileName) {
+    // A line ends at LF, at CRLF (once), or at a lone CR (old Mac files). memchr finds each
+    // candidate fast: this runs once, for an error, but may cross gigabytes.
+    const char* begin = text.data();
+    const char* end = begin + std::min(offset, text.size());
+    const char* textEnd = begin + text.size();
+    auto next = [&](const char* from, char c) {
+        const void* found = from < end ? std::memchr(from, c, static_cast<size_t>(end - from)) : nullptr;
+        return found ? static_cast<const char*>(found) : end;
+    };
+    int64_t line = 1;
+    const char* lineStart = begin;
+    const char* nextLf = next(begin, '\n');
+    const char* nextCr = next(begin, '\r');
+    while (true) {
+        const bool isCr = nextCr < nextLf;
+        const char* breakAt = isCr ? nextCr : nextLf;
+        if (breakAt >= end) break;
+        if (isCr) {
+            nextCr = next(breakAt + 1, '\r');
+            if (breakAt + 1 < textEnd && breakAt[1] == '\n') continue;  // CRLF: its LF counts
+        } else {
+            nextLf = next(breakAt + 1, '\n');
         }
+        ++line;
+        lineStart = breakAt + 1;
     }
-    return {m_fileName, line, static_cast<int>(offset - lineStart) + 1};
+    return {fileName, line, static_cast<int64_t>(end - lineStart) + 1};
 }
 
 std::string describe(const Token& token) {

@@ -9,10 +9,11 @@
 namespace rt {
 
 // A position in a scene file, counted from 1 like every editor and compiler counts it.
+// 64-bit: a scene may be up to 4 GiB on one line.
 struct SourceLoc {
     std::string file;
-    int line = 0;
-    int column = 0;
+    int64_t line = 0;
+    int64_t column = 0;
 };
 
 // Bad scene text: names where it is.

@@ -16,8 +16,9 @@ struct Token {
 
 // Splits scene text into tokens: runs of non-space characters, with '{' and '}' tokens of
 // their own. Any ASCII space, tab, CR or LF separates, so CRLF files and tabs read the same.
-// Lines and columns count from 1; a column counts bytes. They are worked out only when asked
-// for (for an error message), as ninja's lexer does: the hot loop only looks for spaces.
+// Lines and columns count from 1; a column counts bytes; LF, CRLF and a lone CR end a line.
+// They are worked out only when asked for (for an error message), as ninja's lexer does: the
+// hot loop only looks for spaces.
 class Tokenizer {
 public:
     Tokenizer(std::string_view text, std::string fileName);
@@ -36,6 +37,9 @@ private:
     size_t m_pos = 0;
     Token m_current;
 };
+
+// The line and column of the byte at offset in text: lines end at LF, CRLF or a lone CR.
+SourceLoc positionOf(std::string_view text, size_t offset, const std::string& fileName);
 
 // How a token is shown in a message: quoted, with unprintable bytes escaped and very long
 // tokens cut short, so binary garbage still gives a readable one-line error.

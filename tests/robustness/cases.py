@@ -691,7 +691,12 @@ CASES = [
     Case("missing.empty_file", "scene: missing camera or group", "an empty file", render(), 1,
          E(1, 1, "the scene has no 'OrthographicCamera'"), scene=""),
     Case("missing.whitespace_only", "scene: missing camera or group", "only spaces, tabs, CR and LF",
-         render(), 1, E(3, 4, "the scene has no 'OrthographicCamera'"), scene=" \t\r\n\n\t \r"),
+         render(), 1, E(4, 1, "the scene has no 'OrthographicCamera'"), scene=" \t\r\n\n\t \r"),
+    Case("syntax.cr_line_endings", "scene: unknown or misplaced tokens", "CR-only line ends (old Mac), an error on line 3",
+         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
+         scene=(CAM + MAT).replace("\n", "\r") + "Group { numObjects 0 } Foo\r",
+         found="reported at 1:184: only LF counted as a line end (src/tokenizer.cpp locOf). A lone "
+             "CR now ends a line too, and CRLF counts once."),
 
     # ---- nesting ----
     Case("nesting.groups_100000_deep", "scene: nesting", "100,000 nested groups (generated)", render(), 1,
