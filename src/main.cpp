@@ -125,6 +125,13 @@ int run(const std::vector<std::string>& args) {
     return 0;
 }
 
+// Prints one line: control characters in a file name or an argument (a newline, say) are
+// shown escaped, as in scene tokens, so the message stays one line.
+void printError(const char* prefix, const std::string& message, const char* suffix = "") {
+    const std::string line = std::string(prefix) + rt::escapeControlCharacters(message) + suffix + "\n";
+    std::fwrite(line.data(), 1, line.size(), stderr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -132,19 +139,19 @@ int main(int argc, char** argv) {
     try {
         return run(args);
     } catch (const rt::UsageError& e) {
-        std::fprintf(stderr, "raytracer: error: %s (see 'raytracer -help')\n", e.what());
+        printError("raytracer: error: ", e.what(), " (see 'raytracer -help')");
         return 2;
     } catch (const rt::ParseError& e) {
-        std::fprintf(stderr, "raytracer: %s\n", e.what());
+        printError("raytracer: ", e.what());
         return 1;
     } catch (const rt::InputError& e) {
-        std::fprintf(stderr, "raytracer: error: %s\n", e.what());
+        printError("raytracer: error: ", e.what());
         return 1;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "raytracer: error: out of memory\n");
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "raytracer: internal error: %s\n", e.what());
+        printError("raytracer: internal error: ", e.what());
         return 3;
     }
 }

@@ -44,6 +44,10 @@ public:
 // "cannot write 'path': why", the one form of every failure to write an output.
 InputError cannotWrite(const std::string& path, const std::string& why);
 
+// The message with each control character (a newline, a tab, ESC, DEL) shown as \xNN, as
+// describe() shows a scene token: a file name or an argument cannot split an error line.
+std::string escapeControlCharacters(const std::string& message);
+
 // "file:line:col: error: message".
 std::string formatParseError(const ParseError& error);
 

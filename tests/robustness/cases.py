@@ -432,6 +432,16 @@ CASES = [
          found="accepted with exit 0: both images are written to temporaries and renamed onto "
              "out.tga one after the other, so the colour image is silently lost (src/main.cpp "
              "run() commits both; nothing compares the two paths). It should be a usage error."),
+    Case("usage.newline_in_an_argument", "command line", "an option with a newline in it",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "out.tga", "-bo\ngus"], 2,
+         P + "unknown option '-bo\\x0agus'" + U, scene=GOOD,
+         found="the message was split over two lines: arguments and file names were printed raw "
+             "(src/main.cpp). Control characters are now shown as \\xNN, as in scene tokens."),
+    Case("usage.escape_sequence_in_a_file_name", "command line", "`-output` a name with ESC [2J (clear screen)",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "out\x1b[2J.xyz"], 1,
+         P + "cannot write 'out\\x1b[2J.xyz': unknown image format '.xyz'", scene=GOOD),
+    Case("fs.newline_in_the_input_name", "file system: input", "`-input` a name with a newline",
+         render(scene="no\nsuch.txt"), 1, P + "cannot open scene 'no\\x0asuch.txt': No such file or directory"),
     Case("usage.output_is_the_input", "command line", "`-input scene.tga -output scene.tga`",
          ["-input", "scene.tga", "-size", "4", "4", "-output", "scene.tga"], 1,
          P + "cannot write 'scene.tga': it is the input scene 'scene.tga'", extra={"scene.tga": GOOD},
