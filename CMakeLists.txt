@@ -35,6 +35,7 @@ add_library(raytracer_core STATIC
     src/diagnostics.cpp
     src/exact.cpp
     src/group.cpp
+    src/image_format_limits.cpp
     src/image_output.cpp
     src/intersection_method.cpp
     src/material.cpp

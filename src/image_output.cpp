@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/image_format_limits.h"
 #include "raytracer/oiio_module.h"
 #include "raytracer/tga_writer.h"
 
@@ -65,6 +66,11 @@ const Module& oiioModule() {
 }
 
 }  // namespace
+
+void checkImageFitsFormat(const std::string& path, int width, int height) {
+    const std::string why = formatRefusal(lowerExtensionOf(path), width, height);
+    if (!why.empty()) throw cannotWrite(path, why);
+}
 
 ImageDestination::ImageDestination(const std::string& path) {
     const std::string ext = lowerExtensionOf(path);

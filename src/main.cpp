@@ -82,6 +82,8 @@ int run(const std::vector<std::string>& args) {
     checkOutputsAreNotTheInput(options);
 
     // Open the destinations first: a bad one fails now, not after a long render.
+    if (options.output) rt::checkImageFitsFormat(*options.output, options.width, options.height);
+    if (options.depth) rt::checkImageFitsFormat(options.depth->path, options.width, options.height);
     std::optional<rt::ImageDestination> colorOut, depthOut;
     if (options.output) colorOut.emplace(*options.output);
     if (options.depth) depthOut.emplace(options.depth->path);

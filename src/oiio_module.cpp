@@ -3,6 +3,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cstdlib>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <cstring>
 #include <vector>
 #include <memory>
@@ -33,9 +36,101 @@ extern "C" __attribute__((visibility("default"))) int rt_oiio_supports(const cha
 
 namespace {
 
-// Encodes into memory where the format allows it: then the caller writes the bytes itself and
-// sees every failed write (some of OpenImageIO's writers ignore a full disk, and libjpeg's
-// calls exit()). Other formats are written to path by OpenImageIO and read back to check.
+// Formats whose 8-bit RGB round trip is exact: their written pixels must read back as given.
+// (The others, JPEG, WebP, HEIF, GIF's palette, HDR's shared exponent, may change pixels:
+// they must read back at the right size.)
+bool isLossless(const std::string& formatName) {
+    for (const char* name : {"bmp", "dpx", "fits", "iff", "openexr", "png", "pnm", "rla", "sgi", "targa", "tiff"})
+        if (formatName == name) return true;
+    return false;
+}
+
+// An anonymous file in memory (memfd), for the writers that only write to a named file: they
+// write it through /proc/self/fd/N, and what they wrote is then copied out.
+class MemoryFile {
+public:
+    MemoryFile() : m_fd(::memfd_create("raytracer-image", MFD_CLOEXEC)) {
+        if (m_fd >= 0) m_path = "/proc/self/fd/" + std::to_string(m_fd);
+        if (m_fd >= 0 && ::access(m_path.c_str(), F_OK) != 0) m_path.clear();
+    }
+    ~MemoryFile() {
+        if (m_fd >= 0) ::close(m_fd);
+    }
+    MemoryFile(const MemoryFile&) = delete;
+    MemoryFile& operator=(const MemoryFile&) = delete;
+    bool usable() const { return !m_path.empty(); }
+    const std::string& path() const { return m_path; }
+    bool writeAll(const std::vector<unsigned char>& bytes) const {
+        size_t done = 0;
+        while (done < bytes.size()) {
+            const ssize_t n = ::pwrite(m_fd, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
+            if (n <= 0) return false;
+            done += static_cast<size_t>(n);
+        }
+        return true;
+    }
+    bool readAll(std::vector<unsigned char>& bytes) const {
+        struct stat st {};
+        if (::fstat(m_fd, &st) != 0) return false;
+        bytes.resize(static_cast<size_t>(st.st_size));
+        size_t done = 0;
+        while (done < bytes.size()) {
+            const ssize_t n = ::pread(m_fd, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
+            if (n <= 0) return false;
+            done += static_cast<size_t>(n);
+        }
+        return true;
+    }
+
+private:
+    int m_fd;
+    std::string m_path;
+};
+
+// Decodes what was written (bytes in memory, or else the file at path) and checks it: the
+// right size, and for a lossless format the very pixels given. A writer that lost data
+// without saying so (many ignore a failed write) is caught here.
+bool verify(const std::string& formatExtension, const std::string& formatName,
+            const std::vector<unsigned char>* bytes, const std::string& path, int width, int height,
+            const unsigned char* rgb, std::string& why) {
+    auto in = OIIO::ImageInput::create(formatExtension.substr(1));
+    if (!in) {
+        why = "the written image cannot be read back to check it: " + OIIO::geterror();
+        return false;
+    }
+    OIIO::Filesystem::IOMemReader memory(bytes ? bytes->data() : nullptr, bytes ? bytes->size() : 0);
+    MemoryFile copy;  // for a reader that only reads named files
+    std::string name = path;
+    if (bytes && in->supports("ioproxy") && in->set_ioproxy(&memory)) {
+        name = "image" + formatExtension;
+    } else if (bytes) {
+        if (!copy.usable() || !copy.writeAll(*bytes)) {
+            why = "cannot copy the written image to memory to check it";
+            return false;
+        }
+        name = copy.path();
+    }
+    OIIO::ImageSpec spec;
+    std::vector<unsigned char> check(static_cast<size_t>(width) * height * 3);
+    if (!in->open(name, spec) || in->spec().width != width || in->spec().height != height ||
+        !in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, check.data())) {
+        const std::string error = in->geterror();
+        why = "the written image does not read back" + (error.empty() ? std::string() : ": " + error);
+        return false;
+    }
+    if (isLossless(formatName) && std::memcmp(check.data(), rgb, check.size()) != 0) {
+        why = "the written image reads back with other pixels (OpenImageIO's " + formatName + " writer)";
+        return false;
+    }
+    return true;
+}
+
+// Encodes into memory, so that the caller writes the bytes itself and sees every failed write
+// (some of OpenImageIO's writers ignore a full disk, and libjpeg's default error handler,
+// which OpenImageIO's JPEG writer keeps, calls exit() on a failed write). Writers that can
+// write to memory do so through an IOProxy; the others write a memfd by its /proc name.
+// Either way the result is decoded and checked before it is handed over. Only without /proc
+// is path itself written (and checked).
 int encode(const char* path, const char* formatExtension, int width, int height,
            const unsigned char* rgb, unsigned char** encoded, size_t* encodedSize, char* error,
            size_t errorSize) {
@@ -46,38 +141,46 @@ int encode(const char* path, const char* formatExtension, int width, int height,
         copyMessage("no image format for '" + std::string(formatExtension) + "'", error, errorSize);
         return 1;
     }
+    const std::string formatName = out->format_name();
     const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    std::vector<unsigned char> bytes;
+    MemoryFile memory;
+    bool inMemory = true;
+    bool written = false;
     if (out->supports("ioproxy")) {
-        std::vector<unsigned char> bytes;
         OIIO::Filesystem::IOVecOutput proxy(bytes);
-        if (!out->set_ioproxy(&proxy) || !out->open(path, spec) ||
-            !out->write_image(OIIO::TypeDesc::UINT8, rgb) || !out->close()) {
-            copyMessage(out->geterror(), error, errorSize);
+        written = out->set_ioproxy(&proxy) && out->open(std::string("image") + formatExtension, spec) &&
+                  out->write_image(OIIO::TypeDesc::UINT8, rgb) && out->close();
+    } else if (memory.usable()) {
+        written = out->open(memory.path(), spec) && out->write_image(OIIO::TypeDesc::UINT8, rgb) &&
+                  out->close();
+        if (written && !memory.readAll(bytes)) {
+            copyMessage("cannot read the encoded image back from memory", error, errorSize);
             return 1;
         }
-        *encoded = static_cast<unsigned char*>(std::malloc(bytes.size() ? bytes.size() : 1));
-        if (!*encoded) {
-            copyMessage("out of memory", error, errorSize);
-            return 1;
-        }
-        std::memcpy(*encoded, bytes.data(), bytes.size());
-        *encodedSize = bytes.size();
-        return 0;
+    } else {
+        inMemory = false;
+        written = out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, rgb) && out->close();
     }
-    if (!out->open(path, spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb) || !out->close()) {
-        copyMessage(out->geterror(), error, errorSize);
+    if (!written) {
+        const std::string message = out->geterror();
+        copyMessage(message.empty() ? "OpenImageIO's " + formatName + " writer failed" : message, error,
+                    errorSize);
         return 1;
     }
-    // Read it back: a writer that lost bytes to a full disk leaves a file that does not read.
-    auto in = OIIO::ImageInput::open(path);
-    std::vector<unsigned char> check(static_cast<size_t>(width) * height * 3);
-    if (!in || in->spec().width != width || in->spec().height != height ||
-        !in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, check.data())) {
-        copyMessage("the written file does not read back" +
-                        (in ? ": " + in->geterror() : ": " + OIIO::geterror()),
-                    error, errorSize);
+    std::string why;
+    if (!verify(formatExtension, formatName, inMemory ? &bytes : nullptr, path, width, height, rgb, why)) {
+        copyMessage(why, error, errorSize);
         return 1;
     }
+    if (!inMemory) return 0;
+    *encoded = static_cast<unsigned char*>(std::malloc(bytes.size() ? bytes.size() : 1));
+    if (!*encoded) {
+        copyMessage("out of memory", error, errorSize);
+        return 1;
+    }
+    std::memcpy(*encoded, bytes.data(), bytes.size());
+    *encodedSize = bytes.size();
     return 0;
 }
 

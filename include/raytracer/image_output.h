@@ -28,4 +28,8 @@ private:
     bool m_isTga;
 };
 
+// Refuses, before anything is rendered, an image its format cannot hold (a JPEG over 65500
+// pixels wide, say: image_format_limits.h). Throws InputError.
+void checkImageFitsFormat(const std::string& path, int width, int height);
+
 }  // namespace rt

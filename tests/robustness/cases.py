@@ -54,6 +54,10 @@ def render(*extra_args, scene="scene.txt", size=("4", "4")):
     return ["-input", scene, "-size", *size, "-output", "out.tga", *extra_args]
 
 
+def render_as(output, size=("4", "4")):
+    return ["-input", "scene.txt", "-size", *size, "-output", output]
+
+
 def render_both(*extra_args, scene="scene.txt", size=("4", "4")):
     return render("-depth", "9", "11", "depth.tga", *extra_args, scene=scene, size=size)
 
@@ -343,6 +347,77 @@ def make_dir(rel):
 
 def make_symlink_loop(ctx):
     os.symlink("loop.txt", ctx.work / "loop.txt")
+
+
+# Every extension OpenImageIO 2.4 writes here (oiiotool --list-formats, the "Output formats"),
+# each run into a full tmpfs over a good file. png, bmp, jpg, tif and exr have cases of their
+# own above. Noisy 600x600 images take more than 64 KiB in every format; RLA gets a plain
+# scene (its writer loses pixels of noisy ones: format.rla_writer_loses_pixels).
+FULL_DISK_EXTENSIONS = ("dpx fits gif hdr rgbe heic heif heics avif iff z jpe jpeg jif jfif jfi jp2 j2k "
+                        "sxr mxr ppm pgm pbm pnm rla sgi rgb rgba bw int inta tpic tiff tx env sm vsm "
+                        "webp").split()
+FULL_DISK_OWN_CASES = ["png", "bmp", "jpg", "tif", "exr"]
+# Refused before rendering (src/image_format_limits.cpp), written by our own writer, or not
+# taken by any of OpenImageIO's writers although its readers know them.
+REFUSED_EXTENSIONS = ["ico", "term", "null", "nul", "zfile"]
+NOT_WRITABLE_EXTENSIONS = ["dib", "j2c", "pfm"]
+
+
+_NOW_IN_MEMORY = (" Now every format is encoded in memory (an IOProxy, or a memfd for the writers that "
+                  "only write named files), decoded and checked, and written by OutputFile::write, "
+                  "which checks every write and the final size (src/oiio_module.cpp).")
+FULL_DISK_FINDINGS = {
+    **{ext: "exit 0, no message, and the good file replaced by a sparse image with many pixels wrong: "
+            "OpenImageIO's writer ignores the failed writes, and the read-back check passed since "
+            "holes read back as zeros." + _NOW_IN_MEMORY
+       for ext in ("sgi", "rgb", "rgba", "bw", "int", "inta", "fits")},
+    "avif": "exit 0, no message, and the good file replaced by a truncated 44 KB AVIF." + _NOW_IN_MEMORY,
+    **{ext: "the message was \"cannot write 'full/out.heic': write error\", without the system's reason."
+            + _NOW_IN_MEMORY for ext in ("heic", "heif", "heics")},
+    "rla": "the message was \"Write error: wrote 0 records of 34\", without the system's reason."
+           + _NOW_IN_MEMORY,
+}
+
+
+def full_disk_case(ext):
+    scene, size = (lambda: GOOD, 2000) if ext == "rla" else (noisy_scene, 600)
+    what = "a plain" if ext == "rla" else "a noisy"
+    return Case(f"fs.full_disk.{ext}", "file system: full disk",
+                f"{what} {size}x{size} `.{ext}` into a 64 KiB tmpfs, over a good file",
+                ["-input", "scene.txt", "-size", str(size), str(size), "-output", f"full/out.{ext}"], 1,
+                P + f"cannot write 'full/out.{ext}': No space left on device",
+                runner=run_full_disk(f"out.{ext}", size, scene, existing=True), serial=True,
+                found=FULL_DISK_FINDINGS.get(ext))
+
+
+def run_every_format_covered(case, ctx):
+    """The formats above are all OpenImageIO offers here: fails when a new one appears."""
+    _fresh(ctx)
+    if not shutil.which("oiiotool"):
+        _skip("oiiotool (openimageio-tools) is not installed: cannot ask OpenImageIO for its formats")
+    help_text = subprocess.run(["oiiotool", "--help"], capture_output=True, text=True).stdout
+    formats_text = subprocess.run(["oiiotool", "--list-formats"], capture_output=True, text=True).stdout
+    writers = next((line.split(":", 1)[1] for line in help_text.splitlines()
+                    if line.startswith("Output formats supported:")), None)
+    if writers is None:
+        _fail(f"no 'Output formats supported:' line in oiiotool --help:\n{help_text[:1000]}")
+    writers = {w.strip() for w in writers.split(",")}
+    extensions = set()
+    for line in formats_text.splitlines():
+        if ":" in line and line.split(":")[0].strip() in writers:
+            extensions |= {e.strip() for e in line.split(":", 1)[1].split(",")}
+    covered = set(FULL_DISK_EXTENSIONS) | set(FULL_DISK_OWN_CASES) | set(REFUSED_EXTENSIONS) | \
+        set(NOT_WRITABLE_EXTENSIONS) | {"tga"}
+    missing = sorted(extensions - covered)
+    if missing:
+        _fail(f"OpenImageIO writes extensions no full-disk case covers: {missing}")
+    ctx.write("scene.txt", GOOD)
+    for ext in NOT_WRITABLE_EXTENSIONS:
+        proc, _ = ctx.run(["-input", "scene.txt", "-size", "4", "4", "-output", f"out.{ext}"], case.timeout)
+        expected = P + f"cannot write 'out.{ext}': unknown image format '.{ext}'\n"
+        if proc.returncode != 1 or proc.stderr.decode() != expected:
+            _fail(f".{ext}: exit {proc.returncode}, stderr {proc.stderr!r}; expected exit 1, {expected!r}")
+    print(f"ok: {len(extensions)} extensions, each covered: {sorted(extensions)}")
 
 
 # ---- The table -------------------------------------------------------------------------------
@@ -878,6 +953,51 @@ CASES = [
          ["-input", "scene.txt", "-size", "600", "600", "-output", "full/out.exr"], 1,
          P + "cannot write 'full/out.exr': No space left on device",
          runner=run_full_disk("out.exr", 600, noisy_scene, existing=True), serial=True),
+
+    *[full_disk_case(ext) for ext in FULL_DISK_EXTENSIONS],
+    Case("fs.full_disk_covers_every_format", "file system: full disk",
+         "every extension OpenImageIO writes here has a case above", [], 0, runner=run_every_format_covered),
+
+    # ---- image formats ----
+    Case("format.jpeg_too_wide", "image formats", "`-size 65501 1 -output wide.jpg`",
+         ["-input", "scene.txt", "-size", "65501", "1", "-output", "wide.jpg"], 1,
+         P + "cannot write 'wide.jpg': a JPEG image is at most 65500 pixels wide and high, not 65501x1",
+         scene=GOOD,
+         found="after rendering, libjpeg's own unprefixed \"Maximum supported image dimension is 65500 "
+             "pixels\", exit from inside the library and both temporaries left: OpenImageIO's JPEG "
+             "writer keeps libjpeg's default error_exit, which calls exit(). Each format's known "
+             "limits are now checked before rendering (src/image_format_limits.cpp)."),
+    Case("format.jpeg_too_tall_depth", "image formats", "`-size 1 65501 -depth 9 11 tall.jpeg`",
+         ["-input", "scene.txt", "-size", "1", "65501", "-output", "a.tga", "-depth", "9", "11", "tall.jpeg"], 1,
+         P + "cannot write 'tall.jpeg': a JPEG image is at most 65500 pixels wide and high, not 1x65501",
+         scene=GOOD),
+    Case("format.webp_too_wide", "image formats", "`-size 16384 1 -output wide.webp`",
+         ["-input", "scene.txt", "-size", "16384", "1", "-output", "wide.webp"], 1,
+         P + "cannot write 'wide.webp': a WebP image is at most 16383 pixels wide and high, not 16384x1",
+         scene=GOOD),
+    Case("format.ico_refused", "image formats", "`-size 61 37 -output out.ico`",
+         ["-input", "scene.txt", "-size", "61", "37", "-output", "out.ico"], 1,
+         P + "cannot write 'out.ico': OpenImageIO's ICO writer corrupts memory at most image widths "
+             "(and ICO holds at most 256x256)", scene=GOOD,
+         found="killed by SIGABRT (\"malloc(): corrupted top size\") or SIGSEGV, a temporary left: "
+             "OpenImageIO 2.4.7's ICO writer overruns its buffer at most widths (1-4, 9-13, 17-21, ...)."),
+    Case("format.term_refused", "image formats", "`-output out.term`", render_as("out.term"), 1,
+         P + "cannot write 'out.term': '.term' draws the image on the terminal: it is not an image "
+             "file format", scene=GOOD,
+         found="the image was drawn on stdout as terminal escape codes, then \"the written file does "
+             "not read back\"."),
+    Case("format.zfile_refused", "image formats", "`-output out.zfile`", render_as("out.zfile"), 1,
+         P + "cannot write 'out.zfile': OpenImageIO cannot write an RGB image file in this format", scene=GOOD),
+    Case("format.null_refused", "image formats", "`-output out.null`", render_as("out.null"), 1,
+         P + "cannot write 'out.null': OpenImageIO cannot write an RGB image file in this format", scene=GOOD,
+         found="\"cannot write 'out.null': \" with no reason after rendering."),
+    Case("format.rla_writer_loses_pixels", "image formats", "a noisy 600x600 `.rla`",
+         ["-input", "scene.txt", "-size", "600", "600", "-output", "out.rla"], 1,
+         P + "cannot write 'out.rla': the written image reads back with other pixels (OpenImageIO's rla writer)",
+         scene=noisy_scene,
+         found="exit 0 with 18 pixels of the right edge wrong (black): OpenImageIO 2.4.7's RLA "
+             "run-length encoder loses them (`oiiotool in.png -o out.rla` does the same). Lossless "
+             "formats are now compared pixel for pixel after encoding."),
 
     # ---- memory ----
     Case("memory.image_too_large_both_outputs", "memory", "`-size 65535 65535` with both outputs, `ulimit -v` 1 GiB",
