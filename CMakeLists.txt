@@ -41,6 +41,7 @@ add_library(raytracer_core STATIC
     src/material.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp
+    src/output_target.cpp
     src/renderer.cpp
     src/scene_parser.cpp
     src/sphere.cpp

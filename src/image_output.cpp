@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cctype>
 #include <dlfcn.h>
-#include <sys/stat.h>
 #include <limits.h>
 #include <unistd.h>
 
@@ -83,9 +82,6 @@ ImageDestination::ImageDestination(const std::string& path) {
         if (!module.supports(ext.c_str()))
             throw cannotWrite(path, "unknown image format '" + ext + "'");
     }
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        throw cannotWrite(path, "Is a directory");
     m_file = std::make_unique<OutputFile>(path, m_isTga ? "" : ext);
 }
 

@@ -11,6 +11,7 @@
 #include "raytracer/command_line.h"
 #include "raytracer/diagnostics.h"
 #include "raytracer/image_output.h"
+#include "raytracer/output_target.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
 
@@ -50,10 +51,16 @@ void checkOutputsAreNotTheInput(const rt::Options& options) {
                                    options.depth ? &options.depth->path : nullptr})
         if (out && same(*out))
             throw rt::cannotWrite(*out, "it is the input scene '" + options.input + "'");
+    // Two spellings of one file ("a.tga", "./a.tga", "sub/../a.tga", an absolute path):
+    // compared by directory and name, since the file need not exist yet.
     if (options.output && options.depth) {
+        const rt::OutputTarget color = rt::resolveOutputTarget(*options.output);
+        const rt::OutputTarget depth = rt::resolveOutputTarget(options.depth->path);
         struct stat a {}, b {};
-        if (::stat(options.output->c_str(), &a) == 0 && ::stat(options.depth->path.c_str(), &b) == 0 &&
-            a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+        const bool sameInode = ::stat(options.output->c_str(), &a) == 0 &&
+                               ::stat(options.depth->path.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
+                               a.st_ino == b.st_ino;
+        if (color == depth || sameInode)
             throw rt::UsageError("-output '" + *options.output + "' and -depth '" + options.depth->path +
                                  "' are the same file");
     }
@@ -113,8 +120,10 @@ int run(const std::vector<std::string>& args) {
     start = Clock::now();
     if (colorOut) colorOut->write(images.color);
     if (depthOut) depthOut->write(images.depth);
-    if (colorOut) colorOut->commit();
-    if (depthOut) depthOut->commit();
+    std::vector<rt::OutputFile*> files;
+    if (colorOut) files.push_back(&colorOut->file());
+    if (depthOut) files.push_back(&depthOut->file());
+    rt::OutputFile::commitTogether(files);
     const double writeMs = millisecondsSince(start);
 
     if (options.stats)

@@ -20,8 +20,10 @@ public:
 
     // Writes the image to the temporary. Throws InputError.
     void write(const Image& image);
-    // Renames the written temporary into place. Throws InputError.
+    // Puts the written image in place (alone: see file()). Throws InputError.
     void commit() { m_file->commit(); }
+    // The file, to commit several destinations together (OutputFile::commitTogether).
+    OutputFile& file() { return *m_file; }
 
 private:
     std::unique_ptr<OutputFile> m_file;

@@ -25,10 +25,16 @@ if(NOT robustness_list_result EQUAL 0)
 endif()
 string(REPLACE "\n" ";" robustness_cases "${robustness_cases}")
 
+# Runs a program as on a file system without O_TMPFILE and RENAME_EXCHANGE (a seccomp
+# filter), for the cases of the named-temporary fallback.
+add_executable(without_tmpfile "${ROBUSTNESS_DIR}/without_tmpfile.cpp")
+target_compile_options(without_tmpfile PRIVATE -Wall -Wextra)
+
 foreach(case IN LISTS robustness_cases)
     add_test(NAME robustness.${case}
         COMMAND "${Python3_EXECUTABLE}" "${ROBUSTNESS_DIR}/run_case.py"
                 --raytracer "$<TARGET_FILE:raytracer>"
+                --without-tmpfile "$<TARGET_FILE:without_tmpfile>"
                 --work "${ROBUSTNESS_WORK}"
                 ${ROBUSTNESS_SANITIZED}
                 --case ${case})

@@ -10,6 +10,7 @@ import os
 import pwd
 import shutil
 import signal
+import stat
 import subprocess
 import time
 from dataclasses import dataclass, field
@@ -35,6 +36,7 @@ class Case:
     timeout: float = 10.0
     memory_limit_mb: Optional[int] = None  # ulimit -v (or ASan's allocator limit)
     stack_limit_kb: Optional[int] = None   # ulimit -s
+    file_size_limit_kb: Optional[int] = None  # ulimit -f
     serial: bool = False
     bug: Optional[str] = None          # an open bug: what happens instead, and where
     found: Optional[str] = None        # a bug this case found that has since been fixed
@@ -148,47 +150,230 @@ def _unmount_all(root):
             subprocess.run(["umount", m], check=False)
 
 
-def run_signal(sig):
-    """A long render over an existing good image, interrupted once its temporary exists."""
+def _open_outputs(pid, directory):
+    """The files under directory that process pid has open, named or not ('#123 (deleted)'
+    for an unnamed O_TMPFILE file), apart from the scene."""
+    found = []
+    try:
+        for fd in os.listdir(f"/proc/{pid}/fd"):
+            try:
+                target = os.readlink(f"/proc/{pid}/fd/{fd}")
+            except OSError:
+                continue
+            if target.startswith(str(directory) + "/") and not target.endswith("/scene.txt"):
+                found.append(target[len(str(directory)) + 1:])
+    except OSError:
+        pass
+    return sorted(found)
+
+
+def _no_core_files():
+    """preexec: no core file in the work directory from SIGQUIT or SIGXCPU."""
+    import resource
+    resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+
+
+def _without_tmpfile(ctx):
+    """The command prefix that runs the program as on a file system without O_TMPFILE and
+    RENAME_EXCHANGE (without_tmpfile.cpp): it then falls back to named temporaries."""
+    if not ctx.without_tmpfile:
+        _skip("run_case.py was not given --without-tmpfile")
+    probe = subprocess.run([str(ctx.without_tmpfile), "/bin/true"], capture_output=True, text=True)
+    if probe.returncode != 0:
+        _skip(f"cannot install a seccomp filter here: {probe.stderr.strip()}")
+    return [str(ctx.without_tmpfile)]
+
+
+def run_signal(sig, named=False):
+    """A long render over existing good images, interrupted once both outputs are open.
+
+    Where the file system has O_TMPFILE (the work directory's) the outputs are unnamed, so
+    nothing can be left, whatever the signal, SIGKILL included. With named, the program runs
+    as on a file system without it (without_tmpfile.cpp), and a catchable signal must remove
+    its named temporaries."""
 
     def runner(case, ctx):
-        from run_case import GOOD_IMAGE, check_message, snapshot, describe_changes, temporaries
+        from run_case import GOOD_IMAGE, snapshot, describe_changes
         _fresh(ctx)
+        prefix = _without_tmpfile(ctx) if named else []
         ctx.write("scene.txt", noisy_scene())
         ctx.write("out.tga", GOOD_IMAGE)
         ctx.write("depth.tga", GOOD_IMAGE)
         before = snapshot(ctx.work)
         args = ["-input", "scene.txt", "-size", "6000", "6000", "-output", "out.tga",
                 "-depth", "5", "15", "depth.tga", "-threads", "1"]
-        proc = subprocess.Popen([str(ctx.raytracer)] + args, cwd=ctx.work, env=ctx.env(),
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        proc = subprocess.Popen(prefix + [str(ctx.raytracer)] + args, cwd=ctx.work, env=ctx.env(),
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=_no_core_files)
         deadline = time.monotonic() + 10
-        while time.monotonic() < deadline and len(temporaries(ctx.work)) < 2 and proc.poll() is None:
+        while time.monotonic() < deadline and len(_open_outputs(proc.pid, ctx.work)) < 2 and proc.poll() is None:
             time.sleep(0.02)
-        seen = temporaries(ctx.work)
+        seen = _open_outputs(proc.pid, ctx.work)
         if proc.poll() is not None:
             _fail(f"the render ended (exit {proc.returncode}) before it could be interrupted: "
                   f"{proc.stderr.read()[:500]!r}")
         if len(seen) < 2:
             proc.kill()
-            _fail(f"no temporaries appeared within 10 s (found {seen})")
+            proc.wait()
+            _fail(f"the outputs were not open within 10 s (found {seen})")
+        if named and not all(name.startswith(".") and "deleted" not in name for name in seen):
+            proc.kill()
+            proc.wait()
+            _fail(f"expected named temporaries, found {seen}")
         time.sleep(0.3)  # well inside the render
         proc.send_signal(sig)
         try:
             _, err = proc.communicate(timeout=10)
         except subprocess.TimeoutExpired:
             proc.kill()
+            proc.wait()
             _fail(f"still running 10 s after {sig.name}")
         if proc.returncode != -sig:
             _fail(f"expected death by {sig.name} (exit {-sig}), got exit {proc.returncode}; stderr {err[:500]!r}")
-        after = snapshot(ctx.work)
-        changes = describe_changes(before, after)
+        changes = describe_changes(before, snapshot(ctx.work))
         if changes:
             _fail(f"the interrupted run changed its directory:\n{changes}")
-        print(f"ok: temporaries {seen} existed during the render, {sig.name} removed them; "
+        print(f"ok: outputs {seen} were open during the render; after {sig.name} nothing is left, "
               f"out.tga and depth.tga unchanged")
 
     return runner
+
+
+def run_ignored_hangup(case, ctx):
+    """Under nohup (SIGHUP ignored), a hangup during the render must not stop it."""
+    from run_case import temporaries
+    _fresh(ctx)
+    ctx.write("scene.txt", noisy_scene())
+
+    def ignore_hangup():
+        signal.signal(signal.SIGHUP, signal.SIG_IGN)
+
+    args = ["-input", "scene.txt", "-size", "6000", "6000", "-output", "out.tga",
+            "-depth", "5", "15", "depth.tga", "-threads", "1"]
+    proc = subprocess.Popen([str(ctx.raytracer)] + args, cwd=ctx.work, env=ctx.env(),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=ignore_hangup)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and len(_open_outputs(proc.pid, ctx.work)) < 2 and proc.poll() is None:
+        time.sleep(0.02)
+    if proc.poll() is not None:
+        _fail(f"the render ended (exit {proc.returncode}) before the hangup: {proc.stderr.read()[:500]!r}")
+    proc.send_signal(signal.SIGHUP)
+    try:
+        out, err = proc.communicate(timeout=case.timeout)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait()
+        _fail(f"no answer within {case.timeout} s")
+    if proc.returncode != 0:
+        _fail(f"a hangup with SIGHUP ignored ended the render: exit {proc.returncode}, stderr {err[:500]!r}")
+    for name in ("out.tga", "depth.tga"):
+        width, height, _ = read_tga(ctx.work / name)
+        if (width, height) != (6000, 6000):
+            _fail(f"{name} is {width}x{height}, expected 6000x6000")
+    if temporaries(ctx.work):
+        _fail(f"temporaries left: {temporaries(ctx.work)}")
+    print("ok: the hangup was ignored, as nohup asked; both images written")
+
+
+def _nobody_copy(ctx):
+    """As root: the user 'nobody' and a copy of the program it can run (see run_as_unprivileged)."""
+    try:
+        pw = pwd.getpwnam("nobody")
+        user = (pw.pw_uid, pw.pw_gid)
+    except KeyError:
+        user = (65534, 65534)
+    bindir = ctx.work.parent / (ctx.work.name + ".bin")
+    if bindir.exists():
+        shutil.rmtree(bindir)
+    bindir.mkdir()
+    exe = bindir / ctx.raytracer.name
+    shutil.copy2(ctx.raytracer, exe)
+    for mod in ctx.raytracer.parent.glob("libraytracer_oiio*"):
+        shutil.copy2(mod, bindir / mod.name)
+    for d in (ctx.work, bindir):
+        p = d
+        while p != p.parent:
+            st = p.stat()
+            if not (st.st_mode & 0o001):
+                _skip(f"running as root, and {p} is not searchable by 'nobody' "
+                      f"(mode {oct(st.st_mode & 0o777)}): cannot drop privileges for this test")
+            p = p.parent
+    probe = subprocess.run(["true"], preexec_fn=ctx.preexec(user=user), capture_output=True)
+    if probe.returncode != 0:
+        _skip("running as root and cannot switch to user 'nobody' (setuid refused)")
+    return user, exe
+
+
+def run_sticky_pair(named=False):
+    """Both images or neither: in a sticky directory (like /tmp), 'nobody' may replace its own
+    out.tga but not root's depth.tga. The depth image fails; the colour image must stay old.
+    With named, as on a file system without O_TMPFILE and RENAME_EXCHANGE."""
+
+    def runner(case, ctx):
+        from run_case import GOOD_IMAGE, check_message, snapshot, describe_changes
+        _fresh(ctx)
+        if os.geteuid() != 0:
+            _skip("not root: needs files of two owners")
+        user, exe = _nobody_copy(ctx)
+        args = list(case.args)
+        if named:
+            wrapper = exe.parent / "without_tmpfile"
+            shutil.copy2(_without_tmpfile(ctx)[0], wrapper)
+            args = [str(exe)] + args
+            exe = wrapper
+        ctx.write("scene.txt", GOOD)
+        sticky = ctx.work / "sticky"
+        sticky.mkdir()
+        os.chmod(sticky, 0o1777)
+        colour = sticky / "out.tga"
+        colour.write_bytes(GOOD_IMAGE)
+        os.chown(colour, user[0], user[1])
+        depth = sticky / "depth.tga"
+        depth.write_bytes(GOOD_IMAGE)
+        os.chmod(depth, 0o666)  # writable, but in a sticky directory only its owner may rename it
+        before = snapshot(ctx.work)
+        proc, seconds = ctx.run(args, case.timeout, user=user, exe=exe)
+        if proc.returncode != case.exit:
+            _fail(f"exit {proc.returncode}, expected {case.exit}; stderr {proc.stderr[:500]!r}; changes:\n"
+                  f"{describe_changes(before, snapshot(ctx.work)) or '  none'}")
+        check_message(case, proc.stderr)
+        changes = describe_changes(before, snapshot(ctx.work))
+        if changes:
+            _fail(f"a failed run changed its directory (one image replaced without the other?):\n{changes}")
+        print(f"ok: exit {proc.returncode} in {seconds:.2f} s as 'nobody'; both images kept")
+
+    return runner
+
+
+def make_symlink_to(link, target, make_target=True):
+    def setup(ctx):
+        from run_case import GOOD_IMAGE
+        path = ctx.work / target
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if make_target:
+            path.write_bytes(GOOD_IMAGE)
+        os.symlink(target, ctx.work / link)
+    return setup
+
+
+def expect_symlink_to_image(link, target, width, height):
+    def check(ctx):
+        if not os.path.islink(ctx.work / link):
+            _fail(f"{link} is no longer a symlink: it was replaced by a regular file")
+        if os.readlink(ctx.work / link) != target:
+            _fail(f"{link} now points to {os.readlink(ctx.work / link)}, not {target}")
+        got = read_tga(ctx.work / target)[:2]
+        if got != (width, height):
+            _fail(f"{target} is {got[0]}x{got[1]}, expected the new {width}x{height} image")
+    return check
+
+
+def make_device(rel):
+    def setup(ctx):
+        try:
+            os.mknod(ctx.work / rel, 0o666 | stat.S_IFCHR, os.makedev(1, 3))  # like /dev/null
+        except PermissionError as e:
+            _skip(f"cannot create a device node here: {e}")
+    return setup
 
 
 def run_as_unprivileged(make_unreadable):
@@ -349,6 +534,7 @@ def make_symlink_loop(ctx):
     os.symlink("loop.txt", ctx.work / "loop.txt")
 
 
+
 # Every extension OpenImageIO 2.4 writes here (oiiotool --list-formats, the "Output formats"),
 # each run into a full tmpfs over a good file. png, bmp, jpg, tif and exr have cases of their
 # own above. Noisy 600x600 images take more than 64 KiB in every format; RLA gets a plain
@@ -418,6 +604,31 @@ def run_every_format_covered(case, ctx):
         if proc.returncode != 1 or proc.stderr.decode() != expected:
             _fail(f".{ext}: exit {proc.returncode}, stderr {proc.stderr!r}; expected exit 1, {expected!r}")
     print(f"ok: {len(extensions)} extensions, each covered: {sorted(extensions)}")
+
+
+def run_named_control(case, ctx):
+    """Without O_TMPFILE and RENAME_EXCHANGE (without_tmpfile.cpp), named temporaries and
+    rename() still replace both images and leave nothing behind."""
+    from run_case import GOOD_IMAGE, temporaries
+    _fresh(ctx)
+    prefix = _without_tmpfile(ctx)
+    ctx.write("scene.txt", GOOD)
+    ctx.write("out.tga", GOOD_IMAGE)
+    proc, seconds = ctx.run([str(ctx.raytracer)] + case.args, case.timeout, exe=prefix[0])
+    if proc.returncode != 0 or proc.stderr:
+        _fail(f"exit {proc.returncode}, stderr {proc.stderr[:500]!r}")
+    for name in ("out.tga", "depth.tga"):
+        if read_tga(ctx.work / name)[:2] != (4, 4):
+            _fail(f"{name} was not replaced by the 4x4 image")
+    if sorted(p.name for p in ctx.work.iterdir()) != ["depth.tga", "out.tga", "scene.txt"]:
+        _fail(f"left behind: {sorted(p.name for p in ctx.work.iterdir())}")
+    print(f"ok: both images in place in {seconds:.2f} s, nothing else left")
+
+
+def make_fifo_at(rel):
+    def setup(ctx):
+        os.mkfifo(ctx.work / rel)
+    return setup
 
 
 # ---- The table -------------------------------------------------------------------------------
@@ -507,6 +718,25 @@ CASES = [
          found="accepted with exit 0: both images are written to temporaries and renamed onto "
              "out.tga one after the other, so the colour image is silently lost (src/main.cpp "
              "run() commits both; nothing compares the two paths). It should be a usage error."),
+    Case("usage.same_file_spelled_with_dot_slash", "command line",
+         "`-output a.tga -depth 9 11 ./a.tga`, a.tga not there yet",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "a.tga", "-depth", "9", "11", "./a.tga"], 2,
+         P + "-output 'a.tga' and -depth './a.tga' are the same file" + U, scene=GOOD,
+         found="exit 0 and the colour image silently lost when a.tga did not exist yet: the check "
+             "compared the strings, then the inodes of existing files (src/main.cpp). Now the "
+             "directory (device and inode) and the name are compared (src/output_target.cpp)."),
+    Case("usage.same_file_spelled_with_dot_dot", "command line", "`-output a.tga -depth 9 11 sub/../a.tga`",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "a.tga", "-depth", "9", "11", "sub/../a.tga"], 2,
+         P + "-output 'a.tga' and -depth 'sub/../a.tga' are the same file" + U, scene=GOOD,
+         setup=make_dir("sub"), found="as usage.same_file_spelled_with_dot_slash."),
+    Case("usage.same_file_spelled_absolute", "command line", "`-output a.tga -depth 9 11 /proc/self/cwd/a.tga`",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "a.tga", "-depth", "9", "11", "/proc/self/cwd/a.tga"], 2,
+         P + "-output 'a.tga' and -depth '/proc/self/cwd/a.tga' are the same file" + U, scene=GOOD,
+         found="as usage.same_file_spelled_with_dot_slash."),
+    Case("usage.same_file_through_a_symlink", "command line", "`-output a.tga -depth 9 11 link.tga`, link.tga -> a.tga",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "a.tga", "-depth", "9", "11", "link.tga"], 2,
+         P + "-output 'a.tga' and -depth 'link.tga' are the same file" + U, scene=GOOD,
+         setup=make_symlink_to("link.tga", "a.tga", make_target=False)),
     Case("usage.newline_in_an_argument", "command line", "an option with a newline in it",
          ["-input", "scene.txt", "-size", "4", "4", "-output", "out.tga", "-bo\ngus"], 2,
          P + "unknown option '-bo\\x0agus'" + U, scene=GOOD,
@@ -828,12 +1058,12 @@ CASES = [
                      "Group { numObjects 2 MaterialIndex 0 Sphere { center 0 0 0 radius 2 } "
                      "MaterialIndex 1 Sphere { center 0 0 0 radius 2 } }\n",
          serial=True, timeout=10,
-         bug="right image, but about 2000 times slower than any other scene: every pixel the spheres "
+         found="right image, but about 2000 times slower than any other scene: every pixel the spheres "
              "cover is an exact tie, which the error bounds can never separate, so each one builds "
              "GMP towers in exact::compare (src/sphere.cpp compareDepths, called from "
              "Group::intersect): 200x200 takes 8.7 s on one thread (217 us a pixel) against 4 ms when "
              "one sphere is moved by 0.5; 1000x1000 would take minutes. A duplicated sphere is an "
-             "easy mistake to make. Spheres with identical exact centre and radius have identical "
+             "easy mistake to make (fixed since: it now takes well under a second). Spheres with identical exact centre and radius have identical "
              "depths everywhere: compare their exact inputs before building towers (or drop the "
              "later duplicate, which can never win a tie)."),
 
@@ -909,6 +1139,47 @@ CASES = [
              "legal: the temporary '.<name>.XXXXXX' is 8 bytes longer (src/output_file.cpp, "
              "OutputFile::OutputFile), so every name of 248 to 255 bytes fails, and the message "
              "blames the user's name. Shorten the temporary's base name to fit NAME_MAX."),
+    Case("fs.output_symlink_written_through", "file system: output",
+         "`-output link.tga`, link.tga -> images/target.tga (a good file)", render(), 0, scene=GOOD,
+         setup=make_symlink_to("out.tga", "images/target.tga"),
+         check=expect_symlink_to_image("out.tga", "images/target.tga", 4, 4),
+         found="the symlink was replaced by a regular file and its target left as it was "
+             "(src/output_file.cpp renamed over the name). Now the target is replaced, in its own "
+             "directory, and the link kept."),
+    Case("fs.output_dangling_symlink_creates_its_target", "file system: output",
+         "`-output link.tga`, link.tga -> images/new.tga (not there yet)", render(), 0, scene=GOOD,
+         setup=make_symlink_to("out.tga", "images/new.tga", make_target=False),
+         check=expect_symlink_to_image("out.tga", "images/new.tga", 4, 4)),
+    Case("fs.output_named_pipe", "file system: output", "`-output out.tga`, out.tga a named pipe",
+         render(), 1, P + "cannot write 'out.tga': it is a named pipe, not a regular file", scene=GOOD,
+         setup=make_fifo_at("out.tga"), timeout=5,
+         found="exit 0 and the named pipe replaced by a regular file."),
+    Case("fs.output_device", "file system: output", "`-output out.tga`, out.tga a character device (1, 3)",
+         render(), 1, P + "cannot write 'out.tga': it is a device, not a regular file", scene=GOOD,
+         setup=make_device("out.tga"),
+         found="exit 0 and the device node replaced by a regular file (as root, `-output /dev/null` "
+             "destroyed /dev/null)."),
+    Case("fs.depth_not_replaceable_colour_kept", "file system: output",
+         "a sticky directory: nobody's sticky/out.tga, root's sticky/depth.tga (run as nobody)",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "sticky/out.tga", "-depth", "9", "11",
+          "sticky/depth.tga"], 1,
+         P + "cannot write 'sticky/depth.tga': Operation not permitted", runner=run_sticky_pair(),
+         found="exit 1, but sticky/out.tga had already been replaced: the two renames were done one "
+             "after the other (src/main.cpp). Now OutputFile::commitTogether exchanges each into "
+             "place and, when one fails, exchanges the others back."),
+    Case("fs.file_size_limit", "file system: output", "a 200x200 TGA under `ulimit -f 64` (KiB)",
+         ["-input", "scene.txt", "-size", "200", "200", "-output", "out.tga"], 1,
+         P + "cannot write 'out.tga': File too large", scene=GOOD, file_size_limit_kb=64,
+         found="killed by SIGXFSZ halfway through the write, leaving the partial temporary "
+             ".out.tga.XXXXXX. SIGXFSZ is now ignored, so write() fails with EFBIG."),
+    Case("fs.named_temporaries_control", "file system: output",
+         "both images, one over a good file, without O_TMPFILE and RENAME_EXCHANGE (vfat, NFS)",
+         render_both(), 0, runner=run_named_control),
+    Case("fs.depth_not_replaceable_colour_kept_named", "file system: output",
+         "the same sticky directory, without O_TMPFILE and RENAME_EXCHANGE (run as nobody)",
+         ["-input", "scene.txt", "-size", "4", "4", "-output", "sticky/out.tga", "-depth", "9", "11",
+          "sticky/depth.tga"], 1,
+         P + "cannot write 'sticky/depth.tga': Operation not permitted", runner=run_sticky_pair(named=True)),
     Case("fs.output_unwritable_directory", "file system: output",
          "`-output ro/out.tga`, ro mode 555 (as root: run as nobody)",
          ["-input", "scene.txt", "-size", "4", "4", "-output", "ro/out.tga"], 1,
@@ -1023,6 +1294,25 @@ CASES = [
          [], -15, runner=run_signal(signal.SIGTERM), serial=True, timeout=20),
     Case("signals.sighup_during_render", "signals", "the terminal closing during a long render",
          [], -1, runner=run_signal(signal.SIGHUP), serial=True, timeout=20),
+
+    Case("signals.sighup_ignored_under_nohup", "signals", "`nohup`: a hangup while SIGHUP is ignored",
+         [], 0, runner=run_ignored_hangup, serial=True, timeout=30,
+         found="the render died of the hangup: the handler that removes temporaries replaced the "
+             "inherited SIG_IGN (src/output_file.cpp installHandlers)."),
+    *[Case(f"signals.{sig.name.lower()}_during_render", "signals",
+           f"{sig.name} during a long render over good images (unnamed files)",
+           [], -int(sig), runner=run_signal(sig), serial=True, timeout=20,
+           found=f"{sig.name} left .out.tga.XXXXXX and .depth.tga.XXXXXX behind "
+                 + ("(it cannot be caught; the OOM killer and `timeout -s KILL` send it): the outputs "
+                    "are now unnamed (O_TMPFILE) until they are linked into place."
+                    if sig == signal.SIGKILL else "(only SIGINT, SIGTERM and SIGHUP were handled)."))
+      for sig in (signal.SIGKILL, signal.SIGQUIT, signal.SIGUSR1, signal.SIGUSR2, signal.SIGALRM,
+                  signal.SIGXCPU, signal.SIGPIPE)],
+    *[Case(f"signals.{sig.name.lower()}_named_temporaries", "signals",
+           f"{sig.name} during a long render where the temporaries have names (no O_TMPFILE)",
+           [], -int(sig), runner=run_signal(sig, named=True), serial=True, timeout=20)
+      for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP, signal.SIGQUIT, signal.SIGUSR1,
+                  signal.SIGUSR2, signal.SIGALRM, signal.SIGXCPU, signal.SIGPIPE)],
 
     # ---- controls: these must succeed ----
     Case("control.minimal_scene", "controls (must succeed)", "the minimal scene, both outputs",

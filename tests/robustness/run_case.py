@@ -4,7 +4,7 @@
     run_case.py --list | --list-serial          the case names, for CMake
     run_case.py --markdown                      ERRORS.md, generated from the table
     run_case.py --check-markdown ERRORS.md      fails if ERRORS.md is out of date
-    run_case.py --raytracer EXE --work DIR [--sanitized] --case NAME
+    run_case.py --raytracer EXE [--without-tmpfile EXE] --work DIR [--sanitized] --case NAME
 
 A failing case (bad input) must, in every variant it runs in:
   - exit with the expected code within its time limit (10 s unless the case says otherwise);
@@ -94,8 +94,9 @@ def temporaries(root):
 class Context:
     """What a case's setup and runner get: where to work and what to run."""
 
-    def __init__(self, raytracer, work, sanitized):
+    def __init__(self, raytracer, work, sanitized, without_tmpfile=None):
         self.raytracer = raytracer
+        self.without_tmpfile = without_tmpfile  # see without_tmpfile.cpp
         self.work = work
         self.sanitized = sanitized
 
@@ -117,9 +118,11 @@ class Context:
             env["ASAN_OPTIONS"] = (env.get("ASAN_OPTIONS", "") + ":" + extra).lstrip(":")
         return env
 
-    def preexec(self, memory_limit_mb=None, user=None, stack_limit_kb=None):
+    def preexec(self, memory_limit_mb=None, user=None, stack_limit_kb=None, file_size_limit_kb=None):
         def limit():
             import resource
+            if file_size_limit_kb:
+                resource.setrlimit(resource.RLIMIT_FSIZE, (file_size_limit_kb << 10, file_size_limit_kb << 10))
             if stack_limit_kb:
                 resource.setrlimit(resource.RLIMIT_STACK, (stack_limit_kb << 10, stack_limit_kb << 10))
             if memory_limit_mb and not self.sanitized:
@@ -131,12 +134,13 @@ class Context:
                 os.setuid(user[0])
         return limit
 
-    def run(self, args, timeout, memory_limit_mb=None, user=None, exe=None, stack_limit_kb=None):
+    def run(self, args, timeout, memory_limit_mb=None, user=None, exe=None, stack_limit_kb=None,
+            file_size_limit_kb=None):
         exe = exe or self.raytracer
         start = time.monotonic()
         proc = subprocess.Popen([str(exe)] + list(args), cwd=self.work, stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, env=self.env(memory_limit_mb),
-                                preexec_fn=self.preexec(memory_limit_mb, user, stack_limit_kb))
+                                preexec_fn=self.preexec(memory_limit_mb, user, stack_limit_kb, file_size_limit_kb))
         try:
             out, err = proc.communicate(timeout=timeout)
         except subprocess.TimeoutExpired:
@@ -201,7 +205,7 @@ def run_standard(case, ctx):
                 continue  # nothing to pre-create: the fresh variant said it all
         before = snapshot(ctx.work)
         proc, seconds = ctx.run(case.args, case.timeout, case.memory_limit_mb,
-                                stack_limit_kb=case.stack_limit_kb)
+                                stack_limit_kb=case.stack_limit_kb, file_size_limit_kb=case.file_size_limit_kb)
         where = f"[{variant}] raytracer {' '.join(a[:60] for a in case.args)}"
         if proc.returncode != case.exit:
             changes = describe_changes(before, snapshot(ctx.work))
@@ -241,9 +245,16 @@ def markdown():
         "",
         "Every bad input gets one line on stderr and a non-zero exit: **2** for a bad command line,",
         "**1** for a bad scene, file system or memory problem. A scene error names",
-        "`file:line:column` (counted from 1; the column counts bytes). A failed run leaves no",
-        "output, no temporary (`.name.XXXXXX` beside the target) and every existing file as it",
-        "was. Each row is a ctest test, `robustness.<test>`; all of them also check that.",
+        "`file:line:column` (counted from 1; the column counts bytes; LF, CRLF and a lone CR end",
+        "a line). A failed run leaves no output, no temporary and every existing file as it was;",
+        "a run replaces both images or neither. Each row is a ctest test, `robustness.<test>`;",
+        "all of them also check that.",
+        "",
+        "The outputs are unnamed files (`O_TMPFILE`) until both are complete, so no signal,",
+        "SIGKILL included, can leave anything behind. Where the file system has no `O_TMPFILE`",
+        "they are hidden temporaries beside the target (`.name.XXXXXX`), removed on every",
+        "catchable fatal signal; the `*_named_temporaries` and `*_named` cases run the program",
+        "as there (`without_tmpfile.cpp`, a seccomp filter).",
         "",
         "Rows marked **BUG** describe what the program should do and currently does not: those",
         "tests fail until the bug is fixed. Rows marked *fixed* found a bug that has been fixed",
@@ -287,6 +298,7 @@ def main():
     parser.add_argument("--markdown", action="store_true")
     parser.add_argument("--check-markdown", type=Path)
     parser.add_argument("--raytracer", type=Path)
+    parser.add_argument("--without-tmpfile", type=Path)
     parser.add_argument("--work", type=Path)
     parser.add_argument("--sanitized", action="store_true")
     parser.add_argument("--not-sanitized", dest="sanitized", action="store_false")
@@ -318,7 +330,8 @@ def main():
     case = next((c for c in case_table.CASES if c.name == args.case), None)
     if case is None:
         sys.exit(f"no case named {args.case}")
-    ctx = Context(args.raytracer.resolve(), (args.work / case.name).resolve(), args.sanitized)
+    ctx = Context(args.raytracer.resolve(), (args.work / case.name).resolve(), args.sanitized,
+                  args.without_tmpfile.resolve() if args.without_tmpfile else None)
     print(f"case {case.name}: {case.example}")
     if case.bug:
         print(f"known bug: {case.bug}")

@@ -36,24 +36,21 @@ std::string messageOf(const std::function<void()>& f) {
     return "(no error)";
 }
 
-TEST(OutputFile, NothingAppearsAtTheTargetUntilCommit) {
+// On a file system with O_TMPFILE (the test directory's), the file has no name at all until
+// it is committed: nothing could be left behind however the process died.
+TEST(OutputFile, NothingIsNamedUntilCommit) {
     TempDir dir;
     const std::string target = dir.file("out.tga");
     OutputFile file(target);
     EXPECT_EQ(file.path(), target);
-    // The temporary: hidden, beside the target.
-    const std::string prefix = dir.path() + "/.out.tga.";
-    EXPECT_EQ(file.temporaryPath().rfind(prefix, 0), 0u) << file.temporaryPath();
-    EXPECT_EQ(file.temporaryPath().size(), prefix.size() + 6);
-    EXPECT_TRUE(exists(file.temporaryPath()));
+    EXPECT_EQ(file.temporaryPath().rfind("/proc/self/fd/", 0), 0u) << file.temporaryPath();
     file.write("abc", 3);
     file.write("", 0);
     file.write("defg", 4);
     EXPECT_FALSE(exists(target));
-    EXPECT_EQ(dir.list().size(), 1u);
+    EXPECT_TRUE(dir.list().empty());
     file.commit();
     EXPECT_EQ(readFile(target), "abcdefg");
-    EXPECT_FALSE(exists(file.temporaryPath()));
     EXPECT_EQ(dir.list(), std::vector<std::string>{"out.tga"});
 }
 
@@ -106,32 +103,45 @@ TEST(OutputFile, CommitOverAHardLinkedTargetLeavesTheOtherLinkAlone) {
     EXPECT_EQ(dir.list(), (std::vector<std::string>{"other.tga", "out.tga"}));
 }
 
-// A symbolic link as the target is replaced by the image, as rename() does; what it pointed
-// to is untouched.
-TEST(OutputFile, CommitOverASymlinkReplacesTheLink) {
+// A symbolic link at the name is written through, as a shell's '>' does: what it points to
+// (here through a relative link, in another directory) is replaced, the link kept.
+TEST(OutputFile, CommitThroughASymlinkReplacesWhatItPointsTo) {
     TempDir dir;
+    ASSERT_EQ(::mkdir(dir.file("images").c_str(), 0755), 0);
     const std::string target = dir.file("out.tga");
-    const std::string pointee = dir.file("pointee.tga");
+    const std::string pointee = dir.file("images/pointee.tga");
     writeFile(pointee, "old");
-    ASSERT_EQ(::symlink(pointee.c_str(), target.c_str()), 0);
+    ASSERT_EQ(::symlink("images/pointee.tga", target.c_str()), 0);
     OutputFile file(target);
     file.write("new", 3);
     file.commit();
     struct stat st {};
     ASSERT_EQ(::lstat(target.c_str(), &st), 0);
-    EXPECT_TRUE(S_ISREG(st.st_mode));
-    EXPECT_EQ(readFile(target), "new");
-    EXPECT_EQ(readFile(pointee), "old");
-    EXPECT_EQ(dir.list(), (std::vector<std::string>{"out.tga", "pointee.tga"}));
+    EXPECT_TRUE(S_ISLNK(st.st_mode));
+    EXPECT_EQ(readFile(pointee), "new");
+    EXPECT_EQ(dir.list(), (std::vector<std::string>{"images", "out.tga"}));
+    EXPECT_EQ(TempDir::listDir(dir.file("images")), std::vector<std::string>{"pointee.tga"});
 }
 
-TEST(OutputFile, SuffixEndsTheTemporaryName) {
+// A link to nothing yet: the file it names is created.
+TEST(OutputFile, CommitThroughADanglingSymlinkCreatesItsTarget) {
     TempDir dir;
-    OutputFile file(dir.file("out.png"), ".png");
-    const std::string& temp = file.temporaryPath();
-    ASSERT_GE(temp.size(), 4u);
-    EXPECT_EQ(temp.substr(temp.size() - 4), ".png");
-    EXPECT_EQ(temp.rfind(dir.path() + "/.out.png.", 0), 0u);
+    ASSERT_EQ(::symlink("made.tga", dir.file("out.tga").c_str()), 0);
+    OutputFile file(dir.file("out.tga"));
+    file.write("new", 3);
+    file.commit();
+    EXPECT_EQ(readFile(dir.file("made.tga")), "new");
+    EXPECT_EQ(dir.list(), (std::vector<std::string>{"made.tga", "out.tga"}));
+}
+
+TEST(OutputFile, NamedPipeOrDeviceIsRefused) {
+    TempDir dir;
+    ASSERT_EQ(::mkfifo(dir.file("pipe.tga").c_str(), 0644), 0);
+    EXPECT_EQ(messageOf([&] { OutputFile file(dir.file("pipe.tga")); }),
+              "cannot write '" + dir.file("pipe.tga") + "': it is a named pipe, not a regular file");
+    EXPECT_EQ(messageOf([&] { OutputFile file("/dev/null"); }),
+              "cannot write '/dev/null': it is a device, not a regular file");
+    EXPECT_EQ(dir.list(), std::vector<std::string>{"pipe.tga"});
 }
 
 TEST(OutputFile, FileIsReadableAsUsual) {
@@ -171,17 +181,66 @@ TEST(OutputFile, NotAFileName) {
               "cannot write '" + dir.path() + "/': not a file name");
 }
 
-TEST(OutputFile, CommitOntoADirectoryFailsAndCleansUp) {
+TEST(OutputFile, ADirectoryIsRefused) {
     TempDir dir;
     const std::string target = dir.file("taken");
     ASSERT_EQ(::mkdir(target.c_str(), 0755), 0);
-    ASSERT_EQ(::mkdir((target + "/inside").c_str(), 0755), 0);
+    EXPECT_EQ(messageOf([&] { OutputFile file(target); }), "cannot write '" + target + "': Is a directory");
+    EXPECT_EQ(dir.list(), std::vector<std::string>{"taken"});
+}
+
+// A directory that appears at the name during the render: the commit fails and cleans up.
+TEST(OutputFile, CommitOntoADirectoryFailsAndCleansUp) {
+    TempDir dir;
+    const std::string target = dir.file("taken");
     {
         OutputFile file(target);
         file.write("x", 1);
+        ASSERT_EQ(::mkdir(target.c_str(), 0755), 0);
+        ASSERT_EQ(::mkdir((target + "/inside").c_str(), 0755), 0);
         EXPECT_EQ(messageOf([&] { file.commit(); }), "cannot write '" + target + "': Is a directory");
     }
     EXPECT_EQ(dir.list(), std::vector<std::string>{"taken"});
+}
+
+// Both or neither: when the second file cannot be put in place, the first, already put in
+// place, gets its old content back (an old file), or is removed (a new one).
+TEST(OutputFile, CommitTogetherUndoesTheFirstWhenTheSecondFails) {
+    for (const bool firstExisted : {true, false}) {
+        TempDir dir;
+        const std::string first = dir.file("out.tga");
+        const std::string second = dir.file("depth.tga");
+        if (firstExisted) writeFile(first, "old colour");
+        {
+            OutputFile a(first);
+            OutputFile b(second);
+            a.write("new colour", 10);
+            b.write("new depth", 9);
+            ASSERT_EQ(::mkdir(second.c_str(), 0755), 0);
+            ASSERT_EQ(::mkdir((second + "/inside").c_str(), 0755), 0);
+            EXPECT_EQ(messageOf([&] { OutputFile::commitTogether({&a, &b}); }),
+                      "cannot write '" + second + "': Is a directory");
+        }
+        if (firstExisted) {
+            EXPECT_EQ(readFile(first), "old colour");
+            EXPECT_EQ(dir.list(), (std::vector<std::string>{"depth.tga", "out.tga"}));
+        } else {
+            EXPECT_EQ(dir.list(), std::vector<std::string>{"depth.tga"});
+        }
+    }
+}
+
+TEST(OutputFile, CommitTogetherPutsEveryFileInPlace) {
+    TempDir dir;
+    writeFile(dir.file("out.tga"), "old colour");
+    OutputFile a(dir.file("out.tga"));
+    OutputFile b(dir.file("depth.tga"));
+    a.write("new colour", 10);
+    b.write("new depth", 9);
+    OutputFile::commitTogether({&a, &b});
+    EXPECT_EQ(readFile(dir.file("out.tga")), "new colour");
+    EXPECT_EQ(readFile(dir.file("depth.tga")), "new depth");
+    EXPECT_EQ(dir.list(), (std::vector<std::string>{"depth.tga", "out.tga"}));
 }
 
 // More files at once than the signal handler's table holds: each still works and cleans up.
@@ -196,7 +255,7 @@ TEST(OutputFile, ManyAtOnce) {
             files.push_back(std::make_unique<OutputFile>(dir.file(name)));
             files.back()->write("x", 1);
         }
-        EXPECT_EQ(dir.list().size(), 12u);
+        EXPECT_TRUE(dir.list().empty());  // unnamed until committed
         files[3]->commit();
     }
     EXPECT_EQ(dir.list(), std::vector<std::string>{"f3.tga"});
