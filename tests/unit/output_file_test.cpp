@@ -7,10 +7,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstring>
 #include <functional>
+#include <random>
+#include <thread>
 #include <memory>
 #include <string>
 #include <vector>
@@ -284,6 +288,55 @@ TEST(OutputFile, InterruptedRunLeavesNoTemporary) {
         EXPECT_EQ(dir.list(), std::vector<std::string>{"out.tga"}) << "signal " << signal;
         EXPECT_EQ(readFile(dir.file("out.tga")), "previous");
     }
+}
+
+// A signal at any moment of a commit of two files: when the process is gone, both files are
+// old or both new, and nothing else is there (commitTogether holds fatal signals back while
+// it puts the files in place). Many runs, the signal sent after a random delay, so that some
+// land inside the commit.
+TEST(OutputFile, SignalDuringCommitTogetherLeavesBothOldOrBothNew) {
+    std::mt19937 random(12345);
+    int bothNew = 0, bothOld = 0;
+    for (int run = 0; run < 300; ++run) {
+        TempDir dir;
+        writeFile(dir.file("out.tga"), "old");
+        writeFile(dir.file("depth.tga"), "old");
+        const int delayMicroseconds = static_cast<int>(random() % 300);
+        const pid_t child = ::fork();
+        ASSERT_GE(child, 0) << std::strerror(errno);
+        if (child == 0) {
+            // The killer waits 0-300 us from when both threads are running; the commit starts
+            // 150 us after that: about half the signals come before it, half during or after.
+            std::atomic<bool> ready{false};
+            std::thread killer([&] {
+                ready.store(true);
+                std::this_thread::sleep_for(std::chrono::microseconds(delayMicroseconds));
+                ::kill(::getpid(), SIGTERM);
+            });
+            killer.detach();
+            while (!ready.load()) {
+            }
+            const auto start = std::chrono::steady_clock::now();
+            OutputFile a(dir.file("out.tga"));
+            OutputFile b(dir.file("depth.tga"));
+            a.write("new", 3);
+            b.write("new", 3);
+            while (std::chrono::steady_clock::now() - start < std::chrono::microseconds(150)) {
+            }
+            OutputFile::commitTogether({&a, &b});
+            for (;;) ::pause();  // the signal ends the process
+        }
+        int status = 0;
+        ASSERT_EQ(::waitpid(child, &status, 0), child);
+        ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << "status " << status;
+        const std::string colour = readFile(dir.file("out.tga")), depth = readFile(dir.file("depth.tga"));
+        ASSERT_EQ(colour, depth) << "run " << run << ", signal after " << delayMicroseconds << " us";
+        ASSERT_EQ(dir.list(), (std::vector<std::string>{"depth.tga", "out.tga"})) << "run " << run;
+        (colour == "new" ? bothNew : bothOld)++;
+    }
+    // Both outcomes happened, so the signals did land on either side of the commit.
+    EXPECT_GT(bothNew, 0);
+    EXPECT_GT(bothOld, 0);
 }
 
 // A tiny tmpfs: the write that does not fit fails with the system's reason, and nothing is
