@@ -11,7 +11,6 @@
 #include "raytracer/command_line.h"
 #include "raytracer/diagnostics.h"
 #include "raytracer/image_output.h"
-#include "raytracer/output_target.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
 
@@ -21,6 +20,11 @@ using Clock = std::chrono::steady_clock;
 
 double millisecondsSince(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+rt::UsageError sameOutputs(const rt::Options& options) {
+    return rt::UsageError("-output '" + *options.output + "' and -depth '" + options.depth->path +
+                          "' are the same file");
 }
 
 // Refuses, before allocating, images that cannot fit in this machine's memory.
@@ -41,29 +45,16 @@ void checkImagesFitInMemory(const rt::Options& options) {
 
 // The same file under two names (the scene as an output, say) would be destroyed by the run.
 void checkOutputsAreNotTheInput(const rt::Options& options) {
-    struct stat input {};
-    if (::stat(options.input.c_str(), &input) != 0) return;  // loadScene will say why
-    auto same = [&](const std::string& path) {
-        struct stat st {};
-        return ::stat(path.c_str(), &st) == 0 && st.st_dev == input.st_dev && st.st_ino == input.st_ino;
-    };
-    for (const std::string* out : {options.output ? &*options.output : nullptr,
-                                   options.depth ? &options.depth->path : nullptr})
-        if (out && same(*out))
-            throw rt::cannotWrite(*out, "it is the input scene '" + options.input + "'");
-    // Two spellings of one file ("a.tga", "./a.tga", "sub/../a.tga", an absolute path):
-    // compared by directory and name, since the file need not exist yet.
-    if (options.output && options.depth) {
-        const rt::OutputTarget color = rt::resolveOutputTarget(*options.output);
-        const rt::OutputTarget depth = rt::resolveOutputTarget(options.depth->path);
-        struct stat a {}, b {};
-        const bool sameInode = ::stat(options.output->c_str(), &a) == 0 &&
-                               ::stat(options.depth->path.c_str(), &b) == 0 && a.st_dev == b.st_dev &&
-                               a.st_ino == b.st_ino;
-        if (color == depth || sameInode)
-            throw rt::UsageError("-output '" + *options.output + "' and -depth '" + options.depth->path +
-                                 "' are the same file");
-    }
+    struct stat input {}, color {}, depth {};
+    const bool haveInput = ::stat(options.input.c_str(), &input) == 0;  // else loadScene says why
+    const bool haveColor = options.output && ::stat(options.output->c_str(), &color) == 0;
+    const bool haveDepth = options.depth && ::stat(options.depth->path.c_str(), &depth) == 0;
+    auto same = [](const struct stat& a, const struct stat& b) { return a.st_dev == b.st_dev && a.st_ino == b.st_ino; };
+    if (haveInput && haveColor && same(color, input))
+        throw rt::cannotWrite(*options.output, "it is the input scene '" + options.input + "'");
+    if (haveInput && haveDepth && same(depth, input))
+        throw rt::cannotWrite(options.depth->path, "it is the input scene '" + options.input + "'");
+    if (haveColor && haveDepth && same(color, depth)) throw sameOutputs(options);
 }
 
 // One thread per core, but no more than one per 256x256 pixels: a thread can take
@@ -94,6 +85,10 @@ int run(const std::vector<std::string>& args) {
     std::optional<rt::ImageDestination> colorOut, depthOut;
     if (options.output) colorOut.emplace(*options.output);
     if (options.depth) depthOut.emplace(options.depth->path);
+    // Two spellings of one file ("a.tga", "./a.tga", "sub/../a.tga", an absolute path, a
+    // link): compared by directory and name, since the file need not exist yet.
+    if (colorOut && depthOut && colorOut->file().target() == depthOut->file().target())
+        throw sameOutputs(options);
 
     auto start = Clock::now();
     rt::Scene scene = rt::loadScene(options.input);

@@ -170,7 +170,8 @@ OutputFile::OutputFile(std::string path, const std::string& suffix)
     m_fd = ::open(m_target.directory.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0666);
     if (m_fd >= 0) {
         m_procPath = "/proc/self/fd/" + std::to_string(m_fd);
-        if (::access(m_procPath.c_str(), F_OK) == 0) {
+        static const bool procMounted = ::access(m_procPath.c_str(), F_OK) == 0;  // asked once
+        if (procMounted) {
             m_unnamed = true;
             return;
         }
