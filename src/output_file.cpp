@@ -12,6 +12,7 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <sys/stat.h>
+#include <sys/utsname.h>
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
@@ -144,6 +145,30 @@ bool mayRemoveFromDirectory(const std::string& path, const std::string& director
     return !(dir.st_mode & S_ISVTX) || me == 0 || me == file.st_uid || me == dir.st_uid;
 }
 
+// An unnamed (O_TMPFILE) file is linked by its descriptor, linkat(fd, "", AT_EMPTY_PATH):
+// Linux 6.10 allows that to the process that opened it, earlier kernels only with
+// CAP_DAC_READ_SEARCH (root). Elsewhere it is linked through its /proc/self/fd name, which
+// costs a fresh process a walk through /proc: 1-2% more CPU for a 200x200 run (bench/README.md).
+bool kernelLinksByDescriptor() {
+    if (::geteuid() == 0) return true;
+    struct utsname system {};
+    if (::uname(&system) != 0) return false;
+    int major = 0, minor = 0;
+    if (std::sscanf(system.release, "%d.%d", &major, &minor) != 2) return false;
+    return major > 6 || (major == 6 && minor >= 10);
+}
+
+bool canLinkUnnamedFiles(const std::string& procPath) {
+    return kernelLinksByDescriptor() || ::access(procPath.c_str(), F_OK) == 0;
+}
+
+// linkat() of an unnamed file to name; false with errno set on failure (EEXIST: taken).
+bool linkUnnamed(int fd, const std::string& procPath, const std::string& name) {
+    if (::linkat(fd, "", AT_FDCWD, name.c_str(), AT_EMPTY_PATH) == 0) return true;
+    if (errno != ENOENT && errno != EPERM) return false;
+    return ::linkat(AT_FDCWD, procPath.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0;
+}
+
 bool isRegularFile(const std::string& path) {
     struct stat st {};
     return ::lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
@@ -164,14 +189,13 @@ std::string OutputFile::hiddenName(const std::string& suffix) const {
 OutputFile::OutputFile(std::string path, const std::string& suffix)
     : m_path(std::move(path)), m_target(resolveOutputTarget(m_path)), m_suffix(suffix) {
     std::call_once(g_handlersInstalled, installHandlers);
-    // Unnamed first; it needs /proc to be linked into place later (linkat with AT_EMPTY_PATH
-    // would need CAP_DAC_READ_SEARCH). Mode 0666, so that the umask applies as to any file
-    // the user creates.
+    // Unnamed first, if it can be linked into place later (canLinkUnnamedFiles). Mode 0666,
+    // so that the umask applies as to any file the user creates.
     m_fd = ::open(m_target.directory.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0666);
     if (m_fd >= 0) {
         m_procPath = "/proc/self/fd/" + std::to_string(m_fd);
-        static const bool procMounted = ::access(m_procPath.c_str(), F_OK) == 0;  // asked once
-        if (procMounted) {
+        static const bool canLink = canLinkUnnamedFiles(m_procPath);  // asked once
+        if (canLink) {
             m_unnamed = true;
             return;
         }
@@ -239,7 +263,7 @@ void OutputFile::place() {
     m_targetWasFile = isRegularFile(target);
     if (m_unnamed && !m_targetWasFile) {
         // Nothing there: link the file in under its name, atomically.
-        if (::linkat(AT_FDCWD, m_procPath.c_str(), AT_FDCWD, target.c_str(), AT_SYMLINK_FOLLOW) == 0) {
+        if (linkUnnamed(m_fd, m_procPath, target)) {
             m_placed = Placed::Linked;
             return;
         }
@@ -249,7 +273,7 @@ void OutputFile::place() {
     if (m_unnamed) {
         // Give the file a hidden name beside the target, to exchange with it.
         m_tempPath = createUnderHiddenName(*this, hiddenName(m_suffix), m_suffix, [&](const std::string& name) {
-            return ::linkat(AT_FDCWD, m_procPath.c_str(), AT_FDCWD, name.c_str(), AT_SYMLINK_FOLLOW) == 0;
+            return linkUnnamed(m_fd, m_procPath, name);
         });
     }
     // rename() over an existing file makes ext4 (auto_da_alloc) start writing the new file

@@ -606,6 +606,26 @@ def run_every_format_covered(case, ctx):
     print(f"ok: {len(extensions)} extensions, each covered: {sorted(extensions)}")
 
 
+def run_proc_link_control(case, ctx):
+    """Where linkat(AT_EMPTY_PATH) is refused (a user without CAP_DAC_READ_SEARCH before
+    Linux 6.10: without_tmpfile --no-flink), the unnamed files are linked through
+    /proc/self/fd instead: both images in place, nothing else left."""
+    from run_case import GOOD_IMAGE
+    _fresh(ctx)
+    prefix = _without_tmpfile(ctx)
+    ctx.write("scene.txt", GOOD)
+    ctx.write("out.tga", GOOD_IMAGE)
+    proc, seconds = ctx.run(["--no-flink", str(ctx.raytracer)] + case.args, case.timeout, exe=prefix[0])
+    if proc.returncode != 0 or proc.stderr:
+        _fail(f"exit {proc.returncode}, stderr {proc.stderr[:500]!r}")
+    for name in ("out.tga", "depth.tga"):
+        if read_tga(ctx.work / name)[:2] != (4, 4):
+            _fail(f"{name} was not replaced by the 4x4 image")
+    if sorted(p.name for p in ctx.work.iterdir()) != ["depth.tga", "out.tga", "scene.txt"]:
+        _fail(f"left behind: {sorted(p.name for p in ctx.work.iterdir())}")
+    print(f"ok: both images in place in {seconds:.2f} s, nothing else left")
+
+
 def run_named_control(case, ctx):
     """Without O_TMPFILE and RENAME_EXCHANGE (without_tmpfile.cpp), named temporaries and
     rename() still replace both images and leave nothing behind."""
@@ -1175,6 +1195,9 @@ CASES = [
     Case("fs.named_temporaries_control", "file system: output",
          "both images, one over a good file, without O_TMPFILE and RENAME_EXCHANGE (vfat, NFS)",
          render_both(), 0, runner=run_named_control),
+    Case("fs.unnamed_files_linked_through_proc", "file system: output",
+         "both images, one over a good file, where linkat(AT_EMPTY_PATH) is refused (before Linux 6.10)",
+         render_both(), 0, runner=run_proc_link_control),
     Case("fs.depth_not_replaceable_colour_kept_named", "file system: output",
          "the same sticky directory, without O_TMPFILE and RENAME_EXCHANGE (run as nobody)",
          ["-input", "scene.txt", "-size", "4", "4", "-output", "sticky/out.tga", "-depth", "9", "11",
