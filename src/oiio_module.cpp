@@ -3,13 +3,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cstdlib>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
 #include <cstring>
 #include <vector>
 #include <memory>
 #include <string>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "raytracer/oiio_module.h"
 
