@@ -46,6 +46,7 @@ add_library(raytracer_core STATIC
     src/fog.cpp
     src/group.cpp
     src/image_diff.cpp
+    src/image_format_limits.cpp
     src/image_output.cpp
     src/intersection_method.cpp
     src/light.cpp
@@ -59,6 +60,7 @@ add_library(raytracer_core STATIC
     src/plane_grid.cpp
     src/ray_parameter.cpp
     src/reference_image.cpp
+    src/output_target.cpp
     src/renderer.cpp
     src/scene_parser.cpp
     src/shading.cpp

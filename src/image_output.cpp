@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <dlfcn.h>
-#include <sys/stat.h>
 #include <limits.h>
 #include <unistd.h>
 #include <vector>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/image_format_limits.h"
 #include "raytracer/oiio_module.h"
 #include "raytracer/tga_writer.h"
 
@@ -97,6 +97,11 @@ RtOiioFreeFn oiioFree() {
     return reinterpret_cast<RtOiioFreeFn>(oiioFunction("rt_oiio_free", error));
 }
 
+void checkImageFitsFormat(const std::string& path, int width, int height) {
+    const std::string why = formatRefusal(lowerExtensionOf(path), width, height);
+    if (!why.empty()) throw cannotWrite(path, why);
+}
+
 ImageDestination::ImageDestination(const std::string& path) {
     const std::string ext = lowerExtensionOf(path);
     m_isTga = ext == ".tga";
@@ -108,9 +113,6 @@ ImageDestination::ImageDestination(const std::string& path) {
         if (!module.supports(ext.c_str()))
             throw cannotWrite(path, "unknown image format '" + ext + "'");
     }
-    struct stat st {};
-    if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-        throw cannotWrite(path, "Is a directory");
     m_file = std::make_unique<OutputFile>(path, m_isTga ? "" : ext);
 }
 

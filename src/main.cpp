@@ -4,6 +4,9 @@
 #include <chrono>
 #include <cstdio>
 #include <new>
+#include <string_view>
+#include <utility>
+#include <vector>
 #include <thread>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -13,6 +16,7 @@
 #include "raytracer/float_image_output.h"
 #include "raytracer/image_diff.h"
 #include "raytracer/image_output.h"
+#include "raytracer/output_file.h"
 #include "raytracer/reference_image.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
@@ -97,6 +101,8 @@ int run(const std::vector<std::string>& args) {
     // Open the destinations (and read -diff's reference) first: a bad one fails now, not
     // after a long render.
     if (options.diff) rt::checkStandardOutputIsOpen();
+    for (const rt::NamedOutput& out : rt::outputsOf(options))
+        if (out.flag != std::string_view("-t")) rt::checkImageFitsFormat(out.path, options.width, options.height);
     std::optional<rt::ImageDestination> colorOut, depthOut, normalsOut, diffOut;
     std::optional<rt::FloatImageDestination> rayParameterOut;
     if (options.output) colorOut.emplace(*options.output);
@@ -104,6 +110,19 @@ int run(const std::vector<std::string>& args) {
     if (options.normals) normalsOut.emplace(*options.normals);
     if (options.rayParameter) rayParameterOut.emplace(*options.rayParameter);
     if (options.diff) diffOut.emplace(options.diff->path);
+    // Every image this run writes, to be put in place together. Two spellings of one file
+    // ("a.tga", "./a.tga", "sub/../a.tga", an absolute path, a link) are one target: compared
+    // by directory and name, since the file need not exist yet.
+    std::vector<std::pair<std::string, rt::OutputFile*>> files;
+    if (colorOut) files.emplace_back("-output '" + *options.output + "'", &colorOut->file());
+    if (depthOut) files.emplace_back("-depth '" + options.depth->path + "'", &depthOut->file());
+    if (normalsOut) files.emplace_back("-normals '" + *options.normals + "'", &normalsOut->file());
+    if (rayParameterOut) files.emplace_back("-t '" + *options.rayParameter + "'", &rayParameterOut->file());
+    if (diffOut) files.emplace_back("-diff '" + options.diff->path + "'", &diffOut->file());
+    for (size_t a = 0; a < files.size(); ++a)
+        for (size_t b = a + 1; b < files.size(); ++b)
+            if (files[a].second->target() == files[b].second->target())
+                throw rt::UsageError(files[a].first + " and " + files[b].first + " are the same file");
     const rt::Image reference =
         options.diff ? rt::readReferenceImage(options.diff->reference, options.width, options.height) : rt::Image();
 
@@ -143,11 +162,9 @@ int run(const std::vector<std::string>& args) {
         diff = rt::diffImages(images.color, reference);
         diffOut->write(diff->picture);
     }
-    if (colorOut) colorOut->commit();
-    if (depthOut) depthOut->commit();
-    if (normalsOut) normalsOut->commit();
-    if (rayParameterOut) rayParameterOut->commit();
-    if (diffOut) diffOut->commit();
+    std::vector<rt::OutputFile*> targets;
+    for (const auto& [name, file] : files) targets.push_back(file);
+    rt::OutputFile::commitTogether(targets);
     const double writeMs = millisecondsSince(start);
 
     if (options.stats)
@@ -161,6 +178,13 @@ int run(const std::vector<std::string>& args) {
     return 0;
 }
 
+// Prints one line: control characters in a file name or an argument (a newline, say) are
+// shown escaped, as in scene tokens, so the message stays one line.
+void printError(const char* prefix, const std::string& message, const char* suffix = "") {
+    const std::string line = std::string(prefix) + rt::escapeControlCharacters(message) + suffix + "\n";
+    std::fwrite(line.data(), 1, line.size(), stderr);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -168,19 +192,19 @@ int main(int argc, char** argv) {
     try {
         return run(args);
     } catch (const rt::UsageError& e) {
-        std::fprintf(stderr, "raytracer: error: %s (see 'raytracer -help')\n", e.what());
+        printError("raytracer: error: ", e.what(), " (see 'raytracer -help')");
         return 2;
     } catch (const rt::ParseError& e) {
-        std::fprintf(stderr, "raytracer: %s\n", e.what());
+        printError("raytracer: ", e.what());
         return 1;
     } catch (const rt::InputError& e) {
-        std::fprintf(stderr, "raytracer: error: %s\n", e.what());
+        printError("raytracer: error: ", e.what());
         return 1;
     } catch (const std::bad_alloc&) {
         std::fprintf(stderr, "raytracer: error: out of memory\n");
         return 1;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "raytracer: internal error: %s\n", e.what());
+        printError("raytracer: internal error: ", e.what());
         return 3;
     }
 }

@@ -22,6 +22,8 @@ public:
     void write(const FloatImage& image, const char* channelName);
     // Renames the written temporary into place. Throws InputError.
     void commit() { m_file->commit(); }
+    // The file, to commit several destinations together (OutputFile::commitTogether).
+    OutputFile& file() { return *m_file; }
 
 private:
     std::unique_ptr<OutputFile> m_file;

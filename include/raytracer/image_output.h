@@ -30,12 +30,18 @@ public:
 
     // Writes the image to the temporary. Throws InputError.
     void write(const Image& image);
-    // Renames the written temporary into place. Throws InputError.
+    // Puts the written image in place (alone: see file()). Throws InputError.
     void commit() { m_file->commit(); }
+    // The file, to commit several destinations together (OutputFile::commitTogether).
+    OutputFile& file() { return *m_file; }
 
 private:
     std::unique_ptr<OutputFile> m_file;
     bool m_isTga;
 };
+
+// Refuses, before anything is rendered, an image its format cannot hold (a JPEG over 65500
+// pixels wide, say: image_format_limits.h). Throws InputError.
+void checkImageFitsFormat(const std::string& path, int width, int height);
 
 }  // namespace rt
