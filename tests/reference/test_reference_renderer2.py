@@ -1,0 +1,378 @@
+#!/usr/bin/env python3
+"""Self-tests of the exact assignment-2 reference renderer (stdlib unittest).
+
+    python3 tests/reference/test_reference_renderer2.py            # short run, ~30 s
+    RAYTRACER_REF2_FULL=1 python3 tests/reference/test_reference_renderer2.py
+        # also: every command of the course's assignment-2 commands.txt against the official
+        # images at the counts recorded below, the -exact path against the fast path on
+        # every scenes2/ entry, and reference_images/a2/ up to date (several minutes)
+
+The short run checks the number types, the parser, one exact rule per test on tiny
+scenes, and the fast path against the all-exact path on small renders.
+"""
+
+import decimal
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+import unittest
+from fractions import Fraction
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, HERE)
+
+import conformance2  # noqa: E402
+import count_diff  # noqa: E402
+import ref2_numbers as num  # noqa: E402
+import ref2_scene  # noqa: E402
+import reference_renderer as rr  # noqa: E402
+import reference_renderer2 as r2  # noqa: E402
+
+SCENES2 = os.path.join(HERE, "scenes2")
+FULL = os.environ.get("RAYTRACER_REF2_FULL") == "1"
+
+# Pixels at which the exact renders of the course's assignment-2 commands differ from the
+# official images, and the largest difference in one channel: COURSE.md section 8's
+# float64 counts, every one.
+CONFORMANCE_COUNTS = {
+    "output2_01": (0, 0), "output2_02": (0, 0), "output2_03": (14, 1), "normals2_03": (28, 1),
+    "output2_04": (8, 1), "normals2_04": (18, 1), "output2_05": (0, 0), "normals2_05": (8, 1),
+    "depth2_05": (0, 0), "output2_05_no_back": (0, 0), "output2_06": (8, 1),
+    "normals2_06": (18, 1), "depth2_06": (0, 0), "output2_07": (2, 1), "normals2_07": (12, 1),
+    "depth2_07": (4, 1), "output2_07_no_back": (2, 1), "output2_08": (0, 0),
+    "output2_09": (0, 0), "output2_10": (0, 0), "output2_11": (1, 1), "normals2_11": (0, 0),
+    "output2_12": (14, 1), "normals2_12": (0, 0), "output2_13": (0, 0), "normals2_13": (0, 0),
+    "output2_14": (0, 0), "output2_15": (0, 0), "output2_16": (0, 0), "depth2_16": (4, 1),
+}
+
+
+def decimal_sqrt(q, digits=60):
+    ctx = decimal.Context(prec=digits)
+    return ctx.sqrt(ctx.divide(q.numerator, q.denominator))
+
+
+def nearest_double(d):
+    return Fraction(float(Fraction(d)))
+
+
+def load_text(text, directory=None, name="s.txt"):
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(directory or tmp, name)
+        with open(path, "w") as f:
+            f.write(text)
+        try:
+            return ref2_scene.load_scene(path)
+        finally:
+            if directory:
+                os.remove(path)
+
+
+def render(scene, w, h, depth=(Fraction(0), Fraction(20)), shade_back=False, exact=False):
+    return r2.Renderer(scene, w, h, depth, shade_back, exact).render()
+
+
+def rgb(rows, i, j, height):
+    """(r, g, b) of pixel (i, j), j counted from the bottom."""
+    row = rows[height - 1 - j]
+    b, g, r = row[3 * i:3 * i + 3]
+    return (r, g, b)
+
+
+class BallTest(unittest.TestCase):
+    def test_operations_enclose_the_exact_result(self):
+        rng = random.Random(7)
+        for _ in range(2000):
+            a = Fraction(rng.randint(-10**6, 10**6), rng.randint(1, 10**4))
+            b = Fraction(rng.randint(-10**6, 10**6), rng.randint(1, 10**4))
+            A, B = num.ball(a), num.ball(b)
+            for exact, got in ((a + b, A + B), (a - b, A - B), (a * b, A * B)):
+                self.assertLessEqual(abs(Fraction(got.v) - exact), Fraction(got.e))
+            if b != 0:
+                got = A.div(B)
+                if got.e < math.inf:
+                    self.assertLessEqual(abs(Fraction(got.v) - a / b), Fraction(got.e))
+            if a > 0:
+                got = A.sqrt()
+                root = Fraction(decimal_sqrt(a, 80))
+                self.assertLessEqual(abs(Fraction(got.v) - root), Fraction(got.e) * (1 + Fraction(1, 10**20)))
+
+    def test_sign_is_none_when_uncertain(self):
+        x = num.ball(Fraction(1, 3)) - num.ball(Fraction(1, 3))
+        self.assertEqual(x.v, 0.0)
+        self.assertIsNone(x.sign())
+        self.assertEqual(num.Ball(0.0, 0.0).sign(), 0)
+        self.assertIsNone(num.ball(1).div(x).sign())
+
+
+class TowerTest(unittest.TestCase):
+    def test_signs_and_reuse_of_roots(self):
+        ch = num.Chain()
+        r2_ = ch.sqrt(2)
+        r8 = ch.sqrt(Fraction(8))               # reuses sqrt 2: 2 sqrt 2
+        self.assertEqual(ch.top.depth, 1)
+        self.assertEqual((r8 - r2_ * 2).sign(), 0)
+        r3 = ch.sqrt(3)
+        self.assertEqual(ch.top.depth, 2)
+        self.assertEqual((r2_ * r3 - ch.sqrt(6)).sign(), 0)   # sqrt 6 as a new level
+        self.assertEqual((r2_ + r3 - Fraction(314626, 100000)).sign(), 1)   # 3.14626...
+        self.assertEqual((r2_ + r3 - Fraction(314627, 100000)).sign(), -1)
+        nested = ch.sqrt(r2_ + 1)               # sqrt(1 + sqrt 2) = 1.5537739...
+        self.assertEqual((nested * nested - r2_ - 1).sign(), 0)
+        self.assertEqual((nested - Fraction(15537739, 10**7)).sign(), 1)
+        self.assertEqual((nested - Fraction(15537740, 10**7)).sign(), -1)
+        self.assertEqual(ch.sqrt(Fraction(9, 4)).sign(), 1)
+        self.assertEqual(ch.sqrt(Fraction(9, 4)).F, num.QQ)  # a rational square stays rational
+
+    def test_ball_of_an_element_encloses_it(self):
+        ch = num.Chain()
+        x = ch.sqrt(2) * 3 + ch.sqrt(5) - 1
+        b = x.ball()
+        exact = 3 * decimal_sqrt(Fraction(2)) + decimal_sqrt(Fraction(5)) - 1
+        self.assertLessEqual(abs(Fraction(b.v) - Fraction(exact)), Fraction(b.e))
+
+
+class ConstantsTest(unittest.TestCase):
+    """Against closed forms computed independently (square roots in decimal)."""
+
+    def test_correctly_rounded_against_closed_forms(self):
+        s3, s2, s5 = (decimal_sqrt(Fraction(n)) for n in (3, 2, 5))
+        cases = [
+            (num.tan_half_degrees(30), 2 - s3),             # tan 15
+            (num.tan_half_degrees(60), s3 / 3),             # tan 30
+            (num.tan_half_degrees(120), s3),                # tan 60
+            (num.sin_cos_degrees(45)[0], s2 / 2),
+            (num.sin_cos_degrees(30)[1], s3 / 2),
+            (num.sin_cos_degrees(18)[0], (s5 - 1) / 4),
+            (num.sin_cos_degrees(-150)[1], -s3 / 2),
+            (num.sin_cos_degrees(225)[0], -s2 / 2),
+            (num.sin_over_norm_degrees(30, 3), 1 / (2 * s3)),
+            (num.sin_over_norm_degrees(90, 2), 1 / s2),
+        ]
+        for got, closed in cases:
+            self.assertEqual(got, nearest_double(closed), float(closed))
+
+    def test_multiples_of_90_are_exact(self):
+        self.assertEqual(num.sin_cos_degrees(90), (1, 0))
+        self.assertEqual(num.sin_cos_degrees(-270), (1, 0))
+        self.assertEqual(num.sin_cos_degrees(180), (0, -1))
+        self.assertEqual(num.tan_half_degrees(90), 1)
+        self.assertEqual(num.sin_cos_degrees(30)[0], Fraction(1, 2))
+
+    def test_differs_from_libm_where_libm_is_not_correctly_rounded(self):
+        # cos 30 degrees: math.cos(math.radians(30)) is one ulp above the correctly rounded
+        # double (COURSE.md section 9 rule 7's point).
+        self.assertNotEqual(float(num.sin_cos_degrees(30)[1]), math.cos(math.radians(30)))
+
+
+class ParserTest(unittest.TestCase):
+    HEAD = """PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 30 }
+Materials { numMaterials 1 Material { } }
+"""
+
+    def test_transform_order_and_matrix_rows(self):
+        scene = load_text(self.HEAD + """Group { numObjects 1 MaterialIndex 0
+  Transform { Translate 1 2 3 Scale 2 2 2 Matrix { 1 0 0 5  0 1 0 0  0 0 1 0  0 0 0 1 }
+              Sphere { center 0 0 0 radius 1 } } }""")
+        m = scene.root.children[0][1].matrix
+        # M = Matrix . (T . S): the Matrix (translate x by 5, rows) is pre-multiplied.
+        self.assertEqual([row[3] for row in m[:3]], [6, 2, 3])
+        self.assertEqual(m[0][0], 2)
+        w = ref2_scene.flatten(scene)[0]
+        # P_obj = A P + b with A = (1/2) I, b = -(6, 2, 3)/2
+        self.assertEqual(w.A[0][0], Fraction(1, 2))
+        self.assertEqual(w.b, (-3, -1, Fraction(-3, 2)))
+
+    def test_defaults(self):
+        scene = load_text(self.HEAD + "Group { numObjects 0 }")
+        self.assertEqual(scene.background, (Fraction(1, 2),) * 3)
+        self.assertEqual(scene.ambient, (0, 0, 0))
+        self.assertEqual(scene.materials, [(1, 1, 1)])
+
+    def test_rotate_with_unit_axis_equals_axis_rotation(self):
+        # (a power-of-two length divides the rounded sine exactly)
+        for axis, word in (("1 0 0", "XRotate"), ("0 1 0", "YRotate"), ("0 0 2", "ZRotate")):
+            a = load_text(self.HEAD + "Group { numObjects 1 MaterialIndex 0 Transform { "
+                          "Rotate { %s 37 } Sphere { center 0 0 0 radius 1 } } }" % axis)
+            b = load_text(self.HEAD + "Group { numObjects 1 MaterialIndex 0 Transform { "
+                          "%s 37 Sphere { center 0 0 0 radius 1 } } }" % word)
+            self.assertEqual(a.root.children[0][1].matrix, b.root.children[0][1].matrix, word)
+
+    def test_errors_name_file_line_and_column(self):
+        bad = {
+            "Group { numObjects 1 MaterialIndex 0 Transform { Scale 1 0 1 "
+            "Sphere { center 0 0 0 radius 1 } } }": ":3:38: error: the transformation is not",
+            "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 0 0 offset 1 } }":
+                ":3:53: error: plane normal is zero",
+            "Lights { numLights 2 DirectionalLight { direction 0 0 1 color 1 1 1 } }\n"
+            "Group { numObjects 0 }": ":3:20: error: numLights is 2 but 1 light(s) follow",
+        }
+        for text, message in bad.items():
+            with self.assertRaises(rr.InputError) as cm:
+                load_text(self.HEAD + text)
+            self.assertIn(message, str(cm.exception))
+
+    def test_obj_rules_and_errors(self):
+        tris = ref2_scene.read_obj_text("# c\n\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/4/2 2//3 3\n",
+                                        "m.obj")
+        self.assertEqual(len(tris), 1)
+        self.assertEqual(tris[0].v[1], (1, 0, 0))
+        for text, message in (("v 0 0 0\nvn 0 0 1\n", "m.obj:2:1: error: expected 'v'"),
+                              ("v 0 0 x\n", "m.obj:1:7: error: expected a number"),
+                              ("v 0 0 0\nf 1 1 2\n", "m.obj:2:7: error: vertex index 2"),
+                              ("v 0 0 0\nf 1 0 1\n", "m.obj:2:5: error: expected a vertex"),
+                              ("v 0 0\n", "m.obj:1:1: error: 'v' needs exactly 3")):
+            with self.assertRaises(rr.InputError) as cm:
+                ref2_scene.read_obj_text(text, "m.obj")
+            self.assertIn(message, str(cm.exception))
+
+    def test_obj_resolved_against_the_scene_directory(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "tri.obj"), "w") as f:
+                f.write("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+            scene = load_text(self.HEAD + "Group { numObjects 1 MaterialIndex 0 "
+                              "TriangleMesh { obj_file tri.obj } }", directory=tmp)
+        self.assertEqual(len(ref2_scene.flatten(scene)), 1)
+
+
+class RulesTest(unittest.TestCase):
+    """One rule of COURSE.md sections 1-6 and 9 per test, on scenes with exact answers."""
+
+    def test_no_lights_means_ambient_one(self):
+        scene = load_text("""OrthographicCamera { center 0 0 5 direction 0 0 -1 up 0 1 0 size 2 }
+Background { color 0.1 0.2 0.3 ambientLight 0.5 0.5 0.5 }
+Materials { numMaterials 1 Material { diffuseColor 0.7 0.2 1 } }
+Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 0.9 } }""")
+        colour, _, _ = render(scene, 2, 2)
+        self.assertEqual(rgb(colour, 0, 0, 2), (178, 51, 255))
+
+    def test_parallel_rays_miss_a_plane_they_lie_in(self):
+        scene = load_text("""OrthographicCamera { center 0 0 5 direction 0 0 -1 up 0 1 0 size 2 }
+Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }
+Group { numObjects 2 MaterialIndex 0 Plane { normal 0 1 0 offset 0 }
+  Triangle { vertex0 -1 0 1 vertex1 1 0 1 vertex2 0 0 -1 } }""")
+        colour, depth, normals = render(scene, 3, 3)
+        grey = bytes((127, 127, 127)) * 3
+        self.assertEqual([bytes(r) for r in colour], [grey] * 3)
+        self.assertEqual(set(bytes(depth[1])), {0})
+
+    def test_zero_area_triangle_is_never_hit(self):
+        scene = load_text("""OrthographicCamera { center 0 0 5 direction 0 0 -1 up 0 1 0 size 2 }
+Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }
+Group { numObjects 1 MaterialIndex 0
+  Triangle { vertex0 -1 -1 0 vertex1 0 0 0 vertex2 1 1 0 } }""")
+        colour, _, _ = render(scene, 3, 3)
+        self.assertEqual(rgb(colour, 1, 1, 3), (127, 127, 127))
+
+    def test_hit_at_t_zero_counts(self):
+        # The camera centre lies inside the triangle: every ray meets it at t = 0 >= tmin.
+        scene = load_text("""PerspectiveCamera { center 0 0 0 direction 0 0 -1 up 0 1 0 angle 60 }
+Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }
+Group { numObjects 1 MaterialIndex 0
+  Triangle { vertex0 -1 -1 -1 vertex1 1 -1 1 vertex2 0 1 0 } }""")
+        colour, depth, _ = render(scene, 4, 4, depth=(Fraction(0), Fraction(1)))
+        self.assertEqual({bytes(r) for r in colour}, {bytes((0, 0, 255)) * 4})
+        self.assertEqual({bytes(r) for r in depth}, {bytes((255,)) * 12})
+
+    def test_tangent_rays_hit_and_are_front_facing(self):
+        scene = ref2_scene.load_scene(os.path.join(SCENES2, "tangent_perspective.txt"))
+        colour, depth, normals = render(scene, 36, 36, depth=(Fraction(3), Fraction(8)))
+        renderer = r2.Renderer(scene, 36, 36)
+        ray = renderer.camera.ball_ray(31, 22)
+        self.assertEqual(renderer.prims[0].ball_hit(ray), r2.UNSURE)   # Delta = 0 exactly
+        for i in (31, 4):
+            self.assertNotEqual(rgb(colour, i, 22, 36), (25, 25, 76), i)   # not background
+            self.assertNotEqual(rgb(colour, i, 22, 36), (0, 0, 0), i)      # not a back face
+        self.assertEqual(rgb(colour, 30, 22, 36)[2], 76)   # the neighbour misses...
+        self.assertEqual(rgb(colour, 31, 23, 36)[2], 76)   # ...as does the one above
+
+    def test_earlier_triangle_wins_on_a_shared_edge(self):
+        scene = ref2_scene.load_scene(os.path.join(SCENES2, "shared_edges_perspective.txt"))
+        colour, _, _ = render(scene, 32, 32)
+        for k in (5, 8, 25, 27):             # diagonal pixels: red (first), never blue
+            r, g, b = rgb(colour, k, k, 32)
+            self.assertTrue(r > 0 and b == 0, (k, r, g, b))
+        for j in (12, 16, 20):              # column a = 1/32: yellow (first), never green-only
+            r, g, b = rgb(colour, 16, j, 32)
+            self.assertTrue(r > 0 and g > 0 and b == 0, (j, r, g, b))
+        r, g, b = rgb(colour, 17, 16, 32)   # right of the edge: green
+        self.assertTrue(r == 0 and g > 0, (r, g, b))
+
+    def test_bytes_exactly_on_integers(self):
+        scene = ref2_scene.load_scene(os.path.join(SCENES2, "light_terminator.txt"))
+        colour, depth, normals = render(scene, 33, 33, depth=(Fraction(8), Fraction(1055, 100)))
+        # x = 0.5: N = (0.4, 0, z): 255 N.L = 102 exactly, 255 |N_x| = 102 exactly
+        self.assertEqual(rgb(colour, 20, 16, 33), (102, 102, 102))
+        self.assertEqual(rgb(normals, 20, 16, 33)[0], 102)
+        self.assertEqual(rgb(colour, 18, 16, 33), (51, 51, 51))            # x = 0.25
+        self.assertEqual(rgb(depth, 22, 16, 33), (155, 155, 155))           # t = 9
+        # x = 0.5, y = -0.375: second light adds 255 (0.4)(0.3) = 30.6: 132.6 -> 132
+        self.assertEqual(rgb(colour, 20, 13, 33), (132, 132, 132))
+
+    def test_back_faces_black_unless_shade_back(self):
+        scene = ref2_scene.load_scene(os.path.join(SCENES2, "back_faces.txt"))
+        plain, _, n1 = render(scene, 8, 8)
+        shaded, _, n2 = render(scene, 8, 8, shade_back=True)
+        self.assertEqual(rgb(plain, 0, 7, 8), (0, 0, 0))       # inside of the big sphere
+        self.assertNotEqual(rgb(shaded, 0, 7, 8), (0, 0, 0))
+        self.assertEqual(n1, n2)                                # normals as they are
+
+    def test_non_square_is_the_centre_crop(self):
+        scene = ref2_scene.load_scene(os.path.join(SCENES2, "nested_transforms.txt"))
+        square = render(scene, 24, 24)
+        wide = render(scene, 24, 14)
+        tall = render(scene, 14, 24)
+        for a, b, c in zip(square, wide, tall):
+            self.assertEqual(b, a[5:19])
+            self.assertEqual(c, [row[15:57] for row in a])
+
+
+class FastPathTest(unittest.TestCase):
+    """The Ball decisions agree with the all-exact path (-exact)."""
+
+    def check(self, name, w, h, shade_back=False):
+        scene = ref2_scene.load_scene(os.path.join(SCENES2, name))
+        depth = (Fraction(1), Fraction(12))
+        self.assertEqual(render(scene, w, h, depth, shade_back),
+                         render(scene, w, h, depth, shade_back, exact=True), name)
+
+    def test_small_renders(self):
+        for name in ("tangent_perspective.txt", "pyramid_mesh.txt", "planes_grazing.txt",
+                     "light_terminator.txt", "shared_edges_perspective.txt"):
+            self.check(name, 9, 9)
+        self.check("back_faces.txt", 8, 6, shade_back=True)
+        self.check("nested_transforms.txt", 10, 7)
+
+
+@unittest.skipUnless(FULL, "set RAYTRACER_REF2_FULL=1 for the full checks")
+class FullTest(unittest.TestCase):
+    @unittest.skipUnless(os.path.isdir(conformance2.DEFAULT_DIR), "no shared conformance data")
+    def test_course_images_differ_where_float64_does(self):
+        results = conformance2.run(conformance2.DEFAULT_DIR)
+        got = {name: (count, worst) for name, count, worst, _ in results}
+        self.assertEqual(got, CONFORMANCE_COUNTS)
+
+    def test_exact_path_and_reference_images(self):
+        script = os.path.join(ROOT, "tools", "regenerate-references-a2")
+        ns = {"__name__": "regenerate", "__file__": script}
+        with open(script) as f:
+            exec(f.read(), ns)
+        with tempfile.TemporaryDirectory() as tmp:
+            for job in ns["jobs"]():
+                base = job[6]
+                out = os.path.join(tmp, "x")
+                for extra in ([], ["-exact"]):
+                    cmd = [c.replace(base, out) for c in ns["command"](job)] + extra
+                    subprocess.run(cmd, cwd=ROOT, check=True)
+                    for suffix in ("", "_depth", "_normals"):
+                        ref = count_diff.read_tga(os.path.join(ROOT, base + suffix + ".tga"))
+                        mine = count_diff.read_tga(out + suffix + ".tga")
+                        self.assertEqual(count_diff.count_differences(ref, mine), 0,
+                                         base + suffix + " " + " ".join(extra))
+
+
+if __name__ == "__main__":
+    unittest.main()
