@@ -88,3 +88,21 @@ add_test(NAME images.threads_and_formats
 add_test(NAME reference.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer.py)
 set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
+
+# The assignment-2 reference renderer's own checks: number types, parser, one exact rule
+# per test, its fast path against its all-exact path (about half a minute).
+add_test(NAME reference2.self_test
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
+set_tests_properties(reference2.self_test PROPERTIES
+    ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}" TIMEOUT 300)
+# The heavy part (several minutes on one core): every command of the course's assignment-2
+# commands.txt against the official images at the recorded counts, the all-exact path on
+# every scene of tests/reference/scenes2/, and reference_images/a2/ up to date.
+option(RAYTRACER_SLOW_REFERENCE_TESTS "Register the slow reference-renderer checks" OFF)
+if(RAYTRACER_SLOW_REFERENCE_TESTS)
+    add_test(NAME reference2.full
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
+    set_tests_properties(reference2.full PROPERTIES
+        ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR};RAYTRACER_REF2_FULL=1"
+        TIMEOUT 1800 LABELS "slow")
+endif()
