@@ -110,7 +110,9 @@ UNKNOWN = Ball(0.0, INF)
 
 
 def ball(q):
-    """The Ball of a rational (or int)."""
+    """The Ball of a rational (or int); exact for 0."""
+    if q == 0:
+        return Ball(0.0, 0.0)
     try:
         v = float(q)
     except OverflowError:
