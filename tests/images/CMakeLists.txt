@@ -95,9 +95,10 @@ add_test(NAME reference2.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
 set_tests_properties(reference2.self_test PROPERTIES
     ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}" TIMEOUT 300)
-# The heavy part (several minutes on one core): every command of the course's assignment-2
+# The heavy part (about ten minutes on one core): every command of the course's assignment-2
 # commands.txt against the official images at the recorded counts, the all-exact path on
-# every scene of tests/reference/scenes2/, and reference_images/a2/ up to date.
+# every scene of tests/reference/scenes2/, reference_images/a2/ up to date, and the same
+# bytes as reference_renderer.py on every assignment-1 project and stress scene.
 option(RAYTRACER_SLOW_REFERENCE_TESTS "Register the slow reference-renderer checks" OFF)
 if(RAYTRACER_SLOW_REFERENCE_TESTS)
     add_test(NAME reference2.full

@@ -5,7 +5,8 @@
     RAYTRACER_REF2_FULL=1 python3 tests/reference/test_reference_renderer2.py
         # also: every command of the course's assignment-2 commands.txt against the official
         # images at the counts recorded below, the -exact path against the fast path on
-        # every scenes2/ entry, and reference_images/a2/ up to date (several minutes)
+        # every scenes2/ entry, reference_images/a2/ up to date, and the same bytes as
+        # reference_renderer.py on every assignment-1 project and stress scene (~10 min)
 
 The short run checks the number types, the parser, one exact rule per test on tiny
 scenes, and the fast path against the all-exact path on small renders.
@@ -354,6 +355,28 @@ class FullTest(unittest.TestCase):
         results = conformance2.run(conformance2.DEFAULT_DIR)
         got = {name: (count, worst) for name, count, worst, _ in results}
         self.assertEqual(got, CONFORMANCE_COUNTS)
+
+    def test_agrees_with_the_assignment_1_reference(self):
+        # Without lights the ambient is 1: assignment-1 scenes render flat, and the two
+        # independent exact renderers must give the same bytes on every project and stress
+        # scene (far cameras, huge spheres, exact ties, depth bytes on integers).
+        with tempfile.TemporaryDirectory() as tmp:
+            for directory in ("scenes", os.path.join("tests", "stress", "scenes")):
+                with open(os.path.join(ROOT, directory, "manifest.txt")) as f:
+                    entries = [line.split() for line in f
+                               if line.strip() and not line.startswith("#")]
+                for scene, w, h, dmin, dmax in entries:
+                    images = []
+                    for n, program in enumerate(("reference_renderer.py",
+                                                 "reference_renderer2.py")):
+                        out = os.path.join(tmp, str(n))
+                        subprocess.run([sys.executable, os.path.join(HERE, program),
+                                        "-input", os.path.join(ROOT, directory, scene),
+                                        "-size", w, h, "-output", out + ".tga",
+                                        "-depth", dmin, dmax, out + "_depth.tga"], check=True)
+                        images.append([count_diff.read_tga(out + s + ".tga")
+                                       for s in ("", "_depth")])
+                    self.assertEqual(images[0], images[1], scene)
 
     def test_exact_path_and_reference_images(self):
         script = os.path.join(ROOT, "tools", "regenerate-references-a2")
