@@ -9,7 +9,8 @@
         # reference_renderer.py on every assignment-1 project and stress scene (~10 min)
 
 The short run checks the number types, the parser, one exact rule per test on tiny
-scenes, and the fast path against the all-exact path on small renders.
+scenes, and the fast path against the all-exact path on small renders of scenes2/ and of
+random scenes full of exact coincidences.
 """
 
 import decimal
@@ -346,6 +347,79 @@ class FastPathTest(unittest.TestCase):
             self.check(name, 9, 9)
         self.check("back_faces.txt", 8, 6, shade_back=True)
         self.check("nested_transforms.txt", 10, 7)
+
+
+def random_scene(rng):
+    """A scene on coarse grids (quarters, small integers, right angles) under an
+    axis-aligned camera, so that tangents, edges, vertices, ties, parallel rays and bytes on
+    integers fall on pixel-centre rays often."""
+    def q():
+        return "%g" % (rng.randint(-8, 8) / 4)
+
+    def v3():
+        return " ".join(q() for _ in range(3))
+
+    if rng.random() < 0.5:
+        camera = ("OrthographicCamera { center %s %s 6 direction 0 0 -1 up 0 1 0 size %d }"
+                  % (q(), q(), rng.choice((2, 4, 8))))
+    else:
+        camera = ("PerspectiveCamera { center %s %s 6 direction 0 0 -1 up 0 1 0 angle %d }"
+                  % (q(), q(), rng.choice((90, 60, 45))))
+    lights = ["DirectionalLight { direction %d %d %d color 0.5 0.75 1 }"
+              % (tuple(rng.choice((-1, 0, 1)) for _ in range(2)) + (-1,))
+              for _ in range(rng.randint(0, 2))]
+    objects = []
+    for _ in range(rng.randint(2, 5)):
+        kind = rng.choice(("sphere", "triangle", "pair", "plane", "transform"))
+        if kind == "sphere":
+            obj = "Sphere { center %s radius %g }" % (v3(), rng.randint(1, 6) / 4)
+        elif kind == "triangle":
+            obj = "Triangle { vertex0 %s vertex1 %s vertex2 %s }" % (v3(), v3(), v3())
+        elif kind == "pair":
+            a, b, c, d = v3(), v3(), v3(), v3()
+            obj = ("Group { numObjects 2 Triangle { vertex0 %s vertex1 %s vertex2 %s } "
+                   "MaterialIndex %d Triangle { vertex0 %s vertex1 %s vertex2 %s } }"
+                   % (a, b, c, rng.randint(0, 2), c, b, d))
+        elif kind == "plane":
+            n = tuple(rng.choice((-1, 0, 1)) for _ in range(3))
+            if n == (0, 0, 0):
+                n = (0, 1, 0)
+            obj = "Plane { normal %d %d %d offset %s }" % (n + (q(),))
+        else:
+            ops = rng.sample(["Scale 1 %g 2" % (rng.randint(1, 4) / 2), "Translate %s" % v3(),
+                              "ZRotate 90", "XRotate 30", "UniformScale 0.5", "YRotate -90"],
+                             2)
+            obj = "Transform { %s %s Sphere { center 0 0 0 radius 1 } }" % tuple(ops)
+        objects.append("MaterialIndex %d %s" % (rng.randint(0, 2), obj))
+    return "\n".join([
+        camera,
+        "Lights { numLights %d %s }" % (len(lights), " ".join(lights)),
+        "Background { color 0.25 0.5 0.75 ambientLight 0.25 0.5 0 }",
+        "Materials { numMaterials 3 Material { diffuseColor 1 0.5 0.25 } "
+        "Material { diffuseColor 0.2 1 0.6 } Material { } }",
+        "Group { numObjects %d %s }" % (len(objects), "\n".join(objects))])
+
+
+class RandomScenesTest(unittest.TestCase):
+    """Fast path against the all-exact path on random scenes full of exact coincidences."""
+
+    def run_seeds(self, seeds, size):
+        for seed in seeds:
+            rng = random.Random(seed)
+            text = random_scene(rng)
+            scene = load_text(text)
+            depth = (Fraction(2), Fraction(9))
+            shade_back = seed % 2 == 1
+            self.assertEqual(render(scene, size, size - 1, depth, shade_back),
+                             render(scene, size, size - 1, depth, shade_back, exact=True),
+                             "seed %d:\n%s" % (seed, text))
+
+    def test_random_scenes(self):
+        self.run_seeds(range(6), 6)
+
+    @unittest.skipUnless(FULL, "set RAYTRACER_REF2_FULL=1 for the full checks")
+    def test_more_random_scenes(self):
+        self.run_seeds(range(6, 200), 8)
 
 
 @unittest.skipUnless(FULL, "set RAYTRACER_REF2_FULL=1 for the full checks")
