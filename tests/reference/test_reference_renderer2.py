@@ -359,12 +359,15 @@ def random_scene(rng):
     def v3():
         return " ".join(q() for _ in range(3))
 
+    direction = "0 0 -1"
+    if rng.random() < 0.25:  # oblique: the camera's square roots are irrational
+        direction = "%d %d -4" % (rng.randint(-1, 1), rng.randint(-1, 1))
     if rng.random() < 0.5:
-        camera = ("OrthographicCamera { center %s %s 6 direction 0 0 -1 up 0 1 0 size %d }"
-                  % (q(), q(), rng.choice((2, 4, 8))))
+        camera = ("OrthographicCamera { center %s %s 6 direction %s up 0 1 0 size %d }"
+                  % (q(), q(), direction, rng.choice((2, 4, 8))))
     else:
-        camera = ("PerspectiveCamera { center %s %s 6 direction 0 0 -1 up 0 1 0 angle %d }"
-                  % (q(), q(), rng.choice((90, 60, 45))))
+        camera = ("PerspectiveCamera { center %s %s 6 direction %s up 0 1 0 angle %d }"
+                  % (q(), q(), direction, rng.choice((90, 60, 45))))
     lights = ["DirectionalLight { direction %d %d %d color 0.5 0.75 1 }"
               % (tuple(rng.choice((-1, 0, 1)) for _ in range(2)) + (-1,))
               for _ in range(rng.randint(0, 2))]
@@ -387,9 +390,13 @@ def random_scene(rng):
             obj = "Plane { normal %d %d %d offset %s }" % (n + (q(),))
         else:
             ops = rng.sample(["Scale 1 %g 2" % (rng.randint(1, 4) / 2), "Translate %s" % v3(),
-                              "ZRotate 90", "XRotate 30", "UniformScale 0.5", "YRotate -90"],
+                              "ZRotate 90", "XRotate 30", "UniformScale 0.5", "YRotate -90",
+                              "Scale -1 1 1", "Matrix { 1 0.5 0 0 0 1 0 0 0 0 1 0 0 0 0 1 }"],
                              2)
-            obj = "Transform { %s %s Sphere { center 0 0 0 radius 1 } }" % tuple(ops)
+            child = rng.choice(("Sphere { center 0 0 0 radius 1 }",
+                                "Triangle { vertex0 -1 -1 0 vertex1 1 -1 0 vertex2 0 1 0 }",
+                                "Plane { normal 0 1 1 offset -1 }"))
+            obj = "Transform { %s %s %s }" % (tuple(ops) + (child,))
         objects.append("MaterialIndex %d %s" % (rng.randint(0, 2), obj))
     return "\n".join([
         camera,
