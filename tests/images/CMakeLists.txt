@@ -90,7 +90,7 @@ add_test(NAME reference.self_test
 set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
 
 # The assignment-2 reference renderer's own checks: number types, parser, one exact rule
-# per test, its fast path against its all-exact path (about half a minute).
+# per test, its fast path against its all-exact path (about ten seconds).
 add_test(NAME reference2.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
 set_tests_properties(reference2.self_test PROPERTIES

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Self-tests of the exact assignment-2 reference renderer (stdlib unittest).
 
-    python3 tests/reference/test_reference_renderer2.py            # short run, ~30 s
+    python3 tests/reference/test_reference_renderer2.py            # short run, ~10 s
     RAYTRACER_REF2_FULL=1 python3 tests/reference/test_reference_renderer2.py
         # also: every command of the course's assignment-2 commands.txt against the official
         # images at the counts recorded below, the -exact path against the fast path on
