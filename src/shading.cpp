@@ -28,7 +28,7 @@ std::array<uint8_t, 3> Shader::bytesOf(const glm::dvec3& c) { return {byteOf(c.x
 
 std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::dvec3& normal,
                                           const glm::dvec3& rayDirection) const {
-    const bool back = glm::dot(rayDirection, normal) > 0;
+    const bool back = backFacing(rayDirection, normal);
     if (back && !m_shadeBack) return {0, 0, 0};
     // Flat colours keep their exact bytes (0.1 gives 25, where a double product could not).
     if (m_lights.empty()) return material.diffuse().bytes;
@@ -37,7 +37,7 @@ std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::d
 
 glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, const glm::dvec3& rayDirection) const {
     glm::dvec3 n = normal;
-    if (glm::dot(rayDirection, n) > 0) {
+    if (backFacing(rayDirection, n)) {
         if (!m_shadeBack) return glm::dvec3(0.0);
         n = -n;
     }
@@ -62,6 +62,10 @@ glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, con
         c += light.colorValue * term;
     }
     return c;
+}
+
+bool Shader::backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal) {
+    return glm::dot(rayDirection, normal) > 0x1p-40;
 }
 
 std::array<uint8_t, 3> Shader::normalBytes(const glm::dvec3& n) {

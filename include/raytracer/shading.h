@@ -39,6 +39,11 @@ public:
     // The colour of a hit when no normal is needed: the material's own bytes (exact).
     static const std::array<uint8_t, 3>& flatBytes(const Material& material) { return material.diffuse().bytes; }
 
+    // Whether a hit is back-facing: dot(ray direction, N) > 0, strictly. An edge-on hit (a
+    // tangent ray: exactly 0) is front-facing; the unit vectors are rounded, so a dot within
+    // 2^-40 of 0 counts as edge-on (a true back face that close is not told from one).
+    static bool backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal);
+
     // The normals image: (|n_x|, |n_y|, |n_z|) of the unit normal, as bytes.
     static std::array<uint8_t, 3> normalBytes(const glm::dvec3& normal);
 

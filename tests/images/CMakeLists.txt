@@ -143,3 +143,41 @@ foreach(scene IN LISTS example_scenes)
              COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_example.py
                      $<TARGET_FILE:raytracer> ${scene})
 endforeach()
+
+# The assignment-2 reference renderer's own checks: number types, parser, one exact rule
+# per test, its fast path against its all-exact path (about ten seconds).
+add_test(NAME reference2.self_test
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
+set_tests_properties(reference2.self_test PROPERTIES
+    ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}" TIMEOUT 300)
+# The heavy part (about ten minutes on one core): every command of the course's assignment-2
+# commands.txt against the official images at the recorded counts, the all-exact path on
+# every scene of tests/reference/scenes2/, reference_images/a2/ up to date, and the same
+# bytes as reference_renderer.py on every assignment-1 project and stress scene.
+option(RAYTRACER_SLOW_REFERENCE_TESTS "Register the slow reference-renderer checks" OFF)
+if(RAYTRACER_SLOW_REFERENCE_TESTS)
+    add_test(NAME reference2.full
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
+    set_tests_properties(reference2.full PROPERTIES
+        ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR};RAYTRACER_REF2_FULL=1"
+        TIMEOUT 1800 LABELS "slow")
+endif()
+
+# Assignment 2 against the independent exact reference renderer, on its own scenes
+# (tests/reference/scenes2/): zero tolerance but for the counts reference2_expected.txt states.
+set(a2_manifest ${PROJECT_SOURCE_DIR}/tests/reference/scenes2/manifest.txt)
+if(EXISTS ${a2_manifest})
+    file(STRINGS ${a2_manifest} a2_entries REGEX "^[^#]")
+    set(n 0)
+    foreach(entry IN LISTS a2_entries)
+        math(EXPR n "${n} + 1")
+        separate_arguments(fields UNIX_COMMAND "${entry}")
+        list(GET fields 0 file)
+        list(GET fields 1 w)
+        list(GET fields 2 h)
+        get_filename_component(stem ${file} NAME_WE)
+        add_test(NAME images.reference2.${n}_${stem}_${w}x${h}
+                 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_reference2.py
+                         --raytracer $<TARGET_FILE:raytracer> --imgcompare $<TARGET_FILE:imgcompare> --line ${n})
+    endforeach()
+endif()
