@@ -9,7 +9,7 @@ add_test(NAME install.prefix
 add_test(NAME install.debian_package
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_package.py
                  --cpack ${CMAKE_CPACK_COMMAND} --build ${PROJECT_BINARY_DIR}
-                 $<$<BOOL:${RAYTRACER_LINKS_RUNTIME_STATICALLY}>:--static-runtime>
+                 --static-runtime $<BOOL:${RAYTRACER_LINKS_RUNTIME_STATICALLY}>
                  --imgcompare $<TARGET_FILE:imgcompare> --scene ${install_scene})
 # One at a time: both install the same build tree's files.
 set_tests_properties(install.prefix install.debian_package PROPERTIES

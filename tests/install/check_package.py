@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`cpack -G DEB` into a temporary folder, then inspect the package with dpkg-deb.
 
-    check_package.py --cpack CPACK --build BUILD_DIR --imgcompare IMGCOMPARE --scene SCENE [--static-runtime]
+    check_package.py --cpack CPACK --build BUILD_DIR --imgcompare IMGCOMPARE --scene SCENE [--static-runtime 0|1]
 
 Checks the package's name and Depends (the Debian runtime packages dpkg-shlibdeps finds:
 libc6, and for the module OpenImageIO's library package and libstdc++; with
@@ -35,8 +35,8 @@ def main():
     parser.add_argument("--build", type=Path, required=True)
     parser.add_argument("--imgcompare", type=Path, required=True)
     parser.add_argument("--scene", type=Path, required=True)
-    parser.add_argument("--static-runtime", action="store_true",
-                        help="the renderer links GMP and libstdc++ statically (not under the sanitizers)")
+    parser.add_argument("--static-runtime", choices=("0", "1"), default="0",
+                        help="1: GMP is linked into the renderer, so Depends must not name it")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="raytracer-deb-") as tmp:
@@ -58,7 +58,7 @@ def main():
                 fail(f"Depends: {fields['Depends']} lacks {needed}")
         if not any(re.fullmatch(r"libopenimageio\d+(\.\d+)*", d) for d in depends):
             fail(f"Depends: {fields['Depends']} lacks OpenImageIO's runtime package")
-        if args.static_runtime and any(d.startswith("libgmp") for d in depends):
+        if args.static_runtime == "1" and any(d.startswith("libgmp") for d in depends):
             fail(f"Depends: {fields['Depends']} names GMP, which the renderer links statically")
         print("control: " + ", ".join(f"{k}: {v}" for k, v in fields.items()))
 
