@@ -121,8 +121,9 @@ if(RAYTRACER_FUZZ)
 
     add_library(raytracer_core_fuzz STATIC ${core_fuzz_sources})
     target_include_directories(raytracer_core_fuzz PUBLIC "${PROJECT_SOURCE_DIR}/include")
-    target_link_libraries(raytracer_core_fuzz PUBLIC
-        glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
+    # And its libraries, from the core target too (MPFR came after this list was written).
+    get_target_property(core_libraries raytracer_core LINK_LIBRARIES)
+    target_link_libraries(raytracer_core_fuzz PUBLIC ${core_libraries})
     # The core's own definitions (the module's name and place, the versions -version prints).
     get_target_property(core_definitions raytracer_core COMPILE_DEFINITIONS)
     target_compile_definitions(raytracer_core_fuzz PRIVATE ${core_definitions})
