@@ -39,9 +39,11 @@ void checkParseError(const rt::ParseError& e, std::string_view text) {
         if (c < 0x20 || c >= 0x7f) finding("ParseError message is not one printable line");
     // An error inside a mesh file the scene named (TriangleMesh) names that file instead.
     if (e.loc().file != kFileName) return;
-    // The location must lie inside the text or at its very end.
+    // The location must lie inside the text or at its very end. LF, CRLF and a lone CR each
+    // end a line, as the tokenizer counts them.
     size_t lines = 1;
-    for (char c : text) lines += c == '\n';
+    for (size_t i = 0; i < text.size(); ++i)
+        lines += text[i] == '\n' || (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n'));
     if (static_cast<size_t>(e.loc().line) > lines) finding("ParseError line past the end: " + message);
     if (e.message().empty()) finding("ParseError with an empty message");
     for (unsigned char c : message)
