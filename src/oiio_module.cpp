@@ -143,6 +143,12 @@ int encode(const char* path, const char* formatExtension, int width, int height,
     }
     const std::string formatName = out->format_name();
     const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    // The pixels, with slack after the last row: OpenImageIO 2.4's HEIF/AVIF writer copies
+    // each scanline with a few bytes more than it holds (AddressSanitizer: a read 8 bytes past
+    // a 600-pixel image), which past the last row is past the buffer.
+    std::vector<unsigned char> padded(rgb, rgb + static_cast<size_t>(width) * height * 3);
+    padded.resize(padded.size() + 64);
+    rgb = padded.data();
     std::vector<unsigned char> bytes;
     MemoryFile memory;
     bool inMemory = true;

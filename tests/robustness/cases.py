@@ -646,7 +646,16 @@ def full_disk_case(ext):
                 ["-input", "scene.txt", "-size", str(size), str(size), "-output", f"full/out.{ext}"], 1,
                 P + f"cannot write 'full/out.{ext}': No space left on device",
                 runner=run_full_disk(f"out.{ext}", size, scene, existing=True), serial=True,
-                found=FULL_DISK_FINDINGS.get(ext))
+                found=FULL_DISK_FINDINGS.get(ext),
+                sanitized_skip=HEIF_UNDER_SANITIZERS if ext in ("heic", "heif", "heics", "avif") else None)
+
+
+# The HEIF writer's encoders keep memory past their close: LeakSanitizer reports a block that
+# x265 (libheif's HEVC encoder) allocates on its own threads, with no frame of ours, and an
+# lsan.supp entry for libx265 does not match its two-frame stack. (Before the module padded
+# the pixels, the writer also read 8 bytes past the last row: that one was ours to fix.)
+HEIF_UNDER_SANITIZERS = ("x265, libheif's encoder, leaks a block on its own threads, which LeakSanitizer "
+                         "reports (no frame of ours); run in the Release suite")
 
 
 def run_every_format_covered(case, ctx):
