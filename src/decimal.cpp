@@ -5,6 +5,10 @@
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <string>
+#include <unordered_map>
+
+#include <gmpxx.h>
 
 #include "raytracer/scene_number.h"
 
@@ -12,10 +16,13 @@ namespace rt {
 namespace {
 
 // Decimals with more than 18 significant digits are rare; their digits live here, appended
-// under a lock while parsing and only read afterwards. A deque never moves its elements.
+// under a lock while parsing and only read afterwards. A deque never moves its elements, so
+// the index can key on views of them. Equal digit strings share one entry: that keeps the
+// representation canonical (and the store from growing with repeats).
 struct LongDecimalStore {
     std::mutex mutex;
     std::deque<std::string> digits;
+    std::unordered_map<std::string_view, int64_t> index;
 };
 
 LongDecimalStore& longDecimalStore() {
@@ -28,30 +35,76 @@ constexpr int kMaxInlineDigits = 18;  // 10^18 < 2^63
 }  // namespace
 
 ExactValue ExactValue::fromDouble(double value) {
-    ExactValue v;
-    v.m_kind = Kind::Binary;
-    v.m_significand = std::bit_cast<int64_t>(value);
-    return v;
+    if (!std::isfinite(value)) {
+        ExactValue v;
+        v.m_kind = Kind::Binary;
+        v.m_significand = std::bit_cast<int64_t>(value);
+        return v;
+    }
+    if (value == 0) return fromDecimal(0, 0);
+    // value = m 2^e with m an odd integer; m 2^e for e >= 0, m 5^-e 10^e for e < 0, in
+    // decimal digits: its exact value.
+    int e = 0;
+    const double fraction = std::frexp(std::fabs(value), &e);
+    auto m = static_cast<int64_t>(std::ldexp(fraction, 53));  // exact: 53 bits
+    e -= 53;
+    while ((m & 1) == 0) {
+        m >>= 1;
+        ++e;
+    }
+    mpz_class digits(static_cast<long>(m));
+    int32_t exponent = 0;
+    if (e >= 0) {
+        digits <<= static_cast<mp_bitcnt_t>(e);
+    } else {
+        mpz_class five;
+        mpz_ui_pow_ui(five.get_mpz_t(), 5, static_cast<unsigned long>(-e));
+        digits *= five;
+        exponent = e;
+    }
+    return fromLongDecimal(value < 0, digits.get_str(), exponent);
 }
 
 ExactValue ExactValue::fromDecimal(int64_t significand, int32_t exponent) {
     ExactValue v;
     v.m_kind = Kind::Decimal;
+    if (significand == 0) return v;  // zero is 0 * 10^0, whatever its exponent
+    while (significand % 10 == 0) {
+        significand /= 10;
+        ++exponent;
+    }
     v.m_significand = significand;
     v.m_exponent = exponent;
     return v;
 }
 
 ExactValue ExactValue::fromLongDecimal(bool negative, std::string digits, int32_t exponent) {
+    // Canonical: no leading or trailing zeros; 18 digits or fewer go inline.
+    const size_t first = std::min(digits.find_first_not_of('0'), digits.size());
+    digits.erase(0, first);
+    const size_t last = digits.find_last_not_of('0');
+    if (last == std::string::npos) return fromDecimal(0, 0);
+    exponent += static_cast<int32_t>(digits.size() - 1 - last);
+    digits.resize(last + 1);
+    if (digits.size() <= static_cast<size_t>(kMaxInlineDigits)) {
+        int64_t significand = 0;
+        for (const char c : digits) significand = significand * 10 + (c - '0');
+        return fromDecimal(negative ? -significand : significand, exponent);
+    }
     auto& store = longDecimalStore();
-    std::lock_guard lock(store.mutex);
     std::string signedDigits = negative ? "-" : "";
     signedDigits += digits;
-    store.digits.push_back(std::move(signedDigits));
     ExactValue v;
     v.m_kind = Kind::LongDecimal;
-    v.m_significand = static_cast<int64_t>(store.digits.size() - 1);
     v.m_exponent = exponent;
+    std::lock_guard lock(store.mutex);
+    if (const auto known = store.index.find(signedDigits); known != store.index.end()) {
+        v.m_significand = known->second;
+        return v;
+    }
+    store.digits.push_back(std::move(signedDigits));
+    v.m_significand = static_cast<int64_t>(store.digits.size() - 1);
+    store.index.emplace(store.digits.back(), v.m_significand);
     return v;
 }
 

@@ -8,12 +8,9 @@ namespace rt::exact {
 
 Rational toRational(const ExactValue& value) {
     switch (value.kind()) {
-        case ExactValue::Kind::Binary: {
-            // mpq_set_d is exact for every finite double.
-            Rational q;
-            mpq_set_d(q.get_mpq_t(), value.binaryValue());
-            return q;
-        }
+        case ExactValue::Kind::Binary:
+            // Only infinities and NaN stay binary: they have no exact value.
+            throw std::domain_error("an infinite or NaN number has no exact value");
         case ExactValue::Kind::Decimal:
         case ExactValue::Kind::LongDecimal: {
             mpz_class significand;

@@ -10,13 +10,21 @@
 
 namespace rt {
 
+// A number's exact value, in one canonical representation: equal values are represented
+// alike, so "2", "2.0", "20e-1" and the double 2.0 compare equal as cheaply as identical text.
+//  - Decimal: significand * 10^exponent with at most 18 significant digits and no trailing
+//    zero in the significand (zero is 0 * 10^0);
+//  - LongDecimal: more significant digits than that, also without trailing zeros, their text
+//    kept once in a process-wide store (equal digit strings share one entry);
+//  - Binary: only an infinite or NaN double (it has no exact value; nothing accepts it).
+// A finite double is converted to the decimal that is its exact value.
 class ExactValue {
 public:
     // The exact value of a double (the value of numbers given through the C++ API).
     static ExactValue fromDouble(double value);
-    // significand * 10^exponent for a decimal with at most 18 significant digits.
+    // significand * 10^exponent.
     static ExactValue fromDecimal(int64_t significand, int32_t exponent);
-    // A decimal with more digits than an int64 holds: kept as text in a process-wide store.
+    // -+digits * 10^exponent, digits a decimal digit string of any length.
     static ExactValue fromLongDecimal(bool negative, std::string digits, int32_t exponent);
 
     enum class Kind : int32_t { Decimal, Binary, LongDecimal };
@@ -27,9 +35,9 @@ public:
     // For Kind::LongDecimal: the signed digit string ("-123...") to scale by 10^exponent().
     const std::string& longDigits() const;
 
-    // The same representation (so the same value); equal values may also be represented
-    // differently ("1.0" and "1").
-    bool sameRepresentation(const ExactValue& o) const {
+    // Equal values, decided on the canonical representation alone (no arithmetic). NaN
+    // compares equal to itself here: what matters is that the same input ties.
+    bool operator==(const ExactValue& o) const {
         return m_kind == o.m_kind && m_significand == o.m_significand && m_exponent == o.m_exponent;
     }
 

@@ -37,12 +37,15 @@ public:
     // (exact method) or 0, without touching any Hit: what Group uses.
     std::optional<Bounded> nearestT(const Ray& r, float tmin) const;
 
-    // Exactly the same centre and radius as written (then every ray meets both at the same t).
+    // Exactly the same centre and radius, however written (then every ray meets both at the
+    // same t): canonical values (scene_number.h) make this a comparison of representations.
     bool hasSameExactGeometry(const Sphere& o) const {
-        return m_exactRadius.exact.sameRepresentation(o.m_exactRadius.exact) &&
-               m_exactCenter.x.exact.sameRepresentation(o.m_exactCenter.x.exact) &&
-               m_exactCenter.y.exact.sameRepresentation(o.m_exactCenter.y.exact) &&
-               m_exactCenter.z.exact.sameRepresentation(o.m_exactCenter.z.exact);
+        return m_exactRadius.exact == o.m_exactRadius.exact && hasSameExactCenter(o);
+    }
+    bool hasSameExactCenter(const Sphere& o) const {
+        return m_exactCenter.x.exact == o.m_exactCenter.x.exact &&
+               m_exactCenter.y.exact == o.m_exactCenter.y.exact &&
+               m_exactCenter.z.exact == o.m_exactCenter.z.exact;
     }
 
     const glm::dvec3& getCenter() const { return m_center; }

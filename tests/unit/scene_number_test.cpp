@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <random>
+#include <utility>
+#include <vector>
 #include <string>
 
 #include "raytracer/exact.h"
@@ -222,8 +226,9 @@ TEST(SceneNumber, RefusesMoreThanTheMaximumSignificantDigits) {
 
 TEST(SceneNumber, ADoubleGivenThroughTheApiIsExactlyThatDouble) {
     const SceneNumber n(0.1);
-    EXPECT_EQ(n.exact.kind(), ExactValue::Kind::Binary);
-    EXPECT_EQ(n.exact.binaryValue(), 0.1);
+    // Its exact value is a decimal of 55 digits, written out: the long form.
+    EXPECT_EQ(n.exact.kind(), ExactValue::Kind::LongDecimal);
+    EXPECT_EQ(n.exact, parseOk("0.1000000000000000055511151231257827021181583404541015625").exact);
     EXPECT_EQ(exact::toRational(n),
               Rational(mpz_class("3602879701896397"), mpz_class("36028797018963968")));
     EXPECT_EQ(exact::toRational(SceneNumber(-0x1p-1074)),
@@ -235,6 +240,78 @@ TEST(SceneNumber, FromDecimalScalesByPowersOfTen) {
     EXPECT_EQ(exact::toRational(ExactValue::fromDecimal(-15, -1)), Rational(-3, 2));
     EXPECT_EQ(exact::toRational(ExactValue::fromDecimal(7, 3)), Rational(7000));
     EXPECT_EQ(exact::toRational(ExactValue::fromLongDecimal(true, "25", -2)), Rational(-1, 4));
+}
+
+// Canonical values: equal values share one representation, so a comparison of
+// representations (what Sphere::hasSameExactGeometry does) is a comparison of values.
+TEST(SceneNumber, EqualValuesWrittenDifferentlyAreOneValue) {
+    const ExactValue two = parseOk("2").exact;
+    for (const char* text : {"2.0", "+2.000", "20e-1", "0.2e1", "002", "2000000000000000000000e-21",
+                             "2.0000000000000000000000000000"})
+        EXPECT_EQ(parseOk(text).exact, two) << text;
+    EXPECT_EQ(SceneNumber(2.0).exact, two);
+    EXPECT_EQ(ExactValue::fromDecimal(200, -2), two);
+    EXPECT_EQ(ExactValue::fromLongDecimal(false, "000200", -2), two);
+    const ExactValue zero = parseOk("0").exact;
+    for (const char* text : {"-0", "0.0", "0e5", "-0.000", "+0", ".0e-7"}) EXPECT_EQ(parseOk(text).exact, zero) << text;
+    EXPECT_EQ(SceneNumber(-0.0).exact, zero);
+    // Long decimals: the same digits however placed, and one entry in the store.
+    const ExactValue longOne = parseOk("1.0000000000000000000001").exact;
+    EXPECT_EQ(longOne.kind(), ExactValue::Kind::LongDecimal);
+    EXPECT_EQ(parseOk("10000000000000000000001e-22").exact, longOne);
+    EXPECT_EQ(parseOk("1.00000000000000000000010000").exact, longOne);
+    EXPECT_EQ(&parseOk("0.10000000000000000000001e1").exact.longDigits(), &longOne.longDigits());
+    // And values that differ stay apart, however close.
+    EXPECT_FALSE(parseOk("2.0000000000000000000000000001").exact == two);
+    EXPECT_FALSE(parseOk("-2").exact == two);
+    EXPECT_FALSE(parseOk("1.0000000000000000000002").exact == longOne);
+    EXPECT_FALSE(parseOk("-1.0000000000000000000001").exact == longOne);
+    EXPECT_FALSE(SceneNumber(0.1).exact == parseOk("0.1").exact);
+    EXPECT_FALSE(parseOk("0.2e2").exact == two);
+}
+
+// The canonical form's promise, tried on seeded random decimals written in random ways: two
+// representations are equal exactly when their exact values are.
+TEST(SceneNumber, RepresentationsAreEqualExactlyWhenValuesAre) {
+    std::mt19937_64 rng(6837);
+    auto spell = [&](const std::string& digits, int pointAt, int shift) {
+        // digits with the point after pointAt digits, written as digits' * 10^shift with
+        // zeros added on either side.
+        std::string text = std::string(rng() % 3, '0') + digits.substr(0, static_cast<size_t>(pointAt)) + "." +
+                           digits.substr(static_cast<size_t>(pointAt)) + std::string(rng() % 4, '0');
+        return text + "e" + std::to_string(shift);
+    };
+    std::vector<std::pair<std::string, Rational>> numbers;
+    for (int i = 0; i < 400; ++i) {
+        // Few distinct values, so that many pairs are equal: 1 to 30 digits, some trailing zeros.
+        const int length = 1 + static_cast<int>(rng() % 30);
+        std::string digits(static_cast<size_t>(length), '0');
+        for (auto& c : digits) c = static_cast<char>('0' + rng() % 3);
+        const int pointAt = static_cast<int>(rng() % (digits.size() + 1));
+        const int shift = static_cast<int>(rng() % 5) - 2;
+        const std::string text = (rng() % 2 ? "-" : "") + spell(digits, pointAt, shift);
+        numbers.emplace_back(text, exact::toRational(parseOk(text)));
+    }
+    int equalPairs = 0;
+    for (size_t a = 0; a < numbers.size(); ++a) {
+        for (size_t b = a + 1; b < numbers.size(); ++b) {
+            const bool sameValue = numbers[a].second == numbers[b].second;
+            equalPairs += sameValue;
+            EXPECT_EQ(parseOk(numbers[a].first).exact == parseOk(numbers[b].first).exact, sameValue)
+                << numbers[a].first << " vs " << numbers[b].first;
+        }
+    }
+    EXPECT_GT(equalPairs, 20);  // the test met equal values written differently
+    // Doubles given through the API agree with the decimals of their exact values.
+    for (int i = 0; i < 200; ++i) {
+        const double x = std::ldexp(static_cast<double>(rng() % 100000) - 50000, static_cast<int>(rng() % 40) - 20);
+        const SceneNumber n(x);
+        const Rational q(x);
+        char text[64];
+        std::snprintf(text, sizeof text, "%.17g", x);
+        EXPECT_EQ(exact::toRational(n), q);
+        EXPECT_EQ(n.exact == parseOk(text).exact, exact::toRational(parseOk(text)) == q) << text;
+    }
 }
 
 }  // namespace
