@@ -32,6 +32,7 @@ find_package(Threads REQUIRED)
 add_library(raytracer_core STATIC
     src/command_line.cpp
     src/decimal.cpp
+    src/depth_origin.cpp
     src/diagnostics.cpp
     src/exact.cpp
     src/group.cpp

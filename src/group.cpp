@@ -6,10 +6,12 @@
 #include <stdexcept>
 #include <string>
 #include <numeric>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
+#include "raytracer/depth_origin.h"
 #include "raytracer/sphere.h"
 
 namespace rt {
@@ -43,7 +45,7 @@ struct Group::Accel {
     // coordinates (u, v) are in its PlaneEntry. Each of u, v and z is within coordinateError
     // of the exact one (see buildPlaneGrid).
     struct PlaneSphere {
-        double z = 0;
+        double z = 0;                // from PlaneGrid::origin
         double radius2 = 0;          // radius^2 as rounded
         double coordinateError = 0;  // of u, v and z alike
         double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
@@ -53,6 +55,17 @@ struct Group::Accel {
         // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
         uint64_t contextId = 0;
         bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
+        // The context can rebuild its rays exactly (exact.h): a sphere the plane kernel cannot
+        // decide is settled exactly in the frame, and spheres whose double plane coordinates
+        // would be too coarse (a camera far away) have them worked out exactly.
+        bool exactFrame = false;
+        // Some entries hold only for tmin = -infinity (spheres placed by their exact plane
+        // coordinates, padded for the plane kernel alone): other rays take the BVH.
+        bool onlyForNearest = false;
+        // Spheres' depths z, and the hits found here, are offsets from this (null: from the
+        // plane of the ray origins).
+        std::unique_ptr<DepthOrigin> origin;
+        double rayLimit = 0;     // rays with |u|, |v| <= rayLimit are decided here
         std::vector<PlaneSphere> spheres;  // by primitive index
         double view = 0;         // |u|, |v| <= view for every ray of that context
         double u0 = 0, v0 = 0, invCell = 0;
@@ -292,6 +305,48 @@ int cellIndex(double x, int n) {
     return static_cast<int>(x);
 }
 
+// Spheres with exactly the same centre (however written: scene_number.h) never show but for
+// the largest, for tmin = -infinity: a line that meets the smaller one meets the larger one
+// strictly earlier; of equal ones the earliest in depth-first order wins every tie. Doubles
+// cannot tell such spheres apart when their radii differ by less than the radii's rounding,
+// and every pixel they cover would take exact arithmetic once for each of them; so they are
+// left out of the grid (which then holds for the plane kernel alone). Equal centres have
+// equal plane coordinates in double, and nearly equal radii nearly equal tNear, so the
+// candidates are neighbours in the entries sorted by tNear.
+void hideInnerConcentricSpheres(const Group::Accel& accel, Group::Accel::PlaneGrid& grid,
+                                std::vector<Group::Accel::PlaneEntry>& entries) {
+    std::vector<bool> hidden(entries.size(), false);
+    bool any = false;
+    for (size_t a = 0; a < entries.size(); ++a) {
+        const Group::Accel::Primitive& pa = accel.primitives[entries[a].primitive];
+        if (hidden[a] || !pa.sphere) continue;
+        // Radii equal to within 2^-20 of the reach: beyond that the doubles decide.
+        const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(entries[a].reach2) * 0x1p-20;
+        for (size_t b = a + 1; b < entries.size() && entries[b].tNear - entries[a].tNear <= window; ++b) {
+            const Group::Accel::Primitive& pb = accel.primitives[entries[b].primitive];
+            if (hidden[b] || !pb.sphere || entries[b].u != entries[a].u || entries[b].v != entries[a].v ||
+                grid.spheres[entries[b].primitive].z != grid.spheres[entries[a].primitive].z ||
+                !pa.sphere->hasSameExactCenter(*pb.sphere))
+                continue;
+            const int s = pa.sphere->compareExactRadius(*pb.sphere);
+            if (s > 0 || (s == 0 && pa.order < pb.order)) {
+                hidden[b] = true;
+            } else {
+                hidden[a] = true;
+                any = true;
+                break;
+            }
+            any = true;
+        }
+    }
+    if (!any) return;
+    size_t kept = 0;
+    for (size_t a = 0; a < entries.size(); ++a)
+        if (!hidden[a]) entries[kept++] = entries[a];
+    entries.resize(kept);
+    grid.onlyForNearest = true;
+}
+
 // Builds the plane grid of accel's primitives for the parallel rays of context.
 std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& accel,
                                                          const RayContext& context) {
@@ -307,46 +362,61 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
     grid->view = view;
 
-    std::vector<Group::Accel::PlaneEntry> entries;
-    entries.reserve(accel.primitives.size());
-    grid->spheres.resize(accel.primitives.size());
+    // The rays' own plane coordinates err by gamma(4) of their magnitude (Ray); with an exact
+    // frame only rays of the view itself are decided here, so that bound is independent of
+    // the camera's distance (view also covers world-space origins, which err with it).
+    const double rayExtent = rays.extent * (1 + 16 * kUnitRoundoff);
+    std::optional<exact::ExactRay> frameRay;  // any exact ray of the frame: its field and frame
+    if (grid->exactKernel && context.exactSource) {
+        frameRay = context.exactSource->exactRay(ScreenSample{});
+        grid->exactFrame = frameRay->plane != nullptr;
+    }
+    grid->rayLimit = grid->exactFrame ? rayExtent : view;
+
+    // First the plane coordinates in double, for every primitive.
+    struct Placed {
+        double u = 0, v = 0, z = 0, radius = 0, pad = 0, err = 0;
+        bool skip = false;
+        bool inExactFrame = false;  // a sphere whose coordinates are worked out exactly
+    };
+    std::vector<Placed> placed(accel.primitives.size());
+    std::optional<uint32_t> firstInExactFrame;
     for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
         const Group::Accel::Primitive& prim = accel.primitives[i];
+        Placed& p = placed[i];
         glm::dvec3 center;
-        double radius;
         double pMax;
         if (prim.sphere) {
             center = prim.sphere->getCenter();
-            radius = prim.sphere->getRadius();
+            p.radius = prim.sphere->getRadius();
             pMax = std::max({std::fabs(center.x), std::fabs(center.y), std::fabs(center.z)});
         } else {
             // Any other primitive: the sphere around its bounding box.
             const BoundingBox box = prim.object->boundingBox();
-            if (box.empty()) continue;
+            if (box.empty()) {
+                p.skip = true;
+                continue;
+            }
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
-            radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
+            p.radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
             pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
                              std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
         }
         const glm::dvec3 rel = center - c;
-        const double u = glm::dot(rel, rays.axisU);
-        const double v = glm::dot(rel, rays.axisV);
-        const double z = glm::dot(rel, rays.direction);
+        p.u = glm::dot(rel, rays.axisU);
+        p.v = glm::dot(rel, rays.axisV);
+        p.z = glm::dot(rel, rays.direction);
         // How far the computed plane coordinates (of this centre, and of a ray origin, which
         // is computed from u and v within originError) may be from the exact ones: the
         // rounding of the inputs and of the dot products (gamma(4) of the magnitudes) and the
         // basis error over the distance; quadrupled, since a generous pad costs only a few
         // extra candidates, which the exact test then rejects.
         const double distance = std::fabs(rel.x) + std::fabs(rel.y) + std::fabs(rel.z);
-        double pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
-                          gamma(2) * (pMax + cMax) + kUnderflowSlack);
+        p.pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
+                     gamma(2) * (pMax + cMax) + kUnderflowSlack);
         if (single)  // single precision errs near silhouettes by about 2^-24 of the magnitudes
-            pad += 0x1p-16 * (pMax + cMax + radius + distance + rays.extent);
-        const double reach = (radius + pad) * (1 + 4 * kUnitRoundoff);
-        if (std::fabs(u) - reach > view || std::fabs(v) - reach > view) continue;
-        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
-        entries.push_back({u, v, reach2, z - reach, i});
+            p.pad += 0x1p-16 * (pMax + cMax + p.radius + distance + rays.extent);
         if (prim.sphere) {
             // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
             // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
@@ -354,22 +424,97 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             // Euclidean ones and 4 for the factors of sqrt(3), the same for v and z.
             const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
             const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
-            const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
-                                                 distance * (rays.basisError + gamma(4))));
+            p.err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) + distance * (rays.basisError + gamma(4))));
+            // Coordinates coarser than 2^-24 of the radius (a camera far from the sphere, or a
+            // sphere far from the origin) would leave the kernel undecided at a visible share
+            // of its pixels: those are worked out exactly, once.
+            if (grid->exactFrame && p.err > 0x1p-24 * p.radius) {
+                p.inExactFrame = true;
+                if (!firstInExactFrame) firstInExactFrame = i;
+            }
+        }
+    }
+
+    // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
+    // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
+    // depth is a rational multiple of it, see PlaneFrame), so that the others' offsets from it
+    // are exact differences of rationals, times |D|.
+    exact::Number originInField;  // t0 as an element of the field
+    if (firstInExactFrame) {
+        const exact::Tower& field = frameRay->field;
+        const exact::Number& root = frameRay->plane->direction.root;  // |D|
+        const auto rootValue = roundedInField(field, root);
+        size_t term = 0;  // the one basis element of root: 1 or sqrt(R_k)
+        for (size_t k = 0; k < root.size(); ++k)
+            if (sgn(root[k]) != 0) term = k;
+        const bool oneTerm = (term & (term - 1)) == 0;
+        int level = 0;
+        while (term > (size_t{1} << level)) ++level;
+        const bool rationalRadicand = term == 0 || exact::isRational(field.radicand(level));
+        std::unique_ptr<Sphere::ExactInFrame> holder;
+        const exact::Number& pz = accel.primitives[*firstInExactFrame].sphere->inFrame(*frameRay, holder).pz;
+        if (rootValue && oneTerm && rationalRadicand && sgn(root[term]) != 0) {
+            const exact::Rational s0 = pz[term] / root[term];
+            const exact::Rational scale = s0 * root[term];
+            grid->origin = std::make_unique<DepthOrigin>(scale, term == 0 ? exact::Rational(1) : field.radicand(level)[0]);
+            originInField = field.scale(root, s0);
+        } else {
+            for (auto& p : placed) p.inExactFrame = false;
+        }
+    }
+    const DepthOrigin* origin = grid->origin.get();
+
+    std::vector<Group::Accel::PlaneEntry> entries;
+    entries.reserve(accel.primitives.size());
+    grid->spheres.resize(accel.primitives.size());
+    for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
+        const Group::Accel::Primitive& prim = accel.primitives[i];
+        Placed& p = placed[i];
+        if (p.skip) continue;
+        double z = p.z;
+        double zError = 0;  // of z as an offset from the origin, beyond p.err
+        if (p.inExactFrame) {
+            // The centre's exact plane coordinates, rounded: errors of their own magnitude.
+            std::unique_ptr<Sphere::ExactInFrame> holder;
+            const Sphere::ExactInFrame& exactPlace = prim.sphere->inFrame(*frameRay, holder);
+            const exact::Tower& field = frameRay->field;
+            const auto u = roundedInField(field, exactPlace.pu);
+            const auto v = roundedInField(field, exactPlace.pv);
+            const auto zOffset = roundedInField(field, field.sub(exactPlace.pz, originInField));
+            p.u = u->value;
+            p.v = v->value;
+            z = zOffset->value;
+            p.err = std::max({u->error, v->error, zOffset->error});
+            // Past the disc test only the plane kernel (tmin = -infinity) meets this sphere: the
+            // pad covers its coordinates and the rays' (gamma(4) of rayExtent).
+            p.pad = 4 * (p.err + gamma(4) * rayExtent + kUnderflowSlack);
+            grid->onlyForNearest = true;
+        } else if (origin) {
+            // Measured from the origin: t0's rounding and the subtraction's.
+            const Bounded offset = Bounded{p.z, 0} - origin->approx();
+            z = offset.value;
+            zError = offset.error;
+        }
+        const double reach = (p.radius + p.pad) * (1 + 4 * kUnitRoundoff);
+        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) continue;
+        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
+        const Bounded near = Bounded{z, zError} - exactly(reach);
+        entries.push_back({p.u, p.v, reach2, near.value - near.error, i});
+        if (prim.sphere) {
             // The plane kernel's g = r^2 - du^2 - dv^2 (Group::intersect) errs by at most
             //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
             // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
             // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
             // sums, doubled for the roundings of the bound itself. For every ray of the grid
-            // |u|, |v| <= view and, past its disc test, q <= reach2, so |du|, |dv| <= reach
+            // |u|, |v| <= rayLimit and, past its disc test, q <= reach2, so |du|, |dv| <= reach
             // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
-            const double r2 = radius * radius;
+            const double r2 = p.radius * p.radius;
             const double duMax = reach * (1 + 16 * kUnitRoundoff);
-            const double eu = err + gamma(4) * view + kUnitRoundoff * duMax;
+            const double eu = p.err + gamma(4) * grid->rayLimit + kUnitRoundoff * duMax;
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
                                                 gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
                                            kUnderflowSlack);
-            grid->spheres[i] = {z, r2, err, eg, true};
+            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
         }
     }
     // Nearest first; among equal depths, the depth-first order.
@@ -377,6 +522,8 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
         if (a.tNear != b.tNear) return a.tNear < b.tNear;
         return accel.primitives[a.primitive].order < accel.primitives[b.primitive].order;
     });
+
+    if (grid->exactFrame) hideInnerConcentricSpheres(accel, *grid, entries);
 
     // About two cells per disc, over the part of the plane the rays cover.
     double uMin = view, uMax = -view, vMin = view, vMax = -view;
@@ -465,22 +612,36 @@ namespace {
 
 // The nearest hit along one ray among a group's primitives. The hit it starts from counts as
 // earlier than all of them, so it is only ever replaced by a strictly nearer one: it can be
-// updated in place.
+// updated in place. With a depth origin (depth_origin.h), the depths it is given and keeps
+// are offsets from it.
 class NearestHit {
 public:
-    NearestHit(const Group::Accel& accel, const Ray& ray, Hit& best, float tmin)
-        : m_accel(accel), m_ray(ray), m_best(best), m_tmin(tmin) {}
+    NearestHit(const Group::Accel& accel, const Ray& ray, Hit& best, float tmin,
+               const DepthOrigin* origin = nullptr)
+        : m_accel(accel), m_ray(ray), m_best(best), m_tmin(tmin), m_origin(origin) {
+        if (!best.hasHit()) return;
+        if (best.getDepthOrigin() == origin) {
+            m_limit = best.getDepthOffset().value + best.getDepthOffset().error;
+        } else {
+            const Bounded t = fromThisOrigin(Bounded{best.getT(), best.getTError()});
+            m_limit = t.value + t.error;
+        }
+    }
 
     const Hit& best() const { return m_best; }
     bool changed() const { return m_changed; }
+    // No hit farther than this (as an offset from the origin) can replace the best one.
+    double limit() const { return m_limit; }
 
     // Keeps a hit at t on prim if it is nearer than the best (or as near and earlier).
     void keep(Bounded t, const Group::Accel::Primitive& prim, const Material* material) {
-        const int s = m_best.hasHit() ? compareDepths(m_ray, t, *prim.object, m_best, m_tmin) : -1;
+        const int s = m_best.hasHit() ? compareDepths(m_ray, m_origin, t, *prim.object, m_best, m_tmin) : -1;
         if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < m_bestOrder)) {
-            m_best.set(t.value, t.error, material, prim.object, m_ray.pointAtParameter(t.value));
+            const double whole = m_origin ? m_origin->total(t).value : t.value;
+            m_best.setFromOrigin(m_origin, t, material, prim.object, m_ray.pointAtParameter(whole));
             m_bestOrder = prim.order;
             m_changed = true;
+            m_limit = t.value + t.error;
         }
     }
 
@@ -498,16 +659,28 @@ public:
                 material = own.getMaterial();
             }
         }
-        if (t) keep(*t, prim, material);
+        if (t) keep(fromThisOrigin(*t), prim, material);
+    }
+
+    // Whether the ray, exactly, meets the sphere (for tmin = -infinity, the plane kernel's).
+    bool exactlyMeets(const Sphere& sphere) {
+        if (!m_exactRay) m_exactRay = m_ray.context().exactSource->exactRay(m_ray.sample());
+        return sphere.exactDepth(*m_exactRay, m_tmin).has_value();
     }
 
 private:
+    // A whole t as an offset from the origin.
+    Bounded fromThisOrigin(Bounded t) const { return m_origin ? t - m_origin->approx() : t; }
+
     const Group::Accel& m_accel;
     const Ray& m_ray;
     Hit& m_best;
     float m_tmin;
+    const DepthOrigin* m_origin;
+    double m_limit = std::numeric_limits<double>::infinity();
     int64_t m_bestOrder = -1;
     bool m_changed = false;
+    std::optional<exact::ExactRay> m_exactRay;  // built when first needed
 };
 
 // The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
@@ -517,7 +690,7 @@ void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& 
                       double u, double v, bool planeFast, NearestHit& nearest) {
     for (uint32_t k = grid.cellStart[cell]; k < grid.cellStart[cell + 1]; ++k) {
         const Group::Accel::PlaneEntry& e = grid.entries[k];
-        if (e.tNear > nearest.best().getT() + nearest.best().getTError()) break;  // all the rest are behind
+        if (e.tNear > nearest.limit()) break;  // all the rest are behind
         const double du = u - e.u, dv = v - e.v;
         const double q = du * du + dv * dv;
         if (q > e.reach2) continue;
@@ -532,11 +705,14 @@ void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& 
         const double g = ps.radius2 - q;
         const double eg = ps.discriminantError;
         if (g + eg < 0) continue;  // certainly a miss
-        if (g - eg <= 0) {         // too close to tell: the general exact test
-            nearest.consider(e.primitive);
-            continue;
-        }
         const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
+        if (g - eg <= 0) {  // too close to tell: exactly, in the frame if the grid has one
+            if (!grid.exactFrame) {
+                nearest.consider(e.primitive);
+                continue;
+            }
+            if (!nearest.exactlyMeets(*prim.sphere)) continue;
+        }
         nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
                      prim.object->getMaterial());
     }
@@ -591,16 +767,18 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
         const Accel::PlaneGrid& grid = *accel->grid;
         const double u = r.planeU();
         const double v = r.planeV();
-        if (grid.contextId == r.context().id && std::fabs(u) <= grid.view && std::fabs(v) <= grid.view) {
-            NearestHit nearest(*accel, r, h, tmin);
+        // The plane kernel computes the exact method's answer for the nearer root; the other
+        // methods, and a finite tmin, keep their own formulas, or take the BVH if the grid
+        // holds for the plane kernel only.
+        const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
+        if (grid.contextId == r.context().id && std::fabs(u) <= grid.rayLimit && std::fabs(v) <= grid.rayLimit &&
+            (planeFast || !grid.onlyForNearest)) {
+            NearestHit nearest(*accel, r, h, tmin, grid.origin.get());
             const double fu = (u - grid.u0) * grid.invCell;
             const double fv = (v - grid.v0) * grid.invCell;
             if (fu >= 0 && fv >= 0 && fu < grid.nuLimit && fv < grid.nvLimit) {  // false for NaN too
                 const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid.nu) +
                                     static_cast<size_t>(fu);
-                // The plane kernel computes the exact method's answer for the nearer root;
-                // the other methods, and a finite tmin, keep their own formulas.
-                const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
                 intersectInPlane(*accel, grid, cell, u, v, planeFast, nearest);
             }
             return nearest.changed();
@@ -622,6 +800,12 @@ bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
     if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
     intersectBvh(accel, r, tmin, nearest);
     return nearest.changed();
+}
+
+const DepthOrigin* Group::depthOrigin(const RayContext& context) const {
+    const Accel* accel = m_planeReady.load(std::memory_order_acquire);
+    if (!accel || accel->grid->contextId != context.id) return nullptr;
+    return accel->grid->origin.get();
 }
 
 BoundingBox Group::boundingBox() const {

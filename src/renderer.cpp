@@ -37,7 +37,7 @@ bool isSinglePrecision(IntersectionMethod m) {
 // window narrower than the doubles' spacing (dmin 1, dmax 1.00000000000000001, or 10^15 and
 // 10^15 + 0.5) the difference of the doubles is far off or even zero. mpq's get_d truncates,
 // so the scale errs by less than 2u of itself.
-DepthMapping::DepthMapping(const DepthRange& range)
+DepthMapping::DepthMapping(const DepthRange& range, const DepthOrigin* origin)
     : m_dmax{range.dmax.value, kUnitRoundoff * std::fabs(range.dmax.value)},
       m_dmin{range.dmin.value, kUnitRoundoff * std::fabs(range.dmin.value)},
       m_singleDmax(static_cast<float>(range.dmax.value)),
@@ -49,6 +49,10 @@ DepthMapping::DepthMapping(const DepthRange& range)
     m_scale = Bounded{scaleValue, roundBoundUp(std::fabs(scaleValue) * 2 * kUnitRoundoff)};
     // The rounded methods keep rounding the way a renderer in doubles would.
     m_roundedScale = 255.0 / (range.dmax.value - range.dmin.value);
+    if (origin) {
+        m_origin = origin;
+        m_dmaxFromOrigin = origin->offsetOf(m_exactDmax);
+    }
 }
 
 uint8_t DepthMapping::roundedByte(IntersectionMethod method, const Hit& hit) const {
@@ -129,7 +133,8 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
-    if (settings.depth) depthMapping.emplace(*settings.depth);
+    if (settings.depth)
+        depthMapping.emplace(*settings.depth, scene.root ? scene.root->depthOrigin(camera.generateRay(pixelSample(0, 0, w, h)).context()) : nullptr);
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,
                   settings.depth ? &images.depth : nullptr, depthMapping ? &*depthMapping : nullptr,

@@ -119,12 +119,6 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
     return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
 }
 
-struct Sphere::ExactInFrame {
-    uint64_t frameId;
-    exact::Number pu, pv, pz;
-    exact::Rational r2;
-};
-
 Sphere::~Sphere() { delete m_exactInFrame.load(); }
 
 std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
@@ -139,6 +133,17 @@ std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay
         ExactInFrame{frame.id, frame.axisU.dot(K, w), frame.axisV.dot(K, w), frame.direction.dot(K, w), r * r});
 }
 
+const Sphere::ExactInFrame& Sphere::inFrame(const exact::ExactRay& ray,
+                                            std::unique_ptr<ExactInFrame>& holder) const {
+    const ExactInFrame* known = m_exactInFrame.load(std::memory_order_acquire);
+    if (known && known->frameId == ray.plane->id) return *known;
+    holder = exactInFrame(ray);
+    const ExactInFrame* empty = nullptr;  // the first frame stays; others are not kept
+    if (m_exactInFrame.compare_exchange_strong(empty, holder.get(), std::memory_order_acq_rel))
+        return *holder.release();
+    return *holder;
+}
+
 Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material)
     : Object3D(material),
       m_center(center.x.value, center.y.value, center.z.value),
@@ -150,6 +155,11 @@ Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Materia
     for (int i = 0; i < 3; ++i)
         if (!isGeometryMagnitude(m_center[i]))
             throw std::invalid_argument("sphere center coordinates must be 0 or of magnitude 1e-100 to 1e100");
+}
+
+int Sphere::compareExactRadius(const Sphere& o) const {
+    if (m_exactRadius.exact == o.m_exactRadius.exact) return 0;
+    return cmp(exact::toRational(m_exactRadius), exact::toRational(o.m_exactRadius));
 }
 
 BoundingBox Sphere::boundingBox() const {
@@ -232,15 +242,8 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
     if (ray.plane) {
         // In the frame of parallel rays: the perpendicular from the centre to the ray is
         // (u - pu, v - pv), so g = r^2 - (u - pu)^2 - (v - pv)^2 and t = pz -+ sqrt(g).
-        const ExactInFrame* known = m_exactInFrame.load(std::memory_order_acquire);
-        std::unique_ptr<ExactInFrame> fresh;
-        if (!known || known->frameId != ray.plane->id) {
-            fresh = exactInFrame(ray);
-            known = fresh.get();
-            const ExactInFrame* empty = nullptr;  // the first frame stays; others are not kept
-            if (m_exactInFrame.compare_exchange_strong(empty, fresh.get(), std::memory_order_acq_rel))
-                fresh.release();
-        }
+        std::unique_ptr<ExactInFrame> holder;
+        const ExactInFrame* known = &inFrame(ray, holder);
         if (exact::isRational(known->pu) && exact::isRational(known->pv)) {
             // The centre's plane coordinates are rational (always so for an axis-aligned
             // camera; for a sphere on the camera's axis, for any): plain rationals.
@@ -285,21 +288,30 @@ bool Sphere::intersect(const Ray& r, Hit& h, float tmin) {
 }
 
 int compareDepths(const Ray& ray, Bounded tA, const Object3D& a, const Hit& h, float tmin) {
+    return compareDepths(ray, nullptr, tA, a, h, tmin);
+}
+
+int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, const Object3D& a,
+                  const Hit& h, float tmin) {
     if (!h.hasHit()) return -1;
-    const int s = certainSignOfDifference(tA, Bounded{h.getT(), h.getTError()});
+    // From one origin, the offsets; else the whole depths.
+    const bool sameOrigin = originA == h.getDepthOrigin();
+    const Bounded tA = sameOrigin ? offsetA : originA ? originA->total(offsetA) : offsetA;
+    const Bounded tB = sameOrigin ? h.getDepthOffset() : Bounded{h.getT(), h.getTError()};
+    const int s = certainSignOfDifference(tA, tB);
     if (s != 0) return s;
     const RayContext& ctx = ray.context();
     // Duplicated spheres tie at every pixel they cover: no need for exact arithmetic to know.
     const auto* sa = dynamic_cast<const Sphere*>(&a);
     const auto* sb = dynamic_cast<const Sphere*>(h.getObject());
     if (sa && sb && sa->hasSameExactGeometry(*sb)) return 0;
-    if (ctx.exactSource && (tA.error > 0 || h.getTError() > 0)) {
+    if (ctx.exactSource && (tA.error > 0 || tB.error > 0)) {
         const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
         const auto da = a.exactDepth(exactRay, tmin);
         const auto db = h.getObject()->exactDepth(exactRay, tmin);
         if (da && db) return exact::compare(exactRay, *da, *db);
     }
-    return tA.value < h.getT() ? -1 : tA.value > h.getT() ? 1 : 0;
+    return tA.value < tB.value ? -1 : tA.value > tB.value ? 1 : 0;
 }
 
 }  // namespace rt

@@ -50,6 +50,8 @@ public:
     void extend(Number radicand);
 
     int levels() const { return static_cast<int>(m_radicands.size()); }
+    // The radicand of level k (0 <= k < levels()), an element of level k.
+    const Number& radicand(int level) const { return m_radicands[static_cast<size_t>(level)]; }
     // Pads a with zeros so it is an element of the top level.
     Number lift(Number a) const;
     Number constant(const Rational& q) const { return lift(Number{q}); }

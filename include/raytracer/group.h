@@ -39,6 +39,9 @@ public:
     // Builds now the acceleration structure rays of this context will use (the image-plane
     // grid for parallel rays, else the BVH), rather than at the first such ray.
     void prepare(const RayContext& context);
+    // The depth origin the hits of this context's rays are measured from (depth_origin.h),
+    // once prepare() built its plane grid; null if there is none.
+    const DepthOrigin* depthOrigin(const RayContext& context) const;
 
     // The acceleration structure, defined in group.cpp.
     struct Accel;

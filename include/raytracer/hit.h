@@ -3,6 +3,9 @@
 #include <limits>
 #include <glm/vec3.hpp>
 
+#include "raytracer/depth_origin.h"
+#include "raytracer/robust.h"
+
 namespace rt {
 
 class Material;
@@ -20,6 +23,10 @@ public:
     const Object3D* getObject() const { return m_object; }
     const glm::dvec3& getIntersectionPoint() const { return m_point; }
     bool hasHit() const { return m_object != nullptr; }
+    // t as origin + offset (origin null: t itself), for decisions that must not lose the
+    // offset's precision to the magnitude of t (depth_origin.h).
+    const DepthOrigin* getDepthOrigin() const { return m_origin; }
+    Bounded getDepthOffset() const { return m_offset; }
 
     void set(double t, double tError, const Material* material, const Object3D* object,
              const glm::dvec3& point) {
@@ -28,6 +35,16 @@ public:
         m_material = material;
         m_object = object;
         m_point = point;
+        m_origin = nullptr;
+        m_offset = Bounded{t, tError};
+    }
+    // A hit at t = origin + offset (origin may be null).
+    void setFromOrigin(const DepthOrigin* origin, Bounded offset, const Material* material,
+                       const Object3D* object, const glm::dvec3& point) {
+        const Bounded t = origin ? origin->total(offset) : offset;
+        set(t.value, t.error, material, object, point);
+        m_origin = origin;
+        m_offset = offset;
     }
 
 private:
@@ -36,6 +53,8 @@ private:
     const Material* m_material = nullptr;
     const Object3D* m_object = nullptr;
     glm::dvec3 m_point{0.0};
+    const DepthOrigin* m_origin = nullptr;
+    Bounded m_offset{std::numeric_limits<double>::infinity(), 0.0};
 };
 
 }  // namespace rt

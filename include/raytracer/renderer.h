@@ -42,7 +42,9 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
 // depthByte for many pixels: what it needs of the range is worked out once.
 class DepthMapping {
 public:
-    explicit DepthMapping(const DepthRange& range);
+    // origin: the depth origin of the hits that will be asked about, if any (the scene's plane
+    // grid's: Group::depthOrigin); their bytes are then worked out from offsets to it.
+    explicit DepthMapping(const DepthRange& range, const DepthOrigin* origin = nullptr);
     // Inline for the common case of the exact method, where the bounds decide the byte.
     uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const {
         const RayContext& ctx = ray.context();
@@ -63,7 +65,10 @@ private:
         return static_cast<uint8_t>(v);
     }
     // q = 255 (dmax - t) / (dmax - dmin), with its error bound.
-    Bounded scaled(const Hit& hit) const { return (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale; }
+    Bounded scaled(const Hit& hit) const {
+        if (m_origin && hit.getDepthOrigin() == m_origin) return (m_dmaxFromOrigin - hit.getDepthOffset()) * m_scale;
+        return (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
+    }
     // The byte as the other methods round it.
     uint8_t roundedByte(IntersectionMethod method, const Hit& hit) const;
     // The byte in floor(q - e)..floor(q + e) that exact arithmetic picks, q = scaled(hit).
@@ -73,7 +78,9 @@ private:
     float m_singleDmax, m_singleDmin;  // for the single-precision methods
     exact::Rational m_exactDmax, m_exactDmin;
     Bounded m_scale;          // 255 / (dmax - dmin) of the exact decimals, rounded
-    double m_roundedScale;    // 255 / (dmax - dmin) of their doubles, for the rounded methods
+    double m_roundedScale;
+    const DepthOrigin* m_origin = nullptr;
+    Bounded m_dmaxFromOrigin;  // dmax - origin    // 255 / (dmax - dmin) of their doubles, for the rounded methods
 };
 
 // Casts one ray per pixel through the scene's camera. Each pixel depends on nothing but its

@@ -48,14 +48,24 @@ public:
                m_exactCenter.z.exact == o.m_exactCenter.z.exact;
     }
 
+    // sign(radius - o's radius), exactly.
+    int compareExactRadius(const Sphere& o) const;
+
     const glm::dvec3& getCenter() const { return m_center; }
     double getRadius() const { return m_radius; }
 
+    // The sphere in one plane frame, exactly: its centre's plane coordinates (pu, pv) and
+    // depth pz (each an element of the ray's field) and r^2. A sphere on a silhouette needs
+    // them at every pixel there; worked out once, they make an exact fallback about half as
+    // costly. The first frame asked about is kept; for any other, holder keeps them.
+    struct ExactInFrame {
+        uint64_t frameId;
+        exact::Number pu, pv, pz;
+        exact::Rational r2;
+    };
+    const ExactInFrame& inFrame(const exact::ExactRay& ray, std::unique_ptr<ExactInFrame>& holder) const;
+
 private:
-    // The sphere in one plane frame, exactly: its centre's plane coordinates and r^2. A sphere
-    // on a silhouette needs them at every pixel there; worked out once, they make an exact
-    // fallback about half as costly.
-    struct ExactInFrame;
     std::unique_ptr<ExactInFrame> exactInFrame(const exact::ExactRay& ray) const;
 
     glm::dvec3 m_center;
