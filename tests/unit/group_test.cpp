@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "raytracer/depth_origin.h"
 #include "raytracer/group.h"
 #include "raytracer/material.h"
 #include "raytracer/orthographic_camera.h"
@@ -391,6 +392,87 @@ TEST(Group, ANewCameraWhereAnOldOneWas) {
     Hit h2;
     EXPECT_TRUE(group.intersect(camera->generateRay(ScreenSample{1, 1, 2}), h2, camera->getTMin()));
     EXPECT_EQ(h2.getObject(), &b);
+}
+
+// An orthographic camera moved back along its axis shifts every t by one exact constant.
+// Seen from 10^18 (or 10^99) units, the hits are measured from a depth origin, and their
+// offsets are as precise as from 10 units: the far hit's t0 + offset is the near hit's t
+// plus the shift, within bounds of the scene's size, not of the distance's.
+TEST(Group, AFarCameraSeesTheNearImageShiftedByOneExactConstant) {
+    std::mt19937_64 rng(17);
+    std::deque<Sphere> spheres;
+    for (int k = 0; k < 40; ++k) {
+        auto coordinate = [&] { return std::to_string(static_cast<int>(rng() % 8001) - 4000) + "e-3"; };
+        const SceneVec3 center(number(coordinate().c_str()), number(coordinate().c_str()), number(coordinate().c_str()));
+        spheres.emplace_back(center, number(("0." + std::to_string(300 + rng() % 600)).c_str()), k % 2 ? &red : &green);
+    }
+    const OrthographicCamera near(SceneVec3(number("0"), number("0"), number("10")), SceneVec3(0, 0, -1),
+                                  SceneVec3(0, 1, 0), number("10"));
+    for (const char* distance : {"1000000000000000000", "1e99"}) {
+        const SceneNumber far = number(distance);
+        const OrthographicCamera camera(SceneVec3(number("0"), number("0"), far), SceneVec3(0, 0, -1),
+                                        SceneVec3(0, 1, 0), number("10"));
+        Group group(40);  // its plane grid is for the first camera it is prepared for
+        for (int k = 0; k < 40; ++k) group.addObject(k, &spheres[static_cast<size_t>(k)]);
+        group.prepare(camera.context());
+        const DepthOrigin* origin = group.depthOrigin(camera.context());
+        ASSERT_NE(origin, nullptr) << distance;
+        const exact::Rational shift = exact::toRational(far) - 10;
+        const Bounded shiftFromOrigin = origin->offsetOf(shift);  // shift - t0
+        int hits = 0;
+        for (int i = 0; i < 48; ++i) {
+            for (int j = 0; j < 48; ++j) {
+                const ScreenSample sample{2 * i + 1, 2 * j + 1, 96};
+                Hit hNear, hFar;
+                const bool anyNear = group.intersect(near.generateRay(sample), hNear, kNoTMin);
+                ASSERT_EQ(group.intersect(camera.generateRay(sample), hFar, kNoTMin), anyNear);
+                ASSERT_EQ(hFar.getObject(), hNear.getObject()) << i << " " << j;
+                if (!anyNear) continue;
+                ++hits;
+                ASSERT_EQ(hFar.getDepthOrigin(), origin);
+                // offset_far = t_near + shift - t0, to within both bounds.
+                const Bounded expected = Bounded{hNear.getT(), hNear.getTError()} + shiftFromOrigin;
+                const Bounded offset = hFar.getDepthOffset();
+                EXPECT_LE(std::fabs(offset.value - expected.value), offset.error + expected.error);
+                EXPECT_LT(offset.error, 1e-12) << distance;
+            }
+        }
+        EXPECT_GT(hits, 500);
+    }
+}
+
+// Concentric spheres whose radii differ by less than the doubles can tell: the largest shows
+// (of equal ones the first), with no exact arithmetic per pixel; with a finite tmin, from
+// inside, the smallest one's far side is the first hit after tmin, and the group still finds it.
+TEST(Group, ConcentricSpheresShowTheLargestAndAFiniteTMinStillSeesInside) {
+    std::deque<Sphere> spheres;
+    const char* radii[] = {"1.00000000000000000001", "1.00000000000000000003", "1.00000000000000000002",
+                           "1.000000000000000000030", "1"};
+    const Material* materials[] = {&red, &green, &blue, &red, &blue};
+    Group group(5);
+    for (int k = 0; k < 5; ++k) {
+        spheres.emplace_back(SceneVec3(number("0.5"), number("0"), number("0")), number(radii[k]), materials[k]);
+        group.addObject(k, &spheres.back());
+    }
+    const OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 3.0);
+    int hits = 0;
+    for (int i = 0; i < 30; ++i) {
+        for (int j = 0; j < 30; ++j) {
+            Hit h;
+            if (!group.intersect(camera.generateRay(ScreenSample{2 * i + 1, 2 * j + 1, 60}), h, kNoTMin)) continue;
+            ++hits;
+            EXPECT_EQ(h.getObject(), &spheres[1]) << i << " " << j;  // the largest, first of two
+        }
+    }
+    EXPECT_GT(hits, 200);
+    // A camera on the common axis, its centre ray with tmin 10.5: past the near sides (at
+    // 10 - r), inside every sphere; the far sides are at 10 + r, nearest for the smallest.
+    Hit inside;
+    const OrthographicCamera onAxis({0.5, 0, 10}, {0, 0, -1}, {0, 1, 0}, 3.0);
+    group.prepare(onAxis.context());
+    EXPECT_TRUE(group.intersect(onAxis.generateRay(ScreenSample{1, 1, 2}), inside, 10.5f));
+    EXPECT_EQ(inside.getObject(), &spheres[4]);
+    EXPECT_EQ(inside.getT(), 11.0);
 }
 
 TEST(Group, AddObjectOutOfRangeThrows) {
