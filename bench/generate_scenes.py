@@ -22,7 +22,14 @@ Every MaterialIndex that a sphere depends on is written inside the sphere's
 own group, so the scenes do not depend on whether a nested group inherits its
 parent's current material.
 
+  exactness/*.txt, exactness_manifest.txt
+      Scenes whose image is ordinary but where doubles cannot decide (a far
+      camera, concentric shells, equal values written differently), each with
+      the yardstick it is timed against: bench/exactness_scenes.py. Manifest
+      lines: `name path W H dmin dmax yardstick` (yardstick `-` for a yardstick).
+
 Usage: generate_scenes.py [OUTDIR] [--seed N] [--skip-1e6] [--course-dir DIR]
+                          [--exactness-only]
 """
 
 import argparse
@@ -31,6 +38,8 @@ import os
 import random
 import sys
 import time
+
+import exactness_scenes
 
 BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_DIR = os.path.dirname(BENCH_DIR)
@@ -273,9 +282,23 @@ def main(argv=None):
     ap.add_argument("--skip-1e6", action="store_true",
                     help="do not write the 10^6-sphere scene")
     ap.add_argument("--course-dir", default=DEFAULT_COURSE_DIR)
+    ap.add_argument("--exactness-only", action="store_true",
+                    help="write only the exactness scenes and their manifest")
     args = ap.parse_args(argv)
 
     os.makedirs(args.outdir, exist_ok=True)
+    # --- Exactness where doubles cannot decide (bench/exactness_scenes.py) ---
+    rows = exactness_scenes.write_exactness(os.path.join(args.outdir, "exactness"), args.seed)
+    epath = os.path.join(args.outdir, "exactness_manifest.txt")
+    with open(epath, "w") as f:
+        f.write("# name path W H dmin dmax yardstick (written by bench/generate_scenes.py)\n")
+        for name, path, w, h, dmin, dmax, yardstick in rows:
+            f.write("%s %s %d %d %s %s %s\n" % (name, os.path.abspath(path), w, h, dmin, dmax,
+                                                yardstick or "-"))
+    print("wrote    exactness      %s: %d scenes" % (epath, len(rows)))
+    if args.exactness_only:
+        return 0
+    # --- end of the exactness block ---
     manifest = []
     for name, path, dmin, dmax in course_cases(args.course_dir):
         manifest.append((name, os.path.abspath(path), BIG, BIG, dmin, dmax))

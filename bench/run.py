@@ -273,6 +273,10 @@ def generate_scenes(args):
     cmd = [sys.executable, os.path.join(BENCH_DIR, "generate_scenes.py"), SCENE_DIR]
     if args.quick:
         cmd.append("--skip-1e6")
+    if args.exactness:
+        cmd.append("--exactness-only")
+        run_checked(cmd)
+        return []
     run_checked(cmd)
     cases = []
     with open(os.path.join(SCENE_DIR, "manifest.txt")) as f:
@@ -334,7 +338,7 @@ class Bench:
                 str(case["h"]), "-output", color, "-depth", case["dmin"], case["dmax"], depth]
         # The course's own command lines name no thread count: each program picks its own
         # (ours: one per core, at most one per 65536 pixels; Embree's: one per core).
-        if not case.get("sample"):
+        if not case.get("sample") and not case.get("as_written"):
             argv += ["-threads", self.threads]
         if program == "embree" or self.ours_stats:
             argv.append("-stats")
@@ -466,6 +470,56 @@ class Bench:
         return {"color": compare_tga(stems["ours"] + ".tga", stems["embree"] + ".tga"),
                 "depth": compare_tga(stems["ours"] + "_depth.tga",
                                      stems["embree"] + "_depth.tga")}
+
+    # Exactness where doubles cannot decide (bench/exactness_scenes.py) -------
+
+    def run_exactness(self, runs, warmup, budget, baseline, baseline_runs):
+        """Each pathological case and its yardstick, alternating in one loop (ABBA),
+        as the course's command lines are run (no -threads). With a baseline
+        renderer (--exactness-baseline), the same pair once more with it, in its
+        own loop: the figures before and after."""
+        cases = {}
+        with open(os.path.join(SCENE_DIR, "exactness_manifest.txt")) as f:
+            for line in f:
+                if line.strip() and not line.startswith("#"):
+                    name, path, w, h, dmin, dmax, yardstick = line.split()
+                    cases[name] = dict(name=name, scene=path, w=int(w), h=int(h), dmin=dmin,
+                                       dmax=dmax, as_written=True,
+                                       yardstick=None if yardstick == "-" else yardstick)
+        if self.args.exactness and self.args.only:
+            wanted = {n for n in cases if re.search(self.args.only, n)}
+        else:
+            wanted = set(cases)
+        log("\n== exactness where doubles cannot decide: each case beside its yardstick "
+            "(%d warm-up + up to %d runs, %.0f s per pair)" % (warmup, runs, budget))
+        rows = []
+        for name, case in cases.items():
+            if not case["yardstick"] or name not in wanted:
+                continue
+            yard = cases[case["yardstick"]]
+            row = dict(case=case, yardstick=yard["name"])
+            programs = [("after", self.programs["ours"], runs, warmup)]
+            if baseline:
+                programs.append(("before", baseline, baseline_runs, 0))
+            for label, program, n, w in programs:
+                scenes = {"case": case, "yardstick": yard}
+
+                def make_argv(key, stem, program=program, scenes=scenes):
+                    argv = self.argv("ours", scenes[key], stem)
+                    argv[0] = program
+                    return argv
+
+                summary, stems = self.time_case(case, ["case", "yardstick"], n, w,
+                                                "exactness_%s_%s" % (label, name),
+                                                make_argv=make_argv, budget=budget)
+                row[label] = summary
+                if label == "after":
+                    row["same_image"] = {
+                        "color": compare_tga(stems["case"] + ".tga", stems["yardstick"] + ".tga"),
+                        "depth": compare_tga(stems["case"] + "_depth.tga",
+                                             stems["yardstick"] + "_depth.tga")}
+            rows.append(row)
+        return rows
 
     # Time against error ------------------------------------------------------
 
@@ -700,7 +754,8 @@ def make_plot(methods, timing_cases, timing, errors):
     return True
 
 
-def write_report(args, bench, info, small, large, methods, elapsed, started, load):
+def write_report(args, bench, info, small, large, methods, elapsed, started, load,
+                 exactness_lines=()):
     L = []
     w = L.append
     w("# Benchmarks")
@@ -854,9 +909,42 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
         else:
             w("No plot: the error column was not measured.")
         w("")
+    L += list(exactness_lines)
     with open(REPORT_PATH, "w") as f:
         f.write("\n".join(L))
     log("\nwrote %s" % REPORT_PATH)
+
+
+def exactness_report(rows, baseline):
+    """Markdown lines for the exactness cases."""
+    L = ["## Exactness where doubles cannot decide (`bench/exactness_scenes.py`)", "",
+         "200x200 with `-output` and `-depth`, the course's command-line form (no "
+         "`-threads`). Each case runs in one loop with its yardstick, a scene of the same "
+         "size that doubles decide; ratio = case median / yardstick median. Targets: a far "
+         "camera at most 3x the near one, the inseparable shells at most 10x the separated "
+         "ones, equal values written apart as cheap as exact duplicates.", ""]
+    head = "| case | yardstick | case median | yardstick median | ratio |"
+    rule = "|---|---|---|---|---|"
+    if baseline:
+        head += " before: case | before: yardstick | before: ratio |"
+        rule += "---|---|---|"
+    L += [head + " same image as the yardstick (colour, depth) |", rule + "---|"]
+    for row in rows:
+        a = row["after"]
+        cells = [row["case"]["name"], row["yardstick"], fmt_time(a["case"]["median"]),
+                 fmt_time(a["yardstick"]["median"]),
+                 fmt_ratio(a["case"]["median"], a["yardstick"]["median"])]
+        if baseline:
+            b = row.get("before")
+            cells += ([fmt_time(b["case"]["median"]), fmt_time(b["yardstick"]["median"]),
+                       fmt_ratio(b["case"]["median"], b["yardstick"]["median"])]
+                      if b else ["n/a"] * 3)
+        same = row.get("same_image", {})
+        cells.append("%s, %s" % (fmt_cmp(same.get("color", {"error": "n/a"})),
+                                 fmt_cmp(same.get("depth", {"error": "n/a"}))))
+        L.append("| " + " | ".join(cells) + " |")
+    L.append("")
+    return L
 
 
 def to_json(obj):
@@ -893,6 +981,15 @@ def main():
     ap.add_argument("--no-embree", action="store_true")
     ap.add_argument("--skip-methods", action="store_true", help="no time-vs-error section")
     ap.add_argument("--only", help="run only the 4096x4096 cases whose name matches this regex")
+    ap.add_argument("--exactness", action="store_true",
+                    help="run only the exactness cases (bench/exactness_scenes.py); "
+                         "writes bench/out/exactness.md, not BENCHMARKS.md")
+    ap.add_argument("--exactness-runs", type=int,
+                    help="timed rounds per exactness pair (default 10; quick 3)")
+    ap.add_argument("--exactness-baseline",
+                    help="also time the pairs with this renderer binary (the figures before)")
+    ap.add_argument("--exactness-baseline-runs", type=int, default=1,
+                    help="timed rounds per pair for the baseline (default 1)")
     ap.add_argument("--keep-images", action="store_true",
                     help="keep the 4096x4096 images in bench/out/images")
     args = ap.parse_args()
@@ -920,11 +1017,27 @@ def main():
     bench = Bench(args, raytracer, embree, floor)
     bench.plan = dict(warmup=warmup, runs=runs, warmup_1e6=args.warmup_1e6,
                       runs_1e6=runs_1e6, case_budget=case_budget)
+    exactness_runs = args.exactness_runs if args.exactness_runs is not None else (
+        3 if args.quick else 10)
+    baseline = os.path.abspath(args.exactness_baseline) if args.exactness_baseline else None
+    if args.exactness:
+        rows = bench.run_exactness(exactness_runs, 1, case_budget, baseline,
+                                   args.exactness_baseline_runs)
+        text = "\n".join(exactness_report(rows, baseline))
+        with open(os.path.join(OUT_DIR, "exactness.md"), "w") as f:
+            f.write(text + "\n")
+        with open(os.path.join(OUT_DIR, "exactness.json"), "w") as f:
+            json.dump(rows, f, indent=1, default=to_json)
+        log("\n" + text)
+        log("wrote %s" % os.path.join(OUT_DIR, "exactness.md"))
+        return 0
     bench.probe()
     log("renderer: %s%s" % (raytracer, "" if bench.ours_stats else " (no -stats)"))
     log("methods: %s" % (", ".join(bench.methods) or "none"))
 
     small = bench.run_small(small_runs, max(warmup, 1))
+    exactness = bench.run_exactness(exactness_runs, 1, case_budget, baseline,
+                                    args.exactness_baseline_runs)
     large = bench.run_large(cases, runs, warmup, runs_1e6, args.warmup_1e6, case_budget)
     methods = None
     if not args.skip_methods and bench.methods:
@@ -939,9 +1052,10 @@ def main():
     elapsed = time.perf_counter() - t_start
     info = machine_info()
     write_report(args, bench, info, small, large, methods, elapsed, started,
-                 (load_start, os.getloadavg()[0]))
+                 (load_start, os.getloadavg()[0]), exactness_report(exactness, baseline))
     with open(os.path.join(OUT_DIR, "results.json"), "w") as f:
-        json.dump(dict(small=small, large=large, methods=methods, info=info), f, indent=1,
+        json.dump(dict(small=small, large=large, methods=methods, info=info,
+                       exactness=exactness), f, indent=1,
                   default=to_json)
     log("total %.1f min" % (elapsed / 60))
     return 0

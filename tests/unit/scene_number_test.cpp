@@ -289,7 +289,8 @@ TEST(SceneNumber, RepresentationsAreEqualExactlyWhenValuesAre) {
         for (auto& c : digits) c = static_cast<char>('0' + rng() % 3);
         const int pointAt = static_cast<int>(rng() % (digits.size() + 1));
         const int shift = static_cast<int>(rng() % 5) - 2;
-        const std::string text = (rng() % 2 ? "-" : "") + spell(digits, pointAt, shift);
+        std::string text = spell(digits, pointAt, shift);
+        if (rng() % 2) text.insert(text.begin(), '-');
         numbers.emplace_back(text, exact::toRational(parseOk(text)));
     }
     int equalPairs = 0;
