@@ -373,17 +373,17 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     }
     grid->rayLimit = grid->exactFrame ? rayExtent : view;
 
-    // First the plane coordinates in double, for every primitive.
+    // A primitive's plane coordinates in double (worked out twice for the few it takes to find
+    // the first sphere placed exactly, rather than kept: a temporary per primitive would add
+    // to the peak memory of a large scene).
     struct Placed {
         double u = 0, v = 0, z = 0, radius = 0, pad = 0, err = 0;
         bool skip = false;
         bool inExactFrame = false;  // a sphere whose coordinates are worked out exactly
     };
-    std::vector<Placed> placed(accel.primitives.size());
-    std::optional<uint32_t> firstInExactFrame;
-    for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
+    auto placeInDouble = [&](uint32_t i) {
         const Group::Accel::Primitive& prim = accel.primitives[i];
-        Placed& p = placed[i];
+        Placed p;
         glm::dvec3 center;
         double pMax;
         if (prim.sphere) {
@@ -395,7 +395,7 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             const BoundingBox box = prim.object->boundingBox();
             if (box.empty()) {
                 p.skip = true;
-                continue;
+                return p;
             }
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
@@ -428,12 +428,13 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
             // Coordinates coarser than 2^-24 of the radius (a camera far from the sphere, or a
             // sphere far from the origin) would leave the kernel undecided at a visible share
             // of its pixels: those are worked out exactly, once.
-            if (grid->exactFrame && p.err > 0x1p-24 * p.radius) {
-                p.inExactFrame = true;
-                if (!firstInExactFrame) firstInExactFrame = i;
-            }
+            p.inExactFrame = grid->exactFrame && p.err > 0x1p-24 * p.radius;
         }
-    }
+        return p;
+    };
+    std::optional<uint32_t> firstInExactFrame;
+    for (uint32_t i = 0; i < accel.primitives.size() && !firstInExactFrame; ++i)
+        if (placeInDouble(i).inExactFrame) firstInExactFrame = i;
 
     // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
     // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
@@ -445,23 +446,26 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
         const exact::Number& root = frameRay->plane->direction.root;  // |D|
         const auto rootValue = roundedInField(field, root);
         size_t term = 0;  // the one basis element of root: 1 or sqrt(R_k)
+        int terms = 0;
         for (size_t k = 0; k < root.size(); ++k)
-            if (sgn(root[k]) != 0) term = k;
-        const bool oneTerm = (term & (term - 1)) == 0;
+            if (sgn(root[k]) != 0) {
+                term = k;
+                ++terms;
+            }
+        const bool oneTerm = terms == 1 && (term & (term - 1)) == 0;
         int level = 0;
         while (term > (size_t{1} << level)) ++level;
         const bool rationalRadicand = term == 0 || exact::isRational(field.radicand(level));
         std::unique_ptr<Sphere::ExactInFrame> holder;
         const exact::Number& pz = accel.primitives[*firstInExactFrame].sphere->inFrame(*frameRay, holder).pz;
-        if (rootValue && oneTerm && rationalRadicand && sgn(root[term]) != 0) {
+        if (rootValue && oneTerm && rationalRadicand) {
             const exact::Rational s0 = pz[term] / root[term];
             const exact::Rational scale = s0 * root[term];
             grid->origin = std::make_unique<DepthOrigin>(scale, term == 0 ? exact::Rational(1) : field.radicand(level)[0]);
             originInField = field.scale(root, s0);
-        } else {
-            for (auto& p : placed) p.inExactFrame = false;
         }
     }
+    const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
     const DepthOrigin* origin = grid->origin.get();
 
     std::vector<Group::Accel::PlaneEntry> entries;
@@ -469,8 +473,9 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
     grid->spheres.resize(accel.primitives.size());
     for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
         const Group::Accel::Primitive& prim = accel.primitives[i];
-        Placed& p = placed[i];
+        Placed p = placeInDouble(i);
         if (p.skip) continue;
+        p.inExactFrame = p.inExactFrame && anyInExactFrame;
         double z = p.z;
         double zError = 0;  // of z as an offset from the origin, beyond p.err
         if (p.inExactFrame) {
