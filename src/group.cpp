@@ -307,42 +307,57 @@ int cellIndex(double x, int n) {
 
 // Spheres with exactly the same centre (however written: scene_number.h) never show but for
 // the largest, for tmin = -infinity: a line that meets the smaller one meets the larger one
-// strictly earlier; of equal ones the earliest in depth-first order wins every tie. Doubles
-// cannot tell such spheres apart when their radii differ by less than the radii's rounding,
-// and every pixel they cover would take exact arithmetic once for each of them; so they are
-// left out of the grid (which then holds for the plane kernel alone). Equal centres have
-// equal plane coordinates in double, and nearly equal radii nearly equal tNear, so the
-// candidates are neighbours in the entries sorted by tNear.
+// strictly earlier; of equal ones the earliest in depth-first order wins every tie. So they
+// are left out of the grid (which then holds for the plane kernel alone): where doubles
+// cannot tell their radii apart, every pixel they cover would take exact arithmetic once for
+// each of them; where they can, each pixel would still test every shell below the outermost.
+// Two kinds of candidates are found without a search over the whole scene: neighbours in
+// depth-first order (shells as one writes them), and entries whose tNear are nearly equal
+// (radii closer than doubles separate: equal centres have equal plane coordinates in double,
+// so such spheres are neighbours in the entries sorted by tNear).
 void hideInnerConcentricSpheres(const Group::Accel& accel, Group::Accel::PlaneGrid& grid,
                                 std::vector<Group::Accel::PlaneEntry>& entries) {
-    std::vector<bool> hidden(entries.size(), false);
+    std::vector<bool> hidden(accel.primitives.size(), false);
     bool any = false;
+    // Of a and b, same centre, hides the one that cannot show; returns whether a is hidden.
+    auto hideInner = [&](uint32_t a, uint32_t b) {
+        const Group::Accel::Primitive& pa = accel.primitives[a];
+        const Group::Accel::Primitive& pb = accel.primitives[b];
+        const int s = pa.sphere->compareExactRadius(*pb.sphere);
+        const bool aHidden = s < 0 || (s == 0 && pb.order < pa.order);
+        hidden[aHidden ? a : b] = true;
+        any = true;
+        return aHidden;
+    };
+    // Runs in depth-first order: the largest of a run survives it.
+    uint32_t keeper = 0;
+    for (uint32_t i = 1; i < accel.primitives.size(); ++i) {
+        const Sphere* s = accel.primitives[i].sphere;
+        const Sphere* k = accel.primitives[keeper].sphere;
+        if (s && k && s->hasSameExactCenter(*k)) {
+            if (!hideInner(keeper, i)) continue;
+        }
+        keeper = i;
+    }
+    // Nearly equal tNear.
     for (size_t a = 0; a < entries.size(); ++a) {
-        const Group::Accel::Primitive& pa = accel.primitives[entries[a].primitive];
-        if (hidden[a] || !pa.sphere) continue;
+        const uint32_t ia = entries[a].primitive;
+        if (hidden[ia] || !accel.primitives[ia].sphere) continue;
         // Radii equal to within 2^-20 of the reach: beyond that the doubles decide.
         const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(entries[a].reach2) * 0x1p-20;
         for (size_t b = a + 1; b < entries.size() && entries[b].tNear - entries[a].tNear <= window; ++b) {
-            const Group::Accel::Primitive& pb = accel.primitives[entries[b].primitive];
-            if (hidden[b] || !pb.sphere || entries[b].u != entries[a].u || entries[b].v != entries[a].v ||
-                grid.spheres[entries[b].primitive].z != grid.spheres[entries[a].primitive].z ||
-                !pa.sphere->hasSameExactCenter(*pb.sphere))
+            const uint32_t ib = entries[b].primitive;
+            if (hidden[ib] || !accel.primitives[ib].sphere || entries[b].u != entries[a].u ||
+                entries[b].v != entries[a].v || grid.spheres[ib].z != grid.spheres[ia].z ||
+                !accel.primitives[ia].sphere->hasSameExactCenter(*accel.primitives[ib].sphere))
                 continue;
-            const int s = pa.sphere->compareExactRadius(*pb.sphere);
-            if (s > 0 || (s == 0 && pa.order < pb.order)) {
-                hidden[b] = true;
-            } else {
-                hidden[a] = true;
-                any = true;
-                break;
-            }
-            any = true;
+            if (hideInner(ia, ib)) break;
         }
     }
     if (!any) return;
     size_t kept = 0;
     for (size_t a = 0; a < entries.size(); ++a)
-        if (!hidden[a]) entries[kept++] = entries[a];
+        if (!hidden[entries[a].primitive]) entries[kept++] = entries[a];
     entries.resize(kept);
     grid.onlyForNearest = true;
 }
@@ -478,14 +493,17 @@ std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& acce
         p.inExactFrame = p.inExactFrame && anyInExactFrame;
         double z = p.z;
         double zError = 0;  // of z as an offset from the origin, beyond p.err
+        std::optional<Bounded> u, v, zOffset;
         if (p.inExactFrame) {
             // The centre's exact plane coordinates, rounded: errors of their own magnitude.
             std::unique_ptr<Sphere::ExactInFrame> holder;
             const Sphere::ExactInFrame& exactPlace = prim.sphere->inFrame(*frameRay, holder);
             const exact::Tower& field = frameRay->field;
-            const auto u = roundedInField(field, exactPlace.pu);
-            const auto v = roundedInField(field, exactPlace.pv);
-            const auto zOffset = roundedInField(field, field.sub(exactPlace.pz, originInField));
+            u = roundedInField(field, exactPlace.pu);
+            v = roundedInField(field, exactPlace.pv);
+            zOffset = roundedInField(field, field.sub(exactPlace.pz, originInField));
+        }
+        if (u && v && zOffset) {
             p.u = u->value;
             p.v = v->value;
             z = zOffset->value;

@@ -296,7 +296,7 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     if (!h.hasHit()) return -1;
     // From one origin, the offsets; else the whole depths.
     const bool sameOrigin = originA == h.getDepthOrigin();
-    const Bounded tA = sameOrigin ? offsetA : originA ? originA->total(offsetA) : offsetA;
+    const Bounded tA = !sameOrigin && originA ? originA->total(offsetA) : offsetA;
     const Bounded tB = sameOrigin ? h.getDepthOffset() : Bounded{h.getT(), h.getTError()};
     const int s = certainSignOfDifference(tA, tB);
     if (s != 0) return s;

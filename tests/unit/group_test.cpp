@@ -475,6 +475,47 @@ TEST(Group, ConcentricSpheresShowTheLargestAndAFiniteTMinStillSeesInside) {
     EXPECT_EQ(inside.getT(), 11.0);
 }
 
+// Concentric shells that doubles do separate, written smallest first, and one of them not next
+// to the others: the outermost shows wherever it covers, inner ones nowhere, and what lies
+// outside the shells (a sphere beside them) still shows.
+TEST(Group, ConcentricShellsInAnyOrderShowTheOutermost) {
+    std::deque<Sphere> spheres;
+    Group group(6);
+    const char* radii[] = {"1", "1.5", "2.0", "2.5"};
+    for (int k = 0; k < 4; ++k) {
+        spheres.emplace_back(SceneVec3(number("0"), number("0"), number("-1")), number(radii[k]), k % 2 ? &red : &green);
+        group.addObject(k, &spheres.back());
+    }
+    spheres.emplace_back(SceneVec3(number("4"), number("0"), number("0")), number("1"), &blue);
+    group.addObject(4, &spheres.back());
+    spheres.emplace_back(SceneVec3(number("0.0"), number("-0"), number("-1e0")), number("2.25"), &blue);  // inner, last
+    group.addObject(5, &spheres.back());
+    const OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 12.0);
+    int outer = 0, beside = 0;
+    for (int i = 0; i < 40; ++i) {
+        for (int j = 0; j < 40; ++j) {
+            const ScreenSample sample{2 * i + 1, 2 * j + 1, 80};
+            const double u = (sample.xNumerator / 80.0 - 0.5) * 12, v = (sample.yNumerator / 80.0 - 0.5) * 12;
+            Hit h;
+            const bool any = group.intersect(camera.generateRay(sample), h, kNoTMin);
+            const Object3D* expected = u * u + v * v <= 6.25 ? &spheres[3]
+                                       : (u - 4) * (u - 4) + v * v <= 1 ? &spheres[4]
+                                                                         : nullptr;
+            EXPECT_EQ(any, expected != nullptr);
+            EXPECT_EQ(h.getObject(), expected) << u << " " << v;
+            outer += expected == &spheres[3];
+            beside += expected == &spheres[4];
+        }
+    }
+    EXPECT_GT(outer, 200);
+    EXPECT_GT(beside, 20);
+    // From inside with a finite tmin the innermost's far side is the first hit after it.
+    Hit inside;
+    EXPECT_TRUE(group.intersect(camera.generateRay(ScreenSample{1, 1, 2}), inside, 10.5f));
+    EXPECT_EQ(inside.getObject(), &spheres[0]);
+    EXPECT_EQ(inside.getT(), 12.0);
+}
+
 TEST(Group, AddObjectOutOfRangeThrows) {
     Sphere a({0, 0, 0}, 1.0, &red);
     Group group(2);
