@@ -339,20 +339,36 @@ void hideInnerConcentricSpheres(const Group::Accel& accel, Group::Accel::PlaneGr
         }
         keeper = i;
     }
-    // Nearly equal tNear.
-    for (size_t a = 0; a < entries.size(); ++a) {
-        const uint32_t ia = entries[a].primitive;
-        if (hidden[ia] || !accel.primitives[ia].sphere) continue;
-        // Radii equal to within 2^-20 of the reach: beyond that the doubles decide.
+    // Nearly equal tNear: runs of entries within a window of the first one's tNear (radii equal
+    // to within 2^-20 of the reach; beyond that the doubles decide), sorted by plane
+    // coordinates so that equal centres are neighbours: each run costs m log m, even when a
+    // whole layer of equal spheres shares one tNear.
+    std::vector<size_t> run;
+    for (size_t a = 0; a < entries.size();) {
         const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(entries[a].reach2) * 0x1p-20;
-        for (size_t b = a + 1; b < entries.size() && entries[b].tNear - entries[a].tNear <= window; ++b) {
-            const uint32_t ib = entries[b].primitive;
-            if (hidden[ib] || !accel.primitives[ib].sphere || entries[b].u != entries[a].u ||
-                entries[b].v != entries[a].v || grid.spheres[ib].z != grid.spheres[ia].z ||
-                !accel.primitives[ia].sphere->hasSameExactCenter(*accel.primitives[ib].sphere))
-                continue;
-            if (hideInner(ia, ib)) break;
+        size_t end = a + 1;
+        while (end < entries.size() && entries[end].tNear - entries[a].tNear <= window) ++end;
+        if (end - a > 1) {
+            run.clear();
+            for (size_t k = a; k < end; ++k)
+                if (accel.primitives[entries[k].primitive].sphere) run.push_back(k);
+            auto key = [&](size_t k) {
+                return std::array<double, 3>{entries[k].u, entries[k].v, grid.spheres[entries[k].primitive].z};
+            };
+            std::sort(run.begin(), run.end(), [&](size_t x, size_t y) {
+                return key(x) != key(y) ? key(x) < key(y) : entries[x].primitive < entries[y].primitive;
+            });
+            for (size_t k = 1, keep = 0; k < run.size(); ++k) {
+                const uint32_t ik = entries[run[k]].primitive, ikeep = entries[run[keep]].primitive;
+                if (hidden[ik]) continue;
+                if (!hidden[ikeep] && key(run[k]) == key(run[keep]) &&
+                    accel.primitives[ikeep].sphere->hasSameExactCenter(*accel.primitives[ik].sphere) &&
+                    !hideInner(ikeep, ik))
+                    continue;
+                keep = k;
+            }
         }
+        a = end;
     }
     if (!any) return;
     size_t kept = 0;
