@@ -6,6 +6,8 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/renderer.h"
@@ -153,6 +155,42 @@ TEST(Render, SameImagesWhateverTheThreadCount) {
     for (size_t k = 0; k < bytes; k += 3) hitPixels += single.depth.data()[k] != 0;
     EXPECT_GT(hitPixels, 500);
     EXPECT_LT(hitPixels, 97 * 61);
+}
+
+// Moving an orthographic camera back along its axis, with the depth range moved alike, changes
+// no byte of either image, however far (the hits are then measured from a depth origin: the
+// depth bytes come from offsets to it and from dmax minus it).
+TEST(Render, MovingTheCameraBackAlongItsAxisChangesNoByte) {
+    auto scene = [](const std::string& z) {
+        std::string text = "OrthographicCamera { center 0.5 -0.25 " + z + " direction 0 0 -1 up 0 1 0 size 7 }\n"
+                           "Materials { numMaterials 2 PhongMaterial { diffuseColor 1 0 0 }"
+                           " PhongMaterial { diffuseColor 0 1 0 } }\nGroup { numObjects 40\n";
+        for (int i = 0; i < 40; ++i)
+            text += "MaterialIndex " + std::to_string(i % 2) + " Sphere { center " + std::to_string((i * 37) % 11 - 5) +
+                    "." + std::to_string(i % 10) + " " + std::to_string((i * 53) % 9 - 4) + " " +
+                    std::to_string(i % 7 - 3) + ".25 radius 0." + std::to_string(3 + i % 7) + " }\n";
+        return text + "}\n";
+    };
+    auto renderAt = [&](const std::string& z, const char* dmin, const char* dmax) {
+        RenderSettings settings;
+        settings.width = 61;
+        settings.height = 47;
+        settings.depth = DepthRange{number(dmin), number(dmax)};
+        Scene s = parseScene(scene(z), "scene.txt");
+        const RenderedImages images = render(s, settings);
+        const size_t bytes = 61 * 47 * 3;
+        return std::pair{std::vector<uint8_t>(images.color.data(), images.color.data() + bytes),
+                         std::vector<uint8_t>(images.depth.data(), images.depth.data() + bytes)};
+    };
+    const auto near = renderAt("10", "5.5", "14");
+    const auto far = renderAt("100000000000000000010", "100000000000000000005.5", "100000000000000000014");
+    const auto farthest = renderAt("9" + std::string(97, '0') + "10", ("9" + std::string(97, '0') + "05.5").c_str(),
+                                   ("9" + std::string(97, '0') + "14").c_str());
+    EXPECT_EQ(far, near);
+    EXPECT_EQ(farthest, near);
+    int shades = 0;  // the depth image is not trivially flat
+    for (size_t k = 1; k < near.second.size(); ++k) shades += near.second[k] != near.second[k - 1];
+    EXPECT_GT(shades, 100);
 }
 
 // An object whose intersection fails (as an exact fallback out of memory would) for rays in
