@@ -676,8 +676,12 @@ public:
     void keep(Bounded t, const Group::Accel::Primitive& prim, const Material* material) {
         const int s = m_best.hasHit() ? compareDepths(m_ray, m_origin, t, *prim.object, m_best, m_tmin) : -1;
         if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < m_bestOrder)) {
-            const double whole = m_origin ? m_origin->total(t).value : t.value;
-            m_best.setFromOrigin(m_origin, t, material, prim.object, m_ray.pointAtParameter(whole));
+            if (m_origin) {
+                const Bounded whole = m_origin->total(t);
+                m_best.setFromOrigin(m_origin, t, whole, material, prim.object, m_ray.pointAtParameter(whole.value));
+            } else {
+                m_best.set(t.value, t.error, material, prim.object, m_ray.pointAtParameter(t.value));
+            }
             m_bestOrder = prim.order;
             m_changed = true;
             m_limit = t.value + t.error;
@@ -702,9 +706,10 @@ public:
     }
 
     // Whether the ray, exactly, meets the sphere (for tmin = -infinity, the plane kernel's).
-    bool exactlyMeets(const Sphere& sphere) {
-        if (!m_exactRay) m_exactRay = m_ray.context().exactSource->exactRay(m_ray.sample());
-        return sphere.exactDepth(*m_exactRay, m_tmin).has_value();
+    // (The exact ray is not kept for the next such test of this ray: a member of its size
+    // would cost every ray, and a second undecided sphere along one ray is rare.)
+    bool exactlyMeets(const Sphere& sphere) const {
+        return sphere.exactDepth(m_ray.context().exactSource->exactRay(m_ray.sample()), m_tmin).has_value();
     }
 
 private:
@@ -719,7 +724,6 @@ private:
     double m_limit = std::numeric_limits<double>::infinity();
     int64_t m_bestOrder = -1;
     bool m_changed = false;
-    std::optional<exact::ExactRay> m_exactRay;  // built when first needed
 };
 
 // The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
@@ -744,14 +748,14 @@ void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& 
         const double g = ps.radius2 - q;
         const double eg = ps.discriminantError;
         if (g + eg < 0) continue;  // certainly a miss
-        const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
         if (g - eg <= 0) {  // too close to tell: exactly, in the frame if the grid has one
             if (!grid.exactFrame) {
                 nearest.consider(e.primitive);
                 continue;
             }
-            if (!nearest.exactlyMeets(*prim.sphere)) continue;
+            if (!nearest.exactlyMeets(*accel.primitives[e.primitive].sphere)) continue;
         }
+        const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
         nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
                      prim.object->getMaterial());
     }
@@ -811,7 +815,7 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
         // holds for the plane kernel only.
         const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
         if (grid.contextId == r.context().id && std::fabs(u) <= grid.rayLimit && std::fabs(v) <= grid.rayLimit &&
-            (planeFast || !grid.onlyForNearest)) {
+            (planeFast || !grid.onlyForNearest)) [[likely]] {
             NearestHit nearest(*accel, r, h, tmin, grid.origin.get());
             const double fu = (u - grid.u0) * grid.invCell;
             const double fv = (v - grid.v0) * grid.invCell;
