@@ -658,19 +658,18 @@ public:
     NearestHit(const Group::Accel& accel, const Ray& ray, Hit& best, float tmin,
                const DepthOrigin* origin = nullptr)
         : m_accel(accel), m_ray(ray), m_best(best), m_tmin(tmin), m_origin(origin) {
-        if (!best.hasHit()) return;
-        if (best.getDepthOrigin() == origin) {
-            m_limit = best.getDepthOffset().value + best.getDepthOffset().error;
-        } else {
-            const Bounded t = fromThisOrigin(Bounded{best.getT(), best.getTError()});
-            m_limit = t.value + t.error;
+        // A hit from elsewhere is re-expressed from this origin (its t and bound unchanged).
+        if (best.hasHit() && best.getDepthOrigin() != origin) [[unlikely]] {
+            const Bounded whole{best.getT(), best.getTError()};
+            best.setFromOrigin(origin, fromThisOrigin(whole), whole, best.getMaterial(), best.getObject(),
+                               best.getIntersectionPoint());
         }
     }
 
     const Hit& best() const { return m_best; }
     bool changed() const { return m_changed; }
     // No hit farther than this (as an offset from the origin) can replace the best one.
-    double limit() const { return m_limit; }
+    double limit() const { return m_best.getDepthOffset().value + m_best.getDepthOffset().error; }
 
     // Keeps a hit at t on prim if it is nearer than the best (or as near and earlier).
     void keep(Bounded t, const Group::Accel::Primitive& prim, const Material* material) {
@@ -684,7 +683,6 @@ public:
             }
             m_bestOrder = prim.order;
             m_changed = true;
-            m_limit = t.value + t.error;
         }
     }
 
@@ -721,7 +719,6 @@ private:
     Hit& m_best;
     float m_tmin;
     const DepthOrigin* m_origin;
-    double m_limit = std::numeric_limits<double>::infinity();
     int64_t m_bestOrder = -1;
     bool m_changed = false;
 };

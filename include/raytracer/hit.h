@@ -26,7 +26,7 @@ public:
     // t as origin + offset (origin null: t itself), for decisions that must not lose the
     // offset's precision to the magnitude of t (depth_origin.h).
     const DepthOrigin* getDepthOrigin() const { return m_origin; }
-    Bounded getDepthOffset() const { return m_origin ? m_offset : Bounded{m_t, m_tError}; }
+    Bounded getDepthOffset() const { return m_offset; }
 
     void set(double t, double tError, const Material* material, const Object3D* object,
              const glm::dvec3& point) {
@@ -36,6 +36,7 @@ public:
         m_object = object;
         m_point = point;
         m_origin = nullptr;
+        m_offset = Bounded{t, tError};
     }
     // A hit at t = origin + offset, t worked out by the caller (origin->total(offset)).
     void setFromOrigin(const DepthOrigin* origin, Bounded offset, Bounded t, const Material* material,
@@ -52,7 +53,7 @@ private:
     const Object3D* m_object = nullptr;
     glm::dvec3 m_point{0.0};
     const DepthOrigin* m_origin = nullptr;
-    Bounded m_offset;  // with an origin (else t itself is the offset)
+    Bounded m_offset{std::numeric_limits<double>::infinity(), 0.0};  // t itself without an origin
 };
 
 }  // namespace rt
