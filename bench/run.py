@@ -922,7 +922,10 @@ def exactness_report(rows, baseline):
          "`-threads`). Each case runs in one loop with its yardstick, a scene of the same "
          "size that doubles decide; ratio = case median / yardstick median. Targets: a far "
          "camera at most 3x the near one, the inseparable shells at most 10x the separated "
-         "ones, equal values written apart as cheap as exact duplicates.", ""]
+         "ones, equal values written apart as cheap as exact duplicates. The last column "
+         "counts differing pixels: a far camera sees its yardstick's images (the oblique one's "
+         "depth window is moved by a whole number near the irrational shift, so only its "
+         "colour image is the same); the shells' yardstick is another scene.", ""]
     head = "| case | yardstick | case median | yardstick median | ratio |"
     rule = "|---|---|---|---|---|"
     if baseline:
