@@ -50,6 +50,10 @@ METHOD_TIMING_CASES_QUICK = ["random_1e3", "nested_8x4"]
 
 PROGRAM_LABEL = {"ours": "ours", "embree": "Embree", "floor": "two-TGA floor"}
 
+# "Embree" is embree_baseline in its fastest configuration (bench/README.md, "The Embree
+# baseline"), named in full so that a change of the program's defaults cannot weaken it.
+EMBREE_ARGS = ["-geometry", "user", "-packet", "16", "-quality", "low", "-order", "morton"]
+
 
 def log(msg=""):
     print(msg, flush=True)
@@ -273,6 +277,8 @@ def generate_scenes(args):
     cmd = [sys.executable, os.path.join(BENCH_DIR, "generate_scenes.py"), SCENE_DIR]
     if args.quick:
         cmd.append("--skip-1e6")
+    if args.skip_adversarial:
+        cmd.append("--skip-adversarial")
     if args.exactness:
         cmd.append("--exactness-only")
         run_checked(cmd)
@@ -342,6 +348,8 @@ class Bench:
             argv += ["-threads", self.threads]
         if program == "embree" or self.ours_stats:
             argv.append("-stats")
+        if program == "embree":
+            argv += EMBREE_ARGS
         if program == "ours" and method is not None:
             argv += ["-intersect", method]
         return argv
@@ -773,6 +781,7 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
     w("- Software: %s; %s; renderer commit %s." % (
         info.get("compiler", "?"), info.get("embree", "Embree not found"),
         info.get("commit", "?")))
+    w("- Embree: `bench/embree_baseline.cpp` run as `embree_baseline %s`." % " ".join(EMBREE_ARGS))
     w("- Load average (1 min) at start %.2f, at end %.2f: the machine is shared, so only "
       "ratios measured in the same loop are meaningful." % load)
     w("- Both programs get `-threads %s` in the 4096x4096 cases; the 200x200 cases run the "
@@ -863,6 +872,8 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
             w("| %s | %s | %s |" % (row["case"]["name"], fmt_cmp(ag["color"]),
                                     fmt_cmp(ag["depth"])))
         w("")
+
+    write_adversarial_section(w, bench, getattr(bench, "adversarial", []))
 
     # Time against error
     w("## Time against error (`-intersect`)")
@@ -955,6 +966,75 @@ def to_json(obj):
         return obj.__dict__
     return str(obj)
 
+# ----------------------------------------------------------------------------
+# Adversarial shapes for the image-plane grid (stacks, shells, one cell)
+# ----------------------------------------------------------------------------
+# Scenes whose shape, not their size, used to make the orthographic grid quadratic; written
+# by generate_scenes.py into adversarial_manifest.txt, timed like the large cases (ours and
+# Embree, both images) and reported in their own section.
+
+ADVERSARIAL_MANIFEST = os.path.join(SCENE_DIR, "adversarial_manifest.txt")
+
+
+def adversarial_cases():
+    cases = []
+    if not os.path.exists(ADVERSARIAL_MANIFEST):
+        return cases
+    with open(ADVERSARIAL_MANIFEST) as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                name, path, w, h, dmin, dmax = line.split()
+                cases.append(dict(name=name, scene=path, w=int(w), h=int(h), dmin=dmin, dmax=dmax))
+    return cases
+
+
+def run_adversarial(bench, cases, runs, warmup, budget):
+    rows = []
+    log("\n== adversarial shapes (%d warm-up + up to %d runs, %.0f s per case)" % (warmup, runs, budget))
+    for case in cases:
+        summary, stems = bench.time_case(case, list(bench.programs), runs, warmup,
+                                         "adversarial_" + case["name"], budget=budget)
+        rows.append(dict(case=case, summary=summary, agree=bench.agreement(stems)))
+        if not bench.args.keep_images:
+            for p in bench.programs:
+                for suffix in (".tga", "_depth.tga"):
+                    try:
+                        os.remove(stems[p] + suffix)
+                    except FileNotFoundError:
+                        pass
+    return rows
+
+
+def write_adversarial_section(w, bench, rows):
+    if not rows:
+        return
+    w("## Adversarial shapes for the image-plane grid")
+    w("")
+    w("Stacks along the view axis, nearly concentric shells, all spheres in one cell, a stack "
+      "among dust (`bench/generate_scenes.py`, `write_adversarial`): before the grid left out "
+      "hidden discs and ended long lists in a tree, 8,000 stacked spheres took 21 s and 4.8 GiB "
+      "and 46,341 crashed.")
+    w("")
+    w("| case | size | program | runs | median | min–max | peak MiB | phases (ms) | "
+      "differing px vs Embree (colour, depth) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for row in rows:
+        c, s, ag = row["case"], row["summary"], row["agree"]
+        for p in bench.programs:
+            x = s[p]
+            size = "%dx%d" % (c["w"], c["h"])
+            if x["median"] is None:
+                w("| %s | %s | %s | 0 | failed: %s | | | | |" % (
+                    c["name"], size, PROGRAM_LABEL[p],
+                    (x["failure"] or "").replace("|", "\\|").replace("\n", " ")[:200]))
+                continue
+            agree = ("%s, %s" % (fmt_cmp(ag["color"]), fmt_cmp(ag["depth"]))
+                     if p == "ours" and ag else "")
+            w("| %s | %s | %s | %d | %s | %s | %.0f | %s | %s |" % (
+                c["name"], size, PROGRAM_LABEL[p], x["runs"], fmt_time(x["median"]),
+                fmt_range(x), x["peak_mib"], fmt_phases(x["phases"]), agree))
+    w("")
+
 
 def main():
     ap = argparse.ArgumentParser(description="Benchmark driver; writes BENCHMARKS.md.")
@@ -995,6 +1075,8 @@ def main():
                     help="timed rounds per pair for the baseline (default 1)")
     ap.add_argument("--keep-images", action="store_true",
                     help="keep the 4096x4096 images in bench/out/images")
+    ap.add_argument("--skip-adversarial", action="store_true",
+                    help="no adversarial shapes (stacks, shells, one cell)")
     args = ap.parse_args()
     runs = args.runs if args.runs is not None else (2 if args.quick else 5)
     warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
@@ -1014,8 +1096,10 @@ def main():
     raytracer = build_renderer(args)
     embree, floor = build_tools(args)
     cases = generate_scenes(args)
+    adversarial = [] if args.skip_adversarial else adversarial_cases()
     if args.only:
         cases = [c for c in cases if re.search(args.only, c["name"])]
+        adversarial = [c for c in adversarial if re.search(args.only, c["name"])]
 
     bench = Bench(args, raytracer, embree, floor)
     bench.plan = dict(warmup=warmup, runs=runs, warmup_1e6=args.warmup_1e6,
@@ -1042,6 +1126,7 @@ def main():
     exactness = bench.run_exactness(exactness_runs, 1, case_budget, baseline,
                                     args.exactness_baseline_runs)
     large = bench.run_large(cases, runs, warmup, runs_1e6, args.warmup_1e6, case_budget)
+    bench.adversarial = run_adversarial(bench, adversarial, runs, warmup, case_budget)
     methods = None
     if not args.skip_methods and bench.methods:
         methods = bench.run_methods(
@@ -1057,8 +1142,8 @@ def main():
     write_report(args, bench, info, small, large, methods, elapsed, started,
                  (load_start, os.getloadavg()[0]), exactness_report(exactness, baseline))
     with open(os.path.join(OUT_DIR, "results.json"), "w") as f:
-        json.dump(dict(small=small, large=large, methods=methods, info=info,
-                       exactness=exactness), f, indent=1,
+        json.dump(dict(small=small, large=large, adversarial=bench.adversarial, methods=methods,
+                       info=info, exactness=exactness), f, indent=1,
                   default=to_json)
     log("total %.1f min" % (elapsed / 60))
     return 0

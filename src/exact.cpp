@@ -1,6 +1,8 @@
 #include "raytracer/exact.h"
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <optional>
 #include <stdexcept>
 
@@ -123,6 +125,64 @@ Number Tower::mulAt(int level, const Rational* a, const Rational* b) const {
     return r;
 }
 
+Number Tower::inverse(const Number& a) const {
+    if (sign(a) == 0) throw std::domain_error("exact: division by zero");
+    return inverseAt(levels(), a.data());
+}
+
+// 1 / (lo + hi sqrt(R)) = (lo - hi sqrt(R)) / (lo^2 - hi^2 R), the norm one level down. Where
+// sqrt(R) is rational (or R is 0) the element is one of the level below, whose inverse it is:
+// its norm may vanish although it does not.
+Number Tower::inverseAt(int level, const Rational* a) const {
+    if (level == 0) return Number{1 / a[0]};
+    const size_t half = size_t{1} << (level - 1);
+    const Level& top = m_levels[static_cast<size_t>(level - 1)];
+    const Rational* lo = a;
+    const Rational* hi = a + half;
+    Number r(2 * half);
+    if (top.isZero || top.rationalRoot || allZero(hi, half)) {
+        Number folded(lo, lo + half);
+        if (top.rationalRoot)
+            for (size_t i = 0; i < half; ++i) folded[i] += hi[i] * *top.rationalRoot;
+        const Number inv = inverseAt(level - 1, folded.data());
+        std::copy(inv.begin(), inv.end(), r.begin());
+        return r;
+    }
+    Number norm = mulAt(level - 1, lo, lo);
+    const Number hi2 = mulAt(level - 1, hi, hi);
+    const Number hi2R = mulAt(level - 1, hi2.data(), m_radicands[static_cast<size_t>(level - 1)].data());
+    for (size_t i = 0; i < half; ++i) norm[i] -= hi2R[i];
+    if (signAt(level - 1, norm.data()) == 0) {
+        // sqrt(R) lies in the level below after all (R = 8 over sqrt(2), say): then
+        // sqrt(R) = lo / hi, and a = 2 lo, the other choice of sign being a = 0.
+        Number twice(lo, lo + half);
+        for (auto& c : twice) c *= 2;
+        const Number inv = inverseAt(level - 1, twice.data());
+        std::copy(inv.begin(), inv.end(), r.begin());
+        return r;
+    }
+    const Number invNorm = inverseAt(level - 1, norm.data());
+    const Number newLo = mulAt(level - 1, lo, invNorm.data());
+    const Number newHi = mulAt(level - 1, hi, invNorm.data());
+    for (size_t i = 0; i < half; ++i) {
+        r[i] = newLo[i];
+        r[half + i] = -newHi[i];
+    }
+    return r;
+}
+
+double Tower::approximate(const Number& a) const { return approximateAt(levels(), a.data()).get_d(); }
+
+mpf_class Tower::approximateAt(int level, const Rational* a) const {
+    if (level == 0) return mpf_class(a[0], 256);
+    const size_t half = size_t{1} << (level - 1);
+    const mpf_class lo = approximateAt(level - 1, a);
+    if (allZero(a + half, half) || m_levels[static_cast<size_t>(level - 1)].isZero) return lo;
+    mpf_class radicand = approximateAt(level - 1, m_radicands[static_cast<size_t>(level - 1)].data());
+    if (radicand < 0) radicand = 0;  // a rounding of an exact 0
+    return mpf_class(lo + approximateAt(level - 1, a + half) * mpf_class(sqrt(radicand), 256), 256);
+}
+
 int Tower::sign(const Number& a) const { return signAt(levels(), a.data()); }
 
 int Tower::signAt(int level, const Rational* a) const {
@@ -224,6 +284,13 @@ int compare(const ExactRay& ray, const Depth& a, const Rational& q) {
     const Depth* depths[] = {&a};
     const int weights[] = {1};
     return signOfCombination(ray, depths, weights, 1, Rational(-q));
+}
+
+double approximate(const ExactRay& ray, const Depth& a) {
+    const double base = ray.field.approximate(a.base);
+    if (a.rootSign == 0) return base;
+    const double radicand = std::max(0.0, ray.field.approximate(a.radicand));
+    return base + a.rootSign * std::sqrt(radicand);
 }
 
 }  // namespace rt::exact

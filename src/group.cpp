@@ -6,12 +6,12 @@
 #include <stdexcept>
 #include <string>
 #include <numeric>
-#include <optional>
 
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
 #include "raytracer/depth_origin.h"
+#include "raytracer/plane_grid.h"
 #include "raytracer/sphere.h"
 
 namespace rt {
@@ -26,56 +26,12 @@ struct Group::Accel {
         uint32_t count = 0;  // 0 for an inner node
         int axis = 0;
     };
-    struct Primitive {
-        Object3D* object = nullptr;
-        const Sphere* sphere = nullptr;  // the same object when it is a sphere: no virtual call
-        uint32_t order = 0;              // depth-first index below the group
-    };
-    // For parallel rays (an orthographic camera): every primitive projects to a disc in the
-    // plane of the ray origins. A uniform grid over that plane lists, per cell, the discs that
-    // may cover it, nearest first, so a ray tests only what covers its origin and stops as
-    // soon as the next disc lies behind its nearest hit.
-    struct PlaneEntry {
-        double u, v;       // the disc's centre in the plane
-        double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
-        double tNear;      // no ray hits the primitive at a smaller t
-        uint32_t primitive;
-    };
-    // A sphere as seen by the parallel rays: its depth along them; its centre's plane
-    // coordinates (u, v) are in its PlaneEntry. Each of u, v and z is within coordinateError
-    // of the exact one (see buildPlaneGrid).
-    struct PlaneSphere {
-        double z = 0;                // from PlaneGrid::origin
-        double radius2 = 0;          // radius^2 as rounded
-        double coordinateError = 0;  // of u, v and z alike
-        double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
-        bool isSphere = false;
-    };
-    struct PlaneGrid {
-        // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
-        uint64_t contextId = 0;
-        bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
-        // The context can rebuild its rays exactly (exact.h): a sphere the plane kernel cannot
-        // decide is settled exactly in the frame, and spheres whose double plane coordinates
-        // would be too coarse (a camera far away) have them worked out exactly.
-        bool exactFrame = false;
-        // Some entries hold only for tmin = -infinity (spheres placed by their exact plane
-        // coordinates, padded for the plane kernel alone): other rays take the BVH.
-        bool onlyForNearest = false;
-        // Spheres' depths z, and the hits found here, are offsets from this (null: from the
-        // plane of the ray origins).
-        std::unique_ptr<DepthOrigin> origin;
-        double rayLimit = 0;     // rays with |u|, |v| <= rayLimit are decided here
-        std::vector<PlaneSphere> spheres;  // by primitive index
-        double view = 0;         // |u|, |v| <= view for every ray of that context
-        double u0 = 0, v0 = 0, invCell = 0;
-        int nu = 0, nv = 0;
-        double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
-        std::vector<uint32_t> cellStart;  // nu * nv + 1 offsets into entries
-        std::vector<PlaneEntry> entries;
-    };
+    using Primitive = FlatPrimitive;
     std::vector<Primitive> primitives;  // depth-first
-    BoundingBox bounds;
+    // Primitives that reach to infinity (planes): neither structure can place them, so every
+    // ray tests them, after the structure's walk (ties still go to the earlier one).
+    std::vector<uint32_t> unbounded;
+    BoundingBox bounds;  // of the bounded primitives
     // Each structure is built when first needed: an orthographic render never needs the BVH.
     std::atomic<bool> bvhBuilt{false};
     std::vector<Node> nodes;
@@ -157,20 +113,29 @@ void Group::buildOnce() {
                                          static_cast<uint32_t>(accel->primitives.size())});
         }
     }
-    for (const auto& prim : accel->primitives) accel->bounds.extend(prim.object->boundingBox());
+    for (uint32_t i = 0; i < accel->primitives.size(); ++i) {
+        const BoundingBox box = accel->primitives[i].object->boundingBox();
+        if (box.unbounded())
+            accel->unbounded.push_back(i);
+        else
+            accel->bounds.extend(box);
+    }
     m_accel = std::move(accel);
 }
 
 namespace {
 
 void buildBvh(Group::Accel& accel) {
-    std::vector<BuildItem> items(accel.primitives.size());
-    for (size_t i = 0; i < items.size(); ++i) {
-        items[i].box = accel.primitives[i].object->boundingBox();
-        items[i].centroid = items[i].box.center();
-        items[i].index = static_cast<uint32_t>(i);
-    }
-    if (!items.empty()) {
+    std::vector<BuildItem> items;
+    items.reserve(accel.primitives.size());
+    for (size_t i = 0; i < accel.primitives.size(); ++i) {
+        BuildItem item;
+        item.box = accel.primitives[i].object->boundingBox();
+        if (item.box.unbounded()) continue;  // in accel.unbounded
+        item.centroid = item.box.center();
+        item.index = static_cast<uint32_t>(i);
+        items.push_back(item);
+    }    if (!items.empty()) {
         accel.nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
         buildNode(accel.nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
     }
@@ -296,350 +261,13 @@ bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& 
 
 }  // namespace
 
-namespace {
-
-// floor(x) clamped to 0..n-1, for any x (a plain cast is undefined beyond int's range).
-int cellIndex(double x, int n) {
-    if (!(x >= 0)) return 0;
-    if (x >= n - 1) return n - 1;
-    return static_cast<int>(x);
-}
-
-// Spheres with exactly the same centre (however written: scene_number.h) never show but for
-// the largest, for tmin = -infinity: a line that meets the smaller one meets the larger one
-// strictly earlier; of equal ones the earliest in depth-first order wins every tie. So they
-// are left out of the grid (which then holds for the plane kernel alone): where doubles
-// cannot tell their radii apart, every pixel they cover would take exact arithmetic once for
-// each of them; where they can, each pixel would still test every shell below the outermost.
-// Two kinds of candidates are found without a search over the whole scene: neighbours in
-// depth-first order (shells as one writes them), and entries whose tNear are nearly equal
-// (radii closer than doubles separate: equal centres have equal plane coordinates in double,
-// so such spheres are neighbours in the entries sorted by tNear).
-void hideInnerConcentricSpheres(const Group::Accel& accel, Group::Accel::PlaneGrid& grid,
-                                std::vector<Group::Accel::PlaneEntry>& entries) {
-    std::vector<bool> hidden(accel.primitives.size(), false);
-    bool any = false;
-    // Of a and b, same centre, hides the one that cannot show; returns whether a is hidden.
-    auto hideInner = [&](uint32_t a, uint32_t b) {
-        const Group::Accel::Primitive& pa = accel.primitives[a];
-        const Group::Accel::Primitive& pb = accel.primitives[b];
-        const int s = pa.sphere->compareExactRadius(*pb.sphere);
-        const bool aHidden = s < 0 || (s == 0 && pb.order < pa.order);
-        hidden[aHidden ? a : b] = true;
-        any = true;
-        return aHidden;
-    };
-    // Runs in depth-first order: the largest of a run survives it.
-    uint32_t keeper = 0;
-    for (uint32_t i = 1; i < accel.primitives.size(); ++i) {
-        const Sphere* s = accel.primitives[i].sphere;
-        const Sphere* k = accel.primitives[keeper].sphere;
-        if (s && k && s->hasSameExactCenter(*k)) {
-            if (!hideInner(keeper, i)) continue;
-        }
-        keeper = i;
-    }
-    // Nearly equal tNear: runs of entries within a window of the first one's tNear (radii equal
-    // to within 2^-20 of the reach; beyond that the doubles decide), sorted by plane
-    // coordinates so that equal centres are neighbours: each run costs m log m, even when a
-    // whole layer of equal spheres shares one tNear.
-    std::vector<size_t> run;
-    for (size_t a = 0; a < entries.size();) {
-        const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(entries[a].reach2) * 0x1p-20;
-        size_t end = a + 1;
-        while (end < entries.size() && entries[end].tNear - entries[a].tNear <= window) ++end;
-        if (end - a > 1) {
-            run.clear();
-            for (size_t k = a; k < end; ++k)
-                if (accel.primitives[entries[k].primitive].sphere) run.push_back(k);
-            auto key = [&](size_t k) {
-                return std::array<double, 3>{entries[k].u, entries[k].v, grid.spheres[entries[k].primitive].z};
-            };
-            std::sort(run.begin(), run.end(), [&](size_t x, size_t y) {
-                return key(x) != key(y) ? key(x) < key(y) : entries[x].primitive < entries[y].primitive;
-            });
-            for (size_t k = 1, keep = 0; k < run.size(); ++k) {
-                const uint32_t ik = entries[run[k]].primitive, ikeep = entries[run[keep]].primitive;
-                if (hidden[ik]) continue;
-                if (!hidden[ikeep] && key(run[k]) == key(run[keep]) &&
-                    accel.primitives[ikeep].sphere->hasSameExactCenter(*accel.primitives[ik].sphere) &&
-                    !hideInner(ikeep, ik))
-                    continue;
-                keep = k;
-            }
-        }
-        a = end;
-    }
-    if (!any) return;
-    size_t kept = 0;
-    for (size_t a = 0; a < entries.size(); ++a)
-        if (!hidden[entries[a].primitive]) entries[kept++] = entries[a];
-    entries.resize(kept);
-    grid.onlyForNearest = true;
-}
-
-// Builds the plane grid of accel's primitives for the parallel rays of context.
-std::unique_ptr<Group::Accel::PlaneGrid> buildPlaneGrid(const Group::Accel& accel,
-                                                         const RayContext& context) {
-    const ParallelRays& rays = *context.parallel;
-    auto grid = std::make_unique<Group::Accel::PlaneGrid>();
-    grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
-    grid->exactKernel = context.method == IntersectionMethod::Exact;
-    const glm::dvec3& c = rays.planeOrigin;
-    const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
-    const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
-                        context.method == IntersectionMethod::FloatGeometric;
-    // Rays start within extent of the plane origin: discs beyond cannot be hit.
-    const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
-    grid->view = view;
-
-    // The rays' own plane coordinates err by gamma(4) of their magnitude (Ray); with an exact
-    // frame only rays of the view itself are decided here, so that bound is independent of
-    // the camera's distance (view also covers world-space origins, which err with it).
-    const double rayExtent = rays.extent * (1 + 16 * kUnitRoundoff);
-    std::optional<exact::ExactRay> frameRay;  // any exact ray of the frame: its field and frame
-    if (grid->exactKernel && context.exactSource) {
-        frameRay = context.exactSource->exactRay(ScreenSample{});
-        grid->exactFrame = frameRay->plane != nullptr;
-    }
-    grid->rayLimit = grid->exactFrame ? rayExtent : view;
-
-    // A primitive's plane coordinates in double (worked out twice for the few it takes to find
-    // the first sphere placed exactly, rather than kept: a temporary per primitive would add
-    // to the peak memory of a large scene).
-    struct Placed {
-        double u = 0, v = 0, z = 0, radius = 0, pad = 0, err = 0;
-        bool skip = false;
-        bool inExactFrame = false;  // a sphere whose coordinates are worked out exactly
-    };
-    auto placeInDouble = [&](uint32_t i) {
-        const Group::Accel::Primitive& prim = accel.primitives[i];
-        Placed p;
-        glm::dvec3 center;
-        double pMax;
-        if (prim.sphere) {
-            center = prim.sphere->getCenter();
-            p.radius = prim.sphere->getRadius();
-            pMax = std::max({std::fabs(center.x), std::fabs(center.y), std::fabs(center.z)});
-        } else {
-            // Any other primitive: the sphere around its bounding box.
-            const BoundingBox box = prim.object->boundingBox();
-            if (box.empty()) {
-                p.skip = true;
-                return p;
-            }
-            center = box.center();
-            const glm::dvec3 half = (box.max - box.min) * 0.5;
-            p.radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
-            pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
-                             std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
-        }
-        const glm::dvec3 rel = center - c;
-        p.u = glm::dot(rel, rays.axisU);
-        p.v = glm::dot(rel, rays.axisV);
-        p.z = glm::dot(rel, rays.direction);
-        // How far the computed plane coordinates (of this centre, and of a ray origin, which
-        // is computed from u and v within originError) may be from the exact ones: the
-        // rounding of the inputs and of the dot products (gamma(4) of the magnitudes) and the
-        // basis error over the distance; quadrupled, since a generous pad costs only a few
-        // extra candidates, which the exact test then rejects.
-        const double distance = std::fabs(rel.x) + std::fabs(rel.y) + std::fabs(rel.z);
-        p.pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
-                     gamma(2) * (pMax + cMax) + kUnderflowSlack);
-        if (single)  // single precision errs near silhouettes by about 2^-24 of the magnitudes
-            p.pad += 0x1p-16 * (pMax + cMax + p.radius + distance + rays.extent);
-        if (prim.sphere) {
-            // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
-            // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
-            // product (gamma(4) of |rel|), and the basis error over |rel|; with L1 norms for
-            // Euclidean ones and 4 for the factors of sqrt(3), the same for v and z.
-            const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
-            const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
-            p.err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) + distance * (rays.basisError + gamma(4))));
-            // Coordinates coarser than 2^-24 of the radius (a camera far from the sphere, or a
-            // sphere far from the origin) would leave the kernel undecided at a visible share
-            // of its pixels: those are worked out exactly, once.
-            p.inExactFrame = grid->exactFrame && p.err > 0x1p-24 * p.radius;
-        }
-        return p;
-    };
-    std::optional<uint32_t> firstInExactFrame;
-    for (uint32_t i = 0; i < accel.primitives.size() && !firstInExactFrame; ++i)
-        if (placeInDouble(i).inExactFrame) firstInExactFrame = i;
-
-    // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
-    // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
-    // depth is a rational multiple of it, see PlaneFrame), so that the others' offsets from it
-    // are exact differences of rationals, times |D|.
-    exact::Number originInField;  // t0 as an element of the field
-    if (firstInExactFrame) {
-        const exact::Tower& field = frameRay->field;
-        const exact::Number& root = frameRay->plane->direction.root;  // |D|
-        const auto rootValue = roundedInField(field, root);
-        size_t term = 0;  // the one basis element of root: 1 or sqrt(R_k)
-        int terms = 0;
-        for (size_t k = 0; k < root.size(); ++k)
-            if (sgn(root[k]) != 0) {
-                term = k;
-                ++terms;
-            }
-        const bool oneTerm = terms == 1 && (term & (term - 1)) == 0;
-        int level = 0;
-        while (term > (size_t{1} << level)) ++level;
-        const bool rationalRadicand = term == 0 || exact::isRational(field.radicand(level));
-        std::unique_ptr<Sphere::ExactInFrame> holder;
-        const exact::Number& pz = accel.primitives[*firstInExactFrame].sphere->inFrame(*frameRay, holder).pz;
-        if (rootValue && oneTerm && rationalRadicand) {
-            const exact::Rational s0 = pz[term] / root[term];
-            const exact::Rational scale = s0 * root[term];
-            grid->origin = std::make_unique<DepthOrigin>(scale, term == 0 ? exact::Rational(1) : field.radicand(level)[0]);
-            originInField = field.scale(root, s0);
-        }
-    }
-    const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
-    const DepthOrigin* origin = grid->origin.get();
-
-    std::vector<Group::Accel::PlaneEntry> entries;
-    entries.reserve(accel.primitives.size());
-    grid->spheres.resize(accel.primitives.size());
-    for (uint32_t i = 0; i < accel.primitives.size(); ++i) {
-        const Group::Accel::Primitive& prim = accel.primitives[i];
-        Placed p = placeInDouble(i);
-        if (p.skip) continue;
-        p.inExactFrame = p.inExactFrame && anyInExactFrame;
-        double z = p.z;
-        double zError = 0;  // of z as an offset from the origin, beyond p.err
-        std::optional<Bounded> u, v, zOffset;
-        if (p.inExactFrame) {
-            // The centre's exact plane coordinates, rounded: errors of their own magnitude.
-            std::unique_ptr<Sphere::ExactInFrame> holder;
-            const Sphere::ExactInFrame& exactPlace = prim.sphere->inFrame(*frameRay, holder);
-            const exact::Tower& field = frameRay->field;
-            u = roundedInField(field, exactPlace.pu);
-            v = roundedInField(field, exactPlace.pv);
-            zOffset = roundedInField(field, field.sub(exactPlace.pz, originInField));
-        }
-        if (u && v && zOffset) {
-            p.u = u->value;
-            p.v = v->value;
-            z = zOffset->value;
-            p.err = std::max({u->error, v->error, zOffset->error});
-            // Past the disc test only the plane kernel (tmin = -infinity) meets this sphere: the
-            // pad covers its coordinates and the rays' (gamma(4) of rayExtent).
-            p.pad = 4 * (p.err + gamma(4) * rayExtent + kUnderflowSlack);
-            grid->onlyForNearest = true;
-        } else if (origin) {
-            // Measured from the origin: t0's rounding and the subtraction's.
-            const Bounded offset = Bounded{p.z, 0} - origin->approx();
-            z = offset.value;
-            zError = offset.error;
-        }
-        const double reach = (p.radius + p.pad) * (1 + 4 * kUnitRoundoff);
-        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) continue;
-        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
-        const Bounded near = Bounded{z, zError} - exactly(reach);
-        entries.push_back({p.u, p.v, reach2, near.value - near.error, i});
-        if (prim.sphere) {
-            // The plane kernel's g = r^2 - du^2 - dv^2 (Group::intersect) errs by at most
-            //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
-            // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
-            // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
-            // sums, doubled for the roundings of the bound itself. For every ray of the grid
-            // |u|, |v| <= rayLimit and, past its disc test, q <= reach2, so |du|, |dv| <= reach
-            // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
-            const double r2 = p.radius * p.radius;
-            const double duMax = reach * (1 + 16 * kUnitRoundoff);
-            const double eu = p.err + gamma(4) * grid->rayLimit + kUnitRoundoff * duMax;
-            const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
-                                                gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
-                                           kUnderflowSlack);
-            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
-        }
-    }
-    // Nearest first; among equal depths, the depth-first order.
-    std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-        if (a.tNear != b.tNear) return a.tNear < b.tNear;
-        return accel.primitives[a.primitive].order < accel.primitives[b.primitive].order;
-    });
-
-    if (grid->exactFrame) hideInnerConcentricSpheres(accel, *grid, entries);
-
-    // About two cells per disc, over the part of the plane the rays cover.
-    double uMin = view, uMax = -view, vMin = view, vMax = -view;
-    for (const auto& e : entries) {
-        const double reach = squareRoot(e.reach2);
-        uMin = std::min(uMin, e.u - reach);
-        uMax = std::max(uMax, e.u + reach);
-        vMin = std::min(vMin, e.v - reach);
-        vMax = std::max(vMax, e.v + reach);
-    }
-    uMin = std::max(uMin, -view);
-    vMin = std::max(vMin, -view);
-    uMax = std::min(uMax, view);
-    vMax = std::min(vMax, view);
-    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
-        grid->nu = grid->nv = 1;
-        grid->nuLimit = grid->nvLimit = 1;
-        grid->u0 = uMin;
-        grid->v0 = vMin;
-        grid->invCell = 0;
-        grid->cellStart = {0, static_cast<uint32_t>(entries.size())};
-        grid->entries = std::move(entries);
-        return grid;
-    }
-    const double width = uMax - uMin, height = vMax - vMin;
-    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
-    // that cover only a corner of its cell.
-    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
-    double cell = squareRoot(width * height / targetCells);
-    cell = std::max({cell, width / 4096, height / 4096});
-    grid->nu = cellIndex(std::ceil(width / cell), 4097);  // 1 to 4096: NaN-safe
-    grid->nv = cellIndex(std::ceil(height / cell), 4097);
-    grid->nu = std::max(grid->nu, 1);
-    grid->nv = std::max(grid->nv, 1);
-    grid->nuLimit = grid->nu;
-    grid->nvLimit = grid->nv;
-    grid->u0 = uMin;
-    grid->v0 = vMin;
-    grid->invCell = 1.0 / cell;
-
-    // Counting sort into cells; a disc goes into every cell its bounding square touches.
-    auto cellRange = [&](const Group::Accel::PlaneEntry& e, int& iu0, int& iu1, int& iv0, int& iv1) {
-        const double reach = squareRoot(e.reach2) * (1 + 4 * kUnitRoundoff);
-        iu0 = cellIndex((e.u - reach - grid->u0) * grid->invCell, grid->nu);
-        iu1 = cellIndex((e.u + reach - grid->u0) * grid->invCell, grid->nu);
-        iv0 = cellIndex((e.v - reach - grid->v0) * grid->invCell, grid->nv);
-        iv1 = cellIndex((e.v + reach - grid->v0) * grid->invCell, grid->nv);
-    };
-    const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
-    std::vector<uint32_t> counts(cells + 1, 0);
-    for (const auto& e : entries) {
-        int iu0, iu1, iv0, iv1;
-        cellRange(e, iu0, iu1, iv0, iv1);
-        for (int iv = iv0; iv <= iv1; ++iv)
-            for (int iu = iu0; iu <= iu1; ++iu) ++counts[static_cast<size_t>(iv) * grid->nu + iu + 1];
-    }
-    std::partial_sum(counts.begin(), counts.end(), counts.begin());
-    grid->cellStart = counts;
-    grid->entries.resize(counts.back());
-    for (const auto& e : entries) {
-        int iu0, iu1, iv0, iv1;
-        cellRange(e, iu0, iu1, iv0, iv1);
-        for (int iv = iv0; iv <= iv1; ++iv)
-            for (int iu = iu0; iu <= iu1; ++iu)
-                grid->entries[counts[static_cast<size_t>(iv) * grid->nu + iu]++] = e;
-    }
-    return grid;
-}
-
-}  // namespace
 
 void Group::prepare(const RayContext& context) {
     build();
     Accel& accel = *m_accel;
     std::lock_guard lock(accel.buildMutex);
     if (context.parallel && !accel.grid) {
-        accel.grid = buildPlaneGrid(accel, context);
+        accel.grid = buildPlaneGrid(accel.primitives, context);
         m_planeReady.store(&accel, std::memory_order_release);
     } else if (!context.parallel && !accel.bvhBuilt.load(std::memory_order_relaxed)) {
         buildBvh(accel);
@@ -723,38 +351,79 @@ private:
     bool m_changed = false;
 };
 
-// The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
-// behind the nearest hit. planeFast: decide spheres with the plane kernel below (the exact
-// method with no tmin), else with their own code.
-void intersectInPlane(const Group::Accel& accel, const Group::Accel::PlaneGrid& grid, size_t cell,
-                      double u, double v, bool planeFast, NearestHit& nearest) {
-    for (uint32_t k = grid.cellStart[cell]; k < grid.cellStart[cell + 1]; ++k) {
-        const Group::Accel::PlaneEntry& e = grid.entries[k];
-        if (e.tNear > nearest.limit()) break;  // all the rest are behind
-        const double du = u - e.u, dv = v - e.v;
-        const double q = du * du + dv * dv;
-        if (q > e.reach2) continue;
-        const Group::Accel::PlaneSphere& ps = grid.spheres[e.primitive];
-        if (!planeFast || !ps.isSphere) {
+// Tests the disc of entry e against the ray at (u, v) of the plane grid. planeFast: decide
+// spheres with the plane kernel below (the exact method with no tmin), else with their own
+// code.
+inline void considerInPlane(const Group::Accel& accel, const PlaneGrid& grid, const PlaneGrid::Entry& e,
+                            double u, double v, bool planeFast, NearestHit& nearest) {
+    const double du = u - e.u, dv = v - e.v;
+    const double q = du * du + dv * dv;
+    if (q > e.reach2) return;
+    const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
+    if (!planeFast || !ps.isSphere) {
+        nearest.consider(e.primitive);
+        return;
+    }
+    // The exact method in plane coordinates: the perpendicular from the centre to the ray
+    // is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is t = z - sqrt(g); g errs
+    // by at most the sphere's discriminantError (buildPlaneGrid).
+    const double g = ps.radius2 - q;
+    const double eg = ps.discriminantError;
+    if (g + eg < 0) return;  // certainly a miss
+    if (g - eg <= 0) {       // too close to tell: exactly, in the frame if the grid has one
+        if (!grid.exactFrame) {
             nearest.consider(e.primitive);
+            return;
+        }
+        if (!nearest.exactlyMeets(*accel.primitives[e.primitive].sphere)) return;
+    }
+    const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
+    nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
+                 prim.object->getMaterial());
+}
+
+// The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
+// behind the nearest hit. False if the ray must go on in the grid's tree: it got to the end of
+// a list that ends early.
+bool intersectInCell(const Group::Accel& accel, const PlaneGrid& grid, size_t cell, double u, double v,
+                     bool planeFast, NearestHit& nearest) {
+    const uint64_t begin = grid.cellStart[cell], end = grid.cellStart[cell + 1];
+    for (uint64_t k = begin; k < end; ++k) {
+        const PlaneGrid::Entry& e = grid.entries[k];
+        if (e.tNear > nearest.limit()) return true;  // all the rest are behind
+        considerInPlane(accel, grid, e, u, v, planeFast, nearest);
+    }
+    // (A kContinueInTree entry, always last, is passed over as a disc no ray reaches.)
+    return end == begin || grid.entries[end - 1].primitive != PlaneGrid::kContinueInTree;
+}
+
+// Every disc of the grid's tree that may hold the ray and may start before its nearest hit,
+// nearer nodes first. It finds again what the cell's list held: a primitive is never nearer
+// than itself.
+void intersectInTree(const Group::Accel& accel, const PlaneGrid& grid, double u, double v, bool planeFast,
+                     NearestHit& nearest) {
+    uint32_t stack[64];  // the tree halves at every level: at most 33 deep
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const uint32_t index = stack[--top];
+        const PlaneGrid::TreeNode& node = grid.tree[index];
+        if (node.tNear > nearest.limit()) continue;
+        const double du = u - node.u, dv = v - node.v;
+        if (du * du + dv * dv > node.reach2) continue;
+        if (node.count > 0) {
+            for (uint32_t k = node.first; k < node.first + node.count; ++k) {
+                const PlaneGrid::Entry& e = grid.treeEntries[k];
+                if (e.tNear <= nearest.limit())
+                    considerInPlane(accel, grid, e, u, v, planeFast, nearest);
+            }
             continue;
         }
-        // The exact method in plane coordinates: the perpendicular from the centre to the ray
-        // is (du, dv), so g = r^2 - du^2 - dv^2 and the near root is t = z - sqrt(g); g errs
-        // by at most the sphere's discriminantError (buildPlaneGrid).
-        const double g = ps.radius2 - q;
-        const double eg = ps.discriminantError;
-        if (g + eg < 0) continue;  // certainly a miss
-        if (g - eg <= 0) {  // too close to tell: exactly, in the frame if the grid has one
-            if (!grid.exactFrame) {
-                nearest.consider(e.primitive);
-                continue;
-            }
-            if (!nearest.exactlyMeets(*accel.primitives[e.primitive].sphere)) continue;
-        }
-        const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
-        nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
-                     prim.object->getMaterial());
+        // The child that starts nearer is visited first: pushed last.
+        const uint32_t left = index + 1, right = node.first;
+        const bool leftFirst = grid.tree[left].tNear <= grid.tree[right].tNear;
+        stack[top++] = leftFirst ? right : left;
+        stack[top++] = leftFirst ? left : right;
     }
 }
 
@@ -804,23 +473,22 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
     // The common case first: a ray of the context the plane grid was built for, within the
     // view (a screen point outside (0,0)..(1,1) goes through the BVH).
     if (const Accel* accel = m_planeReady.load(std::memory_order_acquire)) {
-        const Accel::PlaneGrid& grid = *accel->grid;
+        const PlaneGrid& grid = *accel->grid;
         const double u = r.planeU();
         const double v = r.planeV();
-        // The plane kernel computes the exact method's answer for the nearer root; the other
-        // methods, and a finite tmin, keep their own formulas, or take the BVH if the grid
-        // holds for the plane kernel only.
-        const bool planeFast = grid.exactKernel && tmin == -std::numeric_limits<float>::infinity();
+        const bool noTMin = tmin == -std::numeric_limits<float>::infinity();
         if (grid.contextId == r.context().id && std::fabs(u) <= grid.rayLimit && std::fabs(v) <= grid.rayLimit &&
-            (planeFast || !grid.onlyForNearest)) [[likely]] {
+            (noTMin || !grid.leavesOutHidden)) [[likely]] {
             NearestHit nearest(*accel, r, h, tmin, grid.origin.get());
-            const double fu = (u - grid.u0) * grid.invCell;
-            const double fv = (v - grid.v0) * grid.invCell;
-            if (fu >= 0 && fv >= 0 && fu < grid.nuLimit && fv < grid.nvLimit) {  // false for NaN too
-                const size_t cell = static_cast<size_t>(fv) * static_cast<size_t>(grid.nu) +
-                                    static_cast<size_t>(fu);
-                intersectInPlane(*accel, grid, cell, u, v, planeFast, nearest);
+            size_t cell;
+            if (grid.cellOf(u, v, cell)) {
+                // The plane kernel computes the exact method's answer for the nearer root;
+                // the other methods, and a finite tmin, keep their own formulas.
+                const bool planeFast = grid.exactKernel && noTMin;
+                if (!intersectInCell(*accel, grid, cell, u, v, planeFast, nearest))
+                    intersectInTree(*accel, grid, u, v, planeFast, nearest);
             }
+            for (const uint32_t i : accel->unbounded) nearest.consider(i);
             return nearest.changed();
         }
     }
@@ -838,7 +506,8 @@ bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
     }
     NearestHit nearest(accel, r, h, tmin);
     if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
-    intersectBvh(accel, r, tmin, nearest);
+    if (!accel.nodes.empty()) intersectBvh(accel, r, tmin, nearest);
+    for (const uint32_t i : accel.unbounded) nearest.consider(i);
     return nearest.changed();
 }
 
@@ -853,6 +522,11 @@ BoundingBox Group::boundingBox() const {
     for (const Object3D* child : m_objects)
         if (child) box.extend(child->boundingBox());
     return box;
+}
+
+glm::dvec3 Group::normalAt(const Ray&, const Hit&, float) const {
+    // A hit always names the primitive it was found on, never a group.
+    return glm::dvec3(0.0);
 }
 
 std::optional<exact::Depth> Group::exactDepth(const exact::ExactRay&, float) const {

@@ -2,12 +2,16 @@
 
 #include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "raytracer/camera.h"
+#include "raytracer/fog.h"
 #include "raytracer/group.h"
+#include "raytracer/light.h"
 #include "raytracer/material.h"
 #include "raytracer/sphere.h"
+#include "raytracer/triangle.h"
 
 namespace rt {
 
@@ -20,10 +24,17 @@ struct Scene {
     // ambient light (assignment 2's shading forces it to white when there are no lights).
     Color background{SceneVec3(0.5, 0.5, 0.5)};
     Color ambientLight;
+    std::optional<Fog> fog;
     std::vector<std::unique_ptr<Material>> materials;
+    std::vector<DirectionalLight> lights;
     std::deque<Sphere> spheres;
+    std::deque<Triangle> triangles;  // a mesh's are many: in blocks too
     std::deque<Group> groups;
+    std::vector<std::unique_ptr<Object3D>> otherObjects;  // planes, transforms
     Group* root = nullptr;
+    // Whether any hit may be back-facing: not for spheres alone under an orthographic camera,
+    // whose rays always meet the near, outward-facing side.
+    bool backFacesPossible = false;
 };
 
 }  // namespace rt

@@ -88,3 +88,58 @@ add_test(NAME images.threads_and_formats
 add_test(NAME reference.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer.py)
 set_tests_properties(reference.self_test PROPERTIES ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}")
+
+# -t: the exact t rounded once to float, one channel Z, +inf on a miss, read back through
+# OpenImageIO (imgdump); -diff: counts, largest difference and the picture, against a
+# reference in TGA, in PNG and with known pixels changed.
+add_test(NAME images.ray_parameter
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_ray_parameter.py
+                 $<TARGET_FILE:raytracer> $<TARGET_FILE:imgdump>)
+add_test(NAME images.diff
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_diff.py
+                 $<TARGET_FILE:raytracer> $<TARGET_FILE:imgdump> ${PROJECT_SOURCE_DIR}/scenes/nested_groups.txt)
+
+# Assignments 2 and 3: every sample command of the course's pages, run as printed, against the
+# official images (assignment<N>_expected.txt gives the differing pixels of each); for
+# assignment 3 also the three "specular lobe fix" images, the same commands with -specular_fix.
+function(add_assignment_tests number)
+    set(folder ${RAYTRACER_SHARED_DIR}/conformance/assignment${number})
+    if(NOT EXISTS ${folder}/commands.txt)
+        message(WARNING "no ${folder}/commands.txt: no assignment-${number} conformance tests")
+        return()
+    endif()
+    file(STRINGS ${folder}/commands.txt commands)
+    set(n 0)
+    foreach(command IN LISTS commands)
+        if(command STREQUAL "")
+            continue()
+        endif()
+        math(EXPR n "${n} + 1")
+        separate_arguments(args UNIX_COMMAND "${command}")
+        list(GET args 2 scene)
+        get_filename_component(name ${scene} NAME_WE)
+        set(run ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_command.py
+                --raytracer $<TARGET_FILE:raytracer> --imgcompare $<TARGET_FILE:imgcompare>
+                --folder ${folder} --line ${n}
+                --expected ${CMAKE_CURRENT_SOURCE_DIR}/assignment${number}_expected.txt)
+        add_test(NAME images.assignment${number}.${n}_${name} COMMAND ${run})
+        foreach(fixed IN LISTS ARGN)
+            if(name MATCHES "^scene${number}_${fixed}_")
+                add_test(NAME images.assignment${number}.${n}_${name}_fix
+                         COMMAND ${run} --extra=-specular_fix --suffix _fix)
+            endif()
+        endforeach()
+    endforeach()
+endfunction()
+add_assignment_tests(2)
+add_assignment_tests(3 09 10 12)
+
+# The example scenes of scenes/examples/ (assignments 2 and 3, the extra credit) keep parsing
+# and rendering, with 1 and 3 threads alike (images byte for byte the same).
+file(GLOB example_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/examples/*.txt)
+foreach(scene IN LISTS example_scenes)
+    get_filename_component(name ${scene} NAME_WE)
+    add_test(NAME images.examples.${name}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_example.py
+                     $<TARGET_FILE:raytracer> ${scene})
+endforeach()

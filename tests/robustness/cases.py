@@ -117,6 +117,26 @@ def noisy_scene(count=3000, seed=7):
     return "\n".join(lines) + "\n"
 
 
+def axis_spheres(count, size, radius=lambda k: "1", center=lambda k: f"0 0 {-k}"):
+    """count spheres under a camera on the z axis of the given size (the issue-10 shapes)."""
+    lines = [f"OrthographicCamera {{ center 0 0 10 direction 0 0 -1 up 0 1 0 size {size} }}", MAT.strip(),
+             f"Group {{ numObjects {count} MaterialIndex 0"]
+    lines += [f"Sphere {{ center {center(k)} radius {radius(k)} }}" for k in range(count)]
+    return "\n".join(lines) + "\n}\n"
+
+
+def shells(count):
+    """count nearly concentric spheres: centres within 10^-3 of the origin, radii 1 to 2."""
+    state = [12345]
+
+    def rnd():
+        state[0] = (state[0] * 6364136223846793005 + 1442695040888963407) & 0xFFFFFFFFFFFFFFFF
+        return (state[0] >> 11) / float(1 << 53)
+
+    return axis_spheres(count, "1", radius=lambda k: f"{1 + k / count:.9f}",
+                        center=lambda k: " ".join(f"{(2 * rnd() - 1) * 1e-3:.6f}" for _ in range(3)))
+
+
 # ---- Special runners -------------------------------------------------------------------------
 
 def _fail(msg):
@@ -341,6 +361,59 @@ def make_dir(rel):
     return setup
 
 
+def run_with_stdout(kind, args):
+    """args with stdout on a full device ("full") or closed ("closed"): what it prints would be
+    lost, which must be said (one line on stderr), must not exit 0, and leaves no file."""
+
+    def runner(case, ctx):
+        from run_case import check_message, describe_changes, snapshot
+        _fresh(ctx)
+        for rel, content in case.files().items():
+            ctx.write(rel, content)
+        before = snapshot(ctx.work)
+        if kind == "full":
+            stdout, preexec = open("/dev/full", "wb"), None
+        else:
+            stdout, preexec = None, (lambda: os.close(1))
+        try:
+            proc = subprocess.run([str(ctx.raytracer)] + args, cwd=ctx.work, env=ctx.env(), stdout=stdout,
+                                  stderr=subprocess.PIPE, preexec_fn=preexec, timeout=case.timeout)
+        finally:
+            if stdout:
+                stdout.close()
+        if proc.returncode != case.exit:
+            _fail(f"exit {proc.returncode}, expected {case.exit}; stderr {proc.stderr[:500]!r}")
+        check_message(case, proc.stderr)
+        changes = describe_changes(before, snapshot(ctx.work))
+        if changes:
+            _fail(f"the failed run changed its directory:\n{changes}")
+        print(f"ok: exit {proc.returncode}, {proc.stderr.decode().strip()}; directory unchanged")
+
+    return runner
+
+
+def run_version(case, ctx):
+    """-version prints the program's version and each library's, and exits 0."""
+    _fresh(ctx)
+    proc = subprocess.run([str(ctx.raytracer), "-version"], cwd=ctx.work, env=ctx.env(),
+                          capture_output=True, timeout=case.timeout)
+    lines = proc.stdout.decode().splitlines()
+    if proc.returncode != 0 or proc.stderr:
+        _fail(f"exit {proc.returncode}, stderr {proc.stderr[:500]!r}")
+    import re
+    expected = [r"raytracer \d+\.\d+(\.\d+)*", r"GMP \d+\.\d+\.\d+ .*", r"GLM \d+(\.\d+)+ .*",
+                r"OpenImageIO \d+(\.\d+)+ .*"]
+    if len(lines) != len(expected) or not all(re.fullmatch(e, l) for e, l in zip(expected, lines)):
+        _fail(f"-version printed {lines!r}, expected lines matching {expected!r}")
+    print("ok: " + " | ".join(lines))
+
+
+def tga(width, height, colour=(10, 20, 30)):
+    """A width x height TGA of one colour (B, G, R bytes)."""
+    header = bytes([0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, width & 255, width >> 8, height & 255, height >> 8, 24, 0x20])
+    return header + bytes(colour) * (width * height)
+
+
 def make_symlink_loop(ctx):
     os.symlink("loop.txt", ctx.work / "loop.txt")
 
@@ -376,9 +449,10 @@ CASES = [
              "\"not given\" and \"given empty\"); the message should say the name is empty."),
     Case("usage.missing_size", "command line", "no `-size`", ["-input", "scene.txt", "-output", "out.tga"], 2,
          P + "missing -size <width> <height>" + U, scene=GOOD),
-    Case("usage.no_outputs", "command line", "neither `-output` nor `-depth`",
+    Case("usage.no_outputs", "command line", "none of `-output`, `-depth`, `-t`, `-diff`",
          ["-input", "scene.txt", "-size", "4", "4"], 2,
-         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <image.tga>, or both" + U,
+         P + "nothing to write: give -output <image.tga>, -depth <dmin> <dmax> <depth.tga>, "
+             "-normals <normals.tga>, -t <depth.exr> or -diff <reference> <diff.png>" + U,
          scene=GOOD),
     Case("usage.option_twice", "command line", "`-output a.tga -output b.tga`",
          render("-output", "b.tga"), 2, P + "-output given twice" + U, scene=GOOD),
@@ -420,6 +494,14 @@ CASES = [
     Case("usage.depth_equal_spelled_differently", "command line", "`-depth 0.1 0.10 depth.tga`",
          ["-input", "scene.txt", "-size", "4", "4", "-depth", "0.1", "0.10", "depth.tga"], 2,
          P + "-depth needs dmin different from dmax, got 0.1 and 0.10" + U, scene=GOOD),
+    Case("control.preview_flags", "command line",
+         "`-gui -tessellation 10 5 -gouraud` (the course's OpenGL preview): one note, then the render",
+         render("-gui", "-tessellation", "10", "5", "-gouraud"), 0,
+         "raytracer: note: -gui, -tessellation and -gouraud drive the course's OpenGL preview, which is not "
+         "part of this program; rendering as usual", scene=GOOD),
+    Case("usage.tessellation_needs_counts", "command line", "`-tessellation 10 x`",
+         render("-tessellation", "10", "x"), 2,
+         P + "-tessellation expects a count from 1 to 1000000, got 'x'" + U, scene=GOOD),
     Case("control.depth_window_below_double_spacing", "command line",
          "`-depth 1 1.00000000000000001 depth.tga`: one double, two decimals, accepted",
          ["-input", "scene.txt", "-size", "4", "4", "-depth", "1", "1.00000000000000001", "depth.tga"], 0,
@@ -446,8 +528,27 @@ CASES = [
              "device and inode with the input's before rendering, as cp and gcc do)."),
 
     # ---- scene syntax: exit 1 ----
+    Case("usage.ray_parameter_tga", "command line", "`-t t.tga`: 8-bit channels cannot hold t",
+         render("-t", "t.tga"), 2,
+         P + "-t writes 32-bit floats, which a .tga cannot hold: use .exr, got 't.tga'" + U, scene=GOOD),
+    Case("usage.ray_parameter_same_file_as_diff", "command line", "`-t x.exr -diff ref.tga x.exr`",
+         render("-t", "x.exr", "-diff", "ref.tga", "x.exr"), 2,
+         P + "-t and -diff name the same file 'x.exr'" + U, scene=GOOD),
+
+    # ---- standard output ----
+    Case("stdout.help_to_full_device", "standard output", "`raytracer -help > /dev/full`", ["-help"], 1,
+         P + "cannot write to standard output: No space left on device", runner=run_with_stdout("full", ["-help"]),
+         found="exit 1 with no message at all: main() (src/main.cpp) returned 1 when fwrite or fflush "
+             "of the usage text failed, without saying why."),
+    Case("stdout.help_to_closed_stdout", "standard output", "`raytracer -help >&-`", ["-help"], 1,
+         P + "cannot write to standard output: Bad file descriptor",
+         runner=run_with_stdout("closed", ["-help"])),
+    Case("stdout.version_to_full_device", "standard output", "`raytracer -version > /dev/full`", ["-version"], 1,
+         P + "cannot write to standard output: No space left on device",
+         runner=run_with_stdout("full", ["-version"])),
+
     Case("syntax.unknown_top_level_keyword", "scene: unknown or misplaced tokens", "`Foo { }`",
-         render(), 1, E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
+         render(), 1, E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'Foo'"),
          scene="Foo { }\n"),
     Case("syntax.misspelt_camera_field", "scene: unknown or misplaced tokens", "`centre` for `center`",
          render(), 1, E(1, 22, "expected 'center', found 'centre'"),
@@ -458,31 +559,31 @@ CASES = [
     Case("syntax.extra_camera_field", "scene: unknown or misplaced tokens", "`radius 2` inside the camera",
          render(), 1, E(1, 69, "expected '}' to close 'OrthographicCamera' (line 1), found 'radius'"),
          scene=CAM.replace("size 5 }", "size 5 radius 2 }") + MAT + "Group { numObjects 0 }\n"),
-    Case("syntax.unknown_material_field", "scene: unknown or misplaced tokens", "`specularColor` (assignment 3)",
-         render(), 1, E(2, 63, "expected '}' to close 'PhongMaterial' (line 2), found 'specularColor'"),
-         scene=CAM + "Materials { numMaterials 1 PhongMaterial { diffuseColor 1 0 0 specularColor 1 1 1 } }\n"
+    Case("syntax.unknown_material_field", "scene: unknown or misplaced tokens", "`reflectiveColor` (assignment 4)",
+         render(), 1, E(2, 63, "expected 'diffuseColor', 'specularColor', 'exponent' or '}', found 'reflectiveColor'"),
+         scene=CAM + "Materials { numMaterials 1 PhongMaterial { diffuseColor 1 0 0 reflectiveColor 1 1 1 } }\n"
                + "Group { numObjects 0 }\n"),
-    Case("syntax.unknown_object", "scene: unknown or misplaced tokens", "`Plane { ... }` in a group",
-         render(), 1, E(3, 38, "expected 'Sphere', 'Group', 'MaterialIndex' or '}', found 'Plane'"),
-         scene=CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 1 0 offset 0 } }\n"),
+    Case("syntax.unknown_object", "scene: unknown or misplaced tokens", "`Torus { ... }` in a group",
+         render(), 1, E(3, 38, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Torus'"),
+         scene=CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Torus { normal 0 1 0 offset 0 } }\n"),
     Case("syntax.sphere_at_top_level", "scene: unknown or misplaced tokens", "`Sphere` outside any group",
-         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Sphere'"),
+         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'Sphere'"),
          scene=CAM + MAT + "Sphere { center 0 0 0 radius 1 }\n"),
     Case("syntax.material_outside_materials", "scene: unknown or misplaced tokens",
          "`PhongMaterial` inside a group", render(), 1,
-         E(3, 22, "expected 'Sphere', 'Group', 'MaterialIndex' or '}', found 'PhongMaterial'"),
+         E(3, 22, "expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found 'PhongMaterial'"),
          scene=CAM + MAT + "Group { numObjects 0 PhongMaterial { } }\n"),
     Case("syntax.missing_open_brace", "scene: unknown or misplaced tokens", "`Group numObjects 0 }`",
          render(), 1, E(3, 7, "expected '{' after 'Group', found 'numObjects'"),
          scene=CAM + MAT + "Group numObjects 0 }\n"),
     Case("syntax.stray_close_brace", "scene: unknown or misplaced tokens", "one `}` too many at the end",
-         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found '}'"),
+         render(), 1, E(3, 24, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '}'"),
          scene=CAM + MAT + "Group { numObjects 0 } }\n"),
     Case("syntax.trailing_tokens", "scene: unknown or misplaced tokens", "a word after the last block",
-         render(), 1, E(4, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'trailing'"),
+         render(), 1, E(4, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'trailing'"),
          scene=GOOD + "trailing\n"),
     Case("syntax.second_camera", "scene: unknown or misplaced tokens", "two cameras", render(), 1,
-         E(2, 1, "a second 'OrthographicCamera': a scene has one camera"), scene=CAM + GOOD),
+         E(2, 1, "a second camera 'OrthographicCamera': a scene has one camera"), scene=CAM + GOOD),
     Case("syntax.second_group", "scene: unknown or misplaced tokens", "two top-level groups", render(), 1,
          E(4, 1, "a second top-level 'Group': a scene has one"), scene=GOOD + "Group { numObjects 0 }\n"),
     Case("syntax.second_background", "scene: unknown or misplaced tokens", "two backgrounds", render(), 1,
@@ -492,11 +593,11 @@ CASES = [
          E(3, 1, "a second 'Materials' block"), scene=CAM + MAT + MAT + "Group { numObjects 0 }\n"),
     Case("syntax.utf8_byte_order_mark", "scene: unknown or misplaced tokens", "a UTF-8 BOM before the camera",
          render(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found "
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found "
                  "'\\xef\\xbb\\xbfOrthographicCamera'"),
          scene=b"\xef\xbb\xbf" + GOOD.encode()),
     Case("syntax.nul_bytes", "scene: unknown or misplaced tokens", "a NUL byte inside a keyword",
-         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found "
+         render(), 1, E(3, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found "
                               "'Gr\\x00oup'"),
          scene=(CAM + MAT).encode() + b"Gr\x00oup { numObjects 0 }\n"),
 
@@ -693,13 +794,13 @@ CASES = [
 
     # ---- missing parts ----
     Case("missing.camera", "scene: missing camera or group", "no `OrthographicCamera`", render(), 1,
-         E(3, 1, "the scene has no 'OrthographicCamera'"), scene=MAT + "Group { numObjects 0 }\n"),
+         E(3, 1, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')"), scene=MAT + "Group { numObjects 0 }\n"),
     Case("missing.group", "scene: missing camera or group", "no `Group`", render(), 1,
          E(3, 1, "the scene has no 'Group'"), scene=CAM + MAT),
     Case("missing.empty_file", "scene: missing camera or group", "an empty file", render(), 1,
-         E(1, 1, "the scene has no 'OrthographicCamera'"), scene=""),
+         E(1, 1, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')"), scene=""),
     Case("missing.whitespace_only", "scene: missing camera or group", "only spaces, tabs, CR and LF",
-         render(), 1, E(3, 4, "the scene has no 'OrthographicCamera'"), scene=" \t\r\n\n\t \r"),
+         render(), 1, E(3, 4, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')"), scene=" \t\r\n\n\t \r"),
 
     # ---- nesting ----
     Case("nesting.groups_100000_deep", "scene: nesting", "100,000 nested groups (generated)", render(), 1,
@@ -720,7 +821,7 @@ CASES = [
          scene=lambda: CAM + MAT + "Group { numObjects 1 MaterialIndex 0 Sphere { center "
                + "x" * (16 << 20) + " 0 0 radius 1 } }\n", serial=True),
     Case("size.keyword_16mb", "scene: size", "a 16 MB unknown keyword at the top", render(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found '"
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '"
                + "G" * 40 + "' (16777216 bytes, shown in part)"),
          scene=lambda: "G" * (16 << 20) + "\n", serial=True),
     Case("size.number_16mb_digits", "scene: size", "a radius of 16 MB of digits (1.000...0001)", render(), 1,
@@ -731,8 +832,8 @@ CASES = [
              "it was accepted and took 29 s to render at 16x16 (minutes at 200x200): every pixel "
              "the float filter could not decide rebuilt exact rationals of millions of digits."),
     Case("size.binary_garbage_1mb", "scene: size", "1 MiB of seeded random bytes", render(), 1,
-         regex=r"raytracer: scene\.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' "
-               r"or 'Group', found '[ -~]*'( \(\d+ bytes, shown in part\))?",
+         regex=r"raytracer: scene\.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', "
+               r"'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '[ -~]*'( \(\d+ bytes, shown in part\))?",
          scene=lambda: xorshift_bytes(0x9E3779B97F4A7C15, 1 << 20), serial=True),
     Case("size.binary_garbage_after_camera", "scene: size", "a valid camera, then 64 KiB of random bytes",
          render(), 1, regex=r"raytracer: scene\.txt:2:\d+: error: .*",
@@ -754,6 +855,31 @@ CASES = [
              "easy mistake to make. Spheres with identical exact centre and radius have identical "
              "depths everywhere: compare their exact inputs before building towers (or drop the "
              "later duplicate, which can never win a tie)."),
+
+    # ---- degenerate but valid scenes: their shape must not cost quadratic time or memory ----
+    Case("perf.stacked_spheres_46341", "degenerate scenes: shape",
+         "46,341 unit spheres one behind the other on the view axis, camera `size 1`, 200x200, "
+         "under `ulimit -v` 400 MiB, within 10 s", render_both(size=("200", "200")), 0,
+         scene=lambda: axis_spheres(46341, "1"), memory_limit_mb=400, timeout=10, serial=True,
+         found="SIGSEGV after 4.8 s with a temporary left behind: every disc covers every cell of "
+               "the image-plane grid, which copied each disc into every cell it touches, 46,341 x "
+               "92,682 entries with 32-bit counts and offsets: they wrapped past 2^32 and the "
+               "scatter wrote past its buffer (src/group.cpp buildPlaneGrid). Fixed by leaving out "
+               "discs hidden behind a sphere that covers the cell, ending long lists in a tree of "
+               "bounding discs, 64-bit offsets (src/plane_grid.cpp): 0.1 s and 16 MB."),
+    Case("perf.stacked_spheres_8000", "degenerate scenes: shape",
+         "8,000 stacked unit spheres (as above), under `ulimit -v` 400 MiB, within 10 s",
+         render_both(size=("200", "200")), 0,
+         scene=lambda: axis_spheres(8000, "1"), memory_limit_mb=400, timeout=10, serial=True,
+         found="right image, but 21 s and 4.8 GiB to build the grid (8,000 x 16,000 entries) for "
+               "3 ms of rendering; now 0.02 s and 5 MB."),
+    Case("perf.nearly_concentric_shells_20000", "degenerate scenes: shape",
+         "20,000 spheres with centres within 10^-3 of one point and radii 1 to 2, 64x64, under "
+         "`ulimit -v` 400 MiB, within 10 s", render_both(size=("64", "64")), 0,
+         scene=lambda: shells(20000), memory_limit_mb=400, timeout=10, serial=True,
+         found="out of memory (it needed 20,000 x 40,000 grid entries, 32 GB): no sphere hides "
+               "the next one in every cell, so the lists now stop at 64 discs and go on in the "
+               "tree; 0.3 s and 10 MB."),
 
     # ---- file system: input ----
     Case("fs.input_missing", "file system: input", "`-input missing.txt`", render(scene="missing.txt"), 1,
@@ -819,7 +945,7 @@ CASES = [
          P + "-output expects an image file name, got ''" + U, scene=GOOD),
     Case("fs.output_bad_scene_keeps_existing", "file system: output",
          "a scene error with good images already at both outputs", render_both(), 1,
-         E(1, 1, "expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found 'Foo'"),
+         E(1, 1, "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found 'Foo'"),
          scene="Foo\n"),
     Case("fs.output_name_255_bytes", "file system: output", "`-output aaa...a.tga`, a 255-byte name (NAME_MAX)",
          ["-input", "scene.txt", "-size", "4", "4", "-output", "a" * 251 + ".tga"], 0, scene=GOOD,
@@ -872,6 +998,35 @@ CASES = [
          P + "cannot write 'full/out.exr': No space left on device",
          runner=run_full_disk("out.exr", 600, noisy_scene, existing=True), serial=True),
 
+    # ---- file system: -t and -diff ----
+    Case("fs.ray_parameter_eight_bit_format", "file system: -t and -diff", "`-t t.png`: PNG holds no 32-bit floats",
+         render("-t", "t.png"), 1,
+         P + "cannot write 't.png': '.png' is not a format OpenImageIO writes 32-bit floats in (use .exr)",
+         scene=GOOD),
+    Case("fs.ray_parameter_missing_directory", "file system: -t and -diff", "`-t nodir/t.exr`",
+         render("-t", "nodir/t.exr"), 1, P + "cannot write 'nodir/t.exr': No such file or directory", scene=GOOD),
+    Case("fs.diff_reference_missing", "file system: -t and -diff", "`-diff nope.tga diff.png`",
+         render("-diff", "nope.tga", "diff.png"), 1,
+         P + "cannot read reference image 'nope.tga': No such file or directory", scene=GOOD),
+    Case("fs.diff_reference_other_size", "file system: -t and -diff", "`-size 4 4 -diff ref.tga diff.png`, ref.tga 3x2",
+         render("-diff", "ref.tga", "diff.png"), 1,
+         P + "reference image 'ref.tga' is 3x2 but the render is 4x4", scene=GOOD, extra={"ref.tga": tga(3, 2)}),
+    Case("fs.diff_reference_not_an_image", "file system: -t and -diff", "`-diff scene.txt diff.png`",
+         render("-diff", "scene.txt", "diff.png"), 1,
+         regex=r"raytracer: error: cannot read reference image 'scene.txt': .+", scene=GOOD),
+    Case("fs.diff_reference_is_a_directory", "file system: -t and -diff", "`-diff refs diff.png`, refs a directory",
+         render("-diff", "refs", "diff.png"), 1,
+         P + "cannot read reference image 'refs': Is a directory", scene=GOOD, setup=make_dir("refs")),
+    Case("fs.diff_over_its_reference", "file system: -t and -diff", "`-diff ref.tga ref.tga`",
+         ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "ref.tga"], 1,
+         P + "cannot write 'ref.tga': it is the reference image 'ref.tga'", scene=GOOD,
+         extra={"ref.tga": tga(4, 4)}),
+    Case("stdout.diff_with_closed_stdout", "standard output",
+         "`-diff ref.tga diff.png >&-`: the line would be lost (or land in an image)",
+         ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "diff.png"], 1,
+         P + "cannot write to standard output: Bad file descriptor", scene=GOOD, extra={"ref.tga": tga(4, 4)},
+         runner=run_with_stdout("closed", ["-input", "scene.txt", "-size", "4", "4", "-diff", "ref.tga", "diff.png"])),
+
     # ---- memory ----
     Case("memory.image_too_large_both_outputs", "memory", "`-size 65535 65535` with both outputs, `ulimit -v` 1 GiB",
          render_both(size=("65535", "65535")), 1,
@@ -898,6 +1053,10 @@ CASES = [
          [], -1, runner=run_signal(signal.SIGHUP), serial=True, timeout=20),
 
     # ---- controls: these must succeed ----
+    Case("control.version", "controls (must succeed)", "`-version`: the version and each library's, exit 0",
+         ["-version"], 0, runner=run_version),
+    Case("control.ray_parameter_only", "controls (must succeed)", "`-t t.exr` alone: t through OpenImageIO",
+         ["-input", "scene.txt", "-size", "4", "4", "-t", "t.exr"], 0, scene=GOOD),
     Case("control.minimal_scene", "controls (must succeed)", "the minimal scene, both outputs",
          render_both(), 0, scene=GOOD),
     Case("control.groups_1000_deep", "controls (must succeed)", "1000 nested groups: the limit",

@@ -169,13 +169,16 @@ def check_message(case, stderr):
 
 
 def output_paths(args):
-    """The output paths a command line names (after -output, and the third value of -depth)."""
+    """The output paths a command line names (after -output and -t, the third value of -depth,
+    the second of -diff)."""
     outs = []
     for i, a in enumerate(args):
-        if a == "-output" and i + 1 < len(args):
+        if a in ("-output", "-t") and i + 1 < len(args):
             outs.append(args[i + 1])
         if a == "-depth" and i + 3 < len(args):
             outs.append(args[i + 3])
+        if a == "-diff" and i + 2 < len(args):
+            outs.append(args[i + 2])
     return outs
 
 
@@ -217,7 +220,9 @@ def run_standard(case, ctx):
             if changes:
                 raise Failure(f"{where}\na failed run changed its directory:\n{changes}")
         else:
-            if proc.stderr:
+            if case.message is not None or case.regex is not None:
+                check_message(case, proc.stderr)  # a success that says one thing (a note)
+            elif proc.stderr:
                 raise Failure(f"{where}\nunexpected stderr: {proc.stderr[:1000]!r}")
             for out in output_paths(case.args):
                 if not (ctx.work / out).is_file() or (ctx.work / out).stat().st_size == 0:

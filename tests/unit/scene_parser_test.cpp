@@ -289,26 +289,26 @@ TEST(SceneParserError, MisspelledKeyword) {
 }
 
 TEST(SceneParserError, UnknownTopLevelKeyword) {
-    EXPECT_EQ(errorOf("PerspectiveCamera { }"),
-              "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found 'PerspectiveCamera'");
+    EXPECT_EQ(errorOf("SpotLight { }"),
+              "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found 'SpotLight'");
     EXPECT_EQ(errorOf(withGroup("Group { numObjects 0 }\n  Light { }\n")),
-              "scene.txt:9:3: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found 'Light'");
+              "scene.txt:9:3: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found 'Light'");
     EXPECT_EQ(errorOf("  {"),
-              "scene.txt:1:3: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '{'");
+              "scene.txt:1:3: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found '{'");
 }
 
 TEST(SceneParserError, TrailingTokenAfterTheScene) {
     EXPECT_EQ(errorOf(withGroup("Group { numObjects 0 }\n}\n")),
-              "scene.txt:9:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '}'");
+              "scene.txt:9:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found '}'");
 }
 
 TEST(SceneParserError, UnknownObjectInAGroup) {
     EXPECT_EQ(errorOf(withGroup("Group {\n    numObjects 1\n    MaterialIndex 0\n    Cube { }\n}\n")),
-              "scene.txt:11:5: error: expected 'Sphere', 'Group', 'MaterialIndex' or '}', found 'Cube'");
+              "scene.txt:11:5: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found 'Cube'");
 }
 
 TEST(SceneParserError, UnknownMaterial) {
@@ -317,9 +317,9 @@ TEST(SceneParserError, UnknownMaterial) {
 }
 
 TEST(SceneParserError, UnknownMaterialField) {
-    EXPECT_EQ(errorOf("Materials {\n  numMaterials 1\n  PhongMaterial {\n    specularColor 1 1 1\n  }\n}"),
-              "scene.txt:4:5: error: expected '}' to close 'PhongMaterial' (line 3), found "
-              "'specularColor'");
+    EXPECT_EQ(errorOf("Materials {\n  numMaterials 1\n  PhongMaterial {\n    shininess 1\n  }\n}"),
+              "scene.txt:4:5: error: expected 'diffuseColor', 'specularColor', 'exponent' or '}', found "
+              "'shininess'");
 }
 
 TEST(SceneParserError, MissingBrace) {
@@ -502,9 +502,9 @@ TEST(SceneParserError, RadiusNotPositive) {
 TEST(SceneParserError, MissingCamera) {
     EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { } }\n"
                       "Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }\n"),
-              "scene.txt:3:1: error: the scene has no 'OrthographicCamera'");
-    EXPECT_EQ(errorOf(""), "scene.txt:1:1: error: the scene has no 'OrthographicCamera'");
-    EXPECT_EQ(errorOf("  \n\t \r\n   "), "scene.txt:3:4: error: the scene has no 'OrthographicCamera'");
+              "scene.txt:3:1: error: the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
+    EXPECT_EQ(errorOf(""), "scene.txt:1:1: error: the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
+    EXPECT_EQ(errorOf("  \n\t \r\n   "), "scene.txt:3:4: error: the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
 }
 
 TEST(SceneParserError, MissingGroup) {
@@ -514,7 +514,7 @@ TEST(SceneParserError, MissingGroup) {
 
 TEST(SceneParserError, DuplicateBlocks) {
     EXPECT_EQ(errorOf(camera() + camera()),
-              "scene.txt:7:1: error: a second 'OrthographicCamera': a scene has one camera");
+              "scene.txt:7:1: error: a second camera 'OrthographicCamera': a scene has one camera");
     EXPECT_EQ(errorOf("Background { color 0 0 0 }\n  Background { color 1 1 1 }"),
               "scene.txt:2:3: error: a second 'Background'");
     EXPECT_EQ(errorOf("Materials { numMaterials 0 } Materials { numMaterials 0 }"),
@@ -579,8 +579,8 @@ TEST(SceneParserError, HugeCountWithFewObjects) {
 TEST(SceneParserError, MegabyteTokenIsCutShort) {
     const std::string token(1 << 20, 'a');
     EXPECT_EQ(errorOf(token),
-              "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '" + std::string(40, 'a') + "' (1048576 bytes, shown in part)");
+              "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found '" + std::string(40, 'a') + "' (1048576 bytes, shown in part)");
     const std::string digits(1 << 20, '7');
     EXPECT_EQ(errorOf(camera("0 0 " + digits)),
               "scene.txt:2:16: error: number '" + std::string(40, '7') +
@@ -599,7 +599,7 @@ TEST(SceneParserError, MegabyteTokenIsCutShort) {
 // Up to 40 bytes a token is shown whole; from 41 it is cut to 40 and its length stated.
 TEST(SceneParserError, LongTokenBoundary) {
     const std::string prefix =
-        "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or 'Group', found '";
+        "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found '";
     EXPECT_EQ(errorOf(std::string(40, 'b')), prefix + std::string(40, 'b') + "'");
     EXPECT_EQ(errorOf(std::string(41, 'b')),
               prefix + std::string(40, 'b') + "' (41 bytes, shown in part)");
@@ -620,17 +620,17 @@ TEST(SceneParserError, TooManySignificantDigits) {
 
 TEST(SceneParserError, BinaryGarbageIsEscaped) {
     EXPECT_EQ(errorOf(std::string("\x01\xff\x00zz\x7f", 6)),
-              "scene.txt:1:1: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '\\x01\\xff\\x00zz\\x7f'");
+              "scene.txt:1:1: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found '\\x01\\xff\\x00zz\\x7f'");
     EXPECT_EQ(errorOf("Group { numObjects 1 'it\\s' }"),
-              "scene.txt:1:22: error: expected 'Sphere', 'Group', 'MaterialIndex' or '}', found "
+              "scene.txt:1:22: error: expected 'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform', 'MaterialIndex' or '}', found "
               "'\\x27it\\x5cs\\x27'");
     EXPECT_EQ(errorOf(camera("0 0 d\xc3\xa9j\xc3\xa0")),
               "scene.txt:2:16: error: expected a number after 'center', found 'd\\xc3\\xa9j\\xc3\\xa0'");
     // A NUL byte does not end the text or the token.
     EXPECT_EQ(errorOf(camera() + std::string("Group { numObjects 0 }\0", 23)),
-              "scene.txt:7:23: error: expected 'OrthographicCamera', 'Background', 'Materials' or "
-              "'Group', found '\\x00'");
+              "scene.txt:7:23: error: expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', "
+              "'Materials', 'Fog' or 'Group', found '\\x00'");
 }
 
 // ---- loadScene ----
@@ -674,6 +674,89 @@ TEST(LoadScene, MissingFileAndDirectory) {
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()), "cannot read scene '/dev/null': not a regular file");
     }
+}
+
+}  // namespace
+}  // namespace rt
+
+// ---- Assignment 2's grammar. ----
+
+namespace rt {
+namespace {
+
+const char* const kPerspective = "PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 30 }\n";
+const char* const kOneMaterial = "Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }\n";
+
+TEST(SceneParserAssignment2, EveryNewBlockParses) {
+    const Scene scene = parseScene(std::string(kPerspective) +
+                                       "Lights { numLights 2 DirectionalLight { direction -1 -1 -1 color 1 1 1 }\n"
+                                       "  DirectionalLight { direction 0 0 -1 color 0.5 0 0 } }\n"
+                                       "Background { color 0 0 0 ambientLight 0.1 0.1 0.1 }\n" + kOneMaterial +
+                                       "Group { numObjects 4 MaterialIndex 0\n"
+                                       "  Plane { normal 0 1 0 offset -1 }\n"
+                                       "  Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 }\n"
+                                       "  Transform { Translate 1 2 3 Scale 1 2 1 XRotate 30 Rotate { 1 1 0 45 }\n"
+                                       "    UniformScale 0.5 Matrix { 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 }\n"
+                                       "    Sphere { center 0 0 0 radius 1 } }\n"
+                                       "  Transform { Group { numObjects 0 } } }\n",
+                                   "scene.txt");
+    EXPECT_EQ(scene.lights.size(), 2u);
+    EXPECT_NEAR(scene.lights[0].towardLight.x, 1 / std::sqrt(3.0), 1e-15);
+    EXPECT_EQ(scene.otherObjects.size(), 3u);  // the plane and two transforms
+    EXPECT_EQ(scene.triangles.size(), 1u);
+    EXPECT_TRUE(scene.backFacesPossible);
+    EXPECT_EQ(scene.camera->getTMin(), 0.0f);
+}
+
+TEST(SceneParserAssignment2, Errors) {
+    EXPECT_EQ(errorOf("PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 180 }"),
+              "scene.txt:1:67: error: camera angle must be between 0 and 180 degrees (exclusive)");
+    EXPECT_EQ(errorOf("Lights { numLights 2 DirectionalLight { direction 0 0 -1 color 1 1 1 } }"),
+              "scene.txt:1:72: error: numLights is 2 but 1 lights are given");
+    EXPECT_EQ(errorOf("Lights { numLights 1 DirectionalLight { direction 0 0 0 color 1 1 1 } }"),
+              "scene.txt:1:41: error: light direction must not be zero");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n"
+                                                  "  Transform { Scale 1 0 1 Sphere { center 0 0 0 radius 1 } } }"),
+              "scene.txt:3:3: error: the transform's matrix is singular");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  Transform { Scale 1 1 1 } }"),
+              "scene.txt:3:27: error: expected a transformation or an object ('Sphere', 'Plane', 'Triangle', "
+              "'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform'), found '}'");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  Plane { normal 0 0 0 offset 1 } }"),
+              "scene.txt:3:11: error: plane normal must not be zero");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1\n  Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 0 1 0 } }"),
+              "scene.txt:3:3: error: a 'Triangle' before any 'MaterialIndex'");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n  TriangleMesh { obj_file no_such_mesh.obj } }"),
+              "scene.txt:3:27: error: cannot open mesh 'no_such_mesh.obj': No such file or directory");
+    EXPECT_EQ(errorOf(std::string(kOneMaterial) + "Group { numObjects 1 MaterialIndex 0\n"
+                                                  "  Transform { Rotate { 0 0 0 30 } Sphere { center 0 0 0 radius 1 } } }"),
+              "scene.txt:3:24: error: rotation axis must not be zero");
+}
+
+}  // namespace
+}  // namespace rt
+
+namespace rt {
+namespace {
+
+TEST(SceneParserAssignment3, PhongMaterialKeysInAnyOrderWithDefaults) {
+    const Scene scene = parseScene(camera() +
+                                       "Materials { numMaterials 3\n"
+                                       "  PhongMaterial { exponent 20 specularColor 0.5 0.5 0.5 diffuseColor 1 0 0 }\n"
+                                       "  PhongMaterial { specularColor 1 1 1 }\n"
+                                       "  Material { } }\nGroup { numObjects 0 }\n",
+                                   "scene.txt");
+    EXPECT_EQ(scene.materials[0]->exponent(), 20.0);
+    EXPECT_EQ(scene.materials[0]->specular().bytes, (std::array<uint8_t, 3>{127, 127, 127}));
+    EXPECT_EQ(scene.materials[1]->diffuse().bytes, (std::array<uint8_t, 3>{255, 255, 255}));
+    EXPECT_EQ(scene.materials[1]->exponent(), 1.0);
+    EXPECT_FALSE(scene.materials[2]->hasSpecular());
+    EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { exponent 2 exponent 3 } }"),
+              "scene.txt:1:55: error: a second 'exponent' in 'PhongMaterial'");
+    EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { exponent -1 } }"),
+              "scene.txt:1:53: error: exponent must be from 0 to 1000000, found '-1'");
+    EXPECT_EQ(errorOf("Materials { numMaterials 1 PhongMaterial { reflectiveColor 1 1 1 } }"),
+              "scene.txt:1:44: error: expected 'diffuseColor', 'specularColor', 'exponent' or '}', found "
+              "'reflectiveColor'");
 }
 
 }  // namespace

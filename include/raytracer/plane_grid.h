@@ -1,0 +1,94 @@
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "raytracer/depth_origin.h"
+#include "raytracer/flat_primitive.h"
+#include "raytracer/ray.h"
+
+namespace rt {
+
+// For parallel rays (an orthographic camera): every primitive projects to a disc in the
+// plane of the ray origins. A uniform grid over that plane lists, per cell, the discs that
+// may cover it, nearest first, so a ray tests only what covers its origin and stops as soon
+// as the next disc lies behind its nearest hit (the walk is Group::intersect's). A list may
+// leave out discs hidden behind one that covers the whole cell, and may end early, in the
+// tree of bounding discs (plane_grid.cpp, fillCells): memory and build time stay linear in the discs whatever
+// their shape.
+struct PlaneGrid {
+    // The primitive of an entry that ends a list early: a ray that has not stopped before it
+    // (its tNear is that of the first disc left out) goes on in the tree below. Its reach2
+    // is negative, so no ray takes it for a disc.
+    static constexpr uint32_t kContinueInTree = 0xFFFFFFFF;
+
+    struct Entry {
+        double u, v;       // the disc's centre in the plane
+        double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
+        double tNear;      // no ray hits the primitive at a smaller t
+        uint32_t primitive;
+    };
+    // A sphere as seen by the parallel rays: its depth along them; its centre's plane
+    // coordinates (u, v) are in its Entry. Each of u, v and z is within coordinateError of
+    // the exact one (see buildPlaneGrid).
+    struct SphereInPlane {
+        double z = 0;                  // from PlaneGrid::origin
+        double radius2 = 0;            // radius^2 as rounded
+        double coordinateError = 0;    // of u, v and z alike
+        double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
+        bool isSphere = false;
+    };
+
+    // The cell of plane point (u, v); false outside the grid (and for NaN).
+    bool cellOf(double u, double v, size_t& cell) const {
+        const double fu = (u - u0) * invCell;
+        const double fv = (v - v0) * invCell;
+        if (!(fu >= 0 && fv >= 0 && fu < nuLimit && fv < nvLimit)) return false;
+        cell = static_cast<size_t>(fv) * static_cast<size_t>(nu) + static_cast<size_t>(fu);
+        return true;
+    }
+
+    // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
+    uint64_t contextId = 0;
+    bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
+    // The context can rebuild its rays exactly (exact.h): a sphere the plane kernel cannot
+    // decide is settled exactly in the frame, and spheres whose double plane coordinates
+    // would be too coarse (a camera far away) have them worked out exactly.
+    bool exactFrame = false;
+    // Spheres' depths z, and the hits found here, are offsets from this (null: from the
+    // plane of the ray origins).
+    std::unique_ptr<DepthOrigin> origin;
+    double rayLimit = 0;  // rays with |u|, |v| <= rayLimit are decided here
+    std::vector<SphereInPlane> spheres;  // by primitive index
+    double view = 0;         // |u|, |v| <= view for every ray of that context
+    double u0 = 0, v0 = 0, invCell = 0;
+    int nu = 0, nv = 0;
+    double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
+    std::vector<uint64_t> cellStart;  // nu * nv + 1 offsets into entries
+    std::vector<Entry> entries;
+    // Some list leaves out discs hidden behind a nearer one, or some entries hold only for
+    // the plane kernel (spheres placed by their exact plane coordinates, concentric spheres
+    // left out): right for tmin = -infinity only; a ray with a finite tmin takes the BVH.
+    bool leavesOutHidden = false;
+    // Some list ends in kContinueInTree.
+    bool truncated = false;
+
+    // Where lists end early: every disc in a tree of bounding discs in the plane (built only
+    // then). A node holds every disc below it within reach of (u, v); none starts before
+    // tNear. Leaves hold treeEntries[first, first + count); an inner node (count 0) has its
+    // children at the next index and at first.
+    struct TreeNode {
+        double u, v, reach2, tNear;
+        uint32_t first, count;
+    };
+    std::vector<TreeNode> tree;
+    std::vector<Entry> treeEntries;
+};
+
+// The plane grid of primitives for the parallel rays of context (context.parallel set).
+std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& primitives,
+                                          const RayContext& context);
+
+}  // namespace rt
