@@ -334,7 +334,7 @@ public:
     // Whether the ray, exactly, meets the sphere (for tmin = -infinity, the plane kernel's).
     // (The exact ray is not kept for the next such test of this ray: a member of its size
     // would cost every ray, and a second undecided sphere along one ray is rare.)
-    bool exactlyMeets(const Sphere& sphere) const {
+    [[gnu::noinline]] bool exactlyMeets(const Sphere& sphere) const {
         return sphere.exactDepth(m_ray.context().exactSource->exactRay(m_ray.sample()), m_tmin).has_value();
     }
 
@@ -354,7 +354,7 @@ private:
 // Tests the disc of entry e against the ray at (u, v) of the plane grid. planeFast: decide
 // spheres with the plane kernel below (the exact method with no tmin), else with their own
 // code.
-inline void considerInPlane(const Group::Accel& accel, const PlaneGrid& grid, const PlaneGrid::Entry& e,
+[[gnu::always_inline]] inline void considerInPlane(const Group::Accel& accel, const PlaneGrid& grid, const PlaneGrid::Entry& e,
                             double u, double v, bool planeFast, NearestHit& nearest) {
     const double du = u - e.u, dv = v - e.v;
     const double q = du * du + dv * dv;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstring>
 #include <limits>
 #include <glm/vec3.hpp>
 
@@ -31,7 +32,13 @@ public:
     // t as origin + offset (origin null: t itself), for decisions that must not lose the
     // offset's precision to the magnitude of t (depth_origin.h).
     const DepthOrigin* getDepthOrigin() const { return m_origin; }
-    Bounded getDepthOffset() const { return m_offset; }
+    Bounded getDepthOffset() const {
+        if (!m_origin) return Bounded{m_t, m_tError};
+        Bounded offset;
+        std::memcpy(&offset.value, m_offsetBytes, sizeof(double));
+        std::memcpy(&offset.error, m_offsetBytes + sizeof(double), sizeof(double));
+        return offset;
+    }
 
     void set(double t, double tError, const Material* material, const Object3D* object,
              const glm::dvec3& point) {
@@ -41,14 +48,14 @@ public:
         m_object = object;
         m_point = point;
         m_origin = nullptr;
-        m_offset = Bounded{t, tError};
     }
     // A hit at t = origin + offset, t worked out by the caller (origin->total(offset)).
     void setFromOrigin(const DepthOrigin* origin, Bounded offset, Bounded t, const Material* material,
                        const Object3D* object, const glm::dvec3& point) {
         set(t.value, t.error, material, object, point);
         m_origin = origin;
-        m_offset = offset;
+        std::memcpy(m_offsetBytes, &offset.value, sizeof(double));
+        std::memcpy(m_offsetBytes + sizeof(double), &offset.error, sizeof(double));
     }
 
 private:
@@ -59,7 +66,10 @@ private:
     glm::dvec3 m_point{0.0};
     glm::dvec3 m_normal{0.0};
     const DepthOrigin* m_origin = nullptr;
-    Bounded m_offset{std::numeric_limits<double>::infinity(), 0.0};  // t itself without an origin
+    // The offset (value, error), with an origin only: else t itself is the offset. Raw bytes
+    // left uninitialised: every ray constructs a Hit, and two more initialised doubles cost
+    // it about ten instructions (measured); bytes may be copied uninitialised, doubles not.
+    alignas(double) unsigned char m_offsetBytes[2 * sizeof(double)];
 };
 
 }  // namespace rt
