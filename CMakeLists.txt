@@ -40,12 +40,14 @@ add_library(raytracer_core STATIC
     src/cylinder.cpp
     src/decimal.cpp
     src/depth_origin.cpp
+    src/depth_order.cpp
     src/diagnostics.cpp
     src/exact.cpp
     src/float_image_output.cpp
     src/fog.cpp
     src/group.cpp
     src/image_diff.cpp
+    src/image_format_limits.cpp
     src/image_output.cpp
     src/intersection_method.cpp
     src/light.cpp
@@ -59,11 +61,13 @@ add_library(raytracer_core STATIC
     src/plane_grid.cpp
     src/ray_parameter.cpp
     src/reference_image.cpp
+    src/output_target.cpp
     src/renderer.cpp
     src/scene_parser.cpp
     src/shading.cpp
     src/sphere.cpp
     src/standard_output.cpp
+    src/text_file.cpp
     src/tga_writer.cpp
     src/tokenizer.cpp
     src/transform.cpp

@@ -191,7 +191,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                                 const bool flat = !job.needNormal || job.shader->isFlat();
                                 // A back face painted black stays black before the fog.
                                 const bool black = job.needNormal && !job.shadeBack &&
-                                                   glm::dot(ray.getDirection(), normal) > 0;
+                                                   Shader::backFacing(ray.getDirection(), normal);
                                 const glm::dvec3 surface =
                                     black ? glm::dvec3(0.0)
                                     : flat ? hit.getMaterial()->diffuse().precise

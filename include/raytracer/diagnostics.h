@@ -9,10 +9,11 @@
 namespace rt {
 
 // A position in a scene file, counted from 1 like every editor and compiler counts it.
+// 64-bit: a scene may be up to 4 GiB on one line.
 struct SourceLoc {
     std::string file;
-    int line = 0;
-    int column = 0;
+    int64_t line = 0;
+    int64_t column = 0;
 };
 
 // Bad scene text: names where it is.
@@ -42,6 +43,10 @@ public:
 
 // "cannot write 'path': why", the one form of every failure to write an output.
 InputError cannotWrite(const std::string& path, const std::string& why);
+
+// The message with each control character (a newline, a tab, ESC, DEL) shown as \xNN, as
+// describe() shows a scene token: a file name or an argument cannot split an error line.
+std::string escapeControlCharacters(const std::string& message);
 
 // "file:line:col: error: message".
 std::string formatParseError(const ParseError& error);

@@ -25,10 +25,16 @@ if(NOT robustness_list_result EQUAL 0)
 endif()
 string(REPLACE "\n" ";" robustness_cases "${robustness_cases}")
 
+# Runs a program as on a file system without O_TMPFILE and RENAME_EXCHANGE (a seccomp
+# filter), for the cases of the named-temporary fallback.
+add_executable(without_tmpfile "${ROBUSTNESS_DIR}/without_tmpfile.cpp")
+target_compile_options(without_tmpfile PRIVATE -Wall -Wextra)
+
 foreach(case IN LISTS robustness_cases)
     add_test(NAME robustness.${case}
         COMMAND "${Python3_EXECUTABLE}" "${ROBUSTNESS_DIR}/run_case.py"
                 --raytracer "$<TARGET_FILE:raytracer>"
+                --without-tmpfile "$<TARGET_FILE:without_tmpfile>"
                 --work "${ROBUSTNESS_WORK}"
                 ${ROBUSTNESS_SANITIZED}
                 --case ${case})
@@ -115,8 +121,9 @@ if(RAYTRACER_FUZZ)
 
     add_library(raytracer_core_fuzz STATIC ${core_fuzz_sources})
     target_include_directories(raytracer_core_fuzz PUBLIC "${PROJECT_SOURCE_DIR}/include")
-    target_link_libraries(raytracer_core_fuzz PUBLIC
-        glm::glm PkgConfig::GMPXX Threads::Threads ${CMAKE_DL_LIBS})
+    # And its libraries, from the core target too (MPFR came after this list was written).
+    get_target_property(core_libraries raytracer_core LINK_LIBRARIES)
+    target_link_libraries(raytracer_core_fuzz PUBLIC ${core_libraries})
     # The core's own definitions (the module's name and place, the versions -version prints).
     get_target_property(core_definitions raytracer_core COMPILE_DEFINITIONS)
     target_compile_definitions(raytracer_core_fuzz PRIVATE ${core_definitions})
