@@ -39,6 +39,7 @@ add_library(raytracer_core STATIC
     src/correctly_rounded.cpp
     src/cylinder.cpp
     src/decimal.cpp
+    src/depth_origin.cpp
     src/depth_order.cpp
     src/diagnostics.cpp
     src/exact.cpp

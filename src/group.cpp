@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
+#include "raytracer/depth_origin.h"
 #include "raytracer/plane_grid.h"
 #include "raytracer/sphere.h"
 
@@ -278,20 +279,36 @@ namespace {
 
 // The nearest hit along one ray among a group's primitives. The hit it starts from counts as
 // earlier than all of them, so it is only ever replaced by a strictly nearer one: it can be
-// updated in place.
+// updated in place. With a depth origin (depth_origin.h), the depths it is given and keeps
+// are offsets from it.
 class NearestHit {
 public:
-    NearestHit(const Group::Accel& accel, const Ray& ray, Hit& best, float tmin)
-        : m_accel(accel), m_ray(ray), m_best(best), m_tmin(tmin) {}
+    NearestHit(const Group::Accel& accel, const Ray& ray, Hit& best, float tmin,
+               const DepthOrigin* origin = nullptr)
+        : m_accel(accel), m_ray(ray), m_best(best), m_tmin(tmin), m_origin(origin) {
+        // A hit from elsewhere is re-expressed from this origin (its t and bound unchanged).
+        if (best.hasHit() && best.getDepthOrigin() != origin) [[unlikely]] {
+            const Bounded whole{best.getT(), best.getTError()};
+            best.setFromOrigin(origin, fromThisOrigin(whole), whole, best.getMaterial(), best.getObject(),
+                               best.getIntersectionPoint());
+        }
+    }
 
     const Hit& best() const { return m_best; }
     bool changed() const { return m_changed; }
+    // No hit farther than this (as an offset from the origin) can replace the best one.
+    double limit() const { return m_best.getDepthOffset().value + m_best.getDepthOffset().error; }
 
     // Keeps a hit at t on prim if it is nearer than the best (or as near and earlier).
     void keep(Bounded t, const Group::Accel::Primitive& prim, const Material* material) {
-        const int s = m_best.hasHit() ? compareDepths(m_ray, t, *prim.object, m_best, m_tmin) : -1;
+        const int s = m_best.hasHit() ? compareDepths(m_ray, m_origin, t, *prim.object, m_best, m_tmin) : -1;
         if (s < 0 || (s == 0 && static_cast<int64_t>(prim.order) < m_bestOrder)) {
-            m_best.set(t.value, t.error, material, prim.object, m_ray.pointAtParameter(t.value));
+            if (m_origin) {
+                const Bounded whole = m_origin->total(t);
+                m_best.setFromOrigin(m_origin, t, whole, material, prim.object, m_ray.pointAtParameter(whole.value));
+            } else {
+                m_best.set(t.value, t.error, material, prim.object, m_ray.pointAtParameter(t.value));
+            }
             m_bestOrder = prim.order;
             m_changed = true;
         }
@@ -311,14 +328,25 @@ public:
                 material = own.getMaterial();
             }
         }
-        if (t) keep(*t, prim, material);
+        if (t) keep(fromThisOrigin(*t), prim, material);
+    }
+
+    // Whether the ray, exactly, meets the sphere (for tmin = -infinity, the plane kernel's).
+    // (The exact ray is not kept for the next such test of this ray: a member of its size
+    // would cost every ray, and a second undecided sphere along one ray is rare.)
+    [[gnu::noinline]] bool exactlyMeets(const Sphere& sphere) const {
+        return sphere.exactDepth(m_ray.context().exactSource->exactRay(m_ray.sample()), m_tmin).has_value();
     }
 
 private:
+    // A whole t as an offset from the origin.
+    Bounded fromThisOrigin(Bounded t) const { return m_origin ? t - m_origin->approx() : t; }
+
     const Group::Accel& m_accel;
     const Ray& m_ray;
     Hit& m_best;
     float m_tmin;
+    const DepthOrigin* m_origin;
     int64_t m_bestOrder = -1;
     bool m_changed = false;
 };
@@ -326,7 +354,7 @@ private:
 // Tests the disc of entry e against the ray at (u, v) of the plane grid. planeFast: decide
 // spheres with the plane kernel below (the exact method with no tmin), else with their own
 // code.
-inline void considerInPlane(const Group::Accel& accel, const PlaneGrid& grid, const PlaneGrid::Entry& e,
+[[gnu::always_inline]] inline void considerInPlane(const Group::Accel& accel, const PlaneGrid& grid, const PlaneGrid::Entry& e,
                             double u, double v, bool planeFast, NearestHit& nearest) {
     const double du = u - e.u, dv = v - e.v;
     const double q = du * du + dv * dv;
@@ -342,9 +370,12 @@ inline void considerInPlane(const Group::Accel& accel, const PlaneGrid& grid, co
     const double g = ps.radius2 - q;
     const double eg = ps.discriminantError;
     if (g + eg < 0) return;  // certainly a miss
-    if (g - eg <= 0) {       // too close to tell: the general exact test
-        nearest.consider(e.primitive);
-        return;
+    if (g - eg <= 0) {       // too close to tell: exactly, in the frame if the grid has one
+        if (!grid.exactFrame) {
+            nearest.consider(e.primitive);
+            return;
+        }
+        if (!nearest.exactlyMeets(*accel.primitives[e.primitive].sphere)) return;
     }
     const Group::Accel::Primitive& prim = accel.primitives[e.primitive];
     nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,
@@ -359,7 +390,7 @@ bool intersectInCell(const Group::Accel& accel, const PlaneGrid& grid, size_t ce
     const uint64_t begin = grid.cellStart[cell], end = grid.cellStart[cell + 1];
     for (uint64_t k = begin; k < end; ++k) {
         const PlaneGrid::Entry& e = grid.entries[k];
-        if (e.tNear > nearest.best().getT() + nearest.best().getTError()) return true;  // all the rest are behind
+        if (e.tNear > nearest.limit()) return true;  // all the rest are behind
         considerInPlane(accel, grid, e, u, v, planeFast, nearest);
     }
     // (A kContinueInTree entry, always last, is passed over as a disc no ray reaches.)
@@ -377,13 +408,13 @@ void intersectInTree(const Group::Accel& accel, const PlaneGrid& grid, double u,
     while (top > 0) {
         const uint32_t index = stack[--top];
         const PlaneGrid::TreeNode& node = grid.tree[index];
-        if (node.tNear > nearest.best().getT() + nearest.best().getTError()) continue;
+        if (node.tNear > nearest.limit()) continue;
         const double du = u - node.u, dv = v - node.v;
         if (du * du + dv * dv > node.reach2) continue;
         if (node.count > 0) {
             for (uint32_t k = node.first; k < node.first + node.count; ++k) {
                 const PlaneGrid::Entry& e = grid.treeEntries[k];
-                if (e.tNear <= nearest.best().getT() + nearest.best().getTError())
+                if (e.tNear <= nearest.limit())
                     considerInPlane(accel, grid, e, u, v, planeFast, nearest);
             }
             continue;
@@ -446,9 +477,9 @@ bool Group::intersect(const Ray& r, Hit& h, float tmin) {
         const double u = r.planeU();
         const double v = r.planeV();
         const bool noTMin = tmin == -std::numeric_limits<float>::infinity();
-        if (grid.contextId == r.context().id && std::fabs(u) <= grid.view && std::fabs(v) <= grid.view &&
-            (noTMin || !grid.leavesOutHidden)) {
-            NearestHit nearest(*accel, r, h, tmin);
+        if (grid.contextId == r.context().id && std::fabs(u) <= grid.rayLimit && std::fabs(v) <= grid.rayLimit &&
+            (noTMin || !grid.leavesOutHidden)) [[likely]] {
+            NearestHit nearest(*accel, r, h, tmin, grid.origin.get());
             size_t cell;
             if (grid.cellOf(u, v, cell)) {
                 // The plane kernel computes the exact method's answer for the nearer root;
@@ -478,6 +509,12 @@ bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
     if (!accel.nodes.empty()) intersectBvh(accel, r, tmin, nearest);
     for (const uint32_t i : accel.unbounded) nearest.consider(i);
     return nearest.changed();
+}
+
+const DepthOrigin* Group::depthOrigin(const RayContext& context) const {
+    const Accel* accel = m_planeReady.load(std::memory_order_acquire);
+    if (!accel || accel->grid->contextId != context.id) return nullptr;
+    return accel->grid->origin.get();
 }
 
 BoundingBox Group::boundingBox() const {

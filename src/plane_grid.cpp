@@ -4,10 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
 #include "raytracer/bounding_box.h"
+#include "raytracer/depth_origin.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
@@ -283,6 +285,79 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries) {
     buildTree(grid.tree, grid.treeEntries, 0, grid.treeEntries.size());
 }
 
+// Spheres with exactly the same centre (however written: scene_number.h) never show but for
+// the largest, for tmin = -infinity: a line that meets the smaller one meets the larger one
+// strictly earlier; of equal ones the earliest in depth-first order wins every tie. So they
+// are left out of the grid (which then holds for the plane kernel alone): where doubles
+// cannot tell their radii apart, every pixel they cover would take exact arithmetic once for
+// each of them; where they can, each pixel would still test every shell below the outermost.
+// Two kinds of candidates are found without a search over the whole scene: neighbours in
+// depth-first order (shells as one writes them), and entries whose tNear are nearly equal
+// (radii closer than doubles separate: equal centres have equal plane coordinates in double,
+// so such spheres are neighbours in the entries sorted by tNear).
+void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, PlaneGrid& grid,
+                                std::vector<PlaneGrid::Entry>& entries) {
+    std::vector<bool> hidden(primitives.size(), false);
+    bool any = false;
+    // Of a and b, same centre, hides the one that cannot show; returns whether a is hidden.
+    auto hideInner = [&](uint32_t a, uint32_t b) {
+        const FlatPrimitive& pa = primitives[a];
+        const FlatPrimitive& pb = primitives[b];
+        const int s = pa.sphere->compareExactRadius(*pb.sphere);
+        const bool aHidden = s < 0 || (s == 0 && pb.order < pa.order);
+        hidden[aHidden ? a : b] = true;
+        any = true;
+        return aHidden;
+    };
+    // Runs in depth-first order: the largest of a run survives it.
+    uint32_t keeper = 0;
+    for (uint32_t i = 1; i < primitives.size(); ++i) {
+        const Sphere* s = primitives[i].sphere;
+        const Sphere* k = primitives[keeper].sphere;
+        if (s && k && s->hasSameExactCenter(*k)) {
+            if (!hideInner(keeper, i)) continue;
+        }
+        keeper = i;
+    }
+    // Nearly equal tNear: runs of entries within a window of the first one's tNear (radii equal
+    // to within 2^-20 of the reach; beyond that the doubles decide), sorted by plane
+    // coordinates so that equal centres are neighbours: each run costs m log m, even when a
+    // whole layer of equal spheres shares one tNear.
+    std::vector<size_t> run;
+    for (size_t a = 0; a < entries.size();) {
+        const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(entries[a].reach2) * 0x1p-20;
+        size_t end = a + 1;
+        while (end < entries.size() && entries[end].tNear - entries[a].tNear <= window) ++end;
+        if (end - a > 1) {
+            run.clear();
+            for (size_t k = a; k < end; ++k)
+                if (primitives[entries[k].primitive].sphere) run.push_back(k);
+            auto key = [&](size_t k) {
+                return std::array<double, 3>{entries[k].u, entries[k].v, grid.spheres[entries[k].primitive].z};
+            };
+            std::sort(run.begin(), run.end(), [&](size_t x, size_t y) {
+                return key(x) != key(y) ? key(x) < key(y) : entries[x].primitive < entries[y].primitive;
+            });
+            for (size_t k = 1, keep = 0; k < run.size(); ++k) {
+                const uint32_t ik = entries[run[k]].primitive, ikeep = entries[run[keep]].primitive;
+                if (hidden[ik]) continue;
+                if (!hidden[ikeep] && key(run[k]) == key(run[keep]) &&
+                    primitives[ikeep].sphere->hasSameExactCenter(*primitives[ik].sphere) &&
+                    !hideInner(ikeep, ik))
+                    continue;
+                keep = k;
+            }
+        }
+        a = end;
+    }
+    if (!any) return;
+    size_t kept = 0;
+    for (size_t a = 0; a < entries.size(); ++a)
+        if (!hidden[entries[a].primitive]) entries[kept++] = entries[a];
+    entries.resize(kept);
+    grid.leavesOutHidden = true;
+}
+
 }  // namespace
 
 std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& primitives,
@@ -299,46 +374,61 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
     grid->view = view;
 
-    std::vector<PlaneGrid::Entry> entries;
-    entries.reserve(primitives.size());
-    grid->spheres.resize(primitives.size());
-    for (uint32_t i = 0; i < primitives.size(); ++i) {
+    // The rays' own plane coordinates err by gamma(4) of their magnitude (Ray); with an exact
+    // frame only rays of the view itself are decided here, so that bound is independent of
+    // the camera's distance (view also covers world-space origins, which err with it).
+    const double rayExtent = rays.extent * (1 + 16 * kUnitRoundoff);
+    std::optional<exact::ExactRay> frameRay;  // any exact ray of the frame: its field and frame
+    if (grid->exactKernel && context.exactSource) {
+        frameRay = context.exactSource->exactRay(ScreenSample{});
+        grid->exactFrame = frameRay->plane != nullptr;
+    }
+    grid->rayLimit = grid->exactFrame ? rayExtent : view;
+
+    // A primitive's plane coordinates in double (worked out twice for the few it takes to find
+    // the first sphere placed exactly, rather than kept: a temporary per primitive would add
+    // to the peak memory of a large scene).
+    struct Placed {
+        double u = 0, v = 0, z = 0, radius = 0, pad = 0, err = 0;
+        bool skip = false;
+        bool inExactFrame = false;  // a sphere whose coordinates are worked out exactly
+    };
+    auto placeInDouble = [&](uint32_t i) {
         const FlatPrimitive& prim = primitives[i];
+        Placed p;
         glm::dvec3 center;
-        double radius;
         double pMax;
         if (prim.sphere) {
             center = prim.sphere->getCenter();
-            radius = prim.sphere->getRadius();
+            p.radius = prim.sphere->getRadius();
             pMax = std::max({std::fabs(center.x), std::fabs(center.y), std::fabs(center.z)});
         } else {
             // Any other primitive: the sphere around its bounding box.
             const BoundingBox box = prim.object->boundingBox();
-            if (box.empty() || box.unbounded()) continue;  // unbounded: in the group's own list
+            if (box.empty() || box.unbounded()) {  // unbounded: in the group's own list
+                p.skip = true;
+                return p;
+            }
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
-            radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
+            p.radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
             pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
                              std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
         }
         const glm::dvec3 rel = center - c;
-        const double u = glm::dot(rel, rays.axisU);
-        const double v = glm::dot(rel, rays.axisV);
-        const double z = glm::dot(rel, rays.direction);
+        p.u = glm::dot(rel, rays.axisU);
+        p.v = glm::dot(rel, rays.axisV);
+        p.z = glm::dot(rel, rays.direction);
         // How far the computed plane coordinates (of this centre, and of a ray origin, which
         // is computed from u and v within originError) may be from the exact ones: the
         // rounding of the inputs and of the dot products (gamma(4) of the magnitudes) and the
         // basis error over the distance; quadrupled, since a generous pad costs only a few
         // extra candidates, which the exact test then rejects.
         const double distance = std::fabs(rel.x) + std::fabs(rel.y) + std::fabs(rel.z);
-        double pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
-                          gamma(2) * (pMax + cMax) + kUnderflowSlack);
+        p.pad = 4 * (context.originError + (distance + 2 * rays.extent) * (2 * rays.basisError + gamma(4)) +
+                     gamma(2) * (pMax + cMax) + kUnderflowSlack);
         if (single)  // single precision errs near silhouettes by about 2^-24 of the magnitudes
-            pad += 0x1p-16 * (pMax + cMax + radius + distance + rays.extent);
-        const double reach = (radius + pad) * (1 + 4 * kUnitRoundoff);
-        if (std::fabs(u) - reach > view || std::fabs(v) - reach > view) continue;
-        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
-        entries.push_back({u, v, reach2, z - reach, i});
+            p.pad += 0x1p-16 * (pMax + cMax + p.radius + distance + rays.extent);
         if (prim.sphere) {
             // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
             // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
@@ -346,22 +436,105 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             // Euclidean ones and 4 for the factors of sqrt(3), the same for v and z.
             const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
             const double np = std::fabs(center.x) + std::fabs(center.y) + std::fabs(center.z);
-            const double err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) +
-                                                 distance * (rays.basisError + gamma(4))));
+            p.err = roundBoundUp(4 * (kUnitRoundoff * (np + nc) + distance * (rays.basisError + gamma(4))));
+            // Coordinates coarser than 2^-24 of the radius (a camera far from the sphere, or a
+            // sphere far from the origin) would leave the kernel undecided at a visible share
+            // of its pixels: those are worked out exactly, once.
+            p.inExactFrame = grid->exactFrame && p.err > 0x1p-24 * p.radius;
+        }
+        return p;
+    };
+    std::optional<uint32_t> firstInExactFrame;
+    for (uint32_t i = 0; i < primitives.size() && !firstInExactFrame; ++i)
+        if (placeInDouble(i).inExactFrame) firstInExactFrame = i;
+
+    // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
+    // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
+    // depth is a rational multiple of it, see PlaneFrame), so that the others' offsets from it
+    // are exact differences of rationals, times |D|.
+    exact::Number originInField;  // t0 as an element of the field
+    if (firstInExactFrame) {
+        const exact::Tower& field = frameRay->field;
+        const exact::Number& root = frameRay->plane->direction.root;  // |D|
+        const auto rootValue = roundedInField(field, root);
+        size_t term = 0;  // the one basis element of root: 1 or sqrt(R_k)
+        int terms = 0;
+        for (size_t k = 0; k < root.size(); ++k)
+            if (sgn(root[k]) != 0) {
+                term = k;
+                ++terms;
+            }
+        const bool oneTerm = terms == 1 && (term & (term - 1)) == 0;
+        int level = 0;
+        while (term > (size_t{1} << level)) ++level;
+        const bool rationalRadicand = term == 0 || exact::isRational(field.radicand(level));
+        std::unique_ptr<Sphere::ExactInFrame> holder;
+        const exact::Number& pz = primitives[*firstInExactFrame].sphere->inFrame(*frameRay, holder).pz;
+        if (rootValue && oneTerm && rationalRadicand) {
+            const exact::Rational s0 = pz[term] / root[term];
+            const exact::Rational scale = s0 * root[term];
+            grid->origin = std::make_unique<DepthOrigin>(scale, term == 0 ? exact::Rational(1) : field.radicand(level)[0]);
+            originInField = field.scale(root, s0);
+        }
+    }
+    const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
+    const DepthOrigin* origin = grid->origin.get();
+
+    std::vector<PlaneGrid::Entry> entries;
+    entries.reserve(primitives.size());
+    grid->spheres.resize(primitives.size());
+    for (uint32_t i = 0; i < primitives.size(); ++i) {
+        const FlatPrimitive& prim = primitives[i];
+        Placed p = placeInDouble(i);
+        if (p.skip) continue;
+        p.inExactFrame = p.inExactFrame && anyInExactFrame;
+        double z = p.z;
+        double zError = 0;  // of z as an offset from the origin, beyond p.err
+        std::optional<Bounded> u, v, zOffset;
+        if (p.inExactFrame) {
+            // The centre's exact plane coordinates, rounded: errors of their own magnitude.
+            std::unique_ptr<Sphere::ExactInFrame> holder;
+            const Sphere::ExactInFrame& exactPlace = prim.sphere->inFrame(*frameRay, holder);
+            const exact::Tower& field = frameRay->field;
+            u = roundedInField(field, exactPlace.pu);
+            v = roundedInField(field, exactPlace.pv);
+            zOffset = roundedInField(field, field.sub(exactPlace.pz, originInField));
+        }
+        if (u && v && zOffset) {
+            p.u = u->value;
+            p.v = v->value;
+            z = zOffset->value;
+            p.err = std::max({u->error, v->error, zOffset->error});
+            // Past the disc test only the plane kernel (tmin = -infinity) meets this sphere: the
+            // pad covers its coordinates and the rays' (gamma(4) of rayExtent).
+            p.pad = 4 * (p.err + gamma(4) * rayExtent + kUnderflowSlack);
+            grid->leavesOutHidden = true;
+        } else if (origin) {
+            // Measured from the origin: t0's rounding and the subtraction's.
+            const Bounded offset = Bounded{p.z, 0} - origin->approx();
+            z = offset.value;
+            zError = offset.error;
+        }
+        const double reach = (p.radius + p.pad) * (1 + 4 * kUnitRoundoff);
+        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) continue;
+        const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
+        const Bounded near = Bounded{z, zError} - exactly(reach);
+        entries.push_back({p.u, p.v, reach2, near.value - near.error, i});
+        if (prim.sphere) {
             // The plane kernel's g = r^2 - du^2 - dv^2 (considerInPlane, group.cpp) errs by at most
             //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
             // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
             // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
             // sums, doubled for the roundings of the bound itself. For every ray of the grid
-            // |u|, |v| <= view and, past its disc test, q <= reach2, so |du|, |dv| <= reach
+            // |u|, |v| <= rayLimit and, past its disc test, q <= reach2, so |du|, |dv| <= reach
             // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
-            const double r2 = radius * radius;
+            const double r2 = p.radius * p.radius;
             const double duMax = reach * (1 + 16 * kUnitRoundoff);
-            const double eu = err + gamma(4) * view + kUnitRoundoff * duMax;
+            const double eu = p.err + gamma(4) * grid->rayLimit + kUnitRoundoff * duMax;
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
                                                 gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
                                            kUnderflowSlack);
-            grid->spheres[i] = {z, r2, err, eg, true};
+            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
         }
     }
     // Nearest first; among equal depths, the depth-first order.
@@ -369,6 +542,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         if (a.tNear != b.tNear) return a.tNear < b.tNear;
         return primitives[a.primitive].order < primitives[b.primitive].order;
     });
+    if (grid->exactFrame) hideInnerConcentricSpheres(primitives, *grid, entries);
 
     // About two cells per disc, over the part of the plane the rays cover.
     double uMin = view, uMax = -view, vMin = view, vMax = -view;

@@ -1,7 +1,11 @@
 #pragma once
 
+#include <cstring>
 #include <limits>
 #include <glm/vec3.hpp>
+
+#include "raytracer/depth_origin.h"
+#include "raytracer/robust.h"
 
 namespace rt {
 
@@ -25,6 +29,16 @@ public:
     const glm::dvec3& getNormal() const { return m_normal; }
     void setNormal(const glm::dvec3& normal) { m_normal = normal; }
     bool hasHit() const { return m_object != nullptr; }
+    // t as origin + offset (origin null: t itself), for decisions that must not lose the
+    // offset's precision to the magnitude of t (depth_origin.h).
+    const DepthOrigin* getDepthOrigin() const { return m_origin; }
+    Bounded getDepthOffset() const {
+        if (!m_origin) return Bounded{m_t, m_tError};
+        Bounded offset;
+        std::memcpy(&offset.value, m_offsetBytes, sizeof(double));
+        std::memcpy(&offset.error, m_offsetBytes + sizeof(double), sizeof(double));
+        return offset;
+    }
 
     void set(double t, double tError, const Material* material, const Object3D* object,
              const glm::dvec3& point) {
@@ -33,6 +47,15 @@ public:
         m_material = material;
         m_object = object;
         m_point = point;
+        m_origin = nullptr;
+    }
+    // A hit at t = origin + offset, t worked out by the caller (origin->total(offset)).
+    void setFromOrigin(const DepthOrigin* origin, Bounded offset, Bounded t, const Material* material,
+                       const Object3D* object, const glm::dvec3& point) {
+        set(t.value, t.error, material, object, point);
+        m_origin = origin;
+        std::memcpy(m_offsetBytes, &offset.value, sizeof(double));
+        std::memcpy(m_offsetBytes + sizeof(double), &offset.error, sizeof(double));
     }
 
 private:
@@ -42,6 +65,11 @@ private:
     const Object3D* m_object = nullptr;
     glm::dvec3 m_point{0.0};
     glm::dvec3 m_normal{0.0};
+    const DepthOrigin* m_origin = nullptr;
+    // The offset (value, error), with an origin only: else t itself is the offset. Raw bytes
+    // left uninitialised: every ray constructs a Hit, and two more initialised doubles cost
+    // it about ten instructions (measured); bytes may be copied uninitialised, doubles not.
+    alignas(double) unsigned char m_offsetBytes[2 * sizeof(double)];
 };
 
 }  // namespace rt

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "raytracer/depth_origin.h"
 #include "raytracer/flat_primitive.h"
 #include "raytracer/ray.h"
 
@@ -33,7 +34,7 @@ struct PlaneGrid {
     // coordinates (u, v) are in its Entry. Each of u, v and z is within coordinateError of
     // the exact one (see buildPlaneGrid).
     struct SphereInPlane {
-        double z = 0;
+        double z = 0;                  // from PlaneGrid::origin
         double radius2 = 0;            // radius^2 as rounded
         double coordinateError = 0;    // of u, v and z alike
         double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
@@ -52,6 +53,14 @@ struct PlaneGrid {
     // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
     uint64_t contextId = 0;
     bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
+    // The context can rebuild its rays exactly (exact.h): a sphere the plane kernel cannot
+    // decide is settled exactly in the frame, and spheres whose double plane coordinates
+    // would be too coarse (a camera far away) have them worked out exactly.
+    bool exactFrame = false;
+    // Spheres' depths z, and the hits found here, are offsets from this (null: from the
+    // plane of the ray origins).
+    std::unique_ptr<DepthOrigin> origin;
+    double rayLimit = 0;  // rays with |u|, |v| <= rayLimit are decided here
     std::vector<SphereInPlane> spheres;  // by primitive index
     double view = 0;         // |u|, |v| <= view for every ray of that context
     double u0 = 0, v0 = 0, invCell = 0;
@@ -59,8 +68,9 @@ struct PlaneGrid {
     double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
     std::vector<uint64_t> cellStart;  // nu * nv + 1 offsets into entries
     std::vector<Entry> entries;
-    // Some list leaves out discs hidden behind a nearer one: right for tmin = -infinity
-    // only; a ray with a finite tmin takes the BVH.
+    // Some list leaves out discs hidden behind a nearer one, or some entries hold only for
+    // the plane kernel (spheres placed by their exact plane coordinates, concentric spheres
+    // left out): right for tmin = -infinity only; a ray with a finite tmin takes the BVH.
     bool leavesOutHidden = false;
     // Some list ends in kContinueInTree.
     bool truncated = false;
