@@ -822,7 +822,7 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
     w("")
     w("Pixels that differ from the course's sample results (`output1_0N.tga`, "
       "`depth1_0N.tga`; the conformance README says an exact renderer differs at "
-      "0, 0, 0, 2, 14, 0, 3 colour and 16, 0, 4, 17, 26, 7, 3 depth pixels), "
+      "0, 0, 0, 0, 0, 0, 0 colour and 8, 16, 0, 16, 14, 0, 0 depth pixels), "
       "and between ours and Embree:")
     w("")
     w("| scene | ours colour | ours depth | Embree colour | Embree depth | "

@@ -293,6 +293,10 @@ def markdown():
         if case.found:
             out.append(f"- `{case.name}`: {case.found}")
     out.append("")
+    # The record of the last long fuzzing runs (kept by hand in fuzz/RECORD.md).
+    record = Path(__file__).resolve().parent / "fuzz" / "RECORD.md"
+    if record.is_file():
+        out += [record.read_text().rstrip("\n"), ""]
     return "\n".join(out)
 
 
