@@ -11,6 +11,13 @@ namespace rt {
 FloatImageDestination::FloatImageDestination(const std::string& path) : m_extension(lowerExtensionOf(path)) {
     if (m_extension.empty())
         throw cannotWrite(path, "no file extension to choose an image format by (use .exr)");
+    // The 8-bit formats everyone knows are refused without loading OpenImageIO (~200 ms); the
+    // rest are asked of it.
+    static constexpr const char* kEightBitOnly[] = {".png", ".jpg", ".jpeg", ".jpe", ".jfif", ".jif", ".gif",
+                                                    ".bmp", ".webp", ".ico", ".ppm", ".pgm", ".pbm", ".pnm"};
+    for (const char* eightBit : kEightBitOnly)
+        if (m_extension == eightBit)
+            throw cannotWrite(path, "'" + m_extension + "' is not a format OpenImageIO writes 32-bit floats in (use .exr)");
     std::string error;
     const auto supportsFloat = reinterpret_cast<RtOiioSupportsFloatFn>(oiioFunction("rt_oiio_supports_float", error));
     if (!supportsFloat) throw cannotWrite(path, error);

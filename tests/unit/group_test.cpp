@@ -572,7 +572,10 @@ TEST(Group, AFarCameraSeesTheNearImageShiftedByOneExactConstant) {
                 const Bounded expected = Bounded{hNear.getT(), hNear.getTError()} + shiftFromOrigin;
                 const Bounded offset = hFar.getDepthOffset();
                 EXPECT_LE(std::fabs(offset.value - expected.value), offset.error + expected.error);
-                EXPECT_LT(offset.error, 1e-12) << distance;
+                // As precise as from near: a bound of the scene's size (about 1e-12 here; clang's
+                // code for the sanitizer build rounds a few bound terms differently: 1.6e-12),
+                // not of the distance's (1e6 at 1e18 in plain doubles).
+                EXPECT_LT(offset.error, 1e-11) << distance;
             }
         }
         EXPECT_GT(hits, 500);
