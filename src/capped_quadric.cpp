@@ -30,18 +30,6 @@ int signOf(const Bounded& b) {
 
 Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-double nearest(const exact::Rational& q) {
-    // mpq's get_d truncates; the nearest double is within half an ulp, so take the better of
-    // the truncation and its neighbour away from zero.
-    const double t = q.get_d();
-    const double away = std::nextafter(t, q > 0 ? std::numeric_limits<double>::infinity()
-                                                 : -std::numeric_limits<double>::infinity());
-    exact::Rational et, ea;
-    mpq_set_d(et.get_mpq_t(), t);
-    mpq_set_d(ea.get_mpq_t(), away);
-    return abs(q - et) <= abs(q - ea) ? t : away;
-}
-
 }  // namespace
 
 CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
@@ -51,22 +39,22 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneV
         m_exactBase[i] = exact::toRational(base[i]);
         m_exactAxis[i] = exact::toRational(end[i]) - m_exactBase[i];
         m_base[i] = base[i].value;
-        m_axis[i] = nearest(m_exactAxis[i]);
+        m_axis[i] = exact::nearestDouble(m_exactAxis[i]);
     }
     m_exactAxis2 = m_exactAxis[0] * m_exactAxis[0] + m_exactAxis[1] * m_exactAxis[1] + m_exactAxis[2] * m_exactAxis[2];
-    m_axis2 = nearest(m_exactAxis2);
+    m_axis2 = exact::nearestDouble(m_exactAxis2);
     if (m_exactAxis2 == 0) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
     const exact::Rational r = exact::toRational(radius);
     if (r <= 0) throw std::invalid_argument(std::string(what) + " radius must be positive");
     m_radius2 = r * r;
-    m_radius2Double = nearest(m_radius2);
+    m_radius2Double = exact::nearestDouble(m_radius2);
     m_boundRadius = std::fabs(radius.value) * (1 + 1e-15);
 }
 
 void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2) {
     m_cap2[0] = baseCap2;
     m_cap2[1] = endCap2;
-    for (int k = 0; k < 2; ++k) m_cap2Double[k] = m_cap2[k] < 0 ? -1.0 : nearest(m_cap2[k]);
+    for (int k = 0; k < 2; ++k) m_cap2Double[k] = m_cap2[k] < 0 ? -1.0 : exact::nearestDouble(m_cap2[k]);
 }
 
 BoundingBox CappedQuadric::boundingBox() const {
@@ -231,18 +219,15 @@ std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const ex
         }
     }
     int best = -1;
-    exact::Rational tminQ;
-    if (tmin != kNoTMin) mpq_set_d(tminQ.get_mpq_t(), static_cast<double>(tmin));
     for (const int k : kTieOrder) {
-        if (!t[k]) continue;
-        if (tmin != kNoTMin && exact::compare(ray, *t[k], tminQ) < 0) continue;
+        if (!t[k] || !exact::atOrAfter(ray, *t[k], tmin)) continue;
         if (best < 0 || exact::compare(ray, *t[k], *t[best]) < 0) best = k;
     }
     if (best < 0) return std::nullopt;
     if (tied) {
         tied->clear();
         for (int k = 0; k < 4; ++k)
-            if (t[k] && (tmin == kNoTMin || exact::compare(ray, *t[k], tminQ) >= 0) &&
+            if (t[k] && exact::atOrAfter(ray, *t[k], tmin) &&
                 exact::compare(ray, *t[k], *t[best]) == 0)
                 tied->push_back(k);
     }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cassert>
+#include <limits>
+#include <mpfr.h>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -291,6 +293,36 @@ double approximate(const ExactRay& ray, const Depth& a) {
     if (a.rootSign == 0) return base;
     const double radicand = std::max(0.0, ray.field.approximate(a.radicand));
     return base + a.rootSign * std::sqrt(radicand);
+}
+
+bool atOrAfter(const ExactRay& ray, const Depth& t, float tmin) {
+    if (tmin == -std::numeric_limits<float>::infinity()) return true;
+    Rational q;
+    mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));
+    return compare(ray, t, q) >= 0;
+}
+
+double nearestDouble(const Rational& q) {
+    mpfr_t x;
+    mpfr_init2(x, 53);
+    mpfr_set_q(x, q.get_mpq_t(), MPFR_RNDN);
+    const double d = mpfr_get_d(x, MPFR_RNDN);
+    mpfr_clear(x);
+    return d;
+}
+
+std::array<double, 3> unitVector(const Rational* v, double* maxError) {
+    const mpf_class length(sqrt(mpf_class(v[0] * v[0] + v[1] * v[1] + v[2] * v[2], 512)), 512);
+    std::array<double, 3> unit{};
+    double error = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const mpf_class exactCoordinate(mpf_class(v[i], 512) / length, 512);
+        unit[static_cast<size_t>(i)] = exactCoordinate.get_d();
+        if (maxError)
+            error = std::max(error, std::fabs(mpf_class(mpf_class(unit[static_cast<size_t>(i)], 512) - exactCoordinate).get_d()));
+    }
+    if (maxError) *maxError = error;
+    return unit;
 }
 
 }  // namespace rt::exact

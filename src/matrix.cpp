@@ -1,7 +1,5 @@
 #include "raytracer/matrix.h"
 
-#include <mpfr.h>
-
 #include <utility>
 
 namespace rt {
@@ -12,16 +10,6 @@ exact::Rational rationalOf(double v) {
     exact::Rational q;
     mpq_set_d(q.get_mpq_t(), v);
     return q;
-}
-
-// The nearest double to q (mpq's get_d truncates).
-double nearestDouble(const exact::Rational& q) {
-    mpfr_t x;
-    mpfr_init2(x, 53);
-    mpfr_set_q(x, q.get_mpq_t(), MPFR_RNDN);
-    const double d = mpfr_get_d(x, MPFR_RNDN);
-    mpfr_clear(x);
-    return d;
 }
 
 }  // namespace
@@ -147,7 +135,7 @@ ExactMatrix ExactMatrix::transposed() const {
 glm::dmat4 ExactMatrix::rounded() const {
     glm::dmat4 m(0.0);
     for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) m[j][i] = nearestDouble(m_rows[i][j]);
+        for (int j = 0; j < 4; ++j) m[j][i] = exact::nearestDouble(m_rows[i][j]);
     return m;
 }
 

@@ -15,15 +15,10 @@ Plane::Plane(const SceneVec3& normal, const SceneNumber& offset, const Material*
     for (int i = 0; i < 3; ++i) m_normal[i] = exact::toRational(normal[i]);
     m_normalLength2 = m_normal[0] * m_normal[0] + m_normal[1] * m_normal[1] + m_normal[2] * m_normal[2];
     if (m_normalLength2 == 0) throw std::invalid_argument("plane normal must not be zero");
-    // n / |n| at 512 bits, rounded: within u of each coordinate (and 2^-200 of slack).
-    mpf_class length(0, 512);
-    length = sqrt(mpf_class(m_normalLength2, 512));
+    // n / |n| at 512 bits, converted: the bound is its measured distance (and 2^-200 of slack).
     double error = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        const mpf_class unit(mpf_class(m_normal[i], 512) / length, 512);
-        m_unitNormal[i] = unit.get_d();
-        error = std::max(error, std::fabs(mpf_class(mpf_class(m_unitNormal[i], 512) - unit).get_d()));
-    }
+    const auto unit = exact::unitVector(m_normal, &error);
+    m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
     m_unitNormalError = error * (1 + 4 * kUnitRoundoff) + 0x1p-200;
 }
 
@@ -84,11 +79,7 @@ std::optional<exact::Depth> Plane::exactDepth(const exact::ExactRay& ray, float 
         depth.radicand = K.scale(K.mul(c, c), m_normalLength2);
         depth.rootSign = K.sign(c);
     }
-    if (tmin != -std::numeric_limits<float>::infinity()) {
-        exact::Rational q;
-        mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));
-        if (exact::compare(ray, depth, q) < 0) return std::nullopt;
-    }
+    if (!exact::atOrAfter(ray, depth, tmin)) return std::nullopt;
     return depth;
 }
 

@@ -366,7 +366,7 @@ Group& SceneParser::parseTriangleMesh() {
     const Token keyword = m_tokens.next();
     const Material* material = currentMaterial(keyword);
     expectOpen(keyword);
-    const Token fileKw = expectKeyword("obj_file");
+    expectKeyword("obj_file");
     const Token nameToken = m_tokens.next();
     if (nameToken.kind != Token::Kind::Word) fail(nameToken, "expected a file name after 'obj_file', found " + describe(nameToken));
     const std::string name(nameToken.text);
@@ -392,7 +392,6 @@ Group& SceneParser::parseTriangleMesh() {
         group.addObject(index++, &m_scene.triangles.emplace_back(mesh.vertices[f[0]], mesh.vertices[f[1]],
                                                                  mesh.vertices[f[2]], material));
     m_scene.backFacesPossible = true;
-    (void)fileKw;
     return group;
 }
 
@@ -482,12 +481,10 @@ Object3D& SceneParser::parseTransform(int depth) {
             const exact::Rational ax = rational(axis.x), ay = rational(axis.y), az = rational(axis.z);
             const exact::Rational length2 = ax * ax + ay * ay + az * az;
             if (length2 == 0) fail(axisToken, "rotation axis must not be zero");
-            const mpf_class length(sqrt(mpf_class(length2, 512)), 512);
-            const glm::dvec3 unit(mpf_class(mpf_class(ax, 512) / length, 512).get_d(),
-                                  mpf_class(mpf_class(ay, 512) / length, 512).get_d(),
-                                  mpf_class(mpf_class(az, 512) / length, 512).get_d());
+            const exact::Rational axisExact[3] = {ax, ay, az};
+            const auto unit = exact::unitVector(axisExact);
             const SineCosine sc = sineCosineOfDegrees(angle);
-            m = m * ExactMatrix::rotate(unit, sc.sine, sc.cosine);
+            m = m * ExactMatrix::rotate(glm::dvec3(unit[0], unit[1], unit[2]), sc.sine, sc.cosine);
         } else if (t.text == "Matrix") {
             const Token kw = m_tokens.next();
             expectOpen(kw);

@@ -272,11 +272,9 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
     }
     if (K.sign(near.radicand) < 0) return std::nullopt;
     if (tmin == -std::numeric_limits<float>::infinity()) return near;
-    exact::Rational q;
-    mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));
-    if (exact::compare(ray, near, q) >= 0) return near;
+    if (exact::atOrAfter(ray, near, tmin)) return near;
     exact::Depth far{near.base, near.radicand, +1};
-    if (exact::compare(ray, far, q) >= 0) return far;
+    if (exact::atOrAfter(ray, far, tmin)) return far;
     return std::nullopt;
 }
 

@@ -35,11 +35,8 @@ Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, c
     if (m_degenerate) {
         m_unitNormal = glm::dvec3(0.0);
     } else {
-        mpf_class length2(m_exactNormal[0] * m_exactNormal[0] + m_exactNormal[1] * m_exactNormal[1] +
-                              m_exactNormal[2] * m_exactNormal[2],
-                          512);
-        const mpf_class length(sqrt(length2), 512);
-        for (int i = 0; i < 3; ++i) m_unitNormal[i] = mpf_class(mpf_class(m_exactNormal[i], 512) / length, 512).get_d();
+        const auto unit = exact::unitVector(m_exactNormal);
+        m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
     }
 }
 
@@ -159,11 +156,7 @@ std::optional<exact::Depth> Triangle::exactDepth(const exact::ExactRay& ray, flo
     depth.base = K.div(num, dn);
     depth.radicand = K.constant(0);
     depth.rootSign = 0;
-    if (tmin != -std::numeric_limits<float>::infinity()) {
-        exact::Rational q;
-        mpq_set_d(q.get_mpq_t(), static_cast<double>(tmin));
-        if (exact::compare(ray, depth, q) < 0) return std::nullopt;
-    }
+    if (!exact::atOrAfter(ray, depth, tmin)) return std::nullopt;
     return depth;
 }
 

@@ -153,5 +153,15 @@ int compare(const ExactRay& ray, const Depth& a, const Depth& b);
 int compare(const ExactRay& ray, const Depth& a, const Rational& q);
 // a's value, rounded to double (about 200 bits first).
 double approximate(const ExactRay& ray, const Depth& a);
+// Whether t lies at or after tmin (always for tmin = -infinity): the test every primitive's
+// exactDepth applies.
+bool atOrAfter(const ExactRay& ray, const Depth& t, float tmin);
+
+// The double nearest to q, ties to even (mpq's get_d truncates).
+double nearestDouble(const Rational& q);
+// The unit vector v / |v| of a nonzero rational v (3 coordinates), evaluated at 512 bits and
+// converted coordinate by coordinate with mpf's get_d (which truncates, within 2u). maxError,
+// if given, receives the largest distance of a converted coordinate from its 512-bit value.
+std::array<double, 3> unitVector(const Rational* v, double* maxError = nullptr);
 
 }  // namespace rt::exact
