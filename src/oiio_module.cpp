@@ -11,15 +11,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "oiio_module_errors.h"
 #include "raytracer/oiio_module.h"
 
 namespace {
-
-void copyMessage(const std::string& message, char* error, size_t errorSize) {
-    if (errorSize == 0) return;
-    std::strncpy(error, message.c_str(), errorSize - 1);
-    error[errorSize - 1] = '\0';
-}
 
 }  // namespace
 
@@ -138,7 +133,7 @@ int encode(const char* path, const char* formatExtension, int width, int height,
     *encodedSize = 0;
     auto out = OIIO::ImageOutput::create(std::string("x") + formatExtension);
     if (!out) {
-        copyMessage("no image format for '" + std::string(formatExtension) + "'", error, errorSize);
+        rt::oiio::copyMessage("no image format for '" + std::string(formatExtension) + "'", error, errorSize);
         return 1;
     }
     const std::string formatName = out->format_name();
@@ -161,7 +156,7 @@ int encode(const char* path, const char* formatExtension, int width, int height,
         written = out->open(memory.path(), spec) && out->write_image(OIIO::TypeDesc::UINT8, rgb) &&
                   out->close();
         if (written && !memory.readAll(bytes)) {
-            copyMessage("cannot read the encoded image back from memory", error, errorSize);
+            rt::oiio::copyMessage("cannot read the encoded image back from memory", error, errorSize);
             return 1;
         }
     } else {
@@ -170,19 +165,19 @@ int encode(const char* path, const char* formatExtension, int width, int height,
     }
     if (!written) {
         const std::string message = out->geterror();
-        copyMessage(message.empty() ? "OpenImageIO's " + formatName + " writer failed" : message, error,
+        rt::oiio::copyMessage(message.empty() ? "OpenImageIO's " + formatName + " writer failed" : message, error,
                     errorSize);
         return 1;
     }
     std::string why;
     if (!verify(formatExtension, formatName, inMemory ? &bytes : nullptr, path, width, height, rgb, why)) {
-        copyMessage(why, error, errorSize);
+        rt::oiio::copyMessage(why, error, errorSize);
         return 1;
     }
     if (!inMemory) return 0;
     *encoded = static_cast<unsigned char*>(std::malloc(bytes.size() ? bytes.size() : 1));
     if (!*encoded) {
-        copyMessage("out of memory", error, errorSize);
+        rt::oiio::copyMessage("out of memory", error, errorSize);
         return 1;
     }
     std::memcpy(*encoded, bytes.data(), bytes.size());
@@ -196,19 +191,15 @@ extern "C" __attribute__((visibility("default"))) int rt_oiio_encode(
     const char* path, const char* formatExtension, int width, int height,
     const unsigned char* rgb, unsigned char** encoded, size_t* encodedSize, char* error,
     size_t errorSize) noexcept {
-    try {
-        return encode(path, formatExtension, width, height, rgb, encoded, encodedSize, error, errorSize);
-    } catch (const std::bad_alloc&) {
-        copyMessage("out of memory", error, errorSize);
-    } catch (const std::exception& e) {
-        copyMessage(e.what(), error, errorSize);
-    } catch (...) {
-        copyMessage("OpenImageIO failed", error, errorSize);
+    const int status = rt::oiio::statusOf(
+        [&] { return encode(path, formatExtension, width, height, rgb, encoded, encodedSize, error, errorSize); },
+        error, errorSize);
+    if (status != 0) {
+        std::free(*encoded);
+        *encoded = nullptr;
+        *encodedSize = 0;
     }
-    if (*encoded) std::free(*encoded);
-    *encoded = nullptr;
-    *encodedSize = 0;
-    return 1;
+    return status;
 }
 
 extern "C" __attribute__((visibility("default"))) void rt_oiio_free(unsigned char* encoded) {

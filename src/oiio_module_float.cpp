@@ -8,15 +8,10 @@
 #include <string>
 #include <vector>
 
+#include "oiio_module_errors.h"
 #include "raytracer/oiio_module.h"
 
 namespace {
-
-void copyMessage(const std::string& message, char* error, size_t errorSize) {
-    if (errorSize == 0) return;
-    std::strncpy(error, message.c_str(), errorSize - 1);
-    error[errorSize - 1] = '\0';
-}
 
 OIIO::ImageSpec floatSpec(int width, int height, const char* channelName) {
     OIIO::ImageSpec spec(width, height, 1, OIIO::TypeDesc::FLOAT);
@@ -60,35 +55,33 @@ extern "C" __attribute__((visibility("default"))) int rt_oiio_encode_float(
     unsigned char** encoded, size_t* encodedSize, char* error, size_t errorSize) noexcept {
     *encoded = nullptr;
     *encodedSize = 0;
-    try {
-        auto out = OIIO::ImageOutput::create(std::string("x") + formatExtension);
-        std::vector<unsigned char> bytes;
-        OIIO::Filesystem::IOVecOutput proxy(bytes);
-        if (!out || !openInMemory(*out, proxy, floatSpec(width, height, channelName)) || !keepsFloats(*out)) {
-            copyMessage("'" + std::string(formatExtension) + "' cannot hold 32-bit floats (use .exr)", error, errorSize);
-            return 1;
-        }
-        if (!out->write_image(OIIO::TypeDesc::FLOAT, values) || !out->close()) {
-            copyMessage(out->geterror(), error, errorSize);
-            return 1;
-        }
-        *encoded = static_cast<unsigned char*>(std::malloc(bytes.size() ? bytes.size() : 1));
-        if (!*encoded) {
-            copyMessage("out of memory", error, errorSize);
-            return 1;
-        }
-        std::memcpy(*encoded, bytes.data(), bytes.size());
-        *encodedSize = bytes.size();
-        return 0;
-    } catch (const std::bad_alloc&) {
-        copyMessage("out of memory", error, errorSize);
-    } catch (const std::exception& e) {
-        copyMessage(e.what(), error, errorSize);
-    } catch (...) {
-        copyMessage("OpenImageIO failed", error, errorSize);
+    const int status = rt::oiio::statusOf(
+        [&] {
+            auto out = OIIO::ImageOutput::create(std::string("x") + formatExtension);
+            std::vector<unsigned char> bytes;
+            OIIO::Filesystem::IOVecOutput proxy(bytes);
+            if (!out || !openInMemory(*out, proxy, floatSpec(width, height, channelName)) || !keepsFloats(*out)) {
+                rt::oiio::copyMessage("'" + std::string(formatExtension) + "' cannot hold 32-bit floats (use .exr)", error, errorSize);
+                return 1;
+            }
+            if (!out->write_image(OIIO::TypeDesc::FLOAT, values) || !out->close()) {
+                rt::oiio::copyMessage(out->geterror(), error, errorSize);
+                return 1;
+            }
+            *encoded = static_cast<unsigned char*>(std::malloc(bytes.size() ? bytes.size() : 1));
+            if (!*encoded) {
+                rt::oiio::copyMessage("out of memory", error, errorSize);
+                return 1;
+            }
+            std::memcpy(*encoded, bytes.data(), bytes.size());
+            *encodedSize = bytes.size();
+            return 0;
+        },
+        error, errorSize);
+    if (status != 0) {
+        std::free(*encoded);
+        *encoded = nullptr;
+        *encodedSize = 0;
     }
-    std::free(*encoded);
-    *encoded = nullptr;
-    *encodedSize = 0;
-    return 1;
+    return status;
 }

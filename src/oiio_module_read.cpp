@@ -6,15 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "oiio_module_errors.h"
 #include "raytracer/oiio_module.h"
 
 namespace {
-
-void copyMessage(const std::string& message, char* error, size_t errorSize) {
-    if (errorSize == 0) return;
-    std::strncpy(error, message.c_str(), errorSize - 1);
-    error[errorSize - 1] = '\0';
-}
 
 int readRgb(const char* path, int width, int height, unsigned char* rgb, int* actualWidth,
             int* actualHeight, char* error, size_t errorSize) {
@@ -25,7 +20,7 @@ int readRgb(const char* path, int width, int height, unsigned char* rgb, int* ac
     if (!in) {
         // OpenImageIO's message already names the file; keep only why.
         std::string why = OIIO::geterror();
-        copyMessage(why.empty() ? "not an image OpenImageIO can read" : why, error, errorSize);
+        rt::oiio::copyMessage(why.empty() ? "not an image OpenImageIO can read" : why, error, errorSize);
         return 1;
     }
     const OIIO::ImageSpec& spec = in->spec();
@@ -34,13 +29,13 @@ int readRgb(const char* path, int width, int height, unsigned char* rgb, int* ac
     if (spec.width != width || spec.height != height) return 2;
     const int channels = std::min(spec.nchannels, 3);
     if (channels < 1) {
-        copyMessage("the image has no channels", error, errorSize);
+        rt::oiio::copyMessage("the image has no channels", error, errorSize);
         return 1;
     }
     const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
     std::vector<unsigned char> read(pixels * static_cast<size_t>(channels));
     if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::UINT8, read.data())) {
-        copyMessage(in->geterror(), error, errorSize);
+        rt::oiio::copyMessage(in->geterror(), error, errorSize);
         return 1;
     }
     // Grey (and grey with alpha) on all three channels.
@@ -55,14 +50,7 @@ int readRgb(const char* path, int width, int height, unsigned char* rgb, int* ac
 extern "C" __attribute__((visibility("default"))) int rt_oiio_read_rgb(
     const char* path, int width, int height, unsigned char* rgb, int* actualWidth, int* actualHeight,
     char* error, size_t errorSize) noexcept {
-    try {
-        return readRgb(path, width, height, rgb, actualWidth, actualHeight, error, errorSize);
-    } catch (const std::bad_alloc&) {
-        copyMessage("out of memory", error, errorSize);
-    } catch (const std::exception& e) {
-        copyMessage(e.what(), error, errorSize);
-    } catch (...) {
-        copyMessage("OpenImageIO failed", error, errorSize);
-    }
-    return 1;
+    return rt::oiio::statusOf(
+        [&] { return readRgb(path, width, height, rgb, actualWidth, actualHeight, error, errorSize); }, error,
+        errorSize);
 }
