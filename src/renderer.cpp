@@ -92,6 +92,24 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
     return DepthMapping(range).byteOf(ray, hit, tmin);
 }
 
+namespace {
+
+// A hit's colour under fog: (1 - f) c + f fog at its distance from the image plane, with c
+// the surface's colour before quantisation (flat, shaded, or black for a hidden back face).
+std::array<uint8_t, 3> foggedBytes(const Shader& shader, const Fog& fog, bool needNormal,
+                                   const glm::dvec3& viewDirection, const Ray& ray, const Hit& hit,
+                                   const glm::dvec3& normal, float tmin) {
+    const Material& material = *hit.getMaterial();
+    const bool flat = !needNormal || shader.isFlat();
+    const bool black = needNormal && shader.paintsBlack(ray.getDirection(), normal);
+    const glm::dvec3 surface = black  ? glm::dvec3(0.0)
+                               : flat ? material.diffuse().precise
+                                      : shader.color(material, normal, ray.getDirection());
+    return fog.bytes(ray, hit, tmin, viewDirection, surface, flat && !black ? &material.diffuse() : nullptr);
+}
+
+}  // namespace
+
 RenderedImages render(Scene& scene, const RenderSettings& settings) {
     const int w = settings.width;
     const int h = settings.height;
@@ -143,7 +161,6 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         bool needNormal;
         const Fog* fog;
         glm::dvec3 viewDirection;
-        bool shadeBack;
         Shared* shared;
     };
     std::optional<DepthMapping> depthMapping;
@@ -155,8 +172,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                   scene.root, settings.color ? &images.color : nullptr,
                   settings.depth ? &images.depth : nullptr, settings.normals ? &images.normals : nullptr,
                   depthMapping ? &*depthMapping : nullptr, settings.rayParameter ? &images.rayParameter : nullptr,
-                  &shader, needNormal, scene.fog ? &*scene.fog : nullptr, camera.viewDirection(), settings.shadeBack,
-                  shared.get()};
+                  &shader, needNormal, scene.fog ? &*scene.fog : nullptr, camera.viewDirection(), shared.get()};
     auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
         const Job job = sharedJob;  // a copy in this thread's own frame
         Shared& counters = *job.shared;
@@ -182,23 +198,12 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         glm::dvec3 normal(0.0);
                         if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
                         if (colorRow) {
-                            std::array<uint8_t, 3> c =
-                                !any             ? job.background
+                            const std::array<uint8_t, 3> c =
+                                !any      ? job.background
+                                : job.fog ? foggedBytes(*job.shader, *job.fog, job.needNormal, job.viewDirection, ray,
+                                                        hit, normal, job.tmin)
                                 : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
                                                  : Shader::flatBytes(*hit.getMaterial());
-                            if (any && job.fog) {
-                                // (1 - f) c + f fog at the hit's distance from the image plane.
-                                const bool flat = !job.needNormal || job.shader->isFlat();
-                                // A back face painted black stays black before the fog.
-                                const bool black = job.needNormal && !job.shadeBack &&
-                                                   Shader::backFacing(ray.getDirection(), normal);
-                                const glm::dvec3 surface =
-                                    black ? glm::dvec3(0.0)
-                                    : flat ? hit.getMaterial()->diffuse().precise
-                                           : job.shader->color(*hit.getMaterial(), normal, ray.getDirection());
-                                c = job.fog->bytes(ray, hit, job.tmin, job.viewDirection, surface,
-                                                   flat && !black ? &hit.getMaterial()->diffuse() : nullptr);
-                            }
                             colorRow[3 * i] = c[0];
                             colorRow[3 * i + 1] = c[1];
                             colorRow[3 * i + 2] = c[2];

@@ -28,8 +28,7 @@ std::array<uint8_t, 3> Shader::bytesOf(const glm::dvec3& c) { return {byteOf(c.x
 
 std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::dvec3& normal,
                                           const glm::dvec3& rayDirection) const {
-    const bool back = backFacing(rayDirection, normal);
-    if (back && !m_shadeBack) return {0, 0, 0};
+    if (paintsBlack(rayDirection, normal)) return {0, 0, 0};
     // Flat colours keep their exact bytes (0.1 gives 25, where a double product could not).
     if (m_lights.empty()) return material.diffuse().bytes;
     return bytesOf(color(material, normal, rayDirection));

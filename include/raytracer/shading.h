@@ -43,6 +43,10 @@ public:
     // tangent ray: exactly 0) is front-facing; the unit vectors are rounded, so a dot within
     // 2^-40 of 0 counts as edge-on (a true back face that close is not told from one).
     static bool backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal);
+    // Whether the hit shows black: back-facing, and back faces are not shaded.
+    bool paintsBlack(const glm::dvec3& rayDirection, const glm::dvec3& normal) const {
+        return !m_shadeBack && backFacing(rayDirection, normal);
+    }
 
     // The normals image: (|n_x|, |n_y|, |n_z|) of the unit normal, as bytes.
     static std::array<uint8_t, 3> normalBytes(const glm::dvec3& normal);
