@@ -41,24 +41,23 @@ PerspectiveCamera::PerspectiveCamera(const SceneVec3& center, const SceneVec3& d
 
 PerspectiveCamera::~PerspectiveCamera() = default;
 
-Ray PerspectiveCamera::generateRay(const ScreenSample& s) const {
+glm::dvec3 PerspectiveCamera::unitDirection(double a, double c) const {
     const CameraBasis& b = *m_basis;
+    const glm::dvec3 w = b.direction + a * b.horizontal + c * b.up;
+    return w / squareRoot(w.x * w.x + w.y * w.y + w.z * w.z);
+}
+
+Ray PerspectiveCamera::generateRay(const ScreenSample& s) const {
     const double inv = 1.0 / static_cast<double>(s.denominator);
     const double a = static_cast<double>(2 * s.xNumerator - s.denominator) * inv * m_tanHalf;
     const double c = static_cast<double>(2 * s.yNumerator - s.denominator) * inv * m_tanHalf;
-    glm::dvec3 w = b.direction + a * b.horizontal + c * b.up;
-    const double length = squareRoot(w.x * w.x + w.y * w.y + w.z * w.z);
-    w /= length;
-    return Ray(b.centerDouble, w, m_context, s);
+    return Ray(m_basis->centerDouble, unitDirection(a, c), m_context, s);
 }
 
 Ray PerspectiveCamera::generateRay(glm::vec2 point) {
-    const CameraBasis& b = *m_basis;
     const double a = (2.0 * point.x - 1.0) * m_tanHalf;
     const double c = (2.0 * point.y - 1.0) * m_tanHalf;
-    glm::dvec3 w = b.direction + a * b.horizontal + c * b.up;
-    w /= squareRoot(w.x * w.x + w.y * w.y + w.z * w.z);
-    return Ray(b.centerDouble, w);
+    return Ray(m_basis->centerDouble, unitDirection(a, c));
 }
 
 void PerspectiveCamera::setIntersectionMethod(IntersectionMethod method) {

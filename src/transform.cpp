@@ -48,9 +48,8 @@ bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
     return true;
 }
 
-glm::dvec3 Transform::normalAt(const Ray& r, const Hit& hit, float tmin) const {
+glm::dvec3 Transform::normalAt(const Ray& r, const Hit&, float tmin) const {
     // The same intersection again, in object space: only the final hit of a ray asks for it.
-    (void)hit;
     double scale = 0;
     const Ray ray = objectRay(r, scale);
     Hit inside;

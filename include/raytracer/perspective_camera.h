@@ -34,6 +34,9 @@ public:
     const RayContext& context() const { return m_context; }
 
 private:
+    // normalize(d + a horizontal + c up'), in double.
+    glm::dvec3 unitDirection(double a, double c) const;
+
     std::unique_ptr<CameraBasis> m_basis;
     exact::Rational m_exactTanHalf;
     double m_tanHalf;

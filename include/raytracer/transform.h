@@ -20,6 +20,7 @@ public:
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
+    // Intersects the child again in object space (only the final hit of a ray asks).
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
 
     Object3D* child() const { return m_child; }
