@@ -12,6 +12,7 @@
 
 #include "raytracer/command_line.h"
 #include "raytracer/diagnostics.h"
+#include "raytracer/exact.h"
 #include "raytracer/tga_writer.h"
 
 namespace {
@@ -68,7 +69,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (options.depth) {
         if (!std::isfinite(options.depth->dmin.value) || !std::isfinite(options.depth->dmax.value))
             finding("accepted a non-finite depth range");
-        if (options.depth->dmin.value == options.depth->dmax.value) finding("accepted dmin == dmax");
+        // Compared as the decimals they are: two decimals one double holds are a valid range.
+        if (rt::exact::toRational(options.depth->dmin) == rt::exact::toRational(options.depth->dmax))
+            finding("accepted dmin == dmax");
     }
     if (options.threads < 0 || options.threads > 1024) finding("accepted a thread count out of range");
     return 0;
