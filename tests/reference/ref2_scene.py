@@ -141,6 +141,13 @@ class Triangle:
         self.v = (v0, v1, v2)
 
 
+class CappedQuadric:
+    """A closed Cylinder (kind "cylinder": base, top) or Cone (kind "cone": base, apex)."""
+
+    def __init__(self, kind, base, end, radius):
+        self.kind, self.base, self.end, self.radius = kind, base, end, radius
+
+
 class Group:
     kind = "group"
 
@@ -166,7 +173,9 @@ class Scene:
         self.background = (Fraction(1, 2),) * 3
         self.ambient = (ZERO,) * 3
         self.lights = []
-        self.materials = None
+        self.materials = None    # diffuse colours, one per material
+        self.specular = None     # (specularColor, exponent) per material
+        self.fog = None          # (colour, near, far)
         self.root = None
 
 
@@ -192,7 +201,7 @@ class Parser(rr.Parser):
             tok = self.tokens[self.pos]
             word = tok.text
             section = "camera" if word in ("OrthographicCamera", "PerspectiveCamera") else word
-            if section not in ("camera", "Background", "Lights", "Materials", "Group"):
+            if section not in ("camera", "Background", "Lights", "Materials", "Group", "Fog"):
                 self.error("unknown keyword '%s'" % word, tok)
             if section in seen:
                 self.error("second %s section" % ("camera" if section == "camera"
@@ -211,6 +220,8 @@ class Parser(rr.Parser):
                 self.lights(scene)
             elif word == "Materials":
                 self.materials(scene)
+            elif word == "Fog":
+                self.fog(scene)
             else:
                 scene.root = self.group(scene)
         if "camera" not in seen:
@@ -286,16 +297,31 @@ class Parser(rr.Parser):
         self.expect("{")
         self.expect("numMaterials")
         n, count_tok = self.count("numMaterials")
-        scene.materials = []
+        scene.materials, scene.specular = [], []
         while self.peek() in ("PhongMaterial", "Material"):
             self.pos += 1
             self.expect("{")
-            colour = (ONE, ONE, ONE)
-            if self.peek() == "diffuseColor":
-                self.pos += 1
-                colour = self.vec3("diffuseColor")
+            # COURSE.md 2.3: keys optional, in any order; diffuse white, specular black,
+            # exponent 1.
+            values = {"diffuseColor": (ONE, ONE, ONE), "specularColor": (ZERO, ZERO, ZERO),
+                      "exponent": ONE}
+            given = set()
+            while self.peek() in values:
+                key = self.next("a key")
+                if key.text in given:
+                    self.error("second '%s' in a material" % key.text, key)
+                given.add(key.text)
+                if key.text == "exponent":
+                    tok = self.here()
+                    e = self.number("exponent")
+                    if not 0 <= e <= 10 ** 6:
+                        self.error("exponent must be from 0 to 1000000", tok)
+                    values["exponent"] = e
+                else:
+                    values[key.text] = self.vec3(key.text)
             self.expect("}")
-            scene.materials.append(colour)
+            scene.materials.append(values["diffuseColor"])
+            scene.specular.append((values["specularColor"], values["exponent"]))
         if self.peek() != "}":
             self.error("expected 'PhongMaterial', 'Material' or '}', got %s" % self.describe())
         if len(scene.materials) != n:
@@ -303,9 +329,24 @@ class Parser(rr.Parser):
                        % (n, len(scene.materials)), count_tok)
         self.pos += 1
 
+    def fog(self, scene):
+        self.expect("{")
+        self.expect("color")
+        colour = self.vec3("color")
+        self.expect("near")
+        near = self.number("near")
+        self.expect("far")
+        tok = self.here()
+        far = self.number("far")
+        if near == far:
+            self.error("fog near must differ from far", tok)
+        self.expect("}")
+        scene.fog = (colour, near, far)
+
     # -- objects --------------------------------------------------------------
 
-    OBJECTS = ("Sphere", "Plane", "Triangle", "TriangleMesh", "Transform", "Group")
+    OBJECTS = ("Sphere", "Plane", "Triangle", "TriangleMesh", "Transform", "Group",
+               "Cylinder", "Cone")
 
     def group(self, scene):
         self.expect("{")
@@ -361,6 +402,21 @@ class Parser(rr.Parser):
                 self.error("plane normal is zero", ntok)
             self.expect("offset")
             obj = Plane(n, self.number("offset"))
+        elif word in ("Cylinder", "Cone"):
+            end_name = "top" if word == "Cylinder" else "apex"
+            self.expect("base")
+            base = self.vec3("base")
+            self.expect(end_name)
+            etok = self.here()
+            end = self.vec3(end_name)
+            if end == base:
+                self.error("%s base and %s must differ" % (word.lower(), end_name), etok)
+            self.expect("radius")
+            rtok = self.here()
+            r = self.number("radius")
+            if r <= 0:
+                self.error("%s radius must be positive" % word.lower(), rtok)
+            obj = CappedQuadric(word.lower(), base, end, r)
         elif word == "Triangle":
             vs = []
             for k in range(3):
@@ -529,6 +585,16 @@ class WorldPlane:
         self.material, self.order = material, order
 
 
+class WorldCapped:
+    """A cylinder or cone in object space (base, end, radius) with the affine map
+    P_obj = A P_world + b of its transforms (None, None: identity)."""
+
+    def __init__(self, obj, A, b, material, order):
+        self.kind, self.base, self.end, self.radius = obj.kind, obj.base, obj.end, obj.radius
+        self.A, self.b = A, b
+        self.material, self.order = material, order
+
+
 class WorldTriangle:
     kind = "triangle"
 
@@ -561,6 +627,8 @@ def flatten(scene):
             A, b = A3, tuple(inv[i][3] for i in range(3))
         if obj.kind == "sphere":
             out.append(WorldSphere(obj.center, obj.radius, A, b, material, order))
+        elif obj.kind in ("cylinder", "cone"):
+            out.append(WorldCapped(obj, A, b, material, order))
         elif obj.kind == "plane":
             n = obj.normal
             N = n if A is None else apply3T(A, n)

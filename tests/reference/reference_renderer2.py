@@ -3,7 +3,7 @@
 
     reference_renderer2.py -input scene.txt -size W H [-output out.tga]
                            [-depth dmin dmax depth.tga] [-normals normals.tga]
-                           [-shade_back] [-exact] [-stats]
+                           [-shade_back] [-specular_fix] [-exact] [-stats]
 
 Renders perspective and orthographic cameras, spheres, planes, triangles, .obj meshes and
 transforms with diffuse shading under directional lights, by the rules of
@@ -54,8 +54,10 @@ import sys
 from fractions import Fraction
 
 import reference_renderer as rr
+import ref2_capped
 import ref2_numbers as num
 import ref2_scene
+import ref2_shading
 from ref2_numbers import Ball, Chain, Ex, UNKNOWN, ball
 
 PROGRAM = "reference_renderer2"
@@ -453,7 +455,7 @@ class BVH:
 
 class Renderer:
     def __init__(self, scene, width, height, depth_range=None, shade_back=False,
-                 exact_only=False):
+                 exact_only=False, specular_fix=False):
         self.scene = scene
         self.width, self.height = width, height
         self.shade_back = shade_back
@@ -461,7 +463,8 @@ class Renderer:
         self.camera = Camera(scene, width, height, exact_only)
         self.prims = []
         for w in ref2_scene.flatten(scene):
-            cls = {"sphere": SpherePrim, "plane": PlanePrim, "triangle": TrianglePrim}[w.kind]
+            cls = {"sphere": SpherePrim, "plane": PlanePrim, "triangle": TrianglePrim,
+                   "cylinder": ref2_capped.CappedPrim, "cone": ref2_capped.CappedPrim}[w.kind]
             self.prims.append(cls(w))
         self.unbounded = [p for p in self.prims if not p.bounded]
         tris = [p for p in self.prims if p.bounded]
@@ -483,6 +486,7 @@ class Renderer:
             self.dmax = dmax
             self.bK, self.bdmax = ball(self.K), ball(dmax)
         self.bg_bytes = tuple(clamp_floor_q(c) for c in scene.background)
+        self.shader = ref2_shading.Shader(self, shade_back, specular_fix)
         self.stats = {"hit": 0, "nearest": 0, "facing": 0, "colour": 0, "depth": 0,
                       "normal": 0}
 
@@ -604,7 +608,8 @@ class Renderer:
                 state.append(Renderer.ExactHit(self, i, j, prim))
             return state[0]
 
-        N = (UNKNOWN,) * 3 if data is None and prim.__class__ is SpherePrim \
+        N = (UNKNOWN,) * 3 if data is None and prim.__class__ in (SpherePrim,
+                                                                  ref2_capped.CappedPrim) \
             else prim.ball_normal(ray, data)
         if self.exact_only:
             N = tuple(Ball(x.v, num.INF) for x in N)
@@ -617,50 +622,9 @@ class Renderer:
         nn = dot(N, N)
         sn = nn.sqrt()
 
-        # colour
-        k = self.materials[prim.material]
-        if back and not self.shade_back:
-            colour = (0, 0, 0)
-        elif not self.lights:
-            colour = tuple(clamp_floor_q(c) for c in k)
-        else:
-            flip = -1 if back else 1
-            dots = []
-            for n, l in enumerate(self.bl):
-                d = dot(N, l).scale(flip)
-                s = d.sign()
-                if s is None:
-                    lo, hi = d.bounds()
-                    hi = max(hi, 0.0)
-                    d = Ball(hi * 0.5, hi * 0.5 * (1 + 1e-14))
-                elif s <= 0:
-                    d = None
-                dots.append(d)
-            colour = []
-            for c in range(3):
-                if k[c] == 0:
-                    colour.append(clamp_floor_q(0))
-                    continue
-                acc = Ball(0.0, 0.0)
-                for n, d in enumerate(dots):
-                    w = 255 * k[c] * self.lights[n].colour[c]
-                    if d is not None and w != 0:
-                        acc = acc + (d * ball(w)).div(self.bln[n])
-                value = ball(255 * k[c] * self.scene.ambient[c]) + acc.div(sn)
-
-                def test(m, c=c, flip=flip):
-                    x = exact()
-                    s = x.norm() * (255 * k[c] * self.scene.ambient[c] - m)
-                    for n, l in enumerate(self.lvec):
-                        d = dot(x.N, l) * flip
-                        w = 255 * k[c] * self.lights[n].colour[c]
-                        if w != 0 and d.sign() > 0:
-                            ll = rr.dot(l, l)
-                            s = s + d * x.chain.sqrt(ll) * (w / ll)
-                    return s.sign() >= 0
-
-                colour.append(self.byte(value, test, "colour"))
-            colour = tuple(colour)
+        # colour (Phong and fog: ref2_shading)
+        colour = self.shader.colour(prim, back, N, sn, ray, t, exact,
+                                    self.camera.length2(i, j))
 
         # depth
         depth = 0
@@ -716,16 +680,16 @@ def clamp_floor_q(q):
 
 USAGE = ("usage: reference_renderer2.py -input scene.txt -size W H [-output out.tga]\n"
          "         [-depth dmin dmax depth.tga] [-normals normals.tga] [-shade_back]\n"
-         "         [-exact] [-stats]\n"
+         "         [-specular_fix] [-exact] [-stats]\n"
          "  -exact  decide everything in exact arithmetic (slow; checks the fast path)\n"
          "  -stats  report how many decisions needed exact arithmetic")
 
 
 def parse_args(argv):
     opts = {"input": None, "size": None, "output": None, "depth": None, "normals": None,
-            "shade_back": False, "exact": False, "stats": False}
+            "shade_back": False, "specular_fix": False, "exact": False, "stats": False}
     arity = {"-input": 1, "-size": 2, "-output": 1, "-depth": 3, "-normals": 1,
-             "-shade_back": 0, "-exact": 0, "-stats": 0}
+             "-shade_back": 0, "-specular_fix": 0, "-exact": 0, "-stats": 0}
     i = 0
     while i < len(argv):
         name = argv[i]
@@ -781,7 +745,7 @@ def main(argv):
         width, height = opts["size"]
         depth_range = opts["depth"][:2] if opts["depth"] else None
         renderer = Renderer(scene, width, height, depth_range, opts["shade_back"],
-                            opts["exact"])
+                            opts["exact"], opts["specular_fix"])
         colour, depth, normals = renderer.render()
         if opts["output"]:
             rr.write_tga(opts["output"], width, height, colour)
