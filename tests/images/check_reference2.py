@@ -2,7 +2,8 @@
 """Renders one line of tests/reference/scenes2/manifest.txt (colour, depth and normals) and
 compares each image with the independent reference renderer's in reference_images/a2/,
 expecting exactly the differing pixels reference2_expected.txt gives (0 unless stated, each
-by one step at most: the decisions this renderer does not make exactly yet).
+by one step at most unless a third column states another largest difference: the decisions
+this renderer does not make exactly yet).
 
   check_reference2.py --raytracer R --imgcompare C --line N
 """
@@ -27,13 +28,14 @@ def main():
     with open(os.path.join(SCENES, "manifest.txt")) as f:
         entries = [line.split() for line in f if line.strip() and not line.startswith("#")]
     scene, w, h, dmin, dmax, *flags = entries[a.line - 1]
-    base = "%s_%sx%s%s" % (os.path.splitext(scene)[0], w, h, "_shade_back" if "-shade_back" in flags else "")
+    base = "%s_%sx%s%s" % (os.path.splitext(scene)[0], w, h,
+                           "".join("_" + f[1:] for f in ("-shade_back", "-specular_fix") if f in flags))
     expected = {}
     with open(EXPECTED) as f:
         for line in f:
             fields = line.split("#", 1)[0].split()
             if fields:
-                expected[fields[0]] = int(fields[1])
+                expected[fields[0]] = (int(fields[1]), int(fields[2]) if len(fields) > 2 else 1)
     with tempfile.TemporaryDirectory() as tmp:
         out = {k: os.path.join(tmp, base + k + ".tga") for k in ("", "_depth", "_normals")}
         cmd = [a.raytracer, "-input", os.path.join(SCENES, scene), "-size", w, h, "-output", out[""],
@@ -45,13 +47,13 @@ def main():
         ok = True
         for kind, path in out.items():
             name = base + kind + ".tga"
-            expect = expected.get(name, 0)
+            expect, largest = expected.get(name, (0, 0))
             cmp = subprocess.run([a.imgcompare, "--expect", str(expect), path, os.path.join(REFS, name)],
                                  capture_output=True, text=True)
             print(f"{name}: {cmp.stdout.strip()} (expected {expect}) {cmp.stderr.strip()}")
             ok = ok and cmp.returncode == 0
-            if expect and "max_channel_error=1 " not in cmp.stdout + " ":
-                print(f"{name}: a pixel differs by more than one step")
+            if expect and f"max_channel_error={largest} " not in cmp.stdout + " ":
+                print(f"{name}: the largest difference is not {largest}")
                 ok = False
         return 0 if ok else 1
 
