@@ -25,16 +25,19 @@ How each byte is decided:
    (its tower, ref2_numbers.Chain).  The signs of N.L_i, N.H_i and of the fog's clamps are
    exact signs in the tower.  The colour is a sum of terms, each a rational coefficient times
    quotients of tower elements (N.L = (N.l)/(|N| |l|), ...) and powers (N.H)^e:
-   * an integer exponent, or a dyadic one (denominator 2, 4 or 8), keeps every power in the
-     tower: x^(p/2^k) is the p-th power of k nested square roots of numerator and
-     denominator.  The sign of c - m/255 is then exact;
+   * without a power (no highlight) the sign of c - m/255 is taken in the tower;
+   * with powers, the sum is first enclosed in a decimal interval (directed rounding for
+     +, -, x, /; square root, ln and exp correctly rounded by Python's decimal and widened
+     by two units of the last digit) at 40, 80 and 160 significant digits, which settles it
+     unless c is within about 10^-150 of m/255;
+   * then an integer exponent, or a dyadic one (denominator 2, 4 or 8), keeps every power
+     in the tower: x^(p/2^k) is the p-th power of k nested square roots of numerator and
+     denominator, and the sign is exact (slow for large p: the tower is deep);
    * any other exponent (a decimal such as 7.3 = 73/10) makes the power a root the tower
-     cannot hold: the sum is enclosed in a decimal interval (directed rounding for +, -, x,
-     /; square root, ln and exp correctly rounded by Python's decimal and widened by two
-     units of the last digit) at 40, 80, ..., 1280 significant digits until the interval
-     lies on one side of m/255.  N.H = 1 exactly (a highlight's centre) is recognised in
-     the tower (the power is 1 then).  Only a colour exactly on a byte boundary through a
-     non-dyadic power would exhaust the precision; that raises an error, never a guess.
+     cannot hold: the interval goes on at 320, 640 and 1280 digits.  N.H = 1 exactly (a
+     highlight's centre) is recognised in the tower (the power is 1 then).  Only a colour
+     exactly on a byte boundary through a non-dyadic power would exhaust the precision;
+     that raises an error, never a guess.
 """
 
 import decimal
@@ -45,6 +48,7 @@ from ref2_numbers import Ball, Ex, INF, UNKNOWN, ball
 
 POW_SLACK = 2.0 ** -48
 PRECISIONS = (40, 80, 160, 320, 640, 1280)
+TOWER_AFTER = 160    # a sum with powers goes to the tower (if it can) after this many digits
 ZERO_BALL = Ball(0.0, 0.0)
 
 
@@ -186,6 +190,7 @@ class ExactColour:
     def __init__(self, chain, terms):
         self.chain = chain
         self.terms = terms
+        self.powers = any(f[0] == "pow" for _, fs in terms for f in fs)
         self.interval = any(f[0] == "pow" and not tower_exponent(f[3])
                             for _, fs in terms for f in fs)
         self._exact = None
@@ -207,6 +212,10 @@ class ExactColour:
             return result
 
         return ipow(n, p), ipow(d, p)
+
+    def _tower_at_least(self, m):
+        N, D = self._exact_sum()
+        return (N - D * m).sign() >= 0
 
     def _exact_sum(self):
         """(N, D) with the colour N/D, D > 0, in the tower."""
@@ -239,15 +248,13 @@ class ExactColour:
 
     def at_least(self, m):
         """Whether the colour is >= m (a Fraction), exactly."""
-        if not self.interval:
-            N, D = self._exact_sum()
-            return (N - D * m).sign() >= 0
-        dm = decimal.Decimal(m.numerator) / decimal.Decimal(m.denominator) \
-            if m.denominator == 1 else None
+        if not self.powers:
+            return self._tower_at_least(m)
         for digits in PRECISIONS:
+            if digits > TOWER_AFTER and not self.interval:
+                return self._tower_at_least(m)
             s = self._interval_sum(digits)
-            P = Prec(digits)
-            mm = di_rational(P, m) if dm is None else DI(dm, dm)
+            mm = di_rational(Prec(digits), m)
             if s.lo >= mm.hi:
                 return True
             if s.hi < mm.lo:

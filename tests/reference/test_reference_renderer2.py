@@ -332,14 +332,146 @@ Group { numObjects 1 MaterialIndex 0
             self.assertEqual(c, [row[15:57] for row in a])
 
 
+CAMERA_DOWN_Z = "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size %s }\n"
+
+
+class Assignment3Test(unittest.TestCase):
+    """Phong, cylinders, cones and fog on scenes whose bytes are worked out by hand."""
+
+    def test_material_defaults_and_errors(self):
+        scene = load_text(CAMERA_DOWN_Z % 2 + """Materials { numMaterials 2
+  PhongMaterial { exponent 2.5 specularColor 0.5 0.25 0 } Material { } }
+Group { numObjects 0 }""")
+        self.assertEqual(scene.materials, [(1, 1, 1)] * 2)
+        self.assertEqual(scene.specular, [((Fraction(1, 2), Fraction(1, 4), 0), Fraction(5, 2)),
+                                          ((0, 0, 0), 1)])
+        bad = {
+            "Materials { numMaterials 1 Material { exponent -1 } }": "exponent must be",
+            "Materials { numMaterials 1 Material { exponent 1 exponent 2 } }": "second 'exponent'",
+            "Fog { color 0 0 0 near 2 far 2 }": "near must differ",
+            "Fog { color 0 0 0 near 1 far 2 } Fog { color 0 0 0 near 1 far 2 }": "second 'Fog'",
+            "Group { numObjects 1 MaterialIndex 0 Cylinder { base 0 0 0 top 0 0 0 radius 1 } }":
+                "base and top must differ",
+            "Group { numObjects 1 MaterialIndex 0 Cone { base 0 0 0 apex 0 1 0 radius 0 } }":
+                "radius must be positive",
+        }
+        for text, message in bad.items():
+            materials = "" if text.startswith("Materials") else \
+                "Materials { numMaterials 1 Material { } }\n"
+            body = text if "Group" in text else text + "\nGroup { numObjects 0 }"
+            with self.assertRaises(rr.InputError) as ctx:
+                load_text(CAMERA_DOWN_Z % 2 + materials + body)
+            self.assertIn(message, str(ctx.exception), text)
+
+    def flat(self, objects, size="4.125", n=33):
+        scene = load_text(CAMERA_DOWN_Z % size + """Background { color 0 0 0 }
+Materials { numMaterials 1 Material { diffuseColor 1 1 1 } }
+Group { numObjects 1 MaterialIndex 0 %s }""" % objects)
+        return render(scene, n, n, depth=(Fraction(0), Fraction(255, 10)))
+
+    def test_cylinder_along_its_axis_is_a_disc(self):
+        # Pixel centres k/8, radius 1.25 = 10/8: the rim passes through pixel centres, and
+        # a closed rim hits exactly where the sphere's tangent rays do.
+        disc = self.flat("Cylinder { base 0 0 -3 top 0 0 0.5 radius 1.25 }")
+        sphere = self.flat("Sphere { center 0 0 0 radius 1.25 }")
+        self.assertEqual(disc[0], sphere[0])
+        self.assertEqual(rgb(disc[0], 26, 16, 33), (255, 255, 255))     # (1.25, 0): the rim
+        self.assertEqual(rgb(disc[0], 27, 16, 33), (0, 0, 0))
+        # the top cap at z = 0.5: t = 9.5, depth byte 255 (25.5 - 9.5)/25.5 = 160
+        self.assertEqual({rgb(disc[1], i, 16, 33) for i in range(6, 27)}, {(160, 160, 160)})
+        self.assertEqual({rgb(disc[2], i, 16, 33) for i in range(6, 27)}, {(0, 0, 255)})
+
+    def test_cone_from_its_apex(self):
+        cone = self.flat("Cone { base 0 0 -2 apex 0 0 1 radius 1.25 }")
+        sphere = self.flat("Sphere { center 0 0 0 radius 1.25 }")
+        self.assertEqual(cone[0], sphere[0])
+        self.assertEqual(rgb(cone[1], 16, 16, 33), (165, 165, 165))    # t = 9 at the apex
+        self.assertEqual(rgb(cone[2], 16, 16, 33), (0, 0, 255))        # the axis
+        # on the rim of the base (x = 1.25) the cone is at z = -2: t = 12, byte 135
+        self.assertEqual(rgb(cone[1], 26, 16, 33), (135, 135, 135))
+
+    def test_side_view_of_a_cylinder_is_its_rectangle(self):
+        colour, _, normals = self.flat("Cylinder { base 0 -1 0 top 0 1.5 0 radius 1.25 }")
+        for i in range(33):
+            for j in range(33):
+                inside = abs(i - 16) <= 10 and -8 <= j - 16 <= 12
+                self.assertEqual(rgb(colour, i, j, 33), (255,) * 3 if inside else (0,) * 3)
+        self.assertEqual(rgb(normals, 26, 16, 33), (255, 0, 0))         # tangent: radial
+        self.assertEqual(rgb(normals, 16, 28, 33), (0, 0, 255))         # the top rim: the side
+
+    def phong(self, light, material, specular_fix=False, fog=""):
+        # size 3.3: pixel centres (i - 16)/10; the unit sphere's normal at (0.6, 0) is
+        # (0.6, 0, 0.8); V = (0, 0, 1).
+        scene = load_text(CAMERA_DOWN_Z % "3.3" + """Lights { numLights 1
+  DirectionalLight { direction %s color 1 1 1 } }
+Background { color 0 0 0 ambientLight 0 0 0 }
+%sMaterials { numMaterials 1 PhongMaterial { %s } }
+Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 0 radius 1 } }""" % (light, fog,
+                                                                                material))
+        return r2.Renderer(scene, 33, 33, None, False, False, specular_fix).render()[0]
+
+    def test_phong_highlight_at_a_known_angle(self):
+        m = "diffuseColor 0.5 0.5 0.5 specularColor 0.25 0.25 0.25 exponent %s"
+        # light from the viewer: H = (0, 0, 1), N.L = N.H = 0.8 at (0.6, 0)
+        self.assertEqual(rgb(self.phong("0 0 -1", m % 2), 22, 16, 33), (142,) * 3)   # 142.8
+        self.assertEqual(rgb(self.phong("0 0 -1", m % 2, True), 22, 16, 33), (134,) * 3)
+        # 255 (0.4 + 0.25 0.8^2.5) = 138.49...
+        self.assertEqual(rgb(self.phong("0 0 -1", m % 2.5), 22, 16, 33), (138,) * 3)
+        # 255 (0.4 + 0.25 0.8^7.3) = 255 (0.4 + 0.25 exp(7.3 ln 0.8)) = 114.50...
+        self.assertEqual(rgb(self.phong("0 0 -1", m % 7.3), 22, 16, 33), (114,) * 3)
+        # the centre: N = H, the highlight is ks whatever the exponent: 255 (0.5 + 0.25)
+        for e in (2, 2.5, 7.3, 0):
+            self.assertEqual(rgb(self.phong("0 0 -1", m % e), 16, 16, 33), (191,) * 3, e)
+        # 255 (0.625 0.8^2) = 102 exactly: the intervals cannot settle it, the tower does
+        self.assertEqual(rgb(self.phong("0 0 -1", "diffuseColor 0 0 0 specularColor 0.625 "
+                                        "0.625 0.625 exponent 2"), 22, 16, 33), (102,) * 3)
+        # 0.5 + 0.5 = 1 exactly at the centre: 255, a byte on the boundary
+        self.assertEqual(rgb(self.phong("0 0 -1", "diffuseColor 0.5 0.5 0.5 specularColor "
+                                        "0.5 0.5 0.5 exponent 7.3"), 16, 16, 33), (255,) * 3)
+
+    def test_no_highlight_where_n_dot_l_is_zero(self):
+        # light towards (1, 0, 0): on the middle column N.L = 0 exactly while N.H > 0
+        m = "diffuseColor 0.5 0.5 0.5 specularColor 1 1 1 exponent 1"
+        colour = self.phong("-1 0 0", m)
+        for j in range(8, 25):
+            self.assertEqual(rgb(colour, 16, j, 33), (0, 0, 0), j)
+        # at (0.6, 0): N.L = 0.6, H = (1, 0, 1)/sqrt 2, N.H = 1.4/sqrt 2:
+        # 255 (0.3 + 0.98995) = 328.9 -> 255; at (0.1, 0): 0.05 + N.H 0.7036 -> 192.2
+        self.assertEqual(rgb(colour, 22, 16, 33), (255,) * 3)
+        x, z = 0.1, math.sqrt(0.99)
+        self.assertEqual(rgb(colour, 17, 16, 33),
+                         (math.floor(255 * (0.5 * x + (x + z) / math.sqrt(2))),) * 3)
+
+    def test_fog_blend_at_a_known_distance(self):
+        fog = "Fog { color 0.6 0.2 1 near 8 far 12 }\n"
+        scene = load_text(CAMERA_DOWN_Z % 2 + fog + """Materials { numMaterials 1
+  Material { diffuseColor 0.2 0.6 0.2 } }
+Group { numObjects 1 MaterialIndex 0 Plane { normal 0 0 1 offset 0 } }""")
+        colour = render(scene, 3, 3)[0]
+        # t = 10: f = 1/2, (0.2 + 0.6)/2 = 0.4 -> 102 exactly; (0.6 + 0.2)/2; (0.2 + 1)/2
+        self.assertEqual({bytes(r) for r in colour}, {bytes((153, 102, 102)) * 3})
+        # perspective: z = t cos = 10 at every pixel, however oblique the ray
+        persp = scene.camera
+        scene.camera = ("persp", persp[1], persp[2], persp[3], Fraction(90))
+        self.assertEqual({bytes(r) for r in render(scene, 5, 5)[0]}, {bytes((153, 102, 102)) * 5})
+        # beyond far: the fog colour; the background untouched
+        scene = load_text(CAMERA_DOWN_Z % 4 + "Background { color 0 0 0 }\n" + fog +
+                          """Materials { numMaterials 1 Material { diffuseColor 0.2 0.6 0.2 } }
+Group { numObjects 1 MaterialIndex 0 Sphere { center 0 0 -3 radius 1 } }""")
+        colour = render(scene, 4, 4)[0]
+        self.assertEqual(rgb(colour, 1, 1, 4), (153, 51, 255))          # t = 12.29 > far
+        self.assertEqual(rgb(colour, 0, 0, 4), (0, 0, 0))
+
+
 class FastPathTest(unittest.TestCase):
     """The Ball decisions agree with the all-exact path (-exact)."""
 
-    def check(self, name, w, h, shade_back=False):
+    def check(self, name, w, h, shade_back=False, specular_fix=False):
         scene = ref2_scene.load_scene(os.path.join(SCENES2, name))
         depth = (Fraction(1), Fraction(12))
-        self.assertEqual(render(scene, w, h, depth, shade_back),
-                         render(scene, w, h, depth, shade_back, exact=True), name)
+        self.assertEqual(r2.Renderer(scene, w, h, depth, shade_back, False, specular_fix).render(),
+                         r2.Renderer(scene, w, h, depth, shade_back, True, specular_fix).render(),
+                         name)
 
     def test_small_renders(self):
         for name in ("tangent_perspective.txt", "pyramid_mesh.txt", "planes_grazing.txt",
@@ -347,6 +479,11 @@ class FastPathTest(unittest.TestCase):
             self.check(name, 9, 9)
         self.check("back_faces.txt", 8, 6, shade_back=True)
         self.check("nested_transforms.txt", 10, 7)
+        for name in ("a3_phong_integer.txt", "a3_phong_fraction.txt", "cyl_rim_ties_ortho.txt",
+                     "cone_apex_ortho.txt", "cyl_oblique_persp.txt", "fog_persp.txt"):
+            self.check(name, 9, 9)
+        self.check("a3_phong_integer.txt", 9, 9, shade_back=True)
+        self.check("fog_ortho.txt", 11, 11, specular_fix=True)
 
 
 def random_scene(rng):
