@@ -36,8 +36,16 @@ def max_channel_difference(a, b):
 
 
 def commands(directory):
+    """The folder's commands, and for each output with an official `<name>_fix.tga` beside
+    it (assignment 3's specular lobe fix) the same command with -specular_fix."""
     with open(os.path.join(directory, "commands.txt")) as f:
-        return [line.split()[1:] for line in f if line.strip()]
+        result = [line.split()[1:] for line in f if line.strip()]
+    for args in list(result):
+        k = args.index("-output") + 1
+        fixed = os.path.splitext(args[k])[0] + "_fix.tga"
+        if os.path.exists(os.path.join(directory, fixed)):
+            result.append(args[:k] + [fixed] + args[k + 1:] + ["-specular_fix"])
+    return result
 
 
 def run(directory, only=None):

@@ -682,6 +682,7 @@ USAGE = ("usage: reference_renderer2.py -input scene.txt -size W H [-output out.
          "         [-depth dmin dmax depth.tga] [-normals normals.tga] [-shade_back]\n"
          "         [-specular_fix] [-exact] [-stats]\n"
          "  -exact  decide everything in exact arithmetic (slow; checks the fast path)\n"
+         "  -gui, -tessellation a b, -gouraud: accepted (the course's preview), no effect\n"
          "  -stats  report how many decisions needed exact arithmetic")
 
 
@@ -689,7 +690,9 @@ def parse_args(argv):
     opts = {"input": None, "size": None, "output": None, "depth": None, "normals": None,
             "shade_back": False, "specular_fix": False, "exact": False, "stats": False}
     arity = {"-input": 1, "-size": 2, "-output": 1, "-depth": 3, "-normals": 1,
-             "-shade_back": 0, "-specular_fix": 0, "-exact": 0, "-stats": 0}
+             "-shade_back": 0, "-specular_fix": 0, "-exact": 0, "-stats": 0,
+             # the course's OpenGL preview (assignment 3): accepted, no effect on the image
+             "-gui": 0, "-tessellation": 2, "-gouraud": 0}
     i = 0
     while i < len(argv):
         name = argv[i]
@@ -723,6 +726,8 @@ def parse_args(argv):
             if dmin == dmax:
                 raise rr.UsageError("depth range is empty (dmin == dmax)")
             opts["depth"] = (dmin, dmax, args[2])
+        elif name in ("-gui", "-tessellation", "-gouraud"):
+            continue
         elif n == 0:
             opts[name[1:]] = True
         else:

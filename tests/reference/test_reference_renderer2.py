@@ -544,6 +544,76 @@ def random_scene(rng):
         "Group { numObjects %d %s }" % (len(objects), "\n".join(objects))])
 
 
+def random_scene3(rng):
+    """random_scene's grids with assignment 3 and the extra credit: cylinders and cones
+    (axes along and across the camera, rims and apexes on pixel-centre rays), Phong
+    materials with integer, dyadic and decimal exponents, and sometimes fog."""
+    def q():
+        return "%g" % (rng.randint(-8, 8) / 4)
+
+    def v3():
+        return " ".join(q() for _ in range(3))
+
+    def axis_end(base):
+        b = [float(x) for x in base.split()]
+        k = rng.randrange(4)
+        step = rng.randint(1, 6) / 4 * rng.choice((-1, 1))
+        if k < 3:
+            b[k] += step
+        else:
+            b = [x + rng.randint(-4, 4) / 4 for x in b]
+            if b == [float(x) for x in base.split()]:
+                b[0] += 1
+        return " ".join("%g" % x for x in b)
+
+    direction = "0 0 -1"
+    if rng.random() < 0.25:
+        direction = "%d %d -4" % (rng.randint(-1, 1), rng.randint(-1, 1))
+    if rng.random() < 0.5:
+        camera = ("OrthographicCamera { center %s %s 6 direction %s up 0 1 0 size %d }"
+                  % (q(), q(), direction, rng.choice((2, 4, 8))))
+    else:
+        camera = ("PerspectiveCamera { center %s %s 6 direction %s up 0 1 0 angle %d }"
+                  % (q(), q(), direction, rng.choice((90, 60, 45))))
+    lights = ["DirectionalLight { direction %d %d %d color 0.5 0.75 1 }"
+              % (tuple(rng.choice((-1, 0, 1)) for _ in range(2)) + (rng.choice((-1, 0)),))
+              for _ in range(rng.randint(0, 2))]
+    lights = [l for l in lights if "direction 0 0 0 " not in l]
+    objects = []
+    for _ in range(rng.randint(2, 4)):
+        kind = rng.choice(("cylinder", "cone", "sphere", "transform"))
+        base = v3()
+        radius = "%g" % (rng.randint(1, 6) / 4)
+        if kind == "cylinder":
+            obj = "Cylinder { base %s top %s radius %s }" % (base, axis_end(base), radius)
+        elif kind == "cone":
+            obj = "Cone { base %s apex %s radius %s }" % (base, axis_end(base), radius)
+        elif kind == "sphere":
+            obj = "Sphere { center %s radius %s }" % (base, radius)
+        else:
+            ops = rng.sample(["Scale 1 %g 2" % (rng.randint(1, 4) / 2), "Translate %s" % v3(),
+                              "ZRotate 90", "XRotate 30", "Scale -1 1 1"], 2)
+            child = rng.choice(("Cylinder { base 0 -1 0 top 0 1 0 radius 1 }",
+                                "Cone { base 0 0 -1 apex 0 0 1 radius 1 }"))
+            obj = "Transform { %s %s %s }" % (tuple(ops) + (child,))
+        objects.append("MaterialIndex %d %s" % (rng.randint(0, 2), obj))
+    exponents = [rng.choice(("1", "2", "8", "2.5", "0.5", "7.3")) for _ in range(3)]
+    fog = ""
+    if rng.random() < 0.4:
+        near = rng.randint(3, 6)
+        fog = "Fog { color 0.5 0.25 1 near %d far %d }" % (near, near + rng.choice((-2, 2, 4)))
+    return "\n".join([
+        camera,
+        "Lights { numLights %d %s }" % (len(lights), " ".join(lights)),
+        "Background { color 0.25 0.5 0.75 ambientLight 0.25 0.5 0 }",
+        fog,
+        "Materials { numMaterials 3 "
+        "PhongMaterial { diffuseColor 1 0.5 0.25 specularColor 0.5 0.5 0.5 exponent %s } "
+        "PhongMaterial { diffuseColor 0.2 0.6 0.4 specularColor 0.75 0.25 1 exponent %s } "
+        "PhongMaterial { specularColor 0.25 0.25 0.25 exponent %s } }" % tuple(exponents),
+        "Group { numObjects %d %s }" % (len(objects), "\n".join(objects))])
+
+
 class RandomScenesTest(unittest.TestCase):
     """Fast path against the all-exact path on random scenes full of exact coincidences."""
 
@@ -561,9 +631,24 @@ class RandomScenesTest(unittest.TestCase):
     def test_random_scenes(self):
         self.run_seeds(range(6), 6)
 
+    def run_seeds3(self, seeds, size):
+        for seed in seeds:
+            rng = random.Random(seed)
+            text = random_scene3(rng)
+            scene = load_text(text)
+            depth = (Fraction(2), Fraction(9))
+            flags = (seed % 2 == 1, seed % 4 >= 2)   # shade_back, specular_fix
+            fast = r2.Renderer(scene, size, size - 1, depth, flags[0], False, flags[1])
+            exact = r2.Renderer(scene, size, size - 1, depth, flags[0], True, flags[1])
+            self.assertEqual(fast.render(), exact.render(), "seed %d:\n%s" % (seed, text))
+
+    def test_random_scenes_assignment3(self):
+        self.run_seeds3(range(6), 6)
+
     @unittest.skipUnless(FULL, "set RAYTRACER_REF2_FULL=1 for the full checks")
     def test_more_random_scenes(self):
         self.run_seeds(range(6, 200), 8)
+        self.run_seeds3(range(6, 100), 8)
 
 
 @unittest.skipUnless(FULL, "set RAYTRACER_REF2_FULL=1 for the full checks")
