@@ -52,6 +52,17 @@ CONFORMANCE_COUNTS = {
 }
 
 
+# The same for assignment 3's commands (Phong), with -specular_fix for the three _fix images.
+CONFORMANCE3_DIR = os.path.join(os.path.dirname(conformance2.DEFAULT_DIR), "assignment3")
+CONFORMANCE3_COUNTS = {
+    "output3_01": (0, 0), "output3_02": (0, 0), "output3_03": (0, 0), "output3_04": (0, 0),
+    "output3_05": (0, 0), "output3_06": (0, 0), "output3_07": (8, 1), "output3_08": (4, 1),
+    "output3_09": (9, 1), "output3_09_fix": (11, 1), "output3_10": (3, 1),
+    "output3_10_fix": (2, 1), "output3_11": (15, 1), "output3_12": (1, 1),
+    "output3_12_fix": (4, 1),
+}
+
+
 def decimal_sqrt(q, digits=60):
     ctx = decimal.Context(prec=digits)
     return ctx.sqrt(ctx.divide(q.numerator, q.denominator))
@@ -658,6 +669,12 @@ class FullTest(unittest.TestCase):
         results = conformance2.run(conformance2.DEFAULT_DIR)
         got = {name: (count, worst) for name, count, worst, _ in results}
         self.assertEqual(got, CONFORMANCE_COUNTS)
+
+    @unittest.skipUnless(os.path.isdir(CONFORMANCE3_DIR), "no assignment-3 conformance data")
+    def test_course_assignment3_images_differ_where_float64_does(self):
+        results = conformance2.run(CONFORMANCE3_DIR)
+        got = {name: (count, worst) for name, count, worst, _ in results}
+        self.assertEqual(got, CONFORMANCE3_COUNTS)
 
     def test_agrees_with_the_assignment_1_reference(self):
         # Without lights the ambient is 1: assignment-1 scenes render flat, and the two
