@@ -150,8 +150,8 @@ add_test(NAME reference2.self_test
          COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
 set_tests_properties(reference2.self_test PROPERTIES
     ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR}" TIMEOUT 300)
-# The heavy part (about ten minutes on one core): every command of the course's assignment-2
-# commands.txt against the official images at the recorded counts, the all-exact path on
+# The heavy part (about half an hour on one core): every command of the course's assignment-2
+# and assignment-3 commands.txt against the official images at the recorded counts, the all-exact path on
 # every scene of tests/reference/scenes2/, reference_images/a2/ up to date, and the same
 # bytes as reference_renderer.py on every assignment-1 project and stress scene.
 option(RAYTRACER_SLOW_REFERENCE_TESTS "Register the slow reference-renderer checks" OFF)
@@ -160,7 +160,7 @@ if(RAYTRACER_SLOW_REFERENCE_TESTS)
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/reference/test_reference_renderer2.py)
     set_tests_properties(reference2.full PROPERTIES
         ENVIRONMENT "RAYTRACER_SHARED_DIR=${RAYTRACER_SHARED_DIR};RAYTRACER_REF2_FULL=1"
-        TIMEOUT 1800 LABELS "slow")
+        TIMEOUT 3600 LABELS "slow")
 endif()
 
 # Assignment 2 against the independent exact reference renderer, on its own scenes

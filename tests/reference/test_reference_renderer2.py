@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
 """Self-tests of the exact assignment-2 reference renderer (stdlib unittest).
 
-    python3 tests/reference/test_reference_renderer2.py            # short run, ~10 s
+    python3 tests/reference/test_reference_renderer2.py            # short run, ~20 s
     RAYTRACER_REF2_FULL=1 python3 tests/reference/test_reference_renderer2.py
-        # also: every command of the course's assignment-2 commands.txt against the official
-        # images at the counts recorded below, the -exact path against the fast path on
-        # every scenes2/ entry, reference_images/a2/ up to date, and the same bytes as
-        # reference_renderer.py on every assignment-1 project and stress scene (~10 min)
+        # also: every command of the course's assignment-2 and assignment-3 commands.txt
+        # against the official images at the counts recorded below, the -exact path
+        # against the fast path on every scenes2/ entry, reference_images/a2/ up to date,
+        # and the same bytes as reference_renderer.py on every assignment-1 project and
+        # stress scene (~30 min)
 
 The short run checks the number types, the parser, one exact rule per test on tiny
-scenes, and the fast path against the all-exact path on small renders of scenes2/ and of
+scenes (assignment 3 and the extra credit: hand-computed Phong, cylinder, cone and fog
+bytes), and the fast path against the all-exact path on small renders of scenes2/ and of
 random scenes full of exact coincidences.
 """
 
