@@ -54,6 +54,7 @@ add_library(raytracer_core STATIC
     src/material.cpp
     src/matrix.cpp
     src/obj_reader.cpp
+    src/object3d.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp
     src/perspective_camera.cpp

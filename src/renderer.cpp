@@ -14,6 +14,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/depth_origin.h"
 #include "raytracer/exact.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/ray_parameter.h"

@@ -4,6 +4,7 @@
 #include <optional>
 #include <vector>
 
+#include "raytracer/exact.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"

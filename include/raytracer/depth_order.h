@@ -1,5 +1,6 @@
 #pragma once
 
+#include "raytracer/depth_origin.h"
 #include "raytracer/hit.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"

@@ -4,11 +4,11 @@
 #include <limits>
 #include <glm/vec3.hpp>
 
-#include "raytracer/depth_origin.h"
 #include "raytracer/robust.h"
 
 namespace rt {
 
+class DepthOrigin;
 class Material;
 class Object3D;
 

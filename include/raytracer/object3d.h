@@ -3,7 +3,7 @@
 #include <optional>
 
 #include "raytracer/bounding_box.h"
-#include "raytracer/exact.h"
+#include "raytracer/exact_fwd.h"
 #include "raytracer/hit.h"
 #include "raytracer/ray.h"
 
@@ -29,11 +29,9 @@ public:
     virtual BoundingBox boundingBox() const = 0;
 
     // The exact ray parameter of this object's intersection with an exactly known ray, for
-    // deciding ties and depth bytes that floating point cannot; nullopt if it cannot say.
-    virtual std::optional<exact::Depth> exactDepth(const exact::ExactRay& /*ray*/,
-                                                   float /*tmin*/) const {
-        return std::nullopt;
-    }
+    // deciding ties and depth bytes that floating point cannot; nullopt if it cannot say (the
+    // default). Out of line, so that this header needs exact.h's types by name only.
+    virtual std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const;
 
     // The unit normal, in the ray's space, at hit (a hit this object recorded on ray with tmin).
     virtual glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const = 0;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "raytracer/exact.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"
