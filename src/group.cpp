@@ -11,6 +11,7 @@
 
 #include "raytracer/depth_order.h"
 #include "raytracer/depth_origin.h"
+#include "raytracer/flattening.h"
 #include "raytracer/plane_grid.h"
 #include "raytracer/sphere.h"
 
@@ -95,24 +96,11 @@ void Group::build() {
 
 void Group::buildOnce() {
     auto accel = std::make_unique<Accel>();
-    // Depth-first flattening, with an explicit stack: nesting depth must not cost stack.
-    std::vector<std::pair<const Group*, size_t>> stack{{this, 0}};
-    while (!stack.empty()) {
-        auto& [group, next] = stack.back();
-        if (next == group->m_objects.size()) {
-            stack.pop_back();
-            continue;
-        }
-        Object3D* child = group->m_objects[next++];
-        if (!child) continue;
-        if (const auto* sub = dynamic_cast<const Group*>(child)) {
-            sub->m_frozen.store(true);  // its objects are now part of ours
-            stack.emplace_back(sub, 0);
-        } else {
-            accel->primitives.push_back({child, dynamic_cast<const Sphere*>(child),
-                                         static_cast<uint32_t>(accel->primitives.size())});
-        }
-    }
+    // Depth-first flattening: each object adds itself, or its children (appendPrimitives).
+    Flattening flattening;
+    flattening.expand(m_objects);
+    while (Object3D* object = flattening.next()) object->appendPrimitives(flattening);
+    accel->primitives = std::move(flattening.primitives());
     for (uint32_t i = 0; i < accel->primitives.size(); ++i) {
         const BoundingBox box = accel->primitives[i].object->boundingBox();
         if (box.unbounded())
@@ -527,6 +515,11 @@ BoundingBox Group::boundingBox() const {
 glm::dvec3 Group::normalAt(const Ray&, const Hit&, float) const {
     // A hit always names the primitive it was found on, never a group.
     return glm::dvec3(0.0);
+}
+
+void Group::appendPrimitives(Flattening& into) {
+    m_frozen.store(true);  // its objects are now part of the enclosing group's
+    into.expand(m_objects);
 }
 
 std::optional<exact::Depth> Group::exactDepth(const exact::ExactRay&, float) const {

@@ -59,7 +59,7 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     m_context.directionError = directionError;
     m_context.method = IntersectionMethod::Exact;
     m_context.exactSource = this;
-    m_parallel = ParallelRays{m_direction, m_center, m_horizontal, m_up, basisError, reach / 2};
+    m_parallel = ParallelRays{m_direction, m_center, m_horizontal, m_up, basisError, reach / 2, m_size};
     m_context.parallel = &m_parallel;
     m_context.id = newRayContextId();
 }

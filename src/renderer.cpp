@@ -16,7 +16,6 @@
 
 #include "raytracer/depth_origin.h"
 #include "raytracer/exact.h"
-#include "raytracer/orthographic_camera.h"
 #include "raytracer/ray_parameter.h"
 #include "raytracer/robust.h"
 #include "raytracer/shading.h"
@@ -151,7 +150,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         float tmin;
         std::array<uint8_t, 3> background;
         Camera* camera;
-        const OrthographicCamera* orthographic;  // the camera, if it is one: no virtual call
+        const RayContext* parallel;  // the camera's, if its rays are parallel: no virtual call
         Group* root;
         Image* color;
         Image* depth;
@@ -169,7 +168,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         depthMapping.emplace(*settings.depth, scene.root ? scene.root->depthOrigin(camera.generateRay(pixelSample(0, 0, w, h)).context()) : nullptr);
     const Shader shader(scene.lights, scene.ambientLight.precise, settings.shadeBack, settings.specularFix);
     const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
-    const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
+    const Job job{w, h, tmin, background, &camera, camera.parallelRayContext(),
                   scene.root, settings.color ? &images.color : nullptr,
                   settings.depth ? &images.depth : nullptr, settings.normals ? &images.normals : nullptr,
                   depthMapping ? &*depthMapping : nullptr, settings.rayParameter ? &images.rayParameter : nullptr,
@@ -192,7 +191,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                     uint8_t* normalRow = job.normals ? job.normals->row(y) : nullptr;
                     for (int i = 0; i < job.w; ++i) {
                         const ScreenSample sample = pixelSample(i, j, job.w, job.h);
-                        const Ray ray = job.orthographic ? job.orthographic->generateRay(sample)
+                        const Ray ray = job.parallel ? parallelRay(*job.parallel, sample)
                                                          : job.camera->generateRay(sample);
                         Hit hit;
                         const bool any = job.root && job.root->intersect(ray, hit, job.tmin);

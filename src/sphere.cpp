@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
+#include "raytracer/flattening.h"
 
 namespace rt {
 
@@ -306,10 +307,8 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     const int s = certainSignOfDifference(tA, tB);
     if (s != 0) return s;
     const RayContext& ctx = ray.context();
-    // Duplicated spheres tie at every pixel they cover: no need for exact arithmetic to know.
-    const auto* sa = dynamic_cast<const Sphere*>(&a);
-    const auto* sb = dynamic_cast<const Sphere*>(h.getObject());
-    if (sa && sb && sa->hasSameExactGeometry(*sb)) return 0;
+    // Duplicates (spheres) tie at every pixel they cover: no need for exact arithmetic to know.
+    if (a.hasSameExactSurface(*h.getObject())) return 0;
     if (ctx.exactSource && (tA.error > 0 || tB.error > 0)) {
         const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
         const auto da = a.exactDepth(exactRay, tmin);
@@ -318,5 +317,8 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     }
     return tA.value < tB.value ? -1 : tA.value > tB.value ? 1 : 0;
 }
+
+// A sphere flattens as a sphere: the accelerators call its kernel (nearestT) directly.
+void Sphere::appendPrimitives(Flattening& into) { into.addSphere(*this, *this); }
 
 }  // namespace rt

@@ -23,6 +23,23 @@ public:
     virtual glm::dvec3 viewDirection() const = 0;
     // How the rays it makes are intersected (the default is exact).
     virtual void setIntersectionMethod(IntersectionMethod method) = 0;
+    // The context of its rays if they are all parallel (RayContext::parallel set), whose rays
+    // parallelRay then makes from the context alone, with no virtual call; else null.
+    virtual const RayContext* parallelRayContext() const { return nullptr; }
 };
+
+// The ray of a context with parallel rays for an exact screen point. u = (x - 1/2) size with
+// x = xNumerator / denominator, evaluated as ((2 xNumerator - denominator) size) /
+// (2 denominator): the integer part is exact (the numbers are far below 2^53), so u has two
+// roundings plus size's own, |u' - u| <= gamma(3)|u|. (Computing size / (2 denominator) first
+// rounds twice as well; it saves a division per ray.) Inline, so that a render loop inlines it.
+inline Ray parallelRay(const RayContext& context, const ScreenSample& s) {
+    const ParallelRays& p = *context.parallel;
+    const double scale = p.size / static_cast<double>(2 * s.denominator);
+    const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
+    const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
+    // The origin planeOrigin + u axisU + v axisV, worked out when asked for.
+    return Ray(p.direction, context, s, u, v);
+}
 
 }  // namespace rt

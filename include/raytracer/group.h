@@ -34,6 +34,8 @@ public:
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
                                            float tmin) const override;
+    // A group flattens into its children: it is frozen from then on.
+    void appendPrimitives(Flattening& into) override;
 
     // Flattens the primitives below the group now rather than at the first intersect().
     void build();

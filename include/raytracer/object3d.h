@@ -9,6 +9,7 @@
 
 namespace rt {
 
+class Flattening;
 class Material;
 
 // Anything a ray can hit.
@@ -35,6 +36,15 @@ public:
 
     // The unit normal, in the ray's space, at hit (a hit this object recorded on ray with tmin).
     virtual glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const = 0;
+
+    // Adds what the object contributes to a group's flat list of primitives: by default itself
+    // (Group adds its children; Sphere adds itself as a sphere).
+    virtual void appendPrimitives(Flattening& into);
+
+    // Whether every ray meets this object and other at exactly the same t, known without
+    // arithmetic (duplicates, however written): such hits tie without exact arithmetic. The
+    // default, false, is always safe.
+    virtual bool hasSameExactSurface(const Object3D& /*other*/) const { return false; }
 
     const Material* getMaterial() const { return m_material; }
 

@@ -39,6 +39,7 @@ public:
     const glm::dvec3& getHorizontal() const { return m_horizontal; }
     double getSize() const { return m_size; }
     const RayContext& context() const { return m_context; }
+    const RayContext* parallelRayContext() const override { return &m_context; }
 
 private:
     struct ExactBasis;
@@ -53,17 +54,6 @@ private:
     std::unique_ptr<ExactBasis> m_exact;
 };
 
-// Defined here so that a render loop that knows its camera can inline it.
-// u = (x - 1/2) size with x = xNumerator / denominator, evaluated as
-// ((2 xNumerator - denominator) size) / (2 denominator): the integer part is exact (the
-// numbers are far below 2^53), so u has two roundings plus size's own, |u' - u| <= gamma(3)|u|.
-// (Computing size / (2 denominator) first rounds twice as well; it saves a division per ray.)
-inline Ray OrthographicCamera::generateRay(const ScreenSample& s) const {
-    const double scale = m_size / static_cast<double>(2 * s.denominator);
-    const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
-    const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
-    // The origin m_center + u m_horizontal + v m_up, from m_parallel when asked for.
-    return Ray(m_direction, m_context, s, u, v);
-}
+inline Ray OrthographicCamera::generateRay(const ScreenSample& s) const { return parallelRay(m_context, s); }
 
 }  // namespace rt

@@ -29,6 +29,9 @@ struct ParallelRays {
     glm::dvec3 axisV{0.0};
     double basisError = 0.0;  // per component, of direction, axisU and axisV
     double extent = 0.0;      // |u|, |v| <= extent for every ray
+    // The side of the square of origins: screen point (x, y) starts at u = (x - 1/2) size,
+    // v = (y - 1/2) size (parallelRay, camera.h).
+    double size = 0.0;
 };
 
 // What all rays of one render share: the intersection method, how far the computed origin

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <typeinfo>
 
 #include "raytracer/exact.h"
 #include "raytracer/object3d.h"
@@ -38,6 +39,12 @@ public:
     // The ray parameter of the nearest intersection at t >= tmin, with its error bound
     // (exact method) or 0, without touching any Hit: what Group uses.
     std::optional<Bounded> nearestT(const Ray& r, float tmin) const;
+
+    void appendPrimitives(Flattening& into) override;
+    // Another sphere with the same exact geometry (a final class: the type test is exact).
+    bool hasSameExactSurface(const Object3D& other) const override {
+        return typeid(other) == typeid(Sphere) && hasSameExactGeometry(static_cast<const Sphere&>(other));
+    }
 
     // Exactly the same centre and radius, however written (then every ray meets both at the
     // same t): canonical values (scene_number.h) make this a comparison of representations.

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "raytracer/flat_primitive.h"
+
+namespace rt {
+
+// A group's flattening, as it goes: the primitives found so far, depth first, and the lists of
+// objects still to visit. Each object says what it is by what it adds (Object3D::
+// appendPrimitives): a primitive adds itself, a sphere itself as a sphere (whose kernel the
+// accelerators call without a virtual call), a group its children. Lists are kept on an
+// explicit stack, so that nesting depth costs no call stack.
+class Flattening {
+public:
+    void addPrimitive(Object3D& object) { add(object, nullptr); }
+    void addSphere(Object3D& object, const Sphere& sphere) { add(object, &sphere); }
+    // Visits objects (null slots skipped) before whatever was pending; objects is referred to,
+    // not copied, and must outlive the walk (a group's own list does).
+    void expand(const std::vector<Object3D*>& objects) { m_pending.emplace_back(&objects, 0); }
+
+    // The next object to visit, or null when there is none.
+    Object3D* next() {
+        while (!m_pending.empty()) {
+            auto& [objects, index] = m_pending.back();
+            if (index == objects->size()) {
+                m_pending.pop_back();
+                continue;
+            }
+            if (Object3D* object = (*objects)[index++]) return object;
+        }
+        return nullptr;
+    }
+
+    std::vector<FlatPrimitive>& primitives() { return m_primitives; }
+
+private:
+    void add(Object3D& object, const Sphere* sphere) {
+        m_primitives.push_back({&object, sphere, static_cast<uint32_t>(m_primitives.size())});
+    }
+
+    std::vector<FlatPrimitive> m_primitives;
+    std::vector<std::pair<const std::vector<Object3D*>*, size_t>> m_pending;
+};
+
+}  // namespace rt
