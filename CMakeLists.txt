@@ -45,7 +45,9 @@ add_library(raytracer_core STATIC
     src/exact.cpp
     src/float_image_output.cpp
     src/fog.cpp
+    src/bvh.cpp
     src/group.cpp
+    src/image_plane_grid.cpp
     src/image_diff.cpp
     src/image_format_limits.cpp
     src/image_output.cpp

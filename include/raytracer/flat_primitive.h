@@ -1,6 +1,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
+
+#include "raytracer/bounding_box.h"
 
 namespace rt {
 
@@ -13,6 +16,15 @@ struct FlatPrimitive {
     Object3D* object = nullptr;
     const Sphere* sphere = nullptr;  // the same object when it is a sphere: no virtual call
     uint32_t order = 0;              // depth-first index below the group: ties go to the lowest
+};
+
+// Every primitive below a group, flattened, as its accelerators (accelerator.h) see them.
+struct FlatPrimitives {
+    std::vector<FlatPrimitive> list;  // depth-first
+    // Primitives that reach to infinity (planes): no accelerator can place them, so every ray
+    // tests them, after the accelerator's walk (ties still go to the earlier one).
+    std::vector<uint32_t> unbounded;
+    BoundingBox bounds;  // of the bounded primitives
 };
 
 }  // namespace rt

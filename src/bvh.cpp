@@ -1,0 +1,213 @@
+#include "raytracer/bvh.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "raytracer/nearest_hit.h"
+#include "raytracer/robust.h"
+
+namespace rt {
+
+namespace {
+
+constexpr uint32_t kMaxLeafSize = 4;
+constexpr int kBins = 16;
+
+struct BuildItem {
+    BoundingBox box;
+    glm::dvec3 centroid;
+    uint32_t index;  // into the depth-first primitive list
+};
+
+// Builds the subtree over items[begin, end) and returns its node index.
+uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
+                   uint32_t begin, uint32_t end, int depth);
+
+}  // namespace
+
+Bvh::Bvh(const FlatPrimitives& flat) : m_primitives(flat) {
+    const std::vector<FlatPrimitive>& primitives = flat.list;
+    std::vector<BuildItem> items;
+    items.reserve(primitives.size());
+    for (size_t i = 0; i < primitives.size(); ++i) {
+        BuildItem item;
+        item.box = primitives[i].object->boundingBox();
+        if (item.box.unbounded()) continue;  // in the group's own list
+        item.centroid = item.box.center();
+        item.index = static_cast<uint32_t>(i);
+        items.push_back(item);
+    }
+    if (!items.empty()) {
+        m_nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
+        buildNode(m_nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
+    }
+    m_leafPrimitives.resize(items.size());
+    for (size_t i = 0; i < items.size(); ++i) m_leafPrimitives[i] = items[i].index;
+}
+
+namespace {
+
+uint32_t makeLeaf(std::vector<Bvh::Node>& nodes, const std::vector<BuildItem>& items,
+                  uint32_t begin, uint32_t end) {
+    Bvh::Node node;
+    for (uint32_t i = begin; i < end; ++i) node.box.extend(items[i].box);
+    node.first = begin;
+    node.count = end - begin;
+    nodes.push_back(node);
+    return static_cast<uint32_t>(nodes.size() - 1);
+}
+
+// An inner node over [begin, mid) and [mid, end); the left child follows it directly.
+uint32_t makeInner(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
+                   uint32_t begin, uint32_t mid, uint32_t end, int axis, int depth) {
+    const uint32_t self = static_cast<uint32_t>(nodes.size());
+    nodes.emplace_back();
+    buildNode(nodes, items, begin, mid, depth + 1);
+    const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
+    nodes[self].box = nodes[self + 1].box;
+    nodes[self].box.extend(nodes[right].box);
+    nodes[self].first = right;
+    nodes[self].axis = axis;
+    return self;
+}
+
+uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
+                   uint32_t begin, uint32_t end, int depth) {
+    const uint32_t n = end - begin;
+    if (n <= kMaxLeafSize || depth > 60) return makeLeaf(nodes, items, begin, end);
+
+    BoundingBox centroids;
+    for (uint32_t i = begin; i < end; ++i) centroids.extend({items[i].centroid, items[i].centroid});
+    const glm::dvec3 extent = centroids.max - centroids.min;
+    int axis = 0;
+    if (extent.y > extent[axis]) axis = 1;
+    if (extent.z > extent[axis]) axis = 2;
+    if (!(extent[axis] > 0)) {
+        // Every centroid coincides: split in the middle to keep the tree shallow.
+        return makeInner(nodes, items, begin, begin + n / 2, end, axis, depth);
+    }
+
+    // Bin the centroids along the widest axis and sweep for the cheapest split.
+    struct Bin {
+        BoundingBox box;
+        uint32_t count = 0;
+    };
+    std::array<Bin, kBins> bins{};
+    const double scale = kBins / extent[axis];
+    auto binOf = [&](const BuildItem& item) {
+        const int b = static_cast<int>((item.centroid[axis] - centroids.min[axis]) * scale);
+        return std::clamp(b, 0, kBins - 1);
+    };
+    for (uint32_t i = begin; i < end; ++i) {
+        Bin& bin = bins[static_cast<size_t>(binOf(items[i]))];
+        bin.box.extend(items[i].box);
+        ++bin.count;
+    }
+    std::array<double, kBins> leftCost{};
+    BoundingBox acc;
+    uint32_t accCount = 0;
+    for (int b = 0; b < kBins - 1; ++b) {
+        acc.extend(bins[static_cast<size_t>(b)].box);
+        accCount += bins[static_cast<size_t>(b)].count;
+        leftCost[static_cast<size_t>(b)] = acc.surfaceArea() * accCount;
+    }
+    acc = BoundingBox{};
+    accCount = 0;
+    double bestCost = std::numeric_limits<double>::infinity();
+    int bestSplit = kBins / 2;
+    for (int b = kBins - 1; b > 0; --b) {
+        acc.extend(bins[static_cast<size_t>(b)].box);
+        accCount += bins[static_cast<size_t>(b)].count;
+        const double cost = leftCost[static_cast<size_t>(b - 1)] + acc.surfaceArea() * accCount;
+        if (cost < bestCost) {
+            bestCost = cost;
+            bestSplit = b;
+        }
+    }
+    auto middle = std::partition(items.begin() + begin, items.begin() + end,
+                                 [&](const BuildItem& item) { return binOf(item) < bestSplit; });
+    uint32_t mid = static_cast<uint32_t>(middle - items.begin());
+    if (mid == begin || mid == end) mid = begin + n / 2;  // degenerate binning: halve instead
+
+    return makeInner(nodes, items, begin, mid, end, axis, depth);
+}
+
+// The interval of t over which the ray is inside the box widened by pad, with each end
+// rounded outward past the three roundings of (bound - o) * invDir (pbrt-v4 uses the same
+// 1 + 2 gamma(3) factor). Conservative: it may report a box that the ray misses, never the
+// other way round.
+bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& invD,
+                    const BoundingBox& box, double pad, double tMin, double tMax, double& tNear) {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+        const double bMin = box.min[i] - pad;
+        const double bMax = box.max[i] + pad;
+        if (d[i] == 0) {
+            if (o[i] < bMin || o[i] > bMax) return false;
+            continue;
+        }
+        double t1 = (bMin - o[i]) * invD[i];
+        double t2 = (bMax - o[i]) * invD[i];
+        if (t1 > t2) std::swap(t1, t2);
+        t1 -= 2 * gamma(3) * std::fabs(t1);
+        t2 += 2 * gamma(3) * std::fabs(t2);
+        if (t1 > lo) lo = t1;
+        if (t2 < hi) hi = t2;
+    }
+    tNear = lo;
+    return lo <= hi && hi >= tMin && lo <= tMax;
+}
+
+}  // namespace
+
+// Every primitive whose box the ray may cross, nearer boxes first.
+bool Bvh::intersect(const Ray& r, Hit& h, float tmin) const {
+    NearestHit nearest(m_primitives.list, r, h, tmin);
+    if (!m_nodes.empty()) walk(r, tmin, nearest);
+    for (const uint32_t i : m_primitives.unbounded) nearest.consider(i);
+    return nearest.changed();
+}
+
+void Bvh::walk(const Ray& r, float tmin, NearestHit& nearest) const {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+    // The exact ray may lie up to originError + directionError * |t| away from this one; t is
+    // at most the L1 distance from the origin to the far side of the bounds.
+    double reach = 0.0;
+    for (int i = 0; i < 3; ++i)
+        reach += std::max(std::fabs(o[i] - m_primitives.bounds.min[i]), std::fabs(o[i] - m_primitives.bounds.max[i]));
+    const double pad =
+        roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
+
+    uint32_t stack[128];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const Node& node = m_nodes[stack[--top]];
+        double tNear;
+        const double tLimit = nearest.best().getT() + nearest.best().getTError();
+        if (!rayOverlapsBox(o, d, invD, node.box, pad, tmin, tLimit, tNear)) continue;
+        if (node.count == 0) {
+            // Visit the nearer child first: push it last.
+            const uint32_t left = static_cast<uint32_t>(&node - m_nodes.data()) + 1;
+            const uint32_t right = node.first;
+            if (d[node.axis] < 0) {
+                stack[top++] = left;
+                stack[top++] = right;
+            } else {
+                stack[top++] = right;
+                stack[top++] = left;
+            }
+            continue;
+        }
+        for (uint32_t i = node.first; i < node.first + node.count; ++i)
+            nearest.consider(m_leafPrimitives[i]);
+    }
+}
+
+}  // namespace rt
