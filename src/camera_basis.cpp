@@ -5,6 +5,7 @@
 
 #include "raytracer/ray.h"
 #include "raytracer/robust.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -93,6 +94,28 @@ CameraBasis::CameraBasis(const SceneVec3& centerIn, const SceneVec3& directionIn
     }
     basisError = basisError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
     directionError = directionError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
+}
+
+// The cameras' shared start (scene_grammar.h).
+CameraFrame parseCameraFrame(SceneParser& in) {
+    CameraFrame f;
+    f.centerKw = in.expectKeyword("center");
+    f.center = in.parseVec3(f.centerKw);
+    f.directionKw = in.expectKeyword("direction");
+    f.direction = in.parseVec3(f.directionKw);
+    f.upKw = in.expectKeyword("up");
+    f.up = in.parseVec3(f.upKw);
+    return f;
+}
+
+void failCamera(const SceneParser& in, const InvalidCamera& e, const CameraFrame& frame, const Token& lastKw,
+                const Token& lastToken) {
+    const Token& at = e.field() == InvalidCamera::Field::Direction ? frame.directionKw
+                      : e.field() == InvalidCamera::Field::Up      ? frame.upKw
+                      : e.field() == InvalidCamera::Field::Size    ? lastKw
+                      : e.field() == InvalidCamera::Field::Angle   ? lastToken
+                                                                    : frame.centerKw;
+    in.fail(at, e.what());
 }
 
 }  // namespace rt

@@ -1,4 +1,5 @@
 #include "raytracer/cone.h"
+#include "raytracer/scene_grammar.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -17,5 +18,37 @@ glm::dvec3 Cone::sideNormal(const glm::dvec3& w) const {
     const double wa = glm::dot(w, m_axis);
     return m_axis2 * (2 * m_axis2 * w - 2 * wa * m_axis) + 2 * m_radius2Double * (m_axis2 - wa) * m_axis;
 }
+
+// The scene grammar's rule (scene_grammar.h): a closed cone from its base disc to the apex.
+namespace {
+
+Object3D& parseCone(SceneParser& in, int) {
+    const Token keyword = in.tokens().next();
+    const Material* material = in.currentMaterial(keyword);
+    in.expectOpen(keyword);
+    const Token baseKw = in.expectKeyword("base");
+    const SceneVec3 base = in.parseVec3(baseKw);
+    const Token endKw = in.expectKeyword("apex");
+    const SceneVec3 end = in.parseVec3(endKw);
+    const Token radiusKw = in.expectKeyword("radius");
+    const Token radiusToken = in.tokens().peek();
+    const SceneNumber radius = in.parseNumber(radiusKw);
+    if (!(radius.value > 0))
+        in.fail(radiusToken, "cone radius must be positive, found " + describe(radiusToken));
+    in.expectClose(keyword);
+    try {
+        in.scene().otherObjects.push_back(std::make_unique<Cone>(base, end, radius, material));
+    } catch (const std::invalid_argument& e) {
+        in.fail(endKw, e.what());
+    }
+    in.scene().backFacesPossible = true;
+    return *in.scene().otherObjects.back();
+}
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule cone{"Cone", "cone := Cone { base V apex V radius N }", parseCone};
+}  // namespace rules
 
 }  // namespace rt

@@ -12,6 +12,7 @@
 #include "raytracer/bvh.h"
 #include "raytracer/flattening.h"
 #include "raytracer/image_plane_grid.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -143,5 +144,18 @@ std::optional<exact::Depth> Group::exactDepth(const exact::ExactRay&, float) con
     // A hit always names the primitive it was found on, never a group.
     return std::nullopt;
 }
+
+// The scene grammar's rule (scene_grammar.h): the parser owns a group's structure (counts,
+// MaterialIndex, nesting), since a group holds objects of every rule.
+namespace {
+
+Object3D& parseNestedGroup(SceneParser& in, int depth) { return in.parseGroup(depth + 1); }
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule group{"Group", "group := Group { numObjects C ( MaterialIndex C | object )* }",
+                              parseNestedGroup};
+}  // namespace rules
 
 }  // namespace rt

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/robust.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -97,5 +98,31 @@ exact::ExactRay OrthographicCamera::exactRay(const ScreenSample& s) const {
     };
     return exact::ExactRay(e.basis.field, e.basis.frame, planeCoordinate(s.xNumerator), planeCoordinate(s.yNumerator));
 }
+
+// The scene grammar's rule (scene_grammar.h): the frame, then a positive size.
+namespace {
+
+void parseOrthographicCamera(SceneParser& in) {
+    const Token keyword = in.tokens().next();
+    in.expectOpen(keyword);
+    const CameraFrame frame = parseCameraFrame(in);
+    const Token sizeKw = in.expectKeyword("size");
+    const Token sizeToken = in.tokens().peek();
+    const SceneNumber size = in.parseNumber(sizeKw);
+    if (!(size.value > 0)) in.fail(sizeToken, "camera size must be positive, found " + describe(sizeToken));
+    try {
+        in.scene().camera = std::make_unique<OrthographicCamera>(frame.center, frame.direction, frame.up, size);
+    } catch (const InvalidCamera& e) {
+        failCamera(in, e, frame, sizeKw, sizeToken);
+    }
+    in.expectClose(keyword);
+}
+
+}  // namespace
+
+namespace rules {
+extern const CameraRule orthographic_camera{
+    "OrthographicCamera", "OrthographicCamera { center V direction V up V size N }", parseOrthographicCamera};
+}  // namespace rules
 
 }  // namespace rt

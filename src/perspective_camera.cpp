@@ -6,6 +6,7 @@
 #include "raytracer/correctly_rounded.h"
 #include "raytracer/ray.h"
 #include "raytracer/robust.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -94,5 +95,31 @@ exact::ExactRay PerspectiveCamera::exactRay(const ScreenSample& s) const {
     }
     return exact::ExactRay(std::move(field), std::move(origin), std::move(direction));
 }
+
+// The scene grammar's rule (scene_grammar.h): the frame, then the full field of view in degrees.
+namespace {
+
+void parsePerspectiveCamera(SceneParser& in) {
+    const Token keyword = in.tokens().next();
+    in.expectOpen(keyword);
+    const CameraFrame frame = parseCameraFrame(in);
+    const Token angleKw = in.expectKeyword("angle");
+    const Token angleToken = in.tokens().peek();
+    const SceneNumber angle = in.parseNumber(angleKw);
+    try {
+        in.scene().camera = std::make_unique<PerspectiveCamera>(frame.center, frame.direction, frame.up, angle);
+        in.scene().backFacesPossible = true;  // tmin 0: from inside, a sphere's far side
+    } catch (const InvalidCamera& e) {
+        failCamera(in, e, frame, angleKw, angleToken);
+    }
+    in.expectClose(keyword);
+}
+
+}  // namespace
+
+namespace rules {
+extern const CameraRule perspective_camera{
+    "PerspectiveCamera", "PerspectiveCamera { center V direction V up V angle N }", parsePerspectiveCamera};
+}  // namespace rules
 
 }  // namespace rt

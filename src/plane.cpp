@@ -7,6 +7,7 @@
 
 #include "raytracer/depth_order.h"
 #include "raytracer/hit.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -82,5 +83,32 @@ std::optional<exact::Depth> Plane::exactDepth(const exact::ExactRay& ray, float 
     if (!exact::atOrAfter(ray, depth, tmin)) return std::nullopt;
     return depth;
 }
+
+// The scene grammar's rule (scene_grammar.h): a plane, with a nonzero normal.
+namespace {
+
+Object3D& parsePlane(SceneParser& in, int) {
+    const Token keyword = in.tokens().next();
+    const Material* material = in.currentMaterial(keyword);
+    in.expectOpen(keyword);
+    const Token normalKw = in.expectKeyword("normal");
+    const SceneVec3 normal = in.parseVec3(normalKw);
+    const Token offsetKw = in.expectKeyword("offset");
+    const SceneNumber offset = in.parseNumber(offsetKw);
+    in.expectClose(keyword);
+    try {
+        in.scene().otherObjects.push_back(std::make_unique<Plane>(normal, offset, material));
+    } catch (const std::invalid_argument& e) {
+        in.fail(normalKw, e.what());
+    }
+    in.scene().backFacesPossible = true;
+    return *in.scene().otherObjects.back();
+}
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule plane{"Plane", "plane := Plane { normal V offset N }", parsePlane};
+}  // namespace rules
 
 }  // namespace rt

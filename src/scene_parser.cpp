@@ -7,34 +7,18 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "raytracer/cone.h"
-#include "raytracer/correctly_rounded.h"
-#include "raytracer/cylinder.h"
 #include "raytracer/diagnostics.h"
-#include "raytracer/matrix.h"
-#include "raytracer/obj_reader.h"
-#include "raytracer/orthographic_camera.h"
-#include "raytracer/perspective_camera.h"
-#include "raytracer/plane.h"
+#include "raytracer/exact.h"
+#include "raytracer/scene_grammar.h"
 #include "raytracer/text_file.h"
 #include "raytracer/tokenizer.h"
-#include "raytracer/transform.h"
 
 namespace rt {
 
-namespace {
-
-bool parseObjectKeyword(std::string_view k) {
-    return k == "Sphere" || k == "Group" || k == "Plane" || k == "Triangle" || k == "TriangleMesh" ||
-           k == "Transform" || k == "Cylinder" || k == "Cone";
-}
-
-// The grammar, one member function per rule:
+// The grammar of the scene's structure, one member function per rule (the rules of objects
+// and cameras are in their own files, listed in scene_grammar.h's table):
 //   scene       := ( camera | background | lights | materials | fog | group )*   each at most once
-//   camera      := "OrthographicCamera" "{" "center" vec3 "direction" vec3 "up" vec3
-//                  "size" number "}"
-//                | "PerspectiveCamera" "{" "center" vec3 "direction" vec3 "up" vec3
-//                  "angle" number "}"                                       (degrees)
+//   camera      := any camera rule (cameraRules())
 //   background  := "Background" "{" ( "color" vec3 | "ambientLight" vec3 )* "}"
 //                  each key at most once, in any order (the course's defaults: grey, black)
 //   lights      := "Lights" "{" "numLights" count light* "}"
@@ -43,78 +27,62 @@ bool parseObjectKeyword(std::string_view k) {
 //   material    := ( "PhongMaterial" | "Material" ) "{" ( "diffuseColor" vec3
 //                  | "specularColor" vec3 | "exponent" number )* "}"     each at most once
 //   group       := "Group" "{" "numObjects" count ( materialIndex | object )* "}"
-//   object      := sphere | plane | triangle | triangleMesh | cylinder | cone | group | transform
+//   object      := any object rule (objectRules(), which include group)
 //   materialIndex := "MaterialIndex" count
-//   sphere      := "Sphere" "{" "center" vec3 "radius" number "}"
-//   plane       := "Plane" "{" "normal" vec3 "offset" number "}"
-//   triangle    := "Triangle" "{" "vertex0" vec3 "vertex1" vec3 "vertex2" vec3 "}"
-//   triangleMesh := "TriangleMesh" "{" "obj_file" name "}"
-//   cylinder    := "Cylinder" "{" "base" vec3 "top" vec3 "radius" number "}"
-//   cone        := "Cone" "{" "base" vec3 "apex" vec3 "radius" number "}"
 //   fog         := "Fog" "{" "color" vec3 "near" number "far" number "}"
-//   transform   := "Transform" "{" ( "Scale" vec3 | "UniformScale" number | "Translate" vec3
-//                  | "XRotate" number | "YRotate" number | "ZRotate" number
-//                  | "Rotate" "{" vec3 number "}" | "Matrix" "{" number^16 "}" )* object "}"
-class SceneParser {
-public:
-    SceneParser(std::string_view text, const std::string& fileName) : m_tokens(text, fileName) {}
 
-    Scene parseScene();
+namespace {
 
-private:
-    void parseCamera();
-    void parseBackground();
-    void parseLights();
-    void parseMaterials();
-    void parseMaterial();
-    Group& parseGroup(int depth);
-    // One object of a group or a transform, named by the current token; nullptr if that is no
-    // object keyword.
-    Object3D* parseObject(int depth);
-    void parseMaterialIndex();
-    Sphere& parseSphere();
-    Object3D& parsePlane();
-    Object3D& parseTriangle();
-    Group& parseTriangleMesh();
-    Object3D& parseTransform(int depth);
-    Object3D& parseCappedQuadric();  // Cylinder, Cone
-    void parseFog();
-    // The material of the next primitive: fails at keyword if no MaterialIndex came before.
-    const Material* currentMaterial(const Token& keyword) const;
-    // geometry: a coordinate, radius or size, limited to kMinGeometryMagnitude to
-    // kMaxGeometryMagnitude (colours may be any finite number: they are only clamped).
-    SceneVec3 parseVec3(const Token& after, bool geometry = true);
-    SceneNumber parseNumber(const Token& after, bool geometry = true);
-    int parseCount(const Token& after);
-
-    Token expectKeyword(std::string_view keyword);
-    void expectOpen(const Token& after);
-    void expectClose(const Token& opener);
-    [[noreturn]] void fail(const Token& at, const std::string& message) const {
-        throw ParseError(m_tokens.locOf(at), message);
+// 'A', 'B', ... joined with sep, the last with lastSep.
+template <class Rules>
+std::string keywordList(const Rules& rules, const char* sep, const char* lastSep) {
+    std::string list;
+    for (size_t i = 0; i < rules.size(); ++i) {
+        if (i > 0) list += i + 1 == rules.size() ? lastSep : sep;
+        list += '\'';
+        list += rules[i]->keyword;
+        list += '\'';
     }
+    return list;
+}
 
-    Tokenizer m_tokens;
-    Scene m_scene;
-    const Material* m_currentMaterial = nullptr;
-    bool m_sawBackground = false;
-    bool m_sawLights = false;
-    bool m_sawFog = false;
-    bool m_sawMaterials = false;
-};
+const std::string& topLevelExpected() {
+    static const std::string text =
+        "expected " + keywordList(cameraRules(), ", ", ", ") + ", 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found ";
+    return text;
+}
 
-constexpr const char* kTopLevel =
-    "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found ";
-constexpr const char* kObjects = "'Sphere', 'Plane', 'Triangle', 'TriangleMesh', 'Cylinder', 'Cone', 'Group', 'Transform'";
+const std::string& cameraKeywords() {
+    static const std::string text = keywordList(cameraRules(), ", ", " or ");
+    return text;
+}
 
+}  // namespace
+
+const std::string& objectKeywordList() {
+    static const std::string text = keywordList(objectRules(), ", ", ", ");
+    return text;
+}
+
+const ObjectRule* findObjectRule(std::string_view keyword) {
+    for (const ObjectRule* rule : objectRules())
+        if (rule->keyword == keyword) return rule;
+    return nullptr;
+}
+
+const CameraRule* findCameraRule(std::string_view keyword) {
+    for (const CameraRule* rule : cameraRules())
+        if (rule->keyword == keyword) return rule;
+    return nullptr;
+}
 
 Scene SceneParser::parseScene() {
     while (m_tokens.peek().kind != Token::Kind::End) {
         const Token& t = m_tokens.peek();
-        if (t.kind != Token::Kind::Word) fail(t, kTopLevel + describe(t));
-        if (t.text == "OrthographicCamera" || t.text == "PerspectiveCamera") {
+        if (t.kind != Token::Kind::Word) fail(t, topLevelExpected() + describe(t));
+        if (const CameraRule* camera = findCameraRule(t.text)) {
             if (m_scene.camera) fail(t, "a second camera '" + std::string(t.text) + "': a scene has one camera");
-            parseCamera();
+            camera->parse(*this);
         } else if (t.text == "Fog") {
             if (m_sawFog) fail(t, "a second 'Fog' block");
             parseFog();
@@ -131,46 +99,13 @@ Scene SceneParser::parseScene() {
             if (m_scene.root) fail(t, "a second top-level 'Group': a scene has one");
             m_scene.root = &parseGroup(1);
         } else {
-            fail(t, kTopLevel + describe(t));
+            fail(t, topLevelExpected() + describe(t));
         }
     }
     const Token end = m_tokens.peek();
-    if (!m_scene.camera) fail(end, "the scene has no camera ('OrthographicCamera' or 'PerspectiveCamera')");
+    if (!m_scene.camera) fail(end, "the scene has no camera (" + cameraKeywords() + ")");
     if (!m_scene.root) fail(end, "the scene has no 'Group'");
     return std::move(m_scene);
-}
-
-void SceneParser::parseCamera() {
-    const Token keyword = m_tokens.next();
-    const bool perspective = keyword.text == "PerspectiveCamera";
-    expectOpen(keyword);
-    const Token centerKw = expectKeyword("center");
-    const SceneVec3 center = parseVec3(centerKw);
-    const Token directionKw = expectKeyword("direction");
-    const SceneVec3 direction = parseVec3(directionKw);
-    const Token upKw = expectKeyword("up");
-    const SceneVec3 up = parseVec3(upKw);
-    const Token lastKw = expectKeyword(perspective ? "angle" : "size");
-    const Token lastToken = m_tokens.peek();
-    const SceneNumber last = parseNumber(lastKw);
-    if (!perspective && !(last.value > 0))
-        fail(lastToken, "camera size must be positive, found " + describe(lastToken));
-    try {
-        if (perspective) {
-            m_scene.camera = std::make_unique<PerspectiveCamera>(center, direction, up, last);
-            m_scene.backFacesPossible = true;  // tmin 0: from inside, a sphere's far side
-        } else {
-            m_scene.camera = std::make_unique<OrthographicCamera>(center, direction, up, last);
-        }
-    } catch (const InvalidCamera& e) {
-        const Token& at = e.field() == InvalidCamera::Field::Direction ? directionKw
-                          : e.field() == InvalidCamera::Field::Up      ? upKw
-                          : e.field() == InvalidCamera::Field::Size    ? lastKw
-                          : e.field() == InvalidCamera::Field::Angle   ? lastToken
-                                                                        : centerKw;
-        fail(at, e.what());
-    }
-    expectClose(keyword);
 }
 
 void SceneParser::parseLights() {
@@ -302,10 +237,10 @@ Group& SceneParser::parseGroup(int depth) {
             continue;
         }
         const Token objectKw = t;
-        if (filled == count && parseObjectKeyword(objectKw.text))
+        if (filled == count && findObjectRule(objectKw.text))
             fail(objectKw, "more objects than numObjects " + std::to_string(count));
         Object3D* object = parseObject(depth);
-        if (!object) fail(objectKw, std::string("expected ") + kObjects + ", 'MaterialIndex' or '}', found " + describe(objectKw));
+        if (!object) fail(objectKw, "expected " + objectKeywordList() + ", 'MaterialIndex' or '}', found " + describe(objectKw));
         group.addObject(filled++, object);
     }
     if (filled != count)
@@ -316,111 +251,13 @@ Group& SceneParser::parseGroup(int depth) {
 }
 
 Object3D* SceneParser::parseObject(int depth) {
-    const std::string_view k = m_tokens.peek().text;
-    if (k == "Sphere") return &parseSphere();
-    if (k == "Group") return &parseGroup(depth + 1);
-    if (k == "Plane") return &parsePlane();
-    if (k == "Triangle") return &parseTriangle();
-    if (k == "TriangleMesh") return &parseTriangleMesh();
-    if (k == "Transform") return &parseTransform(depth);
-    if (k == "Cylinder" || k == "Cone") return &parseCappedQuadric();
-    return nullptr;
+    const ObjectRule* rule = findObjectRule(m_tokens.peek().text);
+    return rule ? &rule->parse(*this, depth) : nullptr;
 }
 
 const Material* SceneParser::currentMaterial(const Token& keyword) const {
     if (!m_currentMaterial) fail(keyword, "a '" + std::string(keyword.text) + "' before any 'MaterialIndex'");
     return m_currentMaterial;
-}
-
-Object3D& SceneParser::parsePlane() {
-    const Token keyword = m_tokens.next();
-    const Material* material = currentMaterial(keyword);
-    expectOpen(keyword);
-    const Token normalKw = expectKeyword("normal");
-    const SceneVec3 normal = parseVec3(normalKw);
-    const Token offsetKw = expectKeyword("offset");
-    const SceneNumber offset = parseNumber(offsetKw);
-    expectClose(keyword);
-    try {
-        m_scene.otherObjects.push_back(std::make_unique<Plane>(normal, offset, material));
-    } catch (const std::invalid_argument& e) {
-        fail(normalKw, e.what());
-    }
-    m_scene.backFacesPossible = true;
-    return *m_scene.otherObjects.back();
-}
-
-Object3D& SceneParser::parseTriangle() {
-    const Token keyword = m_tokens.next();
-    const Material* material = currentMaterial(keyword);
-    expectOpen(keyword);
-    const SceneVec3 a = parseVec3(expectKeyword("vertex0"));
-    const SceneVec3 b = parseVec3(expectKeyword("vertex1"));
-    const SceneVec3 c = parseVec3(expectKeyword("vertex2"));
-    expectClose(keyword);
-    m_scene.backFacesPossible = true;
-    return m_scene.triangles.emplace_back(a, b, c, material);
-}
-
-Group& SceneParser::parseTriangleMesh() {
-    const Token keyword = m_tokens.next();
-    const Material* material = currentMaterial(keyword);
-    expectOpen(keyword);
-    expectKeyword("obj_file");
-    const Token nameToken = m_tokens.next();
-    if (nameToken.kind != Token::Kind::Word) fail(nameToken, "expected a file name after 'obj_file', found " + describe(nameToken));
-    const std::string name(nameToken.text);
-    // The course opens it from the working directory; a scene kept beside its meshes works
-    // from anywhere: the scene's own directory first, then the working directory.
-    std::string path = name;
-    if (name[0] != '/') {
-        const size_t slash = m_tokens.fileName().rfind('/');
-        const std::string besideScene = slash == std::string::npos ? name : m_tokens.fileName().substr(0, slash + 1) + name;
-        struct stat st {};
-        path = ::stat(besideScene.c_str(), &st) == 0 ? besideScene : name;
-    }
-    ObjMesh mesh;
-    try {
-        mesh = loadObj(path);
-    } catch (const InputError& e) {
-        fail(nameToken, e.what());
-    }
-    expectClose(keyword);
-    Group& group = m_scene.groups.emplace_back(static_cast<int>(mesh.faces.size()));
-    int index = 0;
-    for (const auto& f : mesh.faces)
-        group.addObject(index++, &m_scene.triangles.emplace_back(mesh.vertices[f[0]], mesh.vertices[f[1]],
-                                                                 mesh.vertices[f[2]], material));
-    m_scene.backFacesPossible = true;
-    return group;
-}
-
-Object3D& SceneParser::parseCappedQuadric() {
-    const Token keyword = m_tokens.next();
-    const bool cylinder = keyword.text == "Cylinder";
-    const Material* material = currentMaterial(keyword);
-    expectOpen(keyword);
-    const Token baseKw = expectKeyword("base");
-    const SceneVec3 base = parseVec3(baseKw);
-    const Token endKw = expectKeyword(cylinder ? "top" : "apex");
-    const SceneVec3 end = parseVec3(endKw);
-    const Token radiusKw = expectKeyword("radius");
-    const Token radiusToken = m_tokens.peek();
-    const SceneNumber radius = parseNumber(radiusKw);
-    if (!(radius.value > 0))
-        fail(radiusToken, std::string(cylinder ? "cylinder" : "cone") + " radius must be positive, found " +
-                              describe(radiusToken));
-    expectClose(keyword);
-    try {
-        if (cylinder)
-            m_scene.otherObjects.push_back(std::make_unique<Cylinder>(base, end, radius, material));
-        else
-            m_scene.otherObjects.push_back(std::make_unique<Cone>(base, end, radius, material));
-    } catch (const std::invalid_argument& e) {
-        fail(endKw, e.what());
-    }
-    m_scene.backFacesPossible = true;
-    return *m_scene.otherObjects.back();
 }
 
 void SceneParser::parseFog() {
@@ -440,76 +277,6 @@ void SceneParser::parseFog() {
     m_scene.fog = Fog{Color(color), nearValue, farValue};
 }
 
-Object3D& SceneParser::parseTransform(int depth) {
-    const Token keyword = m_tokens.next();
-    if (depth + 1 > kMaxGroupNesting)
-        fail(keyword, "groups nested more than " + std::to_string(kMaxGroupNesting) + " deep");
-    expectOpen(keyword);
-    // The course's order: each transform listed is multiplied on the right, so the last one
-    // is applied to the object first; a Matrix is multiplied on the left (COURSE.md 2.2).
-    ExactMatrix m = ExactMatrix::identity();
-    auto rational = [](const SceneNumber& n) { return exact::toRational(n); };
-    for (;;) {
-        const Token t = m_tokens.peek();
-        if (t.kind != Token::Kind::Word) fail(t, std::string("expected a transformation or an object (") + kObjects + "), found " + describe(t));
-        if (t.text == "Scale") {
-            const Token kw = m_tokens.next();
-            const SceneVec3 v = parseVec3(kw);
-            m = m * ExactMatrix::scale(rational(v.x), rational(v.y), rational(v.z));
-        } else if (t.text == "UniformScale") {
-            const Token kw = m_tokens.next();
-            const exact::Rational f = rational(parseNumber(kw));
-            m = m * ExactMatrix::scale(f, f, f);
-        } else if (t.text == "Translate") {
-            const Token kw = m_tokens.next();
-            const SceneVec3 v = parseVec3(kw);
-            m = m * ExactMatrix::translate(rational(v.x), rational(v.y), rational(v.z));
-        } else if (t.text == "XRotate" || t.text == "YRotate" || t.text == "ZRotate") {
-            const Token kw = m_tokens.next();
-            const SineCosine sc = sineCosineOfDegrees(parseNumber(kw, false));
-            m = m * (kw.text[0] == 'X'   ? ExactMatrix::rotateX(sc.sine, sc.cosine)
-                     : kw.text[0] == 'Y' ? ExactMatrix::rotateY(sc.sine, sc.cosine)
-                                         : ExactMatrix::rotateZ(sc.sine, sc.cosine));
-        } else if (t.text == "Rotate") {
-            const Token kw = m_tokens.next();
-            expectOpen(kw);
-            const Token axisToken = m_tokens.peek();
-            const SceneVec3 axis = parseVec3(kw);
-            const SceneNumber angle = parseNumber(kw, false);
-            expectClose(kw);
-            // The axis normalised (COURSE.md section 9, rule 5), rounded once.
-            const exact::Rational ax = rational(axis.x), ay = rational(axis.y), az = rational(axis.z);
-            const exact::Rational length2 = ax * ax + ay * ay + az * az;
-            if (length2 == 0) fail(axisToken, "rotation axis must not be zero");
-            const exact::Rational axisExact[3] = {ax, ay, az};
-            const auto unit = exact::unitVector(axisExact);
-            const SineCosine sc = sineCosineOfDegrees(angle);
-            m = m * ExactMatrix::rotate(glm::dvec3(unit[0], unit[1], unit[2]), sc.sine, sc.cosine);
-        } else if (t.text == "Matrix") {
-            const Token kw = m_tokens.next();
-            expectOpen(kw);
-            ExactMatrix given;
-            for (int row = 0; row < 4; ++row)
-                for (int column = 0; column < 4; ++column) given.at(row, column) = rational(parseNumber(kw));
-            expectClose(kw);
-            m = given * m;
-        } else {
-            break;
-        }
-    }
-    const Token objectKw = m_tokens.peek();
-    Object3D* child = parseObject(depth);
-    if (!child) fail(objectKw, std::string("expected a transformation or an object (") + kObjects + "), found " + describe(objectKw));
-    expectClose(keyword);
-    try {
-        m_scene.otherObjects.push_back(std::make_unique<Transform>(m, child));
-    } catch (const std::invalid_argument& e) {
-        fail(keyword, e.what());
-    }
-    m_scene.backFacesPossible = true;
-    return *m_scene.otherObjects.back();
-}
-
 void SceneParser::parseMaterialIndex() {
     const Token keyword = m_tokens.next();
     const Token indexToken = m_tokens.peek();
@@ -522,20 +289,6 @@ void SceneParser::parseMaterialIndex() {
                                         " materials (0 to " +
                                         std::to_string(m_scene.materials.size() - 1) + ")"));
     m_currentMaterial = m_scene.materials[static_cast<size_t>(index)].get();
-}
-
-Sphere& SceneParser::parseSphere() {
-    const Token keyword = m_tokens.next();
-    const Material* material = currentMaterial(keyword);
-    expectOpen(keyword);
-    const Token centerKw = expectKeyword("center");
-    const SceneVec3 center = parseVec3(centerKw);
-    const Token radiusKw = expectKeyword("radius");
-    const Token radiusToken = m_tokens.peek();
-    const SceneNumber radius = parseNumber(radiusKw);
-    if (!(radius.value > 0)) fail(radiusToken, "sphere radius must be positive, found " + describe(radiusToken));
-    expectClose(keyword);
-    return m_scene.spheres.emplace_back(center, radius, material);
 }
 
 SceneVec3 SceneParser::parseVec3(const Token& after, bool geometry) {
@@ -598,8 +351,6 @@ void SceneParser::expectClose(const Token& opener) {
         fail(t, "expected '}' to close '" + std::string(opener.text) + "' (line " +
                     std::to_string(m_tokens.locOf(opener).line) + "), found " + describe(t));
 }
-
-}  // namespace
 
 Scene parseScene(std::string_view text, const std::string& fileName) {
     return SceneParser(text, fileName).parseScene();

@@ -9,6 +9,7 @@
 
 #include "raytracer/depth_order.h"
 #include "raytracer/flattening.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -320,5 +321,28 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
 
 // A sphere flattens as a sphere: the accelerators call its kernel (nearestT) directly.
 void Sphere::appendPrimitives(Flattening& into) { into.addSphere(*this, *this); }
+
+// The scene grammar's rule (scene_grammar.h): a sphere, with a positive radius.
+namespace {
+
+Object3D& parseSphere(SceneParser& in, int) {
+    const Token keyword = in.tokens().next();
+    const Material* material = in.currentMaterial(keyword);
+    in.expectOpen(keyword);
+    const Token centerKw = in.expectKeyword("center");
+    const SceneVec3 center = in.parseVec3(centerKw);
+    const Token radiusKw = in.expectKeyword("radius");
+    const Token radiusToken = in.tokens().peek();
+    const SceneNumber radius = in.parseNumber(radiusKw);
+    if (!(radius.value > 0)) in.fail(radiusToken, "sphere radius must be positive, found " + describe(radiusToken));
+    in.expectClose(keyword);
+    return in.scene().spheres.emplace_back(center, radius, material);
+}
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule sphere{"Sphere", "sphere := Sphere { center V radius N }", parseSphere};
+}  // namespace rules
 
 }  // namespace rt

@@ -6,8 +6,10 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/correctly_rounded.h"
 #include "raytracer/hit.h"
 #include "raytracer/robust.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -82,5 +84,89 @@ BoundingBox Transform::boundingBox() const {
     box.max += glm::dvec3(pad);
     return box;
 }
+
+// The scene grammar's rule (scene_grammar.h): the transformations, composed in the course's
+// order, then one object.
+namespace {
+
+Object3D& parseTransform(SceneParser& in, int depth) {
+    const Token keyword = in.tokens().next();
+    if (depth + 1 > kMaxGroupNesting)
+        in.fail(keyword, "groups nested more than " + std::to_string(kMaxGroupNesting) + " deep");
+    in.expectOpen(keyword);
+    // The course's order: each transform listed is multiplied on the right, so the last one
+    // is applied to the object first; a Matrix is multiplied on the left (COURSE.md 2.2).
+    ExactMatrix m = ExactMatrix::identity();
+    auto rational = [](const SceneNumber& n) { return exact::toRational(n); };
+    for (;;) {
+        const Token t = in.tokens().peek();
+        if (t.kind != Token::Kind::Word) in.fail(t, std::string("expected a transformation or an object (") + objectKeywordList() + "), found " + describe(t));
+        if (t.text == "Scale") {
+            const Token kw = in.tokens().next();
+            const SceneVec3 v = in.parseVec3(kw);
+            m = m * ExactMatrix::scale(rational(v.x), rational(v.y), rational(v.z));
+        } else if (t.text == "UniformScale") {
+            const Token kw = in.tokens().next();
+            const exact::Rational f = rational(in.parseNumber(kw));
+            m = m * ExactMatrix::scale(f, f, f);
+        } else if (t.text == "Translate") {
+            const Token kw = in.tokens().next();
+            const SceneVec3 v = in.parseVec3(kw);
+            m = m * ExactMatrix::translate(rational(v.x), rational(v.y), rational(v.z));
+        } else if (t.text == "XRotate" || t.text == "YRotate" || t.text == "ZRotate") {
+            const Token kw = in.tokens().next();
+            const SineCosine sc = sineCosineOfDegrees(in.parseNumber(kw, false));
+            m = m * (kw.text[0] == 'X'   ? ExactMatrix::rotateX(sc.sine, sc.cosine)
+                     : kw.text[0] == 'Y' ? ExactMatrix::rotateY(sc.sine, sc.cosine)
+                                         : ExactMatrix::rotateZ(sc.sine, sc.cosine));
+        } else if (t.text == "Rotate") {
+            const Token kw = in.tokens().next();
+            in.expectOpen(kw);
+            const Token axisToken = in.tokens().peek();
+            const SceneVec3 axis = in.parseVec3(kw);
+            const SceneNumber angle = in.parseNumber(kw, false);
+            in.expectClose(kw);
+            // The axis normalised (COURSE.md section 9, rule 5), rounded once.
+            const exact::Rational ax = rational(axis.x), ay = rational(axis.y), az = rational(axis.z);
+            const exact::Rational length2 = ax * ax + ay * ay + az * az;
+            if (length2 == 0) in.fail(axisToken, "rotation axis must not be zero");
+            const exact::Rational axisExact[3] = {ax, ay, az};
+            const auto unit = exact::unitVector(axisExact);
+            const SineCosine sc = sineCosineOfDegrees(angle);
+            m = m * ExactMatrix::rotate(glm::dvec3(unit[0], unit[1], unit[2]), sc.sine, sc.cosine);
+        } else if (t.text == "Matrix") {
+            const Token kw = in.tokens().next();
+            in.expectOpen(kw);
+            ExactMatrix given;
+            for (int row = 0; row < 4; ++row)
+                for (int column = 0; column < 4; ++column) given.at(row, column) = rational(in.parseNumber(kw));
+            in.expectClose(kw);
+            m = given * m;
+        } else {
+            break;
+        }
+    }
+    const Token objectKw = in.tokens().peek();
+    Object3D* child = in.parseObject(depth);
+    if (!child) in.fail(objectKw, std::string("expected a transformation or an object (") + objectKeywordList() + "), found " + describe(objectKw));
+    in.expectClose(keyword);
+    try {
+        in.scene().otherObjects.push_back(std::make_unique<Transform>(m, child));
+    } catch (const std::invalid_argument& e) {
+        in.fail(keyword, e.what());
+    }
+    in.scene().backFacesPossible = true;
+    return *in.scene().otherObjects.back();
+}
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule transform{"Transform",
+                                  "transform := Transform { ( Scale V | UniformScale N | Translate V"
+                                  " | XRotate N | YRotate N | ZRotate N | Rotate { V N }"
+                                  " | Matrix { N x 16 } )* object }",
+                                  parseTransform};
+}  // namespace rules
 
 }  // namespace rt

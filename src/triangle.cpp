@@ -6,6 +6,7 @@
 
 #include "raytracer/depth_order.h"
 #include "raytracer/hit.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -159,5 +160,28 @@ std::optional<exact::Depth> Triangle::exactDepth(const exact::ExactRay& ray, flo
     if (!exact::atOrAfter(ray, depth, tmin)) return std::nullopt;
     return depth;
 }
+
+// The scene grammar's rule (scene_grammar.h): a triangle, its vertices counter-clockwise seen
+// from the front.
+namespace {
+
+Object3D& parseTriangle(SceneParser& in, int) {
+    const Token keyword = in.tokens().next();
+    const Material* material = in.currentMaterial(keyword);
+    in.expectOpen(keyword);
+    const SceneVec3 a = in.parseVec3(in.expectKeyword("vertex0"));
+    const SceneVec3 b = in.parseVec3(in.expectKeyword("vertex1"));
+    const SceneVec3 c = in.parseVec3(in.expectKeyword("vertex2"));
+    in.expectClose(keyword);
+    in.scene().backFacesPossible = true;
+    return in.scene().triangles.emplace_back(a, b, c, material);
+}
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule triangle{"Triangle", "triangle := Triangle { vertex0 V vertex1 V vertex2 V }",
+                                 parseTriangle};
+}  // namespace rules
 
 }  // namespace rt

@@ -7,3 +7,5 @@ target_link_libraries(raytracer_unit_tests PRIVATE raytracer_core GTest::gtest_m
 target_compile_options(raytracer_unit_tests PRIVATE -Wall -Wextra -Wpedantic)
 
 gtest_discover_tests(raytracer_unit_tests TEST_PREFIX "unit." DISCOVERY_TIMEOUT 60)
+# scene_grammar_test.cpp checks README.md, the manual page and the fuzz dictionary.
+target_compile_definitions(raytracer_unit_tests PRIVATE RAYTRACER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
