@@ -10,7 +10,7 @@ namespace {
 // Tests the disc of entry e against the ray at (u, v) of the plane grid. planeFast: decide
 // spheres with the plane kernel below (the exact method with no tmin), else with their own
 // code.
-[[gnu::always_inline]] inline void considerInPlane(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid, const PlaneGrid::Entry& e,
+[[gnu::always_inline]] inline void considerInPlane(const FlatPrimitive* primitives, const PlaneGrid& grid, const PlaneGrid::Entry& e,
                             double u, double v, bool planeFast, NearestHit& nearest) {
     const double du = u - e.u, dv = v - e.v;
     const double q = du * du + dv * dv;
@@ -41,7 +41,7 @@ namespace {
 // The discs covering the ray's cell of the plane grid, nearest first, until the next one lies
 // behind the nearest hit. False if the ray must go on in the grid's tree: it got to the end of
 // a list that ends early.
-bool intersectInCell(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid, size_t cell, double u, double v,
+bool intersectInCell(const FlatPrimitive* primitives, const PlaneGrid& grid, size_t cell, double u, double v,
                      bool planeFast, NearestHit& nearest) {
     const uint64_t begin = grid.cellStart[cell], end = grid.cellStart[cell + 1];
     for (uint64_t k = begin; k < end; ++k) {
@@ -56,7 +56,7 @@ bool intersectInCell(const std::vector<FlatPrimitive>& primitives, const PlaneGr
 // Every disc of the grid's tree that may hold the ray and may start before its nearest hit,
 // nearer nodes first. It finds again what the cell's list held: a primitive is never nearer
 // than itself.
-void intersectInTree(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid, double u, double v, bool planeFast,
+void intersectInTree(const FlatPrimitive* primitives, const PlaneGrid& grid, double u, double v, bool planeFast,
                      NearestHit& nearest) {
     uint32_t stack[64];  // the tree halves at every level: at most 33 deep
     int top = 0;
@@ -87,8 +87,8 @@ void intersectInTree(const std::vector<FlatPrimitive>& primitives, const PlaneGr
 
 bool ImagePlaneGrid::intersect(const Ray& r, Hit& h, float tmin) const {
     const PlaneGrid& grid = *m_grid;
-    const std::vector<FlatPrimitive>& primitives = m_primitives.list;
-    NearestHit nearest(primitives, r, h, tmin, grid.origin.get());
+    const FlatPrimitive* primitives = m_primitives.list.data();
+    NearestHit nearest(m_primitives.list, r, h, tmin, grid.origin.get());
     const double u = r.planeU();
     const double v = r.planeV();
     size_t cell;

@@ -19,7 +19,7 @@ class NearestHit {
 public:
     NearestHit(const std::vector<FlatPrimitive>& primitives, const Ray& ray, Hit& best, float tmin,
                const DepthOrigin* origin = nullptr)
-        : m_primitives(primitives), m_ray(ray), m_best(best), m_tmin(tmin), m_origin(origin) {
+        : m_primitives(primitives.data()), m_ray(ray), m_best(best), m_tmin(tmin), m_origin(origin) {
         // A hit from elsewhere is re-expressed from this origin (its t and bound unchanged).
         if (best.hasHit() && best.getDepthOrigin() != origin) [[unlikely]] {
             const Bounded whole{best.getT(), best.getTError()};
@@ -28,7 +28,6 @@ public:
         }
     }
 
-    const std::vector<FlatPrimitive>& primitives() const { return m_primitives; }
     const Ray& ray() const { return m_ray; }
     float tmin() const { return m_tmin; }
     const Hit& best() const { return m_best; }
@@ -79,7 +78,7 @@ private:
     // A whole t as an offset from the origin.
     Bounded fromThisOrigin(Bounded t) const { return m_origin ? t - m_origin->approx() : t; }
 
-    const std::vector<FlatPrimitive>& m_primitives;
+    const FlatPrimitive* m_primitives;  // the list's data: one load less per primitive considered
     const Ray& m_ray;
     Hit& m_best;
     float m_tmin;
