@@ -8,6 +8,8 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
+#include "raytracer/flattening.h"
+#include "raytracer/scene_grammar.h"
 
 namespace rt {
 
@@ -306,10 +308,8 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     const int s = certainSignOfDifference(tA, tB);
     if (s != 0) return s;
     const RayContext& ctx = ray.context();
-    // Duplicated spheres tie at every pixel they cover: no need for exact arithmetic to know.
-    const auto* sa = dynamic_cast<const Sphere*>(&a);
-    const auto* sb = dynamic_cast<const Sphere*>(h.getObject());
-    if (sa && sb && sa->hasSameExactGeometry(*sb)) return 0;
+    // Duplicates (spheres) tie at every pixel they cover: no need for exact arithmetic to know.
+    if (a.hasSameExactSurface(*h.getObject())) return 0;
     if (ctx.exactSource && (tA.error > 0 || tB.error > 0)) {
         const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
         const auto da = a.exactDepth(exactRay, tmin);
@@ -318,5 +318,31 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     }
     return tA.value < tB.value ? -1 : tA.value > tB.value ? 1 : 0;
 }
+
+// A sphere flattens as a sphere: the accelerators call its kernel (nearestT) directly.
+void Sphere::appendPrimitives(Flattening& into) { into.addSphere(*this, *this); }
+
+// The scene grammar's rule (scene_grammar.h): a sphere, with a positive radius.
+namespace {
+
+Object3D& parseSphere(SceneParser& in, int) {
+    const Token keyword = in.tokens().next();
+    const Material* material = in.currentMaterial(keyword);
+    in.expectOpen(keyword);
+    const Token centerKw = in.expectKeyword("center");
+    const SceneVec3 center = in.parseVec3(centerKw);
+    const Token radiusKw = in.expectKeyword("radius");
+    const Token radiusToken = in.tokens().peek();
+    const SceneNumber radius = in.parseNumber(radiusKw);
+    if (!(radius.value > 0)) in.fail(radiusToken, "sphere radius must be positive, found " + describe(radiusToken));
+    in.expectClose(keyword);
+    return in.scene().spheres.emplace_back(center, radius, material);
+}
+
+}  // namespace
+
+namespace rules {
+extern const ObjectRule sphere{"Sphere", "sphere := Sphere { center V radius N }", parseSphere};
+}  // namespace rules
 
 }  // namespace rt

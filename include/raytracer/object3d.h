@@ -3,12 +3,13 @@
 #include <optional>
 
 #include "raytracer/bounding_box.h"
-#include "raytracer/exact.h"
+#include "raytracer/exact_fwd.h"
 #include "raytracer/hit.h"
 #include "raytracer/ray.h"
 
 namespace rt {
 
+class Flattening;
 class Material;
 
 // Anything a ray can hit.
@@ -29,14 +30,21 @@ public:
     virtual BoundingBox boundingBox() const = 0;
 
     // The exact ray parameter of this object's intersection with an exactly known ray, for
-    // deciding ties and depth bytes that floating point cannot; nullopt if it cannot say.
-    virtual std::optional<exact::Depth> exactDepth(const exact::ExactRay& /*ray*/,
-                                                   float /*tmin*/) const {
-        return std::nullopt;
-    }
+    // deciding ties and depth bytes that floating point cannot; nullopt if it cannot say (the
+    // default). Out of line, so that this header needs exact.h's types by name only.
+    virtual std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const;
 
     // The unit normal, in the ray's space, at hit (a hit this object recorded on ray with tmin).
     virtual glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const = 0;
+
+    // Adds what the object contributes to a group's flat list of primitives: by default itself
+    // (Group adds its children; Sphere adds itself as a sphere).
+    virtual void appendPrimitives(Flattening& into);
+
+    // Whether every ray meets this object and other at exactly the same t, known without
+    // arithmetic (duplicates, however written): such hits tie without exact arithmetic. The
+    // default, false, is always safe.
+    virtual bool hasSameExactSurface(const Object3D& /*other*/) const { return false; }
 
     const Material* getMaterial() const { return m_material; }
 
