@@ -67,6 +67,9 @@
 
 #include "embree_scene.h"
 #include "embree_sphere_order.h"
+#include "embree_tga_stream.h"
+#include "embree_world.h"
+#include "embree_world_scene.h"
 #include <sys/resource.h>
 
 namespace {
@@ -74,6 +77,7 @@ namespace {
 using embree_baseline::BgrBytes;
 using embree_baseline::CameraSphere;
 using embree_baseline::SceneDescription;
+using embree_baseline::TgaStream;
 
 [[noreturn]] void fail(const std::string& msg) {
     std::fprintf(stderr, "embree_baseline: error: %s\n", msg.c_str());
@@ -95,13 +99,18 @@ struct Options {
     bool stats = false;
     bool sortSpheres = true;
     int spheresPerPrimitive = 1;
+    // The world path (embree_world.h): perspective, meshes, transforms, cylinders, cones.
+    embree_world::TransformMode transforms = embree_world::TransformMode::Instance;
+    embree_world::QuadricMode quadrics = embree_world::QuadricMode::User;
+    int segments = 16;
 };
 
 [[noreturn]] void usage(const std::string& msg) {
     std::fprintf(stderr,
                  "embree_baseline: %s\nusage: embree_baseline -input scene.txt -size W H "
                  "[-output out.tga] [-depth dmin dmax depth.tga] [-threads N] [-stats] "
-                 "[-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high] [-order morton|file] [-cluster K]\n",
+                 "[-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high] [-order morton|file] [-cluster K] [-transforms instance|flatten] "
+                 "[-quadrics user|tessellate] [-segments K]\n",
                  msg.c_str());
     std::exit(2);
 }
@@ -160,6 +169,19 @@ Options parseOptions(int argc, char** argv) {
             if (g == "morton") o.sortSpheres = true;
             else if (g == "file") o.sortSpheres = false;
             else usage("-order must be morton or file");
+        } else if (a == "-transforms") {
+            std::string_view g = argString(argc, argv, ++i);
+            if (g == "instance") o.transforms = embree_world::TransformMode::Instance;
+            else if (g == "flatten") o.transforms = embree_world::TransformMode::Flatten;
+            else usage("-transforms must be instance or flatten");
+        } else if (a == "-quadrics") {
+            std::string_view g = argString(argc, argv, ++i);
+            if (g == "user") o.quadrics = embree_world::QuadricMode::User;
+            else if (g == "tessellate") o.quadrics = embree_world::QuadricMode::Tessellate;
+            else usage("-quadrics must be user or tessellate");
+        } else if (a == "-segments") {
+            o.segments = static_cast<int>(argNumber(argc, argv, ++i));
+            if (o.segments < 3 || o.segments > 4096) usage("-segments must be 3 to 4096");
         } else if (a == "-stats") {
             o.stats = true;
         } else {
@@ -329,56 +351,6 @@ RTCScene buildScene(RTCDevice device, const SceneDescription& scene, const Optio
     return rtc;
 }
 
-// Image Output: streamed by bands of rows
-
-constexpr size_t kTgaHeader = 18;
-
-// A TGA file written band by band (pwrite at the band's offset) from any thread, so
-// that neither image is ever held whole: at 4096x4096 that is 96 MiB not resident.
-class TgaStream {
-public:
-    TgaStream(const std::string& path, int w, int h) : m_path(path) {
-        m_fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-        if (m_fd < 0) fail("cannot write '" + path + "': " + std::strerror(errno));
-        uint8_t hd[kTgaHeader] = {};
-        hd[2] = 2;  // uncompressed true-colour
-        hd[12] = static_cast<uint8_t>(w & 0xff);
-        hd[13] = static_cast<uint8_t>(w >> 8);
-        hd[14] = static_cast<uint8_t>(h & 0xff);
-        hd[15] = static_cast<uint8_t>(h >> 8);
-        hd[16] = 24;
-        hd[17] = 0x20;  // rows from the top
-        writeAt(hd, sizeof hd, 0);
-    }
-    TgaStream(const TgaStream&) = delete;
-    TgaStream& operator=(const TgaStream&) = delete;
-
-    // Pixels `firstPixel` onwards (counted from the top-left, row by row).
-    void writePixels(const uint8_t* bgr, size_t pixels, size_t firstPixel) const {
-        writeAt(bgr, pixels * 3, kTgaHeader + firstPixel * 3);
-    }
-
-    void close() {
-        if (::close(m_fd) != 0) fail("cannot write '" + m_path + "': " + std::strerror(errno));
-        m_fd = -1;
-    }
-
-private:
-    void writeAt(const uint8_t* p, size_t n, size_t offset) const {
-        while (n > 0) {
-            const ssize_t k = ::pwrite(m_fd, p, n, static_cast<off_t>(offset));
-            if (k < 0 && errno == EINTR) continue;
-            if (k <= 0) fail("cannot write '" + m_path + "': " + std::strerror(errno));
-            p += k;
-            n -= static_cast<size_t>(k);
-            offset += static_cast<size_t>(k);
-        }
-    }
-
-    std::string m_path;
-    int m_fd = -1;
-};
-
 // Renderer
 
 class Renderer {
@@ -545,6 +517,30 @@ int main(int argc, char** argv) {
     // One pool for everything: our parallel loops and Embree's builder.
     tbb::global_control pool(tbb::global_control::max_allowed_parallelism,
                              static_cast<size_t>(opt.threads));
+
+    // A scene beyond assignment 1 (a perspective camera, a mesh, a transform, a cylinder
+    // or cone) goes to the world path, which is general where this file is specialised.
+    if (embree_world::needsWorldReader(opt.input)) {
+        embree_world::WorldOptions w;
+        w.input = opt.input;
+        w.output = opt.output;
+        w.depthOutput = opt.depthOutput;
+        w.width = opt.width;
+        w.height = opt.height;
+        w.dmin = opt.dmin;
+        w.dmax = opt.dmax;
+        w.threads = opt.threads;
+        w.stats = opt.stats;
+        w.sort = opt.sortSpheres;
+        w.quality = opt.quality;
+        w.spheres = opt.geometry == GeometryKind::User ? embree_world::SphereGeometry::User
+                                                       : embree_world::SphereGeometry::SpherePoint;
+        w.transforms = opt.transforms;
+        w.quadrics = opt.quadrics;
+        w.segments = opt.segments;
+        embree_world::renderWorld(w);
+        return 0;
+    }
 
     auto t0 = std::chrono::steady_clock::now();
     SceneDescription scene = embree_baseline::readScene(opt.input, opt.threads);

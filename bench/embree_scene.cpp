@@ -111,7 +111,9 @@ struct Cursor {
     }
 };
 
-// Numbers
+}  // namespace
+
+// Numbers (also used by embree_world_scene.cpp)
 
 // Correctly rounded for the common case (at most 15 significant digits and a power of
 // ten up to 22: one exact operation, Clinger's fast path), std::from_chars otherwise.
@@ -200,6 +202,8 @@ uint8_t colorByte(std::string_view t) {
     unsigned __int128 q = mantissa * 255 / scale;
     return q >= 255 ? 255 : static_cast<uint8_t>(q);
 }
+
+namespace {
 
 Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 Vec3d scaled(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
