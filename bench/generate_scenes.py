@@ -32,7 +32,11 @@ parent's current material.
       lines: `name path W H dmin dmax yardstick` (yardstick `-` for a yardstick).
 
 Usage: generate_scenes.py [OUTDIR] [--seed N] [--skip-1e6] [--skip-adversarial] [--course-dir DIR]
-                          [--exactness-only]
+                          [--exactness-only] [--new-only] [--skip-new] [--new-scale F] [--new-size S]
+
+  new/*.txt, new/torus_1e6.obj, new_manifest.txt
+      The new paths' cases (perspective, meshes, transforms, cylinders and cones):
+      bench/new_path_scenes.py.
 """
 
 import argparse
@@ -43,6 +47,7 @@ import sys
 import time
 
 import exactness_scenes
+import new_path_scenes
 
 BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_DIR = os.path.dirname(BENCH_DIR)
@@ -389,9 +394,26 @@ def main(argv=None):
                     help="do not write the adversarial scenes (adversarial_manifest.txt)")
     ap.add_argument("--exactness-only", action="store_true",
                     help="write only the exactness scenes and their manifest")
+    ap.add_argument("--new-only", action="store_true",
+                    help="write only the new paths' scenes (new_manifest.txt)")
+    ap.add_argument("--skip-new", action="store_true", help="do not write the new paths' scenes")
+    ap.add_argument("--new-scale", type=float, default=1.0,
+                    help="multiply the new paths' primitive counts (e.g. 0.01 while developing)")
+    ap.add_argument("--new-size", type=int, default=new_path_scenes.BIG,
+                    help="image size of the new paths' cases (default %d)" % new_path_scenes.BIG)
     args = ap.parse_args(argv)
 
     os.makedirs(args.outdir, exist_ok=True)
+    # --- The new paths (bench/new_path_scenes.py) ---
+    if not args.skip_new and not args.exactness_only:
+        t0 = time.perf_counter()
+        rows = new_path_scenes.write_new_paths(os.path.join(args.outdir, "new"), args.seed,
+                                               args.new_scale, args.new_size, args.skip_1e6)
+        new_path_scenes.write_manifest(os.path.join(args.outdir, "new_manifest.txt"), rows)
+        print("wrote    new paths      %s: %d cases, %.1f s" % (
+            os.path.join(args.outdir, "new_manifest.txt"), len(rows), time.perf_counter() - t0))
+    if args.new_only:
+        return 0
     # --- Exactness where doubles cannot decide (bench/exactness_scenes.py) ---
     rows = exactness_scenes.write_exactness(os.path.join(args.outdir, "exactness"), args.seed)
     epath = os.path.join(args.outdir, "exactness_manifest.txt")

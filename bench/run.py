@@ -279,6 +279,13 @@ def generate_scenes(args):
         cmd.append("--skip-1e6")
     if args.skip_adversarial:
         cmd.append("--skip-adversarial")
+    if args.skip_new:
+        cmd.append("--skip-new")
+    cmd += ["--new-scale", str(args.new_scale), "--new-size", str(args.new_size)]
+    if args.new_only:
+        cmd.append("--new-only")
+        run_checked(cmd)
+        return []
     if args.exactness:
         cmd.append("--exactness-only")
         run_checked(cmd)
@@ -1036,6 +1043,225 @@ def write_adversarial_section(w, bench, rows):
     w("")
 
 
+# ----------------------------------------------------------------------------
+# The new paths: perspective, meshes, transforms, cylinders and cones
+# ----------------------------------------------------------------------------
+# Cases written by bench/new_path_scenes.py (through generate_scenes.py) into
+# new_manifest.txt; timed ours against Embree in one alternating loop per case, then the
+# Embree alternatives that the world path offers (to show the default is Embree's
+# fastest), then every -intersect method against the default's images.
+
+NEW_MANIFEST = os.path.join(SCENE_DIR, "new_manifest.txt")
+NEW_BLOCK_BEGIN = "<!-- new paths block: written by bench/run.py (--new-only rewrites only this) -->"
+NEW_BLOCK_END = "<!-- end of the new paths block -->"
+# Embree's alternatives, each timed against the default on the case it concerns.
+EMBREE_VARIANTS = [
+    ("transformed_1e5", "flatten", ["-transforms", "flatten"],
+     "one user geometry of every transformed sphere, each moving the ray itself"),
+    ("persp_random_1e5", "sphere-point", ["-geometry", "sphere-point"],
+     "Embree's own RTC_GEOMETRY_TYPE_SPHERE_POINT"),
+    ("cyl_cone_1e5_persp", "tessellate-16", ["-quadrics", "tessellate", "-segments", "16"],
+     "cylinders and cones as triangles, 16 segments around (a different image: facets)"),
+    ("cyl_cone_1e5_ortho", "tessellate-16", ["-quadrics", "tessellate", "-segments", "16"],
+     "as above, orthographic"),
+]
+# Where the -intersect methods are compared on the new paths.
+NEW_METHOD_CASES = ["persp_random_1e5", "mesh_1e6_persp", "transformed_1e5",
+                    "cyl_cone_1e5_ortho", "cyl_cone_1e5_persp"]
+# What each path does with -intersect (from the sources: sphere.cpp, triangle.cpp,
+# capped_quadric.cpp, transform.cpp).
+NEW_METHOD_NOTES = [
+    "Spheres (both cameras) take every method as named.",
+    "Triangles, cylinders and cones have two behaviours: `exact` settles what the "
+    "bounded double filter cannot decide with exact arithmetic; every other method "
+    "decides it with the doubles as they are (triangles), or counts it as a miss "
+    "(cylinders and cones: `CappedQuadric::intersect` returns no hit when the filter is "
+    "unsure and the method is not `exact`). The float/double and algebraic/geometric "
+    "distinctions do not apply to them.",
+    "Anything inside a `Transform` is intersected in double whatever the method (the "
+    "child's own test runs on the transformed ray; a sphere inside takes the method).",
+]
+
+
+def new_cases():
+    cases = []
+    if not os.path.exists(NEW_MANIFEST):
+        return cases
+    with open(NEW_MANIFEST) as f:
+        for line in f:
+            if line.strip() and not line.startswith("#"):
+                name, path, w, h, dmin, dmax = line.split()
+                cases.append(dict(name=name, scene=path, w=int(w), h=int(h), dmin=dmin,
+                                  dmax=dmax))
+    return cases
+
+
+def remove_images(stems):
+    for stem in stems.values():
+        for suffix in (".tga", "_depth.tga"):
+            try:
+                os.remove(stem + suffix)
+            except FileNotFoundError:
+                pass
+
+
+def run_new_paths(bench, cases, runs, warmup, runs_1e6, warmup_1e6, budget, method_runs,
+                  method_budget, skip_methods, skip_variants):
+    out = dict(cases=[], variants=[], methods=[])
+    log("\n== new paths (%d warm-up + up to %d runs; %d + %d for 10^6; %.0f s per case)" %
+        (warmup, runs, warmup_1e6, runs_1e6, budget))
+    for case in cases:
+        big = "1e6" in case["name"]
+        summary, stems = bench.time_case(case, list(bench.programs),
+                                         runs_1e6 if big else runs,
+                                         warmup_1e6 if big else warmup,
+                                         "new_" + case["name"], budget=budget)
+        out["cases"].append(dict(case=case, summary=summary, agree=bench.agreement(stems)))
+        if not bench.args.keep_images:
+            remove_images(stems)
+    by_name = {c["name"]: c for c in cases}
+    if "embree" in bench.programs and not skip_variants:
+        log("\n== Embree's alternatives on the new paths")
+        for name, label, extra, what in EMBREE_VARIANTS:
+            if name not in by_name:
+                continue
+            case = by_name[name]
+            keys = ["default", label, "ours"]
+
+            def make_argv(key, stem, case=case, extra=extra):
+                if key == "ours":
+                    return bench.argv("ours", case, stem)
+                return bench.argv("embree", case, stem) + (extra if key != "default" else [])
+
+            summary, stems = bench.time_case(case, keys, runs, warmup,
+                                             "variant_%s_%s" % (name, label),
+                                             make_argv=make_argv, budget=budget)
+            agree = {k: {"color": compare_tga(stems["ours"] + ".tga", stems[k] + ".tga"),
+                         "depth": compare_tga(stems["ours"] + "_depth.tga",
+                                              stems[k] + "_depth.tga")}
+                     for k in ("default", label)}
+            out["variants"].append(dict(case=case, label=label, what=what, summary=summary,
+                                        agree=agree))
+            if not bench.args.keep_images:
+                remove_images(stems)
+    if not skip_methods and bench.methods:
+        log("\n== -intersect methods on the new paths (up to %d runs, %.0f s per case)" %
+            (method_runs, method_budget))
+        for name in NEW_METHOD_CASES:
+            if name not in by_name:
+                continue
+            case = by_name[name]
+            summary, stems = bench.time_case(
+                case, list(bench.methods), method_runs, 0, "new_methods_" + name,
+                make_argv=lambda m, stem, case=case: bench.argv("ours", case, stem, m),
+                budget=method_budget)
+            ref = stems.get(DEFAULT_METHOD)
+            errors = {}
+            for m in bench.methods:
+                errors[m] = {"color": compare_tga(stems[m] + ".tga", ref + ".tga"),
+                             "depth": compare_tga(stems[m] + "_depth.tga", ref + "_depth.tga")}
+            out["methods"].append(dict(case=case, summary=summary, errors=errors))
+            if not bench.args.keep_images:
+                remove_images(stems)
+    return out
+
+
+def new_paths_report(bench, res, note=None):
+    L = [NEW_BLOCK_BEGIN, "## The new paths: perspective, meshes, transforms, cylinders and cones",
+         ""]
+    if note:
+        L += [note, ""]
+    L += ["Cases from `bench/new_path_scenes.py` (generated in the benchmark step, never "
+          "committed), flat-shaded (no lights), `-output` and `-depth`, `-threads %s`; "
+          "whole-process wall time, ours and Embree alternating in one loop per case "
+          "(ABBA), medians; ratio = our median / Embree's. Embree is `embree_baseline`'s "
+          "world path in its fastest configuration (native triangles, instances for "
+          "transforms, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
+          "tiles, parallel readers; `bench/README.md`)." % bench.threads, ""]
+    L += ["| case | size | ours | Embree | **ours / Embree** | runs | ours peak MiB | "
+          "Embree peak MiB | ours phases (ms) | Embree phases (ms) | differing px "
+          "(colour, depth) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for row in res["cases"]:
+        c, s, ag = row["case"], row["summary"], row["agree"]
+        o, e = s["ours"], s.get("embree")
+
+        def cell(x):
+            if x is None:
+                return "n/a"
+            if x["median"] is None:
+                return "failed: " + (x["failure"] or "").replace("|", "\\|").replace("\n", " ")[:120]
+            return fmt_time(x["median"])
+
+        L.append("| %s | %dx%d | %s | %s | **%s** | %s | %s | %s | %s | %s | %s |" % (
+            c["name"], c["w"], c["h"], cell(o), cell(e),
+            fmt_ratio(o["median"], e["median"] if e else None),
+            "%d, %d" % (o["runs"], e["runs"] if e else 0),
+            "%.0f" % o["peak_mib"] if o["peak_mib"] else "n/a",
+            "%.0f" % e["peak_mib"] if e and e["peak_mib"] else "n/a",
+            fmt_phases(o["phases"]), fmt_phases(e["phases"]) if e else "–",
+            "%s, %s" % (fmt_cmp(ag["color"]), fmt_cmp(ag["depth"])) if ag else "n/a"))
+    L.append("")
+    if res["variants"]:
+        L += ["Embree's alternatives, each in one loop with Embree's default and ours on the "
+              "case it concerns (ratio = alternative / default; differing pixels against "
+              "ours):", "",
+              "| case | alternative | what | default | alternative | alternative / default "
+              "| default's differing px | alternative's differing px | peak MiB (default, "
+              "alternative) |", "|---|---|---|---|---|---|---|---|---|"]
+        for v in res["variants"]:
+            s, ag = v["summary"], v["agree"]
+            d, a = s["default"], s[v["label"]]
+            L.append("| %s | `%s` | %s | %s | %s | %s | %s, %s | %s, %s | %s, %s |" % (
+                v["case"]["name"], v["label"], v["what"], fmt_time(d["median"]),
+                fmt_time(a["median"]), fmt_ratio(a["median"], d["median"]),
+                fmt_cmp(ag["default"]["color"]), fmt_cmp(ag["default"]["depth"]),
+                fmt_cmp(ag[v["label"]]["color"]), fmt_cmp(ag[v["label"]]["depth"]),
+                "%.0f" % (d["peak_mib"] or 0), "%.0f" % (a["peak_mib"] or 0)))
+        L.append("")
+    if res["methods"]:
+        L += ["### Time against error on the new paths (`-intersect`)", "",
+              "Each method timed on each case in one alternating loop; error = pixels that "
+              "differ from the default method's (`exact`) images of the same case (colour, "
+              "depth).", ""]
+        names = [r["case"]["name"] for r in res["methods"]]
+        L.append("| method | " + " | ".join(names) + " |")
+        L.append("|---|" + "---|" * len(names))
+        for m in bench.methods:
+            cells = []
+            for r in res["methods"]:
+                x, err = r["summary"][m], r["errors"][m]
+                cells.append("%s; %s, %s" % (fmt_time(x["median"]), fmt_cmp(err["color"]),
+                                             fmt_cmp(err["depth"])))
+            L.append("| %s%s | %s |" % (m, " (default)" if m == DEFAULT_METHOD else "",
+                                        " | ".join(cells)))
+        L.append("")
+        L += ["- " + n for n in NEW_METHOD_NOTES]
+        L.append("")
+    L.append(NEW_BLOCK_END)
+    L.append("")
+    return L
+
+
+def splice_new_block(lines):
+    """Puts the new paths' block into BENCHMARKS.md in place of the old one (or at the
+    end), keeping every other section as the last full run wrote it."""
+    try:
+        with open(REPORT_PATH) as f:
+            text = f.read()
+    except FileNotFoundError:
+        text = ""
+    block = "\n".join(lines)
+    if NEW_BLOCK_BEGIN in text and NEW_BLOCK_END in text:
+        a = text.index(NEW_BLOCK_BEGIN)
+        b = text.index(NEW_BLOCK_END) + len(NEW_BLOCK_END)
+        text = text[:a] + block.rstrip("\n") + text[b:]
+    else:
+        text = text.rstrip("\n") + "\n\n" + block
+    with open(REPORT_PATH, "w") as f:
+        f.write(text)
+    log("\nwrote the new paths' block into %s" % REPORT_PATH)
+
+
 def main():
     ap = argparse.ArgumentParser(description="Benchmark driver; writes BENCHMARKS.md.")
     ap.add_argument("--quick", action="store_true",
@@ -1077,6 +1303,16 @@ def main():
                     help="keep the 4096x4096 images in bench/out/images")
     ap.add_argument("--skip-adversarial", action="store_true",
                     help="no adversarial shapes (stacks, shells, one cell)")
+    ap.add_argument("--new-only", action="store_true",
+                    help="run only the new paths' cases (perspective, meshes, transforms, "
+                         "cylinders and cones) and rewrite only their block of BENCHMARKS.md")
+    ap.add_argument("--skip-new", action="store_true", help="no new paths' cases")
+    ap.add_argument("--new-scale", type=float, default=1.0,
+                    help="multiply the new paths' primitive counts (0.01 while developing)")
+    ap.add_argument("--new-size", type=int, default=2048,
+                    help="image size of the new paths' cases (default 2048)")
+    ap.add_argument("--skip-variants", action="store_true",
+                    help="do not time Embree's alternatives on the new paths")
     args = ap.parse_args()
     runs = args.runs if args.runs is not None else (2 if args.quick else 5)
     warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
@@ -1121,12 +1357,34 @@ def main():
     bench.probe()
     log("renderer: %s%s" % (raytracer, "" if bench.ours_stats else " (no -stats)"))
     log("methods: %s" % (", ".join(bench.methods) or "none"))
+    new_list = [] if args.skip_new else new_cases()
+    if args.only:
+        new_list = [c for c in new_list if re.search(args.only, c["name"])]
+    new_note = None
+    if args.new_scale != 1.0 or args.new_size != 2048:
+        new_note = ("**Reduced run** (`--new-scale %g --new-size %d`): not the figures of the "
+                    "full cases." % (args.new_scale, args.new_size))
+    if args.new_only:
+        new_res = run_new_paths(bench, new_list, runs, warmup, runs_1e6, args.warmup_1e6,
+                                case_budget, method_runs, method_budget, args.skip_methods,
+                                args.skip_variants)
+        note = ("From a run of the new cases only (`bench/run.py --new-only`, %s, load "
+                "average %.1f at the start, %.1f min); the sections above are from the last "
+                "full run." % (started, load_start, (time.perf_counter() - t_start) / 60))
+        splice_new_block(new_paths_report(bench, new_res,
+                                          (new_note + " " if new_note else "") + note))
+        with open(os.path.join(OUT_DIR, "new_results.json"), "w") as f:
+            json.dump(new_res, f, indent=1, default=to_json)
+        return 0
 
     small = bench.run_small(small_runs, max(warmup, 1))
     exactness = bench.run_exactness(exactness_runs, 1, case_budget, baseline,
                                     args.exactness_baseline_runs)
     large = bench.run_large(cases, runs, warmup, runs_1e6, args.warmup_1e6, case_budget)
     bench.adversarial = run_adversarial(bench, adversarial, runs, warmup, case_budget)
+    new_res = run_new_paths(bench, new_list, runs, warmup, runs_1e6, args.warmup_1e6,
+                            case_budget, method_runs, method_budget, args.skip_methods,
+                            args.skip_variants) if new_list else None
     methods = None
     if not args.skip_methods and bench.methods:
         methods = bench.run_methods(
@@ -1140,7 +1398,9 @@ def main():
     elapsed = time.perf_counter() - t_start
     info = machine_info()
     write_report(args, bench, info, small, large, methods, elapsed, started,
-                 (load_start, os.getloadavg()[0]), exactness_report(exactness, baseline))
+                 (load_start, os.getloadavg()[0]),
+                 (new_paths_report(bench, new_res, new_note) if new_res else []) +
+                 exactness_report(exactness, baseline))
     with open(os.path.join(OUT_DIR, "results.json"), "w") as f:
         json.dump(dict(small=small, large=large, adversarial=bench.adversarial, methods=methods,
                        info=info, exactness=exactness), f, indent=1,
