@@ -310,6 +310,9 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     const auto* sa = dynamic_cast<const Sphere*>(&a);
     const auto* sb = dynamic_cast<const Sphere*>(h.getObject());
     if (sa && sb && sa->hasSameExactGeometry(*sb)) return 0;
+    // The same object found again at the same t (an accelerator may reach a primitive by two
+    // routes): its exact depth would be compared with itself, which is equal.
+    if (&a == h.getObject() && tA.value == tB.value) return 0;
     if (ctx.exactSource && (tA.error > 0 || tB.error > 0)) {
         const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
         const auto da = a.exactDepth(exactRay, tmin);
