@@ -70,6 +70,27 @@ BoundingBox CappedQuadric::boundingBox() const {
     return box;
 }
 
+// Whether A t^2 + 2 B t + C is certainly of one sign (not zero) for every t between the cap
+// planes s = 0 and s = a.a, so the side has no hit on the solid whatever its roots are. This
+// settles rays (nearly) parallel to the axis, where A is about 0 and the roots cannot be
+// bounded: an axis-parallel view of a cylinder. From the cap plane at tA, over span = tB - tA,
+// the polynomial is its tangent line f(tA) + f'(tA) (t - tA) plus A (t - tA)^2, which is at
+// most |A| span^2 either way; the tangent line is extreme at the ends.
+bool CappedQuadric::sideOfOneSignWithin(const Coefficients& q, const Bounded& wa, const Bounded& da,
+                                        const Bounded& aa) {
+    const int sda = signOf(da);
+    if (sda == 0 || sda == 2) return false;
+    const Bounded tA = -wa / da, tB = (aa - wa) / da;
+    const Bounded span = tB - tA;
+    const Bounded slope = q.a * tA + q.b;  // f'(tA) / 2
+    const Bounded fA = (slope + q.b) * tA + q.c;
+    const Bounded fB = fA + (slope + slope) * span;  // the tangent line at tB
+    const Bounded curve = Bounded{std::fabs(q.a.value), q.a.error} * span * span;
+    const Bounded bend = exactly(roundBoundUp(curve.value + curve.error));
+    if ((fA - bend).certainlyPositive() && (fB - bend).certainlyPositive()) return true;
+    return (fA + bend).certainlyNegative() && (fB + bend).certainlyNegative();
+}
+
 CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
@@ -87,9 +108,12 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     std::array<std::optional<Bounded>, 4> t;  // the candidates that are hits
     // The side's roots, where the axial coordinate is within the solid.
     const int sa = signOf(q.a);
-    if (sa == 2) return Verdict::Unsure;
+    const bool sideClear = (sa == 2 || signOf(q.b * q.b - q.a * q.c) == 2) && sideOfOneSignWithin(q, wa, da, aa);
+    if (sa == 2 && !sideClear) return Verdict::Unsure;
     std::array<std::optional<Bounded>, 2> roots;
-    if (sa != 0) {
+    if (sideClear) {
+        // No root of the side between the cap planes: only the caps can be hit.
+    } else if (sa != 0) {
         const Bounded disc = q.b * q.b - q.a * q.c;
         const int sd = signOf(disc);
         if (sd == 2) return Verdict::Unsure;

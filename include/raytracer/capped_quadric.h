@@ -76,6 +76,8 @@ private:
     // at t >= tmin; nullopt for a miss. The filtered path may also answer "unsure".
     enum class Verdict { Hit, Miss, Unsure };
     Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const;
+    // The side's polynomial certainly has no zero between the cap planes (capped_quadric.cpp).
+    static bool sideOfOneSignWithin(const Coefficients& q, const Bounded& wa, const Bounded& da, const Bounded& aa);
     // tied, if given, receives every candidate at exactly the nearest t.
     std::optional<std::pair<int, exact::Depth>> exactNearest(const exact::ExactRay& ray, float tmin,
                                                              std::vector<int>* tied = nullptr) const;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/intersection_method.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
 
@@ -21,8 +22,10 @@ const std::string kCamera = "OrthographicCamera { center 0 0 10 direction 0 0 -1
                             "Background { color 0 0 0 }\n"
                             "Materials { numMaterials 1 Material { diffuseColor 0.7 0.2 0.1 } }\n";
 
-Image colorOf(const std::string& objects, int w = 64, int h = 64) {
+Image colorOf(const std::string& objects, int w = 64, int h = 64,
+              IntersectionMethod method = IntersectionMethod::Exact) {
     Scene scene = parseScene(kCamera + "Group { numObjects 1 MaterialIndex 0 " + objects + " }\n", "scene.txt");
+    scene.camera->setIntersectionMethod(method);
     RenderSettings settings;
     settings.width = w;
     settings.height = h;
@@ -53,6 +56,22 @@ TEST(ExtraCredit, CylinderAlongItsAxisIsTheSpheresImage) {
     // Seen from the other end too, and with the axis reversed.
     const Image reversed = colorOf("Cylinder { base 0.03125 0.03125 1 top 0.03125 0.03125 -3 radius 1.25 }");
     EXPECT_EQ(differing(sphere, reversed), 0);
+}
+
+// Rays parallel to the axis make the side's quadratic degenerate (A = 0), which the bounded
+// filter used to leave undecided at every pixel: the exact method then paid exact arithmetic
+// for each ray, and the other methods, which count an undecided cylinder as missed, lost the
+// whole cylinder. Every method sees the disc.
+TEST(ExtraCredit, CylinderAlongItsAxisIsSeenByEveryMethod) {
+    const Image sphere = colorOf("Sphere { center 0.03125 0.03125 0 radius 1.25 }");
+    for (const IntersectionMethod m : {IntersectionMethod::Robust, IntersectionMethod::DoubleGeometric,
+                                       IntersectionMethod::FloatAlgebraic}) {
+        const Image cylinder =
+            colorOf("Cylinder { base 0.03125 0.03125 -1 top 0.03125 0.03125 1 radius 1.25 }", 64, 64, m);
+        // Only the rim's exact tangencies may differ (there the doubles decide).
+        EXPECT_LE(differing(sphere, cylinder), 12);
+        EXPECT_GT(lit(cylinder), 1200);
+    }
 }
 
 TEST(ExtraCredit, ConeFromItsApexIsTheSpheresImage) {
