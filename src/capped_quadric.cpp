@@ -28,7 +28,7 @@ int signOf(const Bounded& b) {
     return 2;
 }
 
-Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+[[gnu::always_inline]] inline Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
 
@@ -49,6 +49,15 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneV
     m_radius2 = r * r;
     m_radius2Double = exact::nearestDouble(m_radius2);
     m_boundRadius = std::fabs(radius.value) * (1 + 1e-15);
+    // A sphere about the axis's midpoint holding the whole solid, widened by the rounding of
+    // the midpoint and of the half length (both far below the widening).
+    double slack = 1e-300;
+    for (int i = 0; i < 3; ++i) {
+        m_boundCentre[i] = m_base[i] + 0.5 * m_axis[i];
+        slack += 4 * kUnitRoundoff * (std::fabs(m_base[i]) + std::fabs(m_axis[i]));
+    }
+    const double boundRadius = std::sqrt(0.25 * m_axis2 + m_boundRadius * m_boundRadius) * (1 + 1e-12) + slack;
+    m_boundSphere2 = boundRadius * boundRadius * (1 + 1e-12);
 }
 
 void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2) {
@@ -102,7 +111,17 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
         a[i] = Bounded{m_axis[i], kUnitRoundoff * std::fabs(m_axis[i])};
     }
     const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
-    const Bounded dd = dot(d, d), da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
+    const Bounded dd = dot(d, d);
+    {
+        // A certain miss of the bounding sphere first: most rays that reach a solid through the
+        // accelerator's boxes pass it by. (|c - o|^2 |d|^2 - ((c - o) . d)^2 is |d|^2 times the
+        // squared distance of the ray's line from the sphere's centre c.)
+        Bounded c[3];
+        for (int i = 0; i < 3; ++i) c[i] = Bounded{o[i], ctx.originError} - exactly(m_boundCentre[i]);
+        const Bounded cd = dot(c, d);
+        if ((dot(c, c) * dd - cd * cd - exactly(m_boundSphere2) * dd).certainlyPositive()) return Verdict::Miss;
+    }
+    const Bounded da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
     const Coefficients q = side(dd, da, wd, wa, ww);
 
     std::array<std::optional<Bounded>, 4> t;  // the candidates that are hits

@@ -70,6 +70,8 @@ protected:
     exact::Rational m_cap2[2];  // squared cap radii, < 0: no cap
     double m_cap2Double[2] = {-1, -1};
     double m_boundRadius = 0;
+    glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
+    double m_boundSphere2 = 0;
 
 private:
     // Which candidate (0, 1: the side's smaller and larger root; 2, 3: the caps) is the nearest
