@@ -4,7 +4,12 @@
 // embree_baseline -input scene.txt -size W H [-output out.tga]
 //                 [-depth dmin dmax depth.tga] [-threads N] [-stats]
 //                 [-geometry user|sphere-point] [-packet 1|16] [-quality low|medium|high]
-//                 [-order morton|file]
+//                 [-order morton|file] [-cluster K]
+//                 [-transforms instance|flatten] [-quadrics user|tessellate] [-segments K]
+//
+// A scene with a perspective camera, a mesh, a transform, a cylinder or a cone goes to the
+// world path (embree_world.h), with the same command line; what follows describes the
+// specialised path for orthographic sphere scenes.
 //
 // Follows the conventions of shared/conformance/assignment1/README.md: pixel-centre
 // sampling x = (i + 0.5 + (S - W)/2) / S with S = max(W, H), an orthographic camera
