@@ -105,7 +105,7 @@ struct Options {
     bool sortSpheres = true;
     int spheresPerPrimitive = 1;
     // The world path (embree_world.h): perspective, meshes, transforms, cylinders, cones.
-    embree_world::TransformMode transforms = embree_world::TransformMode::Instance;
+    embree_world::TransformMode transforms = embree_world::TransformMode::Flatten;
     embree_world::QuadricMode quadrics = embree_world::QuadricMode::User;
     int segments = 16;
 };

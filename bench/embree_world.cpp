@@ -9,10 +9,11 @@
 //   - Cylinders and cones: one user geometry of closed capped cones (a cylinder is one
 //     with equal radii), `-quadrics user`; `-quadrics tessellate` gives Embree triangles
 //     instead (`-segments K` around), which is not the same image (facets).
-//   - Spheres in Transforms: `-transforms instance`, one Embree scene per group of
-//     spheres under one composed matrix, instanced with it (Embree moves the ray into
-//     the group's space); `-transforms flatten`, one user geometry of all of them, each
-//     primitive moving the ray by its group's inverse itself, with a world-space box.
+//   - Spheres in Transforms: `-transforms flatten`, one user geometry of all of them,
+//     each primitive moving the ray by its group's inverse itself, with the ellipsoid's
+//     world-space box (measured faster: one BVH, no instance levels to enter);
+//     `-transforms instance`, one Embree scene per group of spheres under one composed
+//     matrix, instanced with it (Embree moves the ray into the group's space).
 //   - User-geometry records in Morton order of their centres (`-order morton`), as the
 //     sphere path does.
 // Every record is relative to the camera centre. The orthographic camera's tmin of

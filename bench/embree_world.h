@@ -25,7 +25,7 @@ struct WorldOptions {
     bool sort = true;  // Morton order of user-geometry records
     RTCBuildQuality quality = RTC_BUILD_QUALITY_LOW;
     SphereGeometry spheres = SphereGeometry::User;
-    TransformMode transforms = TransformMode::Instance;
+    TransformMode transforms = TransformMode::Flatten;  // measured faster than instances
     QuadricMode quadrics = QuadricMode::User;
     int segments = 16;  // around a tessellated cylinder or cone
 };

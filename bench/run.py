@@ -52,7 +52,8 @@ PROGRAM_LABEL = {"ours": "ours", "embree": "Embree", "floor": "two-TGA floor"}
 
 # "Embree" is embree_baseline in its fastest configuration (bench/README.md, "The Embree
 # baseline"), named in full so that a change of the program's defaults cannot weaken it.
-EMBREE_ARGS = ["-geometry", "user", "-packet", "16", "-quality", "low", "-order", "morton"]
+EMBREE_ARGS = ["-geometry", "user", "-packet", "16", "-quality", "low", "-order", "morton",
+               "-transforms", "flatten", "-quadrics", "user"]
 
 
 def log(msg=""):
@@ -1056,8 +1057,8 @@ NEW_BLOCK_BEGIN = "<!-- new paths block: written by bench/run.py (--new-only rew
 NEW_BLOCK_END = "<!-- end of the new paths block -->"
 # Embree's alternatives, each timed against the default on the case it concerns.
 EMBREE_VARIANTS = [
-    ("transformed_1e5", "flatten", ["-transforms", "flatten"],
-     "one user geometry of every transformed sphere, each moving the ray itself"),
+    ("transformed_1e5", "instance", ["-transforms", "instance"],
+     "one Embree scene per group of spheres, instanced with the group's matrix"),
     ("persp_random_1e5", "sphere-point", ["-geometry", "sphere-point"],
      "Embree's own RTC_GEOMETRY_TYPE_SPHERE_POINT"),
     ("cyl_cone_1e5_persp", "tessellate-16", ["-quadrics", "tessellate", "-segments", "16"],
@@ -1074,12 +1075,14 @@ NEW_METHOD_NOTES = [
     "Spheres (both cameras) take every method as named.",
     "Triangles, cylinders and cones have two behaviours: `exact` settles what the "
     "bounded double filter cannot decide with exact arithmetic; every other method "
-    "decides it with the doubles as they are (triangles), or counts it as a miss "
-    "(cylinders and cones: `CappedQuadric::intersect` returns no hit when the filter is "
-    "unsure and the method is not `exact`). The float/double and algebraic/geometric "
-    "distinctions do not apply to them.",
-    "Anything inside a `Transform` is intersected in double whatever the method (the "
-    "child's own test runs on the transformed ray; a sphere inside takes the method).",
+    "decides it with the doubles as they are (triangles) or counts it as a miss "
+    "(cylinders and cones: `CappedQuadric::intersect`); the float/double and "
+    "algebraic/geometric distinctions do not apply to their hit tests.",
+    "Inside a `Transform` the child is intersected with a ray that carries no camera "
+    "context, that is by the robust method in double, whatever `-intersect` says.",
+    "The single-precision methods also turn t into the depth byte in single precision "
+    "(`renderer.cpp`, as such a renderer would): their few depth pixels off by 1 on the "
+    "mesh, transformed and cylinder cases come from that, not from the hit tests.",
 ]
 
 
@@ -1175,8 +1178,8 @@ def new_paths_report(bench, res, note=None):
           "committed), flat-shaded (no lights), `-output` and `-depth`, `-threads %s`; "
           "whole-process wall time, ours and Embree alternating in one loop per case "
           "(ABBA), medians; ratio = our median / Embree's. Embree is `embree_baseline`'s "
-          "world path in its fastest configuration (native triangles, instances for "
-          "transforms, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
+          "world path in its fastest configuration (native triangles, transformed spheres "
+          "as one user geometry that moves each ray itself, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
           "tiles, parallel readers; `bench/README.md`)." % bench.threads, ""]
     L += ["| case | size | ours | Embree | **ours / Embree** | runs | ours peak MiB | "
           "Embree peak MiB | ours phases (ms) | Embree phases (ms) | differing px "
@@ -1201,6 +1204,18 @@ def new_paths_report(bench, res, note=None):
             fmt_phases(o["phases"]), fmt_phases(e["phases"]) if e else "–",
             "%s, %s" % (fmt_cmp(ag["color"]), fmt_cmp(ag["depth"])) if ag else "n/a"))
     L.append("")
+    L += ["Where ours loses (perf record on reduced cases, 2026-12-15):", "",
+          "- Perspective rays (spheres, transforms, cylinders and cones): the render phase. "
+          "Our binary BVH is traversed one ray at a time in double, with bounded arithmetic "
+          "(`Group::intersectOther` about two thirds of the profile on `persp_random`); "
+          "Embree traverses its 8-wide BVH with 16-ray packets in float.",
+          "- Meshes: the parse phase. Each `Triangle` is built with its exact normal in GMP "
+          "rationals and that normal's correctly rounded unit vector (`exact::unitVector`), "
+          "which is most of the parse and of the peak memory; the BVH build comes next.",
+          "- Orthographic cylinders and cones: fixed in this round (the same solid met twice "
+          "along a ray compared its exact depth with itself; a ray parallel to a cylinder's "
+          "axis went to exact arithmetic), but the grid still does less for them than for "
+          "spheres.", ""]
     if res["variants"]:
         L += ["Embree's alternatives, each in one loop with Embree's default and ours on the "
               "case it concerns (ratio = alternative / default; differing pixels against "
@@ -1240,6 +1255,32 @@ def new_paths_report(bench, res, note=None):
     L.append(NEW_BLOCK_END)
     L.append("")
     return L
+
+
+def merge_new_results(res):
+    """The earlier run's rows (bench/out/new_results.json) for what this run left out."""
+    try:
+        with open(os.path.join(OUT_DIR, "new_results.json")) as f:
+            old = json.load(f)
+    except (OSError, ValueError):
+        return res
+
+    def key(row, part):
+        return (row["case"]["name"], row.get("label")) if part == "variants" else row["case"]["name"]
+
+    merged = {}
+    for part in ("cases", "variants", "methods"):
+        fresh = {key(r, part): r for r in res[part]}
+        rows = []
+        rerun = {r["case"]["name"] for r in res[part]}
+        for r in old.get(part, []):
+            k = key(r, part)
+            if k in fresh:
+                rows.append(fresh.pop(k))
+            elif r["case"]["name"] not in rerun:
+                rows.append(r)
+        merged[part] = rows + list(fresh.values())
+    return merged
 
 
 def splice_new_block(lines):
@@ -1313,6 +1354,9 @@ def main():
                     help="image size of the new paths' cases (default 2048)")
     ap.add_argument("--skip-variants", action="store_true",
                     help="do not time Embree's alternatives on the new paths")
+    ap.add_argument("--new-merge", action="store_true",
+                    help="with --new-only: keep the rows of bench/out/new_results.json that "
+                         "this run (--only) did not measure")
     args = ap.parse_args()
     runs = args.runs if args.runs is not None else (2 if args.quick else 5)
     warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
@@ -1368,6 +1412,8 @@ def main():
         new_res = run_new_paths(bench, new_list, runs, warmup, runs_1e6, args.warmup_1e6,
                                 case_budget, method_runs, method_budget, args.skip_methods,
                                 args.skip_variants)
+        if args.new_merge:
+            new_res = merge_new_results(new_res)
         note = ("From a run of the new cases only (`bench/run.py --new-only`, %s, load "
                 "average %.1f at the start, %.1f min); the sections above are from the last "
                 "full run." % (started, load_start, (time.perf_counter() - t_start) / 60))
