@@ -28,7 +28,7 @@ int signOf(const Bounded& b) {
     return 2;
 }
 
-Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+[[gnu::always_inline]] inline Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
 
@@ -49,6 +49,15 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneV
     m_radius2 = r * r;
     m_radius2Double = exact::nearestDouble(m_radius2);
     m_boundRadius = std::fabs(radius.value) * (1 + 1e-15);
+    // A sphere about the axis's midpoint holding the whole solid, widened by the rounding of
+    // the midpoint and of the half length (both far below the widening).
+    double slack = 1e-300;
+    for (int i = 0; i < 3; ++i) {
+        m_boundCentre[i] = m_base[i] + 0.5 * m_axis[i];
+        slack += 4 * kUnitRoundoff * (std::fabs(m_base[i]) + std::fabs(m_axis[i]));
+    }
+    const double boundRadius = std::sqrt(0.25 * m_axis2 + m_boundRadius * m_boundRadius) * (1 + 1e-12) + slack;
+    m_boundSphere2 = boundRadius * boundRadius * (1 + 1e-12);
 }
 
 void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2) {
@@ -70,6 +79,27 @@ BoundingBox CappedQuadric::boundingBox() const {
     return box;
 }
 
+// Whether A t^2 + 2 B t + C is certainly of one sign (not zero) for every t between the cap
+// planes s = 0 and s = a.a, so the side has no hit on the solid whatever its roots are. This
+// settles rays (nearly) parallel to the axis, where A is about 0 and the roots cannot be
+// bounded: an axis-parallel view of a cylinder. From the cap plane at tA, over span = tB - tA,
+// the polynomial is its tangent line f(tA) + f'(tA) (t - tA) plus A (t - tA)^2, which is at
+// most |A| span^2 either way; the tangent line is extreme at the ends.
+bool CappedQuadric::sideOfOneSignWithin(const Coefficients& q, const Bounded& wa, const Bounded& da,
+                                        const Bounded& aa) {
+    const int sda = signOf(da);
+    if (sda == 0 || sda == 2) return false;
+    const Bounded tA = -wa / da, tB = (aa - wa) / da;
+    const Bounded span = tB - tA;
+    const Bounded slope = q.a * tA + q.b;  // f'(tA) / 2
+    const Bounded fA = (slope + q.b) * tA + q.c;
+    const Bounded fB = fA + (slope + slope) * span;  // the tangent line at tB
+    const Bounded curve = Bounded{std::fabs(q.a.value), q.a.error} * span * span;
+    const Bounded bend = exactly(roundBoundUp(curve.value + curve.error));
+    if ((fA - bend).certainlyPositive() && (fB - bend).certainlyPositive()) return true;
+    return (fA + bend).certainlyNegative() && (fB + bend).certainlyNegative();
+}
+
 CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
@@ -81,15 +111,28 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
         a[i] = Bounded{m_axis[i], kUnitRoundoff * std::fabs(m_axis[i])};
     }
     const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
-    const Bounded dd = dot(d, d), da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
+    const Bounded dd = dot(d, d);
+    {
+        // A certain miss of the bounding sphere first: most rays that reach a solid through the
+        // accelerator's boxes pass it by. (|c - o|^2 |d|^2 - ((c - o) . d)^2 is |d|^2 times the
+        // squared distance of the ray's line from the sphere's centre c.)
+        Bounded c[3];
+        for (int i = 0; i < 3; ++i) c[i] = Bounded{o[i], ctx.originError} - exactly(m_boundCentre[i]);
+        const Bounded cd = dot(c, d);
+        if ((dot(c, c) * dd - cd * cd - exactly(m_boundSphere2) * dd).certainlyPositive()) return Verdict::Miss;
+    }
+    const Bounded da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
     const Coefficients q = side(dd, da, wd, wa, ww);
 
     std::array<std::optional<Bounded>, 4> t;  // the candidates that are hits
     // The side's roots, where the axial coordinate is within the solid.
     const int sa = signOf(q.a);
-    if (sa == 2) return Verdict::Unsure;
+    const bool sideClear = (sa == 2 || signOf(q.b * q.b - q.a * q.c) == 2) && sideOfOneSignWithin(q, wa, da, aa);
+    if (sa == 2 && !sideClear) return Verdict::Unsure;
     std::array<std::optional<Bounded>, 2> roots;
-    if (sa != 0) {
+    if (sideClear) {
+        // No root of the side between the cap planes: only the caps can be hit.
+    } else if (sa != 0) {
         const Bounded disc = q.b * q.b - q.a * q.c;
         const int sd = signOf(disc);
         if (sd == 2) return Verdict::Unsure;

@@ -71,12 +71,16 @@ protected:
     exact::Rational m_cap2[2];  // squared cap radii, < 0: no cap
     double m_cap2Double[2] = {-1, -1};
     double m_boundRadius = 0;
+    glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
+    double m_boundSphere2 = 0;
 
 private:
     // Which candidate (0, 1: the side's smaller and larger root; 2, 3: the caps) is the nearest
     // at t >= tmin; nullopt for a miss. The filtered path may also answer "unsure".
     enum class Verdict { Hit, Miss, Unsure };
     Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const;
+    // The side's polynomial certainly has no zero between the cap planes (capped_quadric.cpp).
+    static bool sideOfOneSignWithin(const Coefficients& q, const Bounded& wa, const Bounded& da, const Bounded& aa);
     // tied, if given, receives every candidate at exactly the nearest t.
     std::optional<std::pair<int, exact::Depth>> exactNearest(const exact::ExactRay& ray, float tmin,
                                                              std::vector<int>* tied = nullptr) const;
