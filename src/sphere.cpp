@@ -119,6 +119,33 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
     return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
 }
 
+namespace {
+
+// For a direction of any length (a Transform's object space, where d = M^-1 d_world keeps t a
+// world t): with a = d.d, b = f.d and p = f - (b/a) d, the roots are t = -b/a -+ sqrt(g/a),
+// g = r^2 - p.p, so (g/a, b/a) play the unit direction's (g, b). Every step in Bounded
+// arithmetic: it is rare enough (transformed spheres only) not to need a hand-made bound.
+SphereDiscriminant boundedDiscriminantAnyLength(const glm::dvec3& o, double originError,
+                                                const glm::dvec3& dir, double directionError,
+                                                const glm::dvec3& c, double radius) {
+    Bounded f[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+        f[i] = Bounded{o[i], originError} - Bounded{c[i], kUnitRoundoff * std::fabs(c[i])};
+        d[i] = Bounded{dir[i], directionError};
+    }
+    const Bounded a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    if (!a.certainlyPositive()) return {Bounded{0.0, kInfinity}, Bounded{0.0, kInfinity}};
+    const Bounded b = (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / a;
+    Bounded p[3];
+    for (int i = 0; i < 3; ++i) p[i] = f[i] - b * d[i];
+    const Bounded r{radius, kUnitRoundoff * radius};
+    const Bounded g = r * r - (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    return {g / a, b};
+}
+
+}  // namespace
+
 Sphere::~Sphere() { delete m_exactInFrame.load(); }
 
 std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
@@ -195,7 +222,8 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
 
     // The exact method: the robust form in double with a rigorous error bound.
     const SphereDiscriminant disc =
-        boundedDiscriminant(o, ctx.originError, d, ctx.directionError, m_center, m_radius);
+        ctx.unitDirection ? boundedDiscriminant(o, ctx.originError, d, ctx.directionError, m_center, m_radius)
+                          : boundedDiscriminantAnyLength(o, ctx.originError, d, ctx.directionError, m_center, m_radius);
     const Bounded& g = disc.g;
     const Bounded& b = disc.b;
     if (g.certainlyNegative()) return std::nullopt;
@@ -265,10 +293,19 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
         const exact::Number b = K.add(K.add(K.mul(f[0], direction[0]), K.mul(f[1], direction[1])),
                                       K.mul(f[2], direction[2]));
         const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
-        // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
         const exact::Rational r = exact::toRational(m_exactRadius);
-        near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
-        near.base = K.scale(b, exact::Rational(-1));
+        if (ray.unitDirection) {
+            // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
+            near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
+            near.base = K.scale(b, exact::Rational(-1));
+        } else {
+            // Any length, a = d.d > 0: t = -b/a -+ sqrt((b^2 - a (f.f - r^2)) / a^2).
+            const exact::Number a = K.add(K.add(K.mul(direction[0], direction[0]), K.mul(direction[1], direction[1])),
+                                          K.mul(direction[2], direction[2]));
+            const exact::Number inverse = K.inverse(a);
+            near.radicand = K.mul(K.sub(K.mul(b, b), K.mul(a, K.sub(ff, K.constant(r * r)))), K.mul(inverse, inverse));
+            near.base = K.scale(K.mul(b, inverse), exact::Rational(-1));
+        }
     }
     if (K.sign(near.radicand) < 0) return std::nullopt;
     if (tmin == -std::numeric_limits<float>::infinity()) return near;

@@ -1,11 +1,13 @@
 #include "raytracer/transform.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/depth_order.h"
 #include "raytracer/hit.h"
 #include "raytracer/robust.h"
 
@@ -14,47 +16,135 @@ namespace rt {
 Transform::Transform(const ExactMatrix& objectToWorld, Object3D* child) : m_child(child) {
     const auto inverse = objectToWorld.inverse();
     if (!inverse) throw std::invalid_argument("the transform's matrix is singular");
+    m_exactToObject = *inverse;
     m_toWorld = objectToWorld.rounded();
     m_toObject = inverse->rounded();
     const glm::dmat4 normal = inverse->transposed().rounded();
     m_normalToWorld = glm::dmat3(normal);
+    for (int column = 0; column < 3; ++column)
+        for (int row = 0; row < 3; ++row) m_toObjectAbs[column][row] = std::fabs(m_toObject[column][row]);
+    for (int row = 0; row < 3; ++row) {
+        m_translationAbs[row] = std::fabs(m_toObject[3][row]);
+        m_rowAbsSum[row] = m_toObjectAbs[0][row] + m_toObjectAbs[1][row] + m_toObjectAbs[2][row];
+    }
+}
+
+exact::ExactRay Transform::ObjectSpace::exactRay(const ScreenSample& sample) const {
+    return transform->toObject(world->exactRay(sample));
+}
+
+exact::ExactRay Transform::toObject(const exact::ExactRay& worldRay) const {
+    // The plane frame of parallel rays does not survive the matrix: the vectors are built.
+    const exact::Tower& K = worldRay.field;
+    const exact::Vec3& o = worldRay.origin();
+    const exact::Vec3& d = worldRay.direction();
+    exact::Vec3 origin, direction;
+    for (int i = 0; i < 3; ++i) {
+        origin[i] = K.constant(m_exactToObject.at(i, 3));
+        direction[i] = K.constant(0);
+        for (int j = 0; j < 3; ++j) {
+            const exact::Rational& m = m_exactToObject.at(i, j);
+            if (sgn(m) == 0) continue;
+            origin[i] = K.add(origin[i], K.scale(o[j], m));
+            direction[i] = K.add(direction[i], K.scale(d[j], m));
+        }
+    }
+    exact::ExactRay ray(K, std::move(origin), std::move(direction));
+    ray.unitDirection = false;
+    return ray;
+}
+
+// o' = R (o, 1) and d' = R (d, 0) with R the rounded M^-1 (each entry within u of M^-1's) and
+// o, d within the world context's bounds e_o, e_d of the exact ray: per row i,
+//   |o'_i - exact| <= (1 + 2u) A_i e_o + gamma(5) S_i,  A_i = sum_j |R_ij|,
+//   S_i = sum_j |R_ij| |o_j| + |R_i3|   (the entries' rounding, u S_i, and the 4-term sum's,
+// gamma(4) S_i), and the same for d' with e_d and no translation. The bounds are doubled:
+// that covers their own evaluation, and second-order terms, many times over.
+Ray Transform::objectRay(const Ray& r, ObjectSpace& space) const {
+    const RayContext& world = r.context();
+    const glm::dvec3& wo = r.getOrigin();
+    const glm::dvec3& wd = r.getDirection();
+    const glm::dvec3 o(m_toObject * glm::dvec4(wo, 1.0));
+    const glm::dvec3 d(m_toObject * glm::dvec4(wd, 0.0));
+    const glm::dvec3 so = m_toObjectAbs * glm::abs(wo) + m_translationAbs;
+    const glm::dvec3 sd = m_toObjectAbs * glm::abs(wd);
+    double originError = 0, directionError = 0;
+    for (int i = 0; i < 3; ++i) {
+        originError = std::max(originError, (1 + 2 * kUnitRoundoff) * m_rowAbsSum[i] * world.originError + gamma(5) * so[i]);
+        directionError =
+            std::max(directionError, (1 + 2 * kUnitRoundoff) * m_rowAbsSum[i] * world.directionError + gamma(5) * sd[i]);
+    }
+    space.transform = this;
+    space.world = world.exactSource;
+    space.context.method = world.method;
+    space.context.originError = roundBoundUp(2 * originError);
+    space.context.directionError = roundBoundUp(2 * directionError);
+    space.context.exactSource = world.exactSource ? &space : nullptr;
+    space.context.unitDirection = false;
+    return Ray(o, d, space.context, r.sample());
 }
 
 namespace {
 
-// tmin along the object-space ray, whose t is scale times the world's.
-float objectTMin(float tmin, double scale) {
-    return tmin == -std::numeric_limits<float>::infinity() ? tmin : static_cast<float>(tmin * scale);
-}
+bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// An exactly known ray handed out as it is (for the child's decisions in exactDepth).
+class FixedSource final : public exact::RaySource {
+public:
+    explicit FixedSource(const exact::ExactRay& ray) : m_ray(ray) {}
+    exact::ExactRay exactRay(const ScreenSample&) const override { return m_ray; }
+
+private:
+    const exact::ExactRay& m_ray;
+};
 
 }  // namespace
 
-Ray Transform::objectRay(const Ray& r, double& scale) const {
-    const glm::dvec3 o(m_toObject * glm::dvec4(r.getOrigin(), 1.0));
-    glm::dvec3 d(m_toObject * glm::dvec4(r.getDirection(), 0.0));
-    scale = std::sqrt(glm::dot(d, d));
-    return Ray(o, d / scale);
+bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
+    ObjectSpace space;
+    const Ray ray = objectRay(r, space);
+    if (!isFinite(ray.getOrigin()) || !isFinite(ray.getDirection())) return false;
+    Hit inside;
+    if (!m_child->intersect(ray, inside, tmin)) return false;
+    // The object-space direction is not normalised: the child's t, and its bound, are the world's.
+    return recordIfNearer(r, h, Bounded{inside.getT(), inside.getTError()}, *this, inside.getMaterial(), tmin);
 }
 
-bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
-    double scale = 0;
-    const Ray ray = objectRay(r, scale);
-    if (!(scale > 0) || !std::isfinite(scale)) return false;
-    Hit inside;
-    if (!m_child->intersect(ray, inside, objectTMin(tmin, scale))) return false;
-    const double t = inside.getT() / scale;
-    if (!(t < h.getT())) return false;
-    h.set(t, 0.0, inside.getMaterial(), this, r.pointAtParameter(t));
-    return true;
+std::optional<exact::Depth> Transform::exactDepth(const exact::ExactRay& worldRay, float tmin) const {
+    // Which of the child's primitives is the nearest (for a group, one of many) is the child's
+    // own decision, made on the exact object-space ray rounded to doubles with the bounds of
+    // that rounding (filtered, and exactly where they cannot tell); its depth is then exact.
+    const exact::ExactRay ray = toObject(worldRay);
+    const FixedSource source(ray);
+    RayContext context;
+    context.method = IntersectionMethod::Exact;
+    context.exactSource = &source;
+    context.unitDirection = false;
+    glm::dvec3 o, d;
+    double originError = 0, directionError = 0;
+    for (int i = 0; i < 3; ++i) {
+        // Tower::approximate: 256 bits, truncated to double (within 2u); 4u is room to spare.
+        o[i] = ray.field.approximate(ray.origin()[i]);
+        d[i] = ray.field.approximate(ray.direction()[i]);
+        originError = std::max(originError, 4 * kUnitRoundoff * std::fabs(o[i]));
+        directionError = std::max(directionError, 4 * kUnitRoundoff * std::fabs(d[i]));
+    }
+    if (!isFinite(o) || !isFinite(d)) return std::nullopt;
+    context.originError = originError + kUnderflowSlack;
+    context.directionError = directionError + kUnderflowSlack;
+    const Ray rounded(o, d, context, ScreenSample{});
+    Hit hit;
+    if (!m_child->intersect(rounded, hit, tmin) || !hit.getObject()) return std::nullopt;
+    return hit.getObject()->exactDepth(ray, tmin);
 }
 
 glm::dvec3 Transform::normalAt(const Ray& r, const Hit&, float tmin) const {
     // The same intersection again, in object space: only the final hit of a ray asks for it.
-    double scale = 0;
-    const Ray ray = objectRay(r, scale);
+    ObjectSpace space;
+    const Ray ray = objectRay(r, space);
     Hit inside;
-    if (!m_child->intersect(ray, inside, objectTMin(tmin, scale)) || !inside.getObject()) return glm::dvec3(0.0);
-    const glm::dvec3 n = m_normalToWorld * inside.getObject()->normalAt(ray, inside, objectTMin(tmin, scale));
+    if (!m_child->intersect(ray, inside, tmin) || !inside.getObject()) return glm::dvec3(0.0);
+    const glm::dvec3 n = m_normalToWorld * inside.getObject()->normalAt(ray, inside, tmin);
     const double length = std::sqrt(glm::dot(n, n));
     return length > 0 ? n / length : glm::dvec3(0.0);
 }

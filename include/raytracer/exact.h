@@ -108,7 +108,8 @@ struct PlaneFrame {
     uint64_t id = 0;  // process-wide unique (newRayContextId): what caches of a frame key on
 };
 
-// A ray known exactly: origin and unit direction with coordinates in the tower's top level.
+// A ray known exactly: origin and direction (a unit vector unless unitDirection is false)
+// with coordinates in the tower's top level.
 // Rays of a plane frame also carry it and their plane coordinates (u, v): an object may then
 // work in the frame, where a sphere's depth takes a few products instead of a dozen, and the
 // origin and direction are worked out only if something asks for them. (An ExactRay is a
@@ -122,6 +123,9 @@ public:
     Tower field;
     const PlaneFrame* plane = nullptr;
     Rational u, v;  // with a plane frame
+    // Whether direction() is exactly a unit vector (a camera's rays); not in a Transform's
+    // object space, where it is M^-1 d, so that t is the world's t.
+    bool unitDirection = true;
 
     const Vec3& origin() const;
     const Vec3& direction() const;

@@ -39,6 +39,9 @@ struct RayContext {
     double directionError = 0.0;  // per component, for the (unit) direction
     const exact::RaySource* exactSource = nullptr;  // null: the doubles are the exact ray
     const ParallelRays* parallel = nullptr;         // null: directions vary
+    // Whether every direction is exactly a unit vector (a camera's); a Transform's object
+    // space keeps M^-1 d unnormalised, so that its t is the world's.
+    bool unitDirection = true;
     // Tells contexts apart for structures built for one (an address may be reused by a new
     // camera); a camera draws a new one whenever its rays change. 0: never cached.
     uint64_t id = 0;

@@ -8,11 +8,11 @@
 namespace rt {
 
 // An object seen through the matrix M (object space to world space). A ray is taken into
-// object space with M^-1 (origin as a point, direction as a vector, then normalised so the
-// object's own intersection code sees a unit direction) and its t scaled back, so a hit's t is
-// a world-space t; the normal comes back through the inverse transpose, normalised
-// (COURSE.md section 5). Hits inside a transform are decided in double precision, from the
-// exact matrix rounded once (exact decisions in transformed space are future work).
+// object space with M^-1 (origin as a point, direction as a vector, not normalised), so the
+// object's t is the world's t (COURSE.md section 5); the normal comes back through the
+// inverse transpose, normalised. The ray in object space carries bounds on its rounding and
+// an exact counterpart (the world's exact ray through the exact M^-1), so the child decides
+// hit or miss, nearest hit and ties exactly, as it does outside a transform.
 class Transform final : public Object3D {
 public:
     // Throws std::invalid_argument for a singular matrix.
@@ -22,17 +22,36 @@ public:
     BoundingBox boundingBox() const override;
     // Intersects the child again in object space (only the final hit of a ray asks).
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
+    // The child's nearest exact depth along the ray taken exactly into object space.
+    std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
 
     Object3D* child() const { return m_child; }
 
+    // The exactly known world ray in object space: M^-1 o, M^-1 d (not normalised).
+    exact::ExactRay toObject(const exact::ExactRay& world) const;
+
 private:
-    // The ray in object space, its direction normalised; scale = |M^-1 d|, t_world = t_obj / scale.
-    Ray objectRay(const Ray& r, double& scale) const;
+    // What a ray in object space carries beside its doubles: the bounds of their rounding and
+    // who rebuilds it exactly (from the world ray's own source). Lives on the caller's stack.
+    struct ObjectSpace final : exact::RaySource {
+        const Transform* transform = nullptr;
+        const exact::RaySource* world = nullptr;
+        RayContext context;
+        exact::ExactRay exactRay(const ScreenSample& sample) const override;
+    };
+    // The ray in object space; space receives its context (the ray points to it).
+    Ray objectRay(const Ray& r, ObjectSpace& space) const;
 
     Object3D* m_child;  // owned by the scene
     glm::dmat4 m_toWorld;
     glm::dmat4 m_toObject;
+    // For the bounds of the object-space ray: the upper 3x3 of the rounded M^-1 entry by entry
+    // in absolute value, its translation column's, and its rows' sums.
+    glm::dmat3 m_toObjectAbs;
+    glm::dvec3 m_translationAbs;
+    glm::dvec3 m_rowAbsSum;
     glm::dmat3 m_normalToWorld;  // (M^-1)^T, upper 3x3
+    ExactMatrix m_exactToObject;
 };
 
 }  // namespace rt
