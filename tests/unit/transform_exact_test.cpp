@@ -1,0 +1,187 @@
+// Exact decisions inside a Transform (transform.h): hit or miss, the nearest hit and ties
+// against objects inside and outside transforms, and depth bytes, for each primitive. Every
+// case here is one that doubles got wrong when the child was intersected in double from the
+// rounded inverse (the rays and scenes were chosen so): a tangent or a rim exactly through a
+// pixel centre, a tie at every pixel, a depth exactly on a byte boundary.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "raytracer/renderer.h"
+#include "raytracer/scene_parser.h"
+#include "test_scene_helpers.h"
+
+namespace rt {
+namespace {
+
+using test::number;
+
+constexpr const char* kMaterials =
+    "Background { color 0 0 1 }\n"
+    "Materials { numMaterials 2 Material { diffuseColor 1 0 0 } Material { diffuseColor 0 1 0 } }\n";
+
+// An orthographic camera looking down -z from (x, y, 10), so a 1x1 image's one ray is the
+// line through (x, y) along -z.
+std::string lookingDownAt(const char* x, const char* y) {
+    return std::string("OrthographicCamera { center ") + x + " " + y + " 10 direction 0 0 -1 up 0 1 0 size 1 }\n";
+}
+
+RenderedImages renderText(const std::string& text, int size, const char* dmin, const char* dmax) {
+    Scene scene = parseScene(text, "scene.txt");
+    RenderSettings settings;
+    settings.width = size;
+    settings.height = size;
+    settings.depth = DepthRange{number(dmin), number(dmax)};
+    return render(scene, settings);
+}
+
+enum class Seen { Red, Green, Background };
+
+Seen colourAt(const Image& image, int i, int j) {
+    const uint8_t* p = image.row(j) + 3 * i;
+    if (p[0] == 255 && p[1] == 0 && p[2] == 0) return Seen::Red;
+    if (p[0] == 0 && p[1] == 255 && p[2] == 0) return Seen::Green;
+    EXPECT_TRUE(p[0] == 0 && p[1] == 0 && p[2] == 255) << "an unexpected colour";
+    return Seen::Background;
+}
+
+// The one pixel of a 1x1 render: what it sees and its depth byte.
+struct OnePixel {
+    Seen seen;
+    int depth;
+};
+
+OnePixel renderOne(const std::string& text, const char* dmin = "9", const char* dmax = "11") {
+    const RenderedImages images = renderText(text, 1, dmin, dmax);
+    return OnePixel{colourAt(images.color, 0, 0), images.depth.row(0)[0]};
+}
+
+std::string oneObject(const std::string& camera, const std::string& object) {
+    return camera + kMaterials + "Group { numObjects 1 MaterialIndex 0 " + object + " }\n";
+}
+
+TEST(TransformExact, TangentToANonUniformlyScaledSphere) {
+    // The ellipsoid's top is at y = 0.43 * 1.3 = 0.559 exactly: that ray touches it (closed
+    // primitives), one 10^-20 above misses. Doubles missed the tangent (M^-1 rounded).
+    const char* ellipsoid =
+        "Transform { Translate 0.1 0 0 Scale 1 0.43 1 Sphere { center -0.1 0 0 radius 1.3 } }";
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0", "0.559"), ellipsoid)).seen, Seen::Red);
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0", "0.55900000000000000001"), ellipsoid)).seen,
+              Seen::Background);
+    // t = 10 exactly at the tangent: 255 (11 - 10) / 2 = 127.5.
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0", "0.559"), ellipsoid)).depth, 127);
+}
+
+TEST(TransformExact, DepthBytesExactlyOnABoundary) {
+    // The axis meets the squashed sphere at t = 10 - z - s r: with z + s r = 0.2 or 0.8,
+    // 255 (10 - t) is exactly 51 or 204 (doubles gave 50 and 203).
+    const std::string camera = lookingDownAt("0", "0");
+    EXPECT_EQ(renderOne(oneObject(camera, "Transform { Translate 0 0 0.11 Scale 1 1 0.3 Sphere { center 0 0 0 radius 0.3 } }"),
+                        "9", "10").depth,
+              51);
+    EXPECT_EQ(renderOne(oneObject(camera, "Transform { Translate 0 0 0.722 Scale 1 1 0.13 Sphere { center 0 0 0 radius 0.6 } }"),
+                        "9", "10").depth,
+              204);
+}
+
+// A sphere written twice, once as a Transform of the unit sphere: the same t at every pixel,
+// so the one earlier in the file is seen everywhere (doubles showed the later one at 128 of
+// the 172 pixels covered, orthographic, and at 41 or 47 in perspective).
+std::string twinSpheres(const std::string& camera, bool transformFirst, const char* z) {
+    const std::string plain = std::string("Sphere { center 0.1 0.2 ") + z + " radius 0.7 }";
+    const std::string transformed =
+        std::string("Transform { Translate 0.1 0.2 ") + z + " UniformScale 0.7 Sphere { center 0 0 0 radius 1 } }";
+    return camera + kMaterials + "Group { numObjects 2 MaterialIndex 0 " + (transformFirst ? transformed : plain) +
+           " MaterialIndex 1 " + (transformFirst ? plain : transformed) + " }\n";
+}
+
+int countSeen(const Image& image, Seen what) {
+    int n = 0;
+    for (int j = 0; j < image.height(); ++j)
+        for (int i = 0; i < image.width(); ++i) n += colourAt(image, i, j) == what;
+    return n;
+}
+
+TEST(TransformExact, TiesWithAnUntransformedSphereGoToTheEarlierOne) {
+    const std::string ortho = "OrthographicCamera { center 0.1 0.2 10 direction 0 0 -1 up 0 1 0 size 1.5 }\n";
+    const std::string persp = "PerspectiveCamera { center 0 0 0 direction 0.1 0.2 -4.3 up 0 1 0 angle 25 }\n";
+    for (const bool transformFirst : {false, true}) {
+        const RenderedImages o = renderText(twinSpheres(ortho, transformFirst, "0.3"), 16, "9", "10");
+        EXPECT_EQ(countSeen(o.color, Seen::Green), 0) << transformFirst;
+        EXPECT_EQ(countSeen(o.color, Seen::Red), 256 - 84) << transformFirst;
+        const RenderedImages p = renderText(twinSpheres(persp, transformFirst, "-4.3"), 16, "3", "5");
+        EXPECT_EQ(countSeen(p.color, Seen::Green), 0) << transformFirst;
+        EXPECT_EQ(countSeen(p.color, Seen::Red), 256 - 144) << transformFirst;
+    }
+}
+
+TEST(TransformExact, AnEdgeSharedWithAnUntransformedTriangle) {
+    // The transformed triangle's edge from (0, 0) to (1, 1) goes to (0.1, 0.2)-(0.4, 0.9),
+    // the other triangle's edge; the ray through its midpoint (0.25, 0.55) hits both at t = 10:
+    // the earlier is seen (doubles missed the transformed one and showed the other).
+    const std::string transformed =
+        "Transform { Translate 0.1 0.2 0 Scale 0.3 0.7 1 Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 1 1 0 } }";
+    const std::string plain = "Triangle { vertex0 0.1 0.2 0 vertex1 0.4 0.9 0 vertex2 0.1 0.9 0 }";
+    const std::string camera = lookingDownAt("0.25", "0.55");
+    const OnePixel first = renderOne(camera + kMaterials + "Group { numObjects 2 MaterialIndex 0 " + transformed +
+                                     " MaterialIndex 1 " + plain + " }\n");
+    EXPECT_EQ(first.seen, Seen::Red);
+    EXPECT_EQ(first.depth, 127);
+    const OnePixel second = renderOne(camera + kMaterials + "Group { numObjects 2 MaterialIndex 0 " + plain +
+                                      " MaterialIndex 1 " + transformed + " }\n");
+    EXPECT_EQ(second.seen, Seen::Red);
+}
+
+TEST(TransformExact, AGroupInsideATransformSeesTheEarlierTriangleOnTheirSharedEdge) {
+    // Two triangles of one group (a mesh) share the diagonal of the unit square, which the
+    // transform takes to (0.1, 0.2)-(0.4, 0.9): at the 19 points k/20 along it, in either
+    // order, the earlier triangle is seen (doubles showed the later one at 17 of the 38).
+    const std::string a = "Triangle { vertex0 0 0 0 vertex1 1 0 0 vertex2 1 1 0 }";
+    const std::string b = "Triangle { vertex0 0 0 0 vertex1 1 1 0 vertex2 0 1 0 }";
+    for (int k = 1; k < 20; ++k) {
+        const std::string x = std::to_string(100 + 15 * k), y = std::to_string(200 + 35 * k);
+        const std::string camera = "OrthographicCamera { center " + x + "e-3 " + y +
+                                   "e-3 10 direction 0 0 -1 up 0 1 0 size 1 }\n";
+        for (const bool aFirst : {true, false}) {
+            const std::string text = camera + kMaterials +
+                                     "Group { numObjects 1 Transform { Translate 0.1 0.2 0 Scale 0.3 0.7 1 "
+                                     "Group { numObjects 2 MaterialIndex 0 " + (aFirst ? a : b) +
+                                     " MaterialIndex 1 " + (aFirst ? b : a) + " } } }\n";
+            const OnePixel seen = renderOne(text);
+            EXPECT_EQ(seen.seen, Seen::Red) << k << " " << aFirst;
+            EXPECT_EQ(seen.depth, 127) << k << " " << aFirst;
+        }
+    }
+}
+
+TEST(TransformExact, NestedTransformsWithAMatrixOfDecimals) {
+    // Matrix { 0.1 ... 0.43 ... } over Scale 7 1 1: the ellipsoid's top is at y = 0.43 * 0.7
+    // = 0.301 exactly above x = 0.2, where no double product of the rounded matrices lands.
+    const char* nested =
+        "Transform { Matrix { 0.1 0 0 0.2  0 0.43 0 0  0 0 1 0  0 0 0 1 } "
+        "Transform { Scale 7 1 1 Sphere { center 0 0 0 radius 0.7 } } }";
+    const OnePixel top = renderOne(oneObject(lookingDownAt("0.2", "0.301"), nested), "8", "11");
+    EXPECT_EQ(top.seen, Seen::Red);
+    EXPECT_EQ(top.depth, 85);  // t = 10: 255 / 3
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0.2", "0.30100000000000000001"), nested)).seen, Seen::Background);
+}
+
+TEST(TransformExact, ARimOfATransformedCylinderAndCone) {
+    // The top cap's rim of the scaled cylinder, at (0.3, 0) and (0, 0.7): hit at t = 9; the
+    // base rim of the scaled cone at (0.3, 0): t = 10. Doubles could not tell, and a cylinder
+    // or cone that cannot tell in doubles was a miss inside a transform.
+    const char* cylinder = "Transform { Scale 0.3 0.7 1 Cylinder { base 0 0 0 top 0 0 1 radius 1 } }";
+    const char* cone = "Transform { Scale 0.3 0.3 0.3 Cone { base 0 0 0 apex 0 0 1 radius 1 } }";
+    const OnePixel side = renderOne(oneObject(lookingDownAt("0.3", "0"), cylinder), "8", "11");
+    EXPECT_EQ(side.seen, Seen::Red);
+    EXPECT_EQ(side.depth, 170);
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0", "0.7"), cylinder), "8", "11").depth, 170);
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0", "0.70000000000000000001"), cylinder)).seen, Seen::Background);
+    const OnePixel rim = renderOne(oneObject(lookingDownAt("0.3", "0"), cone), "8", "11");
+    EXPECT_EQ(rim.seen, Seen::Red);
+    EXPECT_EQ(rim.depth, 85);
+    EXPECT_EQ(renderOne(oneObject(lookingDownAt("0.30000000000000000001", "0"), cone)).seen, Seen::Background);
+}
+
+}  // namespace
+}  // namespace rt
