@@ -121,27 +121,31 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
 
 namespace {
 
-// For a direction of any length (a Transform's object space, where d = M^-1 d_world keeps t a
-// world t): with a = d.d, b = f.d and p = f - (b/a) d, the roots are t = -b/a -+ sqrt(g/a),
-// g = r^2 - p.p, so (g/a, b/a) play the unit direction's (g, b). Every step in Bounded
-// arithmetic: it is rare enough (transformed spheres only) not to need a hand-made bound.
+// For a direction d of any length (a Transform's object space, where d = M^-1 d_world keeps t
+// a world t): the unit direction's (g, b) from boundedDiscriminant, for the exact unit vector
+// d*/|d*|, and t = (-b -+ sqrt(g)) / |d*|, so (g / |d*|^2, b / |d*|) play the unit direction's.
+// With e_d <= |d|/8: |d| errs by at most E = sqrt(3) e_d + 2u |d| (<= |d|/4), so 1/|d| by
+// E / (|d| |d*|) + u/|d| <= 2 E / |d|^2 + u / |d|; the rounded unit vector d (1/|d|) errs per
+// component by at most 2 sqrt(3) e_d / |d*| (the direction's error, scaled) plus its own
+// roundings (|d/|d|| <= 1): 8 e_d / |d| + 4u bounds both. One division and one root.
 SphereDiscriminant boundedDiscriminantAnyLength(const glm::dvec3& o, double originError,
-                                                const glm::dvec3& dir, double directionError,
+                                                const glm::dvec3& d, double directionError,
                                                 const glm::dvec3& c, double radius) {
-    Bounded f[3], d[3];
-    for (int i = 0; i < 3; ++i) {
-        f[i] = Bounded{o[i], originError} - Bounded{c[i], kUnitRoundoff * std::fabs(c[i])};
-        d[i] = Bounded{dir[i], directionError};
+    const double length = squareRoot(d.x * d.x + d.y * d.y + d.z * d.z);
+    const double inverse = 1 / length;
+    if (!(directionError <= length / 8) || !std::isfinite(inverse)) {
+        constexpr double kInfinity = std::numeric_limits<double>::infinity();
+        return {Bounded{0.0, kInfinity}, Bounded{0.0, kInfinity}};
     }
-    const Bounded a = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-    constexpr double kInfinity = std::numeric_limits<double>::infinity();
-    if (!a.certainlyPositive()) return {Bounded{0.0, kInfinity}, Bounded{0.0, kInfinity}};
-    const Bounded b = (f[0] * d[0] + f[1] * d[1] + f[2] * d[2]) / a;
-    Bounded p[3];
-    for (int i = 0; i < 3; ++i) p[i] = f[i] - b * d[i];
-    const Bounded r{radius, kUnitRoundoff * radius};
-    const Bounded g = r * r - (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    return {g / a, b};
+    const double unitError = roundBoundUp(8 * directionError * inverse + 4 * kUnitRoundoff);
+    const SphereDiscriminant unit = boundedDiscriminant(o, originError, d * inverse, unitError, c, radius);
+    const double lengthError = 2 * directionError + 2 * kUnitRoundoff * length;
+    const Bounded inv{inverse, roundBoundUp((2 * lengthError * inverse + kUnitRoundoff) * inverse)};
+    return {unit.g * (inv * inv), unit.b * inv};
+}
+
+[[gnu::noinline]] std::optional<exact::Depth> exactDepthAlong(const Sphere& sphere, const Ray& r, float tmin) {
+    return sphere.exactDepth(r.context().exactSource->exactRay(r.sample()), tmin);
 }
 
 }  // namespace
@@ -228,11 +232,10 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
     const Bounded& b = disc.b;
     if (g.certainlyNegative()) return std::nullopt;
 
-    std::optional<exact::ExactRay> exactRay;  // built only if a decision needs it
-    auto exactDepthHere = [&]() -> std::optional<exact::Depth> {
-        if (!exactRay) exactRay = ctx.exactSource->exactRay(r.sample());
-        return exactDepth(*exactRay, tmin);
-    };
+    // The exact ray is built only if a decision needs it, out of line: an optional ExactRay
+    // here would cost every call zeroing its 280 bytes (measured: an eighth of a transformed
+    // sphere's test). At most two decisions ask, and both only where doubles cannot tell.
+    auto exactDepthHere = [&]() { return exactDepthAlong(*this, r, tmin); };
     if (!g.certainlyPositive()) {
         if (ctx.exactSource) {
             if (!exactDepthHere()) return std::nullopt;

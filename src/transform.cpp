@@ -21,11 +21,10 @@ Transform::Transform(const ExactMatrix& objectToWorld, Object3D* child) : m_chil
     m_toObject = inverse->rounded();
     const glm::dmat4 normal = inverse->transposed().rounded();
     m_normalToWorld = glm::dmat3(normal);
-    for (int column = 0; column < 3; ++column)
-        for (int row = 0; row < 3; ++row) m_toObjectAbs[column][row] = std::fabs(m_toObject[column][row]);
     for (int row = 0; row < 3; ++row) {
-        m_translationAbs[row] = std::fabs(m_toObject[3][row]);
-        m_rowAbsSum[row] = m_toObjectAbs[0][row] + m_toObjectAbs[1][row] + m_toObjectAbs[2][row];
+        m_maxTranslationAbs = std::max(m_maxTranslationAbs, std::fabs(m_toObject[3][row]));
+        m_maxRowAbsSum = std::max(m_maxRowAbsSum, std::fabs(m_toObject[0][row]) + std::fabs(m_toObject[1][row]) +
+                                                      std::fabs(m_toObject[2][row]));
     }
 }
 
@@ -58,22 +57,21 @@ exact::ExactRay Transform::toObject(const exact::ExactRay& worldRay) const {
 // o, d within the world context's bounds e_o, e_d of the exact ray: per row i,
 //   |o'_i - exact| <= (1 + 2u) A_i e_o + gamma(5) S_i,  A_i = sum_j |R_ij|,
 //   S_i = sum_j |R_ij| |o_j| + |R_i3|   (the entries' rounding, u S_i, and the 4-term sum's,
-// gamma(4) S_i), and the same for d' with e_d and no translation. The bounds are doubled:
-// that covers their own evaluation, and second-order terms, many times over.
+// gamma(4) S_i), and the same for d' with e_d and no translation. With A = max A_i and
+// T = max |R_i3|, S_i <= A max|o_j| + T: a few products per ray. The bounds are doubled: that
+// covers their own evaluation, and second-order terms, many times over.
 Ray Transform::objectRay(const Ray& r, ObjectSpace& space) const {
     const RayContext& world = r.context();
     const glm::dvec3& wo = r.getOrigin();
     const glm::dvec3& wd = r.getDirection();
     const glm::dvec3 o(m_toObject * glm::dvec4(wo, 1.0));
     const glm::dvec3 d(m_toObject * glm::dvec4(wd, 0.0));
-    const glm::dvec3 so = m_toObjectAbs * glm::abs(wo) + m_translationAbs;
-    const glm::dvec3 sd = m_toObjectAbs * glm::abs(wd);
-    double originError = 0, directionError = 0;
-    for (int i = 0; i < 3; ++i) {
-        originError = std::max(originError, (1 + 2 * kUnitRoundoff) * m_rowAbsSum[i] * world.originError + gamma(5) * so[i]);
-        directionError =
-            std::max(directionError, (1 + 2 * kUnitRoundoff) * m_rowAbsSum[i] * world.directionError + gamma(5) * sd[i]);
-    }
+    const double maxO = std::max({std::fabs(wo.x), std::fabs(wo.y), std::fabs(wo.z)});
+    const double maxD = std::max({std::fabs(wd.x), std::fabs(wd.y), std::fabs(wd.z)});
+    const double originError = (1 + 2 * kUnitRoundoff) * m_maxRowAbsSum * world.originError +
+                               gamma(5) * (m_maxRowAbsSum * maxO + m_maxTranslationAbs);
+    const double directionError =
+        (1 + 2 * kUnitRoundoff) * m_maxRowAbsSum * world.directionError + gamma(5) * m_maxRowAbsSum * maxD;
     space.transform = this;
     space.world = world.exactSource;
     space.context.method = world.method;

@@ -45,11 +45,10 @@ private:
     Object3D* m_child;  // owned by the scene
     glm::dmat4 m_toWorld;
     glm::dmat4 m_toObject;
-    // For the bounds of the object-space ray: the upper 3x3 of the rounded M^-1 entry by entry
-    // in absolute value, its translation column's, and its rows' sums.
-    glm::dmat3 m_toObjectAbs;
-    glm::dvec3 m_translationAbs;
-    glm::dvec3 m_rowAbsSum;
+    // For the bounds of the object-space ray: of the rounded M^-1, the largest sum of the
+    // absolute values of a row's upper three entries, and the largest translation entry.
+    double m_maxRowAbsSum = 0;
+    double m_maxTranslationAbs = 0;
     glm::dmat3 m_normalToWorld;  // (M^-1)^T, upper 3x3
     ExactMatrix m_exactToObject;
 };

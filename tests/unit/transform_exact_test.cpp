@@ -5,10 +5,17 @@
 // pixel centre, a tie at every pixel, a depth exactly on a byte boundary.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <random>
 #include <string>
+
+#include <gmpxx.h>
+
+#include <glm/geometric.hpp>
 
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
+#include "raytracer/sphere.h"
 #include "test_scene_helpers.h"
 
 namespace rt {
@@ -181,6 +188,73 @@ TEST(TransformExact, ARimOfATransformedCylinderAndCone) {
     EXPECT_EQ(rim.seen, Seen::Red);
     EXPECT_EQ(rim.depth, 85);
     EXPECT_EQ(renderOne(oneObject(lookingDownAt("0.30000000000000000001", "0"), cone)).seen, Seen::Background);
+}
+
+// A sphere's filtered test for a direction of any length (a Transform's object space)
+// against exact evaluation: t = (-b - sqrt(b^2 - a c)) / a of the exact ray, at 320 bits, lies
+// within the returned bound. Seeded per iteration; direction lengths from 1e-4 to 1e4, rays
+// near the silhouette half of the time, doubles within the context's bounds of the exact ray.
+TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
+    using Q = mpq_class;
+    auto exactOf = [](double v) {
+        Q q;
+        mpq_set_d(q.get_mpq_t(), v);
+        return q;
+    };
+    int hits = 0;
+    for (int i = 0; i < 4000; ++i) {
+        std::mt19937_64 rng(static_cast<uint64_t>(i));
+        auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+        const double scale = std::pow(10.0, std::floor(uniform(-6, 6)));
+        const double length = std::pow(10.0, uniform(-4, 4));
+        glm::dvec3 dExact(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+        if (glm::length(dExact) < 0.1) dExact = glm::dvec3(0.3, -0.5, 0.8);
+        dExact *= length / glm::length(dExact);
+        const glm::dvec3 oExact(scale * uniform(-10, 10), scale * uniform(-10, 10), scale * uniform(-10, 10));
+        const double directionError = i % 3 == 0 ? 0.0 : length * std::ldexp(1.0, -std::uniform_int_distribution<int>(20, 52)(rng));
+        const double originError = i % 5 == 0 ? 0.0 : scale * std::ldexp(1.0, -std::uniform_int_distribution<int>(10, 52)(rng));
+        // The doubles, within the bounds of the exact ray (whose coordinates are doubles too).
+        glm::dvec3 d, o;
+        for (int k = 0; k < 3; ++k) {
+            d[k] = dExact[k] + directionError * uniform(-1, 1);
+            o[k] = oExact[k] + originError * uniform(-1, 1);
+        }
+        const double radius = scale * std::pow(10.0, uniform(-3, 1));
+        const glm::dvec3 unit = dExact / glm::length(dExact);
+        const glm::dvec3 side(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
+        const glm::dvec3 perpendicular = side - glm::dot(side, unit) * unit;
+        const double offset = radius * (i % 2 == 0 ? 1 + uniform(-1e-6, 1e-6) : uniform(0, 2));
+        glm::dvec3 c = oExact + uniform(-100, 100) * scale * unit;
+        if (glm::length(perpendicular) > 0) c += perpendicular * (offset / glm::length(perpendicular));
+        const Sphere sphere(c, radius, &test::red);
+
+        RayContext context;
+        context.method = IntersectionMethod::Exact;
+        context.originError = originError;
+        context.directionError = directionError;
+        context.unitDirection = false;
+        const auto t = sphere.nearestT(Ray(o, d, context, ScreenSample{}), test::kNoTMin);
+
+        Q f[3], dq[3];
+        for (int k = 0; k < 3; ++k) {
+            f[k] = exactOf(oExact[k]) - exactOf(c[k]);
+            dq[k] = exactOf(dExact[k]);
+        }
+        const Q a = dq[0] * dq[0] + dq[1] * dq[1] + dq[2] * dq[2];
+        const Q b = f[0] * dq[0] + f[1] * dq[1] + f[2] * dq[2];
+        const Q cc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - exactOf(radius) * exactOf(radius);
+        const Q disc = b * b - a * cc;
+        if (!t) continue;  // a miss (exactly, or too close to tell without an exact ray)
+        if (disc < 0 || !std::isfinite(t->error)) continue;
+        ++hits;
+        mpf_class root(disc, 320);
+        root = sqrt(root);
+        const mpf_class exactT = (mpf_class(-b, 320) - root) / mpf_class(a, 320);
+        const mpf_class distance = abs(exactT - mpf_class(t->value, 320));
+        ASSERT_LE(distance, mpf_class(t->error, 320) * (1 + 1e-20) + mpf_class(1e-300, 320))
+            << "seed " << i << ": t = " << t->value << " +- " << t->error << ", exact " << exactT.get_d();
+    }
+    EXPECT_GT(hits, 1000);
 }
 
 }  // namespace
