@@ -119,30 +119,53 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
     return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
 }
 
-namespace {
-
 // For a direction d of any length (a Transform's object space, where d = M^-1 d_world keeps t
-// a world t): the unit direction's (g, b) from boundedDiscriminant, for the exact unit vector
-// d*/|d*|, and t = (-b -+ sqrt(g)) / |d*|, so (g / |d*|^2, b / |d*|) play the unit direction's.
-// With e_d <= |d|/8: |d| errs by at most E = sqrt(3) e_d + 2u |d| (<= |d|/4), so 1/|d| by
-// E / (|d| |d*|) + u/|d| <= 2 E / |d|^2 + u / |d|; the rounded unit vector d (1/|d|) errs per
-// component by at most 2 sqrt(3) e_d / |d*| (the direction's error, scaled) plus its own
-// roundings (|d/|d|| <= 1): 8 e_d / |d| + 4u bounds both. One division and one root.
+// a world t): with a = d.d, B = f.d / a, p = f - B d and g = r^2 - p.p, the roots are
+// t = -B -+ sqrt(g / a), so (g / a, B) play the unit direction's (g, b). The bound follows
+// boundedDiscriminant's (same norms and model), with nd = |d|_1 and E_d = 2 e_d:
+//   E_a = E_d (2 nd + E_d) + gamma(3) nd^2           (required <= a/2)
+//   E_inv = (2 E_a / a + u) / a                        1/a, rounded
+//   E_b = E_f (nd + E_d) + |f| E_d + gamma(3) |f| nd   b = f.d
+//   E_B = E_b inv + |b| E_inv + E_b E_inv + u |B|
+//   E_p = E_f + E_B (nd + E_d) + |B| E_d + u |B| nd + u |p|
+//   E_g as boundedDiscriminant's, and E_G = E_g inv + |g| E_inv + E_g E_inv + u |G|,
+// doubled at the end as there. One division, no root.
 SphereDiscriminant boundedDiscriminantAnyLength(const glm::dvec3& o, double originError,
                                                 const glm::dvec3& d, double directionError,
                                                 const glm::dvec3& c, double radius) {
-    const double length = squareRoot(d.x * d.x + d.y * d.y + d.z * d.z);
-    const double inverse = 1 / length;
-    if (!(directionError <= length / 8) || !std::isfinite(inverse)) {
+    constexpr double u = kUnitRoundoff;
+    const glm::dvec3 f = o - c;
+    const double a = d.x * d.x + d.y * d.y + d.z * d.z;
+    const double nd = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+    const double eD = 2 * directionError;
+    const double ea = eD * (2 * nd + eD) + gamma(3) * nd * nd;
+    if (!(ea <= a / 2) || !(a > 0)) {
         constexpr double kInfinity = std::numeric_limits<double>::infinity();
         return {Bounded{0.0, kInfinity}, Bounded{0.0, kInfinity}};
     }
-    const double unitError = roundBoundUp(8 * directionError * inverse + 4 * kUnitRoundoff);
-    const SphereDiscriminant unit = boundedDiscriminant(o, originError, d * inverse, unitError, c, radius);
-    const double lengthError = 2 * directionError + 2 * kUnitRoundoff * length;
-    const Bounded inv{inverse, roundBoundUp((2 * lengthError * inverse + kUnitRoundoff) * inverse)};
-    return {unit.g * (inv * inv), unit.b * inv};
+    const double inv = 1 / a;
+    const double eInv = (2 * ea * inv + u) * inv;
+    const double b = f.x * d.x + f.y * d.y + f.z * d.z;
+    const double B = b * inv;
+    const glm::dvec3 p = f - B * d;
+    const double pp = p.x * p.x + p.y * p.y + p.z * p.z;
+    const double rr = radius * radius;
+    const double g = rr - pp;
+    const double G = g * inv;
+
+    const double nf = std::fabs(f.x) + std::fabs(f.y) + std::fabs(f.z);
+    const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
+    const double np = std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z);
+    const double ef = 2 * originError + u * (nc + nf);
+    const double eb = ef * (nd + eD) + nf * eD + gamma(3) * nf * nd;
+    const double eB = eb * inv + std::fabs(b) * eInv + eb * eInv + u * std::fabs(B);
+    const double ep = ef + eB * (nd + eD) + std::fabs(B) * eD + u * std::fabs(B) * nd + u * np;
+    const double eg = 3.01 * u * rr + ep * (2 * np + ep) + gamma(3) * np * np + u * std::fabs(g);
+    const double eG = eg * inv + std::fabs(g) * eInv + eg * eInv + u * std::fabs(G);
+    return {Bounded{G, 2 * eG + kUnderflowSlack}, Bounded{B, 2 * eB + kUnderflowSlack}};
 }
+
+namespace {
 
 [[gnu::noinline]] std::optional<exact::Depth> exactDepthAlong(const Sphere& sphere, const Ray& r, float tmin) {
     return sphere.exactDepth(r.context().exactSource->exactRay(r.sample()), tmin);

@@ -21,6 +21,12 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& origin, double originEr
                                        const glm::dvec3& direction, double directionError,
                                        const glm::dvec3& center, double radius);
 
+// The same for a direction d of any length (a Transform's object space): g / (d.d) and
+// (f.d) / (d.d), which play the unit direction's g and b (t = -b -+ sqrt(g)).
+SphereDiscriminant boundedDiscriminantAnyLength(const glm::dvec3& origin, double originError,
+                                                const glm::dvec3& direction, double directionError,
+                                                const glm::dvec3& center, double radius);
+
 class Sphere final : public Object3D {
 public:
     Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material);

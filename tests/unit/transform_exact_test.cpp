@@ -191,8 +191,9 @@ TEST(TransformExact, ARimOfATransformedCylinderAndCone) {
 }
 
 // A sphere's filtered test for a direction of any length (a Transform's object space)
-// against exact evaluation: t = (-b - sqrt(b^2 - a c)) / a of the exact ray, at 320 bits, lies
-// within the returned bound. Seeded per iteration; direction lengths from 1e-4 to 1e4, rays
+// against exact evaluation: boundedDiscriminantAnyLength's (g/a, b/a) hold the exact values,
+// and t = (-b - sqrt(b^2 - a c)) / a of the exact ray, at 320 bits, lies within the bound
+// nearestT returns. Seeded per iteration; direction lengths from 1e-4 to 1e4, rays
 // near the silhouette half of the time, doubles within the context's bounds of the exact ray.
 TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
     using Q = mpq_class;
@@ -201,7 +202,7 @@ TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
         mpq_set_d(q.get_mpq_t(), v);
         return q;
     };
-    int hits = 0;
+    int hits = 0, uncertain = 0;
     for (int i = 0; i < 4000; ++i) {
         std::mt19937_64 rng(static_cast<uint64_t>(i));
         auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
@@ -213,17 +214,21 @@ TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
         const glm::dvec3 oExact(scale * uniform(-10, 10), scale * uniform(-10, 10), scale * uniform(-10, 10));
         const double directionError = i % 3 == 0 ? 0.0 : length * std::ldexp(1.0, -std::uniform_int_distribution<int>(20, 52)(rng));
         const double originError = i % 5 == 0 ? 0.0 : scale * std::ldexp(1.0, -std::uniform_int_distribution<int>(10, 52)(rng));
-        // The doubles, within the bounds of the exact ray (whose coordinates are doubles too).
+        // The doubles, within the bounds of the exact ray (whose coordinates are doubles too),
+        // mostly at the bounds' ends: the bound must hold for the worst case.
+        auto sign = [&] { return std::uniform_int_distribution<int>(0, 1)(rng) ? 1.0 : -1.0; };
+        const bool extreme = i % 8 != 7;
         glm::dvec3 d, o;
         for (int k = 0; k < 3; ++k) {
-            d[k] = dExact[k] + directionError * uniform(-1, 1);
-            o[k] = oExact[k] + originError * uniform(-1, 1);
+            d[k] = dExact[k] + directionError * (extreme ? sign() : uniform(-1, 1));
+            o[k] = oExact[k] + originError * (extreme ? sign() : uniform(-1, 1));
         }
         const double radius = scale * std::pow(10.0, uniform(-3, 1));
         const glm::dvec3 unit = dExact / glm::length(dExact);
         const glm::dvec3 side(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
         const glm::dvec3 perpendicular = side - glm::dot(side, unit) * unit;
-        const double offset = radius * (i % 2 == 0 ? 1 + uniform(-1e-6, 1e-6) : uniform(0, 2));
+        const double offset =
+            radius * (i % 4 == 0 ? 1 + uniform(-1e-12, 1e-12) : i % 2 == 0 ? 1 + uniform(-1e-6, 1e-6) : uniform(0, 2));
         glm::dvec3 c = oExact + uniform(-100, 100) * scale * unit;
         if (glm::length(perpendicular) > 0) c += perpendicular * (offset / glm::length(perpendicular));
         const Sphere sphere(c, radius, &test::red);
@@ -244,6 +249,13 @@ TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
         const Q b = f[0] * dq[0] + f[1] * dq[1] + f[2] * dq[2];
         const Q cc = f[0] * f[0] + f[1] * f[1] + f[2] * f[2] - exactOf(radius) * exactOf(radius);
         const Q disc = b * b - a * cc;
+        // The bounds themselves: B = b / a and G = disc / a^2 (t = -B -+ sqrt(G)).
+        const SphereDiscriminant bounded =
+            boundedDiscriminantAnyLength(o, originError, d, directionError, c, radius);
+        const Q exactB = b / a, exactG = disc / (a * a);
+        ASSERT_LE(abs(exactOf(bounded.b.value) - exactB), exactOf(bounded.b.error)) << "seed " << i;
+        ASSERT_LE(abs(exactOf(bounded.g.value) - exactG), exactOf(bounded.g.error)) << "seed " << i;
+        uncertain += !bounded.g.certainlyPositive() && !bounded.g.certainlyNegative();
         if (!t) continue;  // a miss (exactly, or too close to tell without an exact ray)
         if (disc < 0 || !std::isfinite(t->error)) continue;
         ++hits;
@@ -255,6 +267,7 @@ TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
             << "seed " << i << ": t = " << t->value << " +- " << t->error << ", exact " << exactT.get_d();
     }
     EXPECT_GT(hits, 1000);
+    EXPECT_GT(uncertain, 100);  // the silhouette cases were exercised
 }
 
 }  // namespace
