@@ -368,6 +368,9 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     const Bounded tB = sameOrigin ? h.getDepthOffset() : Bounded{h.getT(), h.getTError()};
     const int s = certainSignOfDifference(tA, tB);
     if (s != 0) return s;
+    // An object met again (the plane grid's tree finds what a cell's list held) is at the same
+    // t: no exact arithmetic to know (a Transform's would take two exact depths).
+    if (&a == h.getObject()) return 0;
     const RayContext& ctx = ray.context();
     // Duplicated spheres tie at every pixel they cover: no need for exact arithmetic to know.
     const auto* sa = dynamic_cast<const Sphere*>(&a);
