@@ -64,8 +64,11 @@ Ray Transform::objectRay(const Ray& r, ObjectSpace& space) const {
     const RayContext& world = r.context();
     const glm::dvec3& wo = r.getOrigin();
     const glm::dvec3& wd = r.getDirection();
-    const glm::dvec3 o(m_toObject * glm::dvec4(wo, 1.0));
-    const glm::dvec3 d(m_toObject * glm::dvec4(wd, 0.0));
+    // The upper 3x3 and the translation column apart: the same sums, without the products
+    // by w = 1 and w = 0 of a 4x4 product.
+    const glm::dmat3 linear(m_toObject);
+    const glm::dvec3 o = linear * wo + glm::dvec3(m_toObject[3]);
+    const glm::dvec3 d = linear * wd;
     const double maxO = std::max({std::fabs(wo.x), std::fabs(wo.y), std::fabs(wo.z)});
     const double maxD = std::max({std::fabs(wd.x), std::fabs(wd.y), std::fabs(wd.z)});
     const double originError = (1 + 2 * kUnitRoundoff) * m_maxRowAbsSum * world.originError +
