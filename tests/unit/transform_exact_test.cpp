@@ -122,6 +122,23 @@ TEST(TransformExact, TiesWithAnUntransformedSphereGoToTheEarlierOne) {
     }
 }
 
+TEST(TransformExact, APlaneInsideATransformTiesWithThePlainPlane) {
+    // Scale 1 0.3 1 of y = -7 is y = -2.1: the two planes tie wherever the camera sees them,
+    // and the earlier is seen, in either order (doubles showed the later one at 2 and at 114
+    // of the pixels).
+    const std::string camera = "PerspectiveCamera { center 0 0 0 direction 0 -0.3 -1 up 0 1 0 angle 60 }\n";
+    const std::string transformed = "Transform { Scale 1 0.3 1 Plane { normal 0 1 0 offset -7 } }";
+    const std::string plain = "Plane { normal 0 1 0 offset -2.1 }";
+    for (const bool transformFirst : {true, false}) {
+        const std::string text = camera + kMaterials + "Group { numObjects 2 MaterialIndex 0 " +
+                                 (transformFirst ? transformed : plain) + " MaterialIndex 1 " +
+                                 (transformFirst ? plain : transformed) + " }\n";
+        const RenderedImages images = renderText(text, 16, "2", "12");
+        EXPECT_EQ(countSeen(images.color, Seen::Green), 0) << transformFirst;
+        EXPECT_GT(countSeen(images.color, Seen::Red), 100) << transformFirst;
+    }
+}
+
 TEST(TransformExact, AnEdgeSharedWithAnUntransformedTriangle) {
     // The transformed triangle's edge from (0, 0) to (1, 1) goes to (0.1, 0.2)-(0.4, 0.9),
     // the other triangle's edge; the ray through its midpoint (0.25, 0.55) hits both at t = 10:
