@@ -121,6 +121,60 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
     return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
 }
 
+// For a direction d of any length (a Transform's object space, where d = M^-1 d_world keeps t
+// a world t): with a = d.d, B = f.d / a, p = f - B d and g = r^2 - p.p, the roots are
+// t = -B -+ sqrt(g / a), so (g / a, B) play the unit direction's (g, b). The bound follows
+// boundedDiscriminant's (same norms and model), with nd = |d|_1 and E_d = 2 e_d:
+//   E_a = E_d (2 nd + E_d) + gamma(3) nd^2           (required <= a/2)
+//   E_inv = (2 E_a / a + u) / a                        1/a, rounded
+//   E_b = E_f (nd + E_d) + |f| E_d + gamma(3) |f| nd   b = f.d
+//   E_B = E_b inv + |b| E_inv + E_b E_inv + u |B|
+//   E_p = E_f + E_B (nd + E_d) + |B| E_d + u |B| nd + u |p|
+//   E_g as boundedDiscriminant's, and E_G = E_g inv + |g| E_inv + E_g E_inv + u |G|,
+// doubled at the end as there. One division, no root.
+SphereDiscriminant boundedDiscriminantAnyLength(const glm::dvec3& o, double originError,
+                                                const glm::dvec3& d, double directionError,
+                                                const glm::dvec3& c, double radius) {
+    constexpr double u = kUnitRoundoff;
+    const glm::dvec3 f = o - c;
+    const double a = d.x * d.x + d.y * d.y + d.z * d.z;
+    const double nd = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+    const double eD = 2 * directionError;
+    const double ea = eD * (2 * nd + eD) + gamma(3) * nd * nd;
+    if (!(ea <= a / 2) || !(a > 0)) {
+        constexpr double kInfinity = std::numeric_limits<double>::infinity();
+        return {Bounded{0.0, kInfinity}, Bounded{0.0, kInfinity}};
+    }
+    const double inv = 1 / a;
+    const double eInv = (2 * ea * inv + u) * inv;
+    const double b = f.x * d.x + f.y * d.y + f.z * d.z;
+    const double B = b * inv;
+    const glm::dvec3 p = f - B * d;
+    const double pp = p.x * p.x + p.y * p.y + p.z * p.z;
+    const double rr = radius * radius;
+    const double g = rr - pp;
+    const double G = g * inv;
+
+    const double nf = std::fabs(f.x) + std::fabs(f.y) + std::fabs(f.z);
+    const double nc = std::fabs(c.x) + std::fabs(c.y) + std::fabs(c.z);
+    const double np = std::fabs(p.x) + std::fabs(p.y) + std::fabs(p.z);
+    const double ef = 2 * originError + u * (nc + nf);
+    const double eb = ef * (nd + eD) + nf * eD + gamma(3) * nf * nd;
+    const double eB = eb * inv + std::fabs(b) * eInv + eb * eInv + u * std::fabs(B);
+    const double ep = ef + eB * (nd + eD) + std::fabs(B) * eD + u * std::fabs(B) * nd + u * np;
+    const double eg = 3.01 * u * rr + ep * (2 * np + ep) + gamma(3) * np * np + u * std::fabs(g);
+    const double eG = eg * inv + std::fabs(g) * eInv + eg * eInv + u * std::fabs(G);
+    return {Bounded{G, 2 * eG + kUnderflowSlack}, Bounded{B, 2 * eB + kUnderflowSlack}};
+}
+
+namespace {
+
+[[gnu::noinline]] std::optional<exact::Depth> exactDepthAlong(const Sphere& sphere, const Ray& r, float tmin) {
+    return sphere.exactDepth(r.context().exactSource->exactRay(r.sample()), tmin);
+}
+
+}  // namespace
+
 Sphere::~Sphere() { delete m_exactInFrame.load(); }
 
 std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
@@ -197,16 +251,16 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
 
     // The exact method: the robust form in double with a rigorous error bound.
     const SphereDiscriminant disc =
-        boundedDiscriminant(o, ctx.originError, d, ctx.directionError, m_center, m_radius);
+        ctx.unitDirection ? boundedDiscriminant(o, ctx.originError, d, ctx.directionError, m_center, m_radius)
+                          : boundedDiscriminantAnyLength(o, ctx.originError, d, ctx.directionError, m_center, m_radius);
     const Bounded& g = disc.g;
     const Bounded& b = disc.b;
     if (g.certainlyNegative()) return std::nullopt;
 
-    std::optional<exact::ExactRay> exactRay;  // built only if a decision needs it
-    auto exactDepthHere = [&]() -> std::optional<exact::Depth> {
-        if (!exactRay) exactRay = ctx.exactSource->exactRay(r.sample());
-        return exactDepth(*exactRay, tmin);
-    };
+    // The exact ray is built only if a decision needs it, out of line: an optional ExactRay
+    // here would cost every call zeroing its 280 bytes (measured: an eighth of a transformed
+    // sphere's test). At most two decisions ask, and both only where doubles cannot tell.
+    auto exactDepthHere = [&]() { return exactDepthAlong(*this, r, tmin); };
     if (!g.certainlyPositive()) {
         if (ctx.exactSource) {
             if (!exactDepthHere()) return std::nullopt;
@@ -267,10 +321,19 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
         const exact::Number b = K.add(K.add(K.mul(f[0], direction[0]), K.mul(f[1], direction[1])),
                                       K.mul(f[2], direction[2]));
         const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
-        // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
         const exact::Rational r = exact::toRational(m_exactRadius);
-        near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
-        near.base = K.scale(b, exact::Rational(-1));
+        if (ray.unitDirection) {
+            // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
+            near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
+            near.base = K.scale(b, exact::Rational(-1));
+        } else {
+            // Any length, a = d.d > 0: t = -b/a -+ sqrt((b^2 - a (f.f - r^2)) / a^2).
+            const exact::Number a = K.add(K.add(K.mul(direction[0], direction[0]), K.mul(direction[1], direction[1])),
+                                          K.mul(direction[2], direction[2]));
+            const exact::Number inverse = K.inverse(a);
+            near.radicand = K.mul(K.sub(K.mul(b, b), K.mul(a, K.sub(ff, K.constant(r * r)))), K.mul(inverse, inverse));
+            near.base = K.scale(K.mul(b, inverse), exact::Rational(-1));
+        }
     }
     if (K.sign(near.radicand) < 0) return std::nullopt;
     if (tmin == -std::numeric_limits<float>::infinity()) return near;
@@ -307,6 +370,9 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
     const Bounded tB = sameOrigin ? h.getDepthOffset() : Bounded{h.getT(), h.getTError()};
     const int s = certainSignOfDifference(tA, tB);
     if (s != 0) return s;
+    // An object met again (the plane grid's tree finds what a cell's list held) is at the same
+    // t: no exact arithmetic to know (a Transform's would take two exact depths).
+    if (&a == h.getObject()) return 0;
     const RayContext& ctx = ray.context();
     // Duplicates (spheres) tie at every pixel they cover: no need for exact arithmetic to know.
     if (a.hasSameExactSurface(*h.getObject())) return 0;
