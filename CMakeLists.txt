@@ -43,6 +43,8 @@ add_library(raytracer_core STATIC
     src/depth_order.cpp
     src/diagnostics.cpp
     src/exact.cpp
+    src/exact_normal.cpp
+    src/exact_shading.cpp
     src/float_image_output.cpp
     src/fog.cpp
     src/group.cpp

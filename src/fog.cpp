@@ -2,86 +2,130 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/exact_shading.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
+#include "raytracer/shading.h"
 
 namespace rt {
 
 namespace {
 
-uint8_t clampedFloor(double v) {
+int clampedFloor(double v) {
     if (!(v >= 0)) return 0;
     if (v >= 255) return 255;
-    return static_cast<uint8_t>(v);
+    return static_cast<int>(v);
 }
+
+Bounded nearest(double v) { return Bounded{v, kUnitRoundoff * std::fabs(v)}; }
 
 }  // namespace
 
-std::array<uint8_t, 3> Fog::bytes(const Ray& ray, const Hit& hit, float tmin, const glm::dvec3& viewDirection,
-                                  const glm::dvec3& surface, const Color* exactSurface) const {
+std::array<uint8_t, 3> Fog::bytes(const Shader& shader, bool needNormal, const Ray& ray, const Hit& hit,
+                                  const glm::dvec3& normal, float tmin, const glm::dvec3& viewDirection) const {
     const RayContext& ctx = ray.context();
-    const bool parallel = ctx.parallel != nullptr;  // z = t exactly
+    const Material& material = *hit.getMaterial();
+    LazyExactHit exactHit(ray, hit, tmin);
+    const bool exactPossible = exactHit.exactRay();
+
+    // The surface's colour in Bounded arithmetic (infinite bounds where the filter cannot say:
+    // then every byte is decided exactly, or from the doubles without an exact ray).
+    bool flipped = false, black = false;
+    std::optional<std::array<Bounded, 3>> surface;
+    const bool flat = !needNormal || shader.isFlat();
+    if (!needNormal) {
+        const glm::dvec3& k = material.diffuse().precise;
+        surface = std::array<Bounded, 3>{nearest(k.x), nearest(k.y), nearest(k.z)};
+    } else if (exactPossible) {
+        surface = shader.filteredSurface(ray, hit, normal, exactHit, flipped, black);
+    } else {
+        black = shader.paintsBlack(ray, hit, normal, exactHit);
+        const glm::dvec3 c = shader.color(material, normal, ray.getDirection());
+        surface = std::array<Bounded, 3>{nearest(c.x), nearest(c.y), nearest(c.z)};
+    }
+    if (!surface) {
+        const glm::dvec3 c = shader.color(material, normal, ray.getDirection());
+        const double inf = std::numeric_limits<double>::infinity();
+        surface = std::array<Bounded, 3>{Bounded{c.x, inf}, Bounded{c.y, inf}, Bounded{c.z, inf}};
+    }
+
     // f in Bounded arithmetic, clamped to [0, 1].
+    const bool parallel = ctx.parallel != nullptr;  // z = t exactly
     Bounded z{hit.getT(), hit.getTError()};
     if (!parallel) {
         const double cosine = glm::dot(ray.getDirection(), viewDirection);
         z = z * Bounded{cosine, roundBoundUp(4 * ctx.directionError + gamma(4))};
     }
-    const Bounded nearB{near.value, kUnitRoundoff * std::fabs(near.value)};
-    const Bounded width = Bounded{far.value, kUnitRoundoff * std::fabs(far.value)} - nearB;
+    const Bounded nearB = nearest(near.value);
+    const Bounded width = nearest(far.value) - nearB;
     Bounded f{0.5, std::numeric_limits<double>::infinity()};
     if (width.certainlyPositive() || width.certainlyNegative()) f = (z - nearB) / width;
     double lo = std::clamp(f.value - f.error, 0.0, 1.0), hi = std::clamp(f.value + f.error, 0.0, 1.0);
     if (std::isnan(lo) || std::isnan(hi)) lo = 0, hi = 1;
     const Bounded fc{(lo + hi) / 2, roundBoundUp((hi - lo) / 2)};
 
+    std::array<int, 3> byteLo{}, byteHi{};
     std::array<uint8_t, 3> out{};
-    const bool exactPossible = exactSurface && parallel && ctx.exactSource && ctx.method == IntersectionMethod::Exact;
-    std::optional<exact::ExactRay> exactRay;
-    std::optional<exact::Depth> depth;
-    for (int i = 0; i < 3; ++i) {
-        const Bounded c{surface[i], kUnitRoundoff * std::fabs(surface[i])};
-        const Bounded g{color.precise[i], kUnitRoundoff * std::fabs(color.precise[i])};
+    bool decided = true;
+    for (size_t i = 0; i < 3; ++i) {
+        const Bounded& c = (*surface)[i];
+        const Bounded g = nearest(color.precise[static_cast<int>(i)]);
         const Bounded v = exactly(255.0) * (c + fc * (g - c));
-        const uint8_t byteLo = clampedFloor(v.value - v.error), byteHi = clampedFloor(v.value + v.error);
-        if (byteLo == byteHi || !exactPossible) {
-            out[static_cast<size_t>(i)] = byteLo == byteHi ? byteLo : clampedFloor(v.value);
-            continue;
+        byteLo[i] = clampedFloor(v.value - v.error);
+        byteHi[i] = clampedFloor(v.value + v.error);
+        out[i] = static_cast<uint8_t>(byteLo[i] == byteHi[i] ? byteLo[i] : clampedFloor(v.value));
+        decided = decided && byteLo[i] == byteHi[i];
+    }
+    if (decided || !exactPossible) return out;
+
+    // Exactly: the surface colour (an exact colour of the shader's, or a constant), z in the
+    // hit's field, and f decided piece by piece.
+    const exact::ExactHit* h = exactHit.hit();
+    if (!h) return out;
+    std::optional<ExactColor> exactSurface;
+    if (needNormal && !black && !flat) {
+        exactSurface = shader.exactColorOf(material, exactHit, flipped);
+        if (!exactSurface) return out;
+    } else {
+        exactSurface.emplace();
+        exactSurface->field = h->field;
+        for (size_t j = 0; j < 3; ++j)
+            exactSurface->algebraic[j] = h->field.constant(black ? exact::Rational(0) : material.diffuse().exact[j]);
+    }
+    const exact::Tower& G = exactSurface->field;
+    exact::Number zExact = G.lift(h->t);
+    if (!parallel) {
+        const exact::ExactRay exactRay = ctx.exactSource->exactRay(ray.sample());
+        const auto view = ctx.exactSource->exactViewDirection(exactRay);
+        if (!view) return out;
+        exact::Vec3 v, d;
+        for (size_t i = 0; i < 3; ++i) {
+            v[i] = G.lift((*view)[i]);
+            d[i] = G.lift(h->direction[i]);
         }
-        // Exactly: v(t) = 255 c + 255 (g - c) clamp((t - near) / (far - near)) is monotone in
-        // t; the byte is the largest k in [byteLo, byteHi] with v >= k.
-        if (!exactRay) exactRay = ctx.exactSource->exactRay(ray.sample());
-        if (!depth) depth = hit.getObject()->exactDepth(*exactRay, tmin);
-        if (!depth) {
-            out[static_cast<size_t>(i)] = clampedFloor(v.value);
-            continue;
-        }
-        const exact::Rational ce = exactSurface->exact[static_cast<size_t>(i)], ge = color.exact[static_cast<size_t>(i)];
-        const exact::Rational n = exact::toRational(near), w = exact::toRational(far) - n;
-        auto atLeast = [&](int k) {
-            const exact::Rational need = exact::Rational(k, 255) - ce;  // (g - c) clamp(F) >= need
-            if (ge == ce) return sgn(need) <= 0;
-            const exact::Rational x = need / (ge - ce);
-            // clamp(F) >= x if g > c, clamp(F) <= x if g < c, with F = (t - near) / w.
-            const bool wantAtLeast = ge > ce;
-            if (wantAtLeast ? x <= 0 : x >= 1) return true;
-            if (wantAtLeast ? x > 1 : x < 0) return false;
-            // F >= x  <=>  t >= near + x w (w > 0), t <= near + x w (w < 0).
-            const int s = exact::compare(*exactRay, *depth, n + x * w) * (w > 0 ? 1 : -1);
-            return wantAtLeast ? s >= 0 : s <= 0;
-        };
-        int a = byteLo, b = byteHi;  // v >= a holds
-        while (a < b) {
-            const int k = a + (b - a + 1) / 2;
-            if (atLeast(k))
-                a = k;
-            else
-                b = k - 1;
-        }
-        out[static_cast<size_t>(i)] = static_cast<uint8_t>(a);
+        zExact = G.mul(zExact, exact::dot(G, v, d));
+    }
+    // F = (z - near) / w, then clamped to [0, 1].
+    const exact::Rational n = exact::toRational(near), w = exact::toRational(far) - n;
+    exact::Number fExact = G.scale(G.sub(zExact, G.constant(n)), 1 / w);
+    if (G.sign(fExact) <= 0)
+        fExact = G.constant(0);
+    else if (G.sign(G.sub(fExact, G.constant(1))) >= 0)
+        fExact = G.constant(1);
+    const exact::Number beta = G.sub(G.constant(1), fExact);
+    for (size_t j = 0; j < 3; ++j) {
+        if (byteLo[j] == byteHi[j]) continue;
+        // value - m/255 = (1 - f) c + f g - m/255: alpha + beta * (the surface's powers).
+        const exact::Number base = G.add(G.mul(beta, exactSurface->algebraic[j]), G.scale(fExact, color.exact[j]));
+        out[j] = static_cast<uint8_t>(largestSatisfying(byteLo[j], byteHi[j], [&](int m) {
+            if (m <= 0) return true;
+            return signOfChannel(*exactSurface, static_cast<int>(j), G.sub(base, G.constant(byteBoundary(m))), beta) >= 0;
+        }));
     }
     return out;
 }

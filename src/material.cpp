@@ -27,4 +27,7 @@ Color::Color(const SceneVec3& c)
       exact{exact::toRational(c.x), exact::toRational(c.y), exact::toRational(c.z)},
       bytes{colorByte(c.x), colorByte(c.y), colorByte(c.z)} {}
 
+Material::Material(const Color& diffuse, const Color& specular, const SceneNumber& exponent)
+    : m_diffuse(diffuse), m_specular(specular), m_exponent(exponent.value), m_exactExponent(exact::toRational(exponent)) {}
+
 }  // namespace rt

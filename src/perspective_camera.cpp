@@ -95,4 +95,12 @@ exact::ExactRay PerspectiveCamera::exactRay(const ScreenSample& s) const {
     return exact::ExactRay(std::move(field), std::move(origin), std::move(direction));
 }
 
+std::optional<exact::Vec3> PerspectiveCamera::exactViewDirection(const exact::ExactRay& ray) const {
+    // The basis's d, an element of the basis's field, which the ray's field extends.
+    const CameraBasis& b = *m_basis;
+    exact::Vec3 d;
+    for (int i = 0; i < 3; ++i) d[i] = ray.field.lift(b.frame.direction.coordinate(b.field, i));
+    return d;
+}
+
 }  // namespace rt

@@ -92,24 +92,6 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
     return DepthMapping(range).byteOf(ray, hit, tmin);
 }
 
-namespace {
-
-// A hit's colour under fog: (1 - f) c + f fog at its distance from the image plane, with c
-// the surface's colour before quantisation (flat, shaded, or black for a hidden back face).
-std::array<uint8_t, 3> foggedBytes(const Shader& shader, const Fog& fog, bool needNormal,
-                                   const glm::dvec3& viewDirection, const Ray& ray, const Hit& hit,
-                                   const glm::dvec3& normal, float tmin) {
-    const Material& material = *hit.getMaterial();
-    const bool flat = !needNormal || shader.isFlat();
-    const bool black = needNormal && shader.paintsBlack(ray.getDirection(), normal);
-    const glm::dvec3 surface = black  ? glm::dvec3(0.0)
-                               : flat ? material.diffuse().precise
-                                      : shader.color(material, normal, ray.getDirection());
-    return fog.bytes(ray, hit, tmin, viewDirection, surface, flat && !black ? &material.diffuse() : nullptr);
-}
-
-}  // namespace
-
 RenderedImages render(Scene& scene, const RenderSettings& settings) {
     const int w = settings.width;
     const int h = settings.height;
@@ -166,7 +148,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     std::optional<DepthMapping> depthMapping;
     if (settings.depth)
         depthMapping.emplace(*settings.depth, scene.root ? scene.root->depthOrigin(camera.generateRay(pixelSample(0, 0, w, h)).context()) : nullptr);
-    const Shader shader(scene.lights, scene.ambientLight.precise, settings.shadeBack, settings.specularFix);
+    const Shader shader(scene.lights, scene.ambientLight, settings.shadeBack, settings.specularFix);
     const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
     const Job job{w, h, tmin, background, &camera, dynamic_cast<const OrthographicCamera*>(&camera),
                   scene.root, settings.color ? &images.color : nullptr,
@@ -200,9 +182,9 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         if (colorRow) {
                             const std::array<uint8_t, 3> c =
                                 !any      ? job.background
-                                : job.fog ? foggedBytes(*job.shader, *job.fog, job.needNormal, job.viewDirection, ray,
-                                                        hit, normal, job.tmin)
-                                : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
+                                : job.fog ? job.fog->bytes(*job.shader, job.needNormal, ray, hit, normal, job.tmin,
+                                                         job.viewDirection)
+                                : job.needNormal ? job.shader->colorBytes(ray, hit, normal, job.tmin)
                                                  : Shader::flatBytes(*hit.getMaterial());
                             colorRow[3 * i] = c[0];
                             colorRow[3 * i + 1] = c[1];
@@ -210,7 +192,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         }
                         if (normalRow) {
                             const std::array<uint8_t, 3> n =
-                                any ? Shader::normalBytes(normal) : std::array<uint8_t, 3>{0, 0, 0};
+                                any ? job.shader->normalBytes(ray, hit, normal, job.tmin) : std::array<uint8_t, 3>{0, 0, 0};
                             normalRow[3 * i] = n[0];
                             normalRow[3 * i + 1] = n[1];
                             normalRow[3 * i + 2] = n[2];

@@ -256,7 +256,7 @@ void SceneParser::parseMaterial() {
     // Keys optional, in any order, each at most once (the course reads them until '}').
     Color diffuse(glm::vec3(1.0f));  // white unless given
     Color specular;                  // black
-    double exponent = 1.0;
+    SceneNumber exponent = 1.0;
     bool sawDiffuse = false, sawSpecular = false, sawExponent = false;
     while (m_tokens.peek().kind == Token::Kind::Word) {
         const Token key = m_tokens.next();
@@ -276,7 +276,7 @@ void SceneParser::parseMaterial() {
             const SceneNumber e = parseNumber(key, false);
             if (!(e.value >= 0) || e.value > 1e6)
                 fail(value, "exponent must be from 0 to 1000000, found " + describe(value));
-            exponent = e.value;
+            exponent = e;
         } else {
             fail(key, "expected 'diffuseColor', 'specularColor', 'exponent' or '}', found " + describe(key));
         }

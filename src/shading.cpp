@@ -1,8 +1,11 @@
 #include "raytracer/shading.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/geometric.hpp>
+
+#include "raytracer/object3d.h"
 
 namespace rt {
 
@@ -15,24 +18,77 @@ uint8_t byteOf(double c) {
     return static_cast<uint8_t>(v);
 }
 
+// floor(v) clamped to 0..255.
+int clampedFloor(double v) {
+    if (!(v >= 0)) return 0;
+    if (v >= 255) return 255;
+    return static_cast<int>(v);
+}
+
+// The nearest double of a decimal of the scene: within u of itself.
+Bounded nearest(double v) { return Bounded{v, kUnitRoundoff * std::fabs(v)}; }
+
+Bounded dot(const Bounded* a, const Bounded* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// x^e for the exact x within x's bound (x certainly positive) and the exact exponent within
+// u of e: x^e is monotone in x and in e, so its extremes lie at the corners; libm's pow errs
+// by less than 2 ulp (4u of the result covers it).
+Bounded boundedPower(Bounded x, double e) {
+    const double p = std::pow(x.value, e);
+    const double lo = std::max(x.value - x.error, 0.0), hi = x.value + x.error;
+    const double eLo = e * (1 - 2 * kUnitRoundoff), eHi = e * (1 + 2 * kUnitRoundoff);
+    const double pLo = std::min(std::pow(lo, eLo), std::pow(lo, eHi)) * (1 - 4 * kUnitRoundoff);
+    const double pHi = std::max(std::pow(hi, eLo), std::pow(hi, eHi)) * (1 + 4 * kUnitRoundoff);
+    return Bounded{p, roundBoundUp(std::max(pHi - p, p - pLo))};
+}
+
 }  // namespace
 
-Shader::Shader(const std::vector<DirectionalLight>& lights, const glm::dvec3& ambientLight, bool shadeBack,
+bool LazyExactHit::exactRay() const {
+    const RayContext& ctx = m_ray.context();
+    return ctx.exactSource && ctx.method == IntersectionMethod::Exact && m_hit.getObject();
+}
+
+void LazyExactHit::build() {
+    m_built = true;
+    if (!exactRay()) return;
+    const Object3D& object = *m_hit.getObject();
+    const exact::ExactRay ray = m_ray.context().exactSource->exactRay(m_ray.sample());
+    const auto depth = object.exactDepth(ray, m_tmin);
+    if (!depth) return;
+    m_exactHit = exact::exactHitOf(ray, *depth);
+    m_normal = object.exactNormal(ray, *m_exactHit, m_tmin);
+}
+
+const exact::ExactHit* LazyExactHit::hit() {
+    if (!m_built) build();
+    return m_exactHit ? &*m_exactHit : nullptr;
+}
+
+const exact::Vec3* LazyExactHit::normal() {
+    if (!m_built) build();
+    return m_normal ? &*m_normal : nullptr;
+}
+
+Shader::Shader(const std::vector<DirectionalLight>& lights, const Color& ambientLight, bool shadeBack,
                bool specularFix)
     : m_lights(lights),
-      m_ambient(lights.empty() ? glm::dvec3(1.0) : ambientLight),
+      m_ambient(lights.empty() ? glm::dvec3(1.0) : ambientLight.precise),
+      m_exact(lights, ambientLight, specularFix),
       m_shadeBack(shadeBack),
-      m_specularFix(specularFix) {}
+      m_specularFix(specularFix) {
+    for (size_t i = 0; i < lights.size(); ++i) {
+        // -dir / |dir| at 512 bits, rounded: its bound is the measured distance plus slack.
+        exact::Rational minus[3];
+        for (int k = 0; k < 3; ++k) minus[k] = -m_exact.lights[i].direction[static_cast<size_t>(k)];
+        double error = 0.0;
+        const auto unit = exact::unitVector(minus, &error);
+        m_lightData.push_back(LightData{glm::dvec3(unit[0], unit[1], unit[2]), error * (1 + 4 * kUnitRoundoff) + 0x1p-200,
+                                        lights[i].colorValue});
+    }
+}
 
 std::array<uint8_t, 3> Shader::bytesOf(const glm::dvec3& c) { return {byteOf(c.x), byteOf(c.y), byteOf(c.z)}; }
-
-std::array<uint8_t, 3> Shader::colorBytes(const Material& material, const glm::dvec3& normal,
-                                          const glm::dvec3& rayDirection) const {
-    if (paintsBlack(rayDirection, normal)) return {0, 0, 0};
-    // Flat colours keep their exact bytes (0.1 gives 25, where a double product could not).
-    if (m_lights.empty()) return material.diffuse().bytes;
-    return bytesOf(color(material, normal, rayDirection));
-}
 
 glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, const glm::dvec3& rayDirection) const {
     glm::dvec3 n = normal;
@@ -46,7 +102,7 @@ glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, con
     const bool specular = material.hasSpecular();
     const glm::dvec3 view = -rayDirection;
     glm::dvec3 c = m_ambient * k;
-    for (const DirectionalLight& light : m_lights) {
+    for (const LightData& light : m_lightData) {
         const double d = glm::dot(n, light.towardLight);
         if (!(d > 0)) continue;  // no diffuse, and (as the course's images show) no highlight
         glm::dvec3 term = d * k;
@@ -58,17 +114,197 @@ glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, con
             if (m_specularFix) spec *= d;
             term += spec * ks;
         }
-        c += light.colorValue * term;
+        c += light.color * term;
     }
     return c;
+}
+
+// The same formula as color, each operation with its error bound.
+std::optional<std::array<Bounded, 3>> Shader::boundedColor(const Material& material, const glm::dvec3& normal,
+                                                           double normalError, const glm::dvec3& rayDirection,
+                                                           double directionError) const {
+    const glm::dvec3& kd = material.diffuse().precise;
+    const glm::dvec3& ks = material.specular().precise;
+    std::array<Bounded, 3> c;
+    for (int j = 0; j < 3; ++j) c[static_cast<size_t>(j)] = nearest(m_ambient[j]) * nearest(kd[j]);
+    if (m_lights.empty()) return c;
+    if (!std::isfinite(normalError)) return std::nullopt;
+    const bool specular = material.hasSpecular();
+    Bounded n[3], view[3];
+    for (int i = 0; i < 3; ++i) {
+        n[i] = Bounded{normal[i], normalError};
+        view[i] = Bounded{-rayDirection[i], directionError};
+    }
+    for (size_t l = 0; l < m_lightData.size(); ++l) {
+        const LightData& light = m_lightData[l];
+        Bounded toward[3];
+        for (int i = 0; i < 3; ++i) toward[i] = Bounded{light.towardLight[i], light.towardError};
+        const Bounded d = dot(n, toward);
+        if (d.certainlyNegative()) continue;
+        if (!d.certainlyPositive()) return std::nullopt;
+        Bounded spec = exactly(0.0);
+        if (specular) {
+            Bounded half[3];
+            for (int i = 0; i < 3; ++i) half[i] = toward[i] + view[i];
+            const Bounded hh = dot(half, half);
+            if (!hh.certainlyPositive()) return std::nullopt;
+            const Bounded nh = dot(n, half) / sqrtOfNonNegative(hh);
+            if (nh.certainlyPositive()) {
+                spec = boundedPower(nh, material.exponent());
+                if (m_specularFix) spec = spec * d;
+            } else if (!nh.certainlyNegative()) {
+                return std::nullopt;
+            }
+        }
+        for (int j = 0; j < 3; ++j) {
+            const Bounded term = d * nearest(kd[j]) + spec * nearest(ks[j]);
+            c[static_cast<size_t>(j)] = c[static_cast<size_t>(j)] + nearest(light.color[j]) * term;
+        }
+    }
+    return c;
+}
+
+std::optional<std::array<Bounded, 3>> Shader::filteredSurface(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
+                                                              LazyExactHit& exactHit, bool& flipped,
+                                                              bool& black) const {
+    const Material& material = *hit.getMaterial();
+    flipped = backFacing(ray, hit, normal, exactHit);
+    black = flipped && !m_shadeBack;
+    if (black) return std::array<Bounded, 3>{exactly(0.0), exactly(0.0), exactly(0.0)};
+    if (m_lights.empty()) {
+        const glm::dvec3& k = material.diffuse().precise;
+        return std::array<Bounded, 3>{nearest(k.x), nearest(k.y), nearest(k.z)};
+    }
+    return boundedColor(material, flipped ? -normal : normal, hit.getObject()->normalError(ray, hit),
+                        ray.getDirection(), ray.context().directionError);
+}
+
+std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const {
+    const Material& material = *hit.getMaterial();
+    LazyExactHit exactHit(ray, hit, tmin);
+    if (!exactHit.exactRay()) {
+        if (!m_shadeBack && backFacing(ray.getDirection(), normal)) return {0, 0, 0};
+        if (m_lights.empty()) return material.diffuse().bytes;
+        return bytesOf(color(material, normal, ray.getDirection()));
+    }
+    bool flipped = false, black = false;
+    const auto bounded = filteredSurface(ray, hit, normal, exactHit, flipped, black);
+    if (black) return {0, 0, 0};
+    // Flat colours keep their exact bytes (0.1 gives 25, where a double product could not).
+    if (m_lights.empty()) return material.diffuse().bytes;
+    std::array<int, 3> lo{0, 0, 0}, hi{255, 255, 255};
+    bool decided = bounded.has_value();
+    if (bounded) {
+        for (size_t j = 0; j < 3; ++j) {
+            const Bounded v = exactly(255.0) * (*bounded)[j];
+            lo[j] = clampedFloor(v.value - v.error);
+            hi[j] = clampedFloor(v.value + v.error);
+            decided = decided && lo[j] == hi[j];
+        }
+    }
+    if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
+
+    // Exactly. A constant normal and no highlight: the colour is the object's, decided once.
+    const Object3D* object = hit.getObject();
+    const bool constant = object->hasConstantNormal() && !material.hasSpecular();
+    if (constant) {
+        const std::lock_guard lock(m_cacheMutex);
+        const auto found = m_colorCache.find({object, flipped});
+        if (found != m_colorCache.end()) return found->second;
+    }
+    const auto exactColor = exactColorOf(material, exactHit, flipped);
+    if (!exactColor) return bytesOf(color(material, normal, ray.getDirection()));
+    std::array<uint8_t, 3> out{};
+    for (size_t j = 0; j < 3; ++j)
+        out[j] = lo[j] == hi[j] ? static_cast<uint8_t>(lo[j])
+                                : exactColorByte(*exactColor, static_cast<int>(j), lo[j], hi[j]);
+    if (constant) {
+        const std::lock_guard lock(m_cacheMutex);
+        m_colorCache.emplace(std::make_pair(object, flipped), out);
+    }
+    return out;
+}
+
+std::optional<ExactColor> Shader::exactColorOf(const Material& material, LazyExactHit& exactHit, bool flipped) const {
+    const exact::ExactHit* hit = exactHit.hit();
+    const exact::Vec3* normal = exactHit.normal();
+    if (!hit || !normal) return std::nullopt;
+    exact::Vec3 n = *normal;
+    if (flipped)
+        for (auto& c : n) c = hit->field.scale(c, exact::Rational(-1));
+    return exactColor(m_exact, material, *hit, n);
 }
 
 bool Shader::backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal) {
     return glm::dot(rayDirection, normal) > 0x1p-40;
 }
 
+bool Shader::backFacing(const Ray& ray, const Hit& hit, const glm::dvec3& normal, LazyExactHit& exactHit) const {
+    if (!exactHit.exactRay()) return backFacing(ray.getDirection(), normal);
+    const double normalError = hit.getObject()->normalError(ray, hit);
+    if (std::isfinite(normalError)) {
+        Bounded d[3], n[3];
+        for (int i = 0; i < 3; ++i) {
+            d[i] = Bounded{ray.getDirection()[i], ray.context().directionError};
+            n[i] = Bounded{normal[i], normalError};
+        }
+        const Bounded dn = dot(d, n);
+        if (dn.certainlyPositive()) return true;
+        if (dn.certainlyNegative()) return false;
+    }
+    const exact::Vec3* exactNormal = exactHit.normal();
+    if (!exactNormal) return backFacing(ray.getDirection(), normal);
+    const exact::ExactHit& h = *exactHit.hit();
+    return h.field.sign(exact::dot(h.field, h.direction, *exactNormal)) > 0;
+}
+
 std::array<uint8_t, 3> Shader::normalBytes(const glm::dvec3& n) {
     return {byteOf(std::fabs(n.x)), byteOf(std::fabs(n.y)), byteOf(std::fabs(n.z))};
+}
+
+std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const {
+    LazyExactHit exactHit(ray, hit, tmin);
+    if (!exactHit.exactRay()) return normalBytes(normal);
+    const Object3D* object = hit.getObject();
+    const double normalError = object->normalError(ray, hit);
+    std::array<int, 3> lo{0, 0, 0}, hi{255, 255, 255};
+    bool decided = std::isfinite(normalError);
+    if (decided) {
+        for (size_t i = 0; i < 3; ++i) {
+            const Bounded v = exactly(255.0) * Bounded{std::fabs(normal[static_cast<int>(i)]), normalError};
+            lo[i] = clampedFloor(v.value - v.error);
+            hi[i] = clampedFloor(v.value + v.error);
+            decided = decided && lo[i] == hi[i];
+        }
+    }
+    if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
+    const bool constant = object->hasConstantNormal();
+    if (constant) {
+        const std::lock_guard lock(m_cacheMutex);
+        const auto found = m_normalCache.find(object);
+        if (found != m_normalCache.end()) return found->second;
+    }
+    const exact::Vec3* n = exactHit.normal();
+    if (!n) return normalBytes(normal);
+    // floor(255 |n_i| / |n|) >= m  <=>  255^2 n_i^2 >= m^2 (n . n).
+    const exact::Tower& K = exactHit.hit()->field;
+    const exact::Number nn = exact::dot(K, *n, *n);
+    std::array<uint8_t, 3> out{};
+    for (size_t i = 0; i < 3; ++i) {
+        if (lo[i] == hi[i]) {
+            out[i] = static_cast<uint8_t>(lo[i]);
+            continue;
+        }
+        const exact::Number scaled = K.scale(K.mul((*n)[i], (*n)[i]), exact::Rational(255 * 255));
+        out[i] = static_cast<uint8_t>(largestSatisfying(lo[i], hi[i], [&](int m) {
+            return m <= 0 || K.sign(K.sub(scaled, K.scale(nn, exact::Rational(m * m)))) >= 0;
+        }));
+    }
+    if (constant) {
+        const std::lock_guard lock(m_cacheMutex);
+        m_normalCache.emplace(object, out);
+    }
+    return out;
 }
 
 }  // namespace rt

@@ -292,6 +292,33 @@ glm::dvec3 Sphere::normalAt(const Ray& ray, const Hit& hit, float) const {
     return length > 0 ? n / length : glm::dvec3(0.0);
 }
 
+std::optional<exact::Vec3> Sphere::exactNormal(const exact::ExactRay&, const exact::ExactHit& hit, float) const {
+    exact::Vec3 n = hit.point();
+    for (int i = 0; i < 3; ++i) n[i] = hit.field.sub(n[i], hit.field.constant(exact::toRational(m_exactCenter[i])));
+    return n;
+}
+
+// normalAt's (p - c) / |p - c| with p = o + t d: each coordinate of p - c errs by at most
+// E = eo + |t| ed + et (|d_i| + ed) plus the roundings of t d_i, the sum, the centre and the
+// difference (4u of the magnitudes involved); the exact p - c has length r, and normalising
+// maps an error of |dv| <= sqrt(3) E to at most 2 |dv| / r, plus its own roundings (gamma(6)).
+double Sphere::normalError(const Ray& ray, const Hit& hit) const {
+    const RayContext& ctx = ray.context();
+    const double t = std::fabs(hit.getT());
+    const double et = hit.getTError();
+    if (!std::isfinite(et) || !std::isfinite(t) || !(m_radius > 0)) return std::numeric_limits<double>::infinity();
+    const glm::dvec3& o = ray.getOrigin();
+    const glm::dvec3& d = ray.getDirection();
+    double e = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double magnitude = std::fabs(o[i]) + t * std::fabs(d[i]) + std::fabs(m_center[i]);
+        e = std::max(e, ctx.originError + t * ctx.directionError + et * (std::fabs(d[i]) + ctx.directionError) +
+                            4 * kUnitRoundoff * magnitude);
+    }
+    e = roundBoundUp(e);
+    return roundBoundUp(2 * 1.7320508075688774 * e / (m_radius * (1 - 4 * kUnitRoundoff)) + gamma(6));
+}
+
 int compareDepths(const Ray& ray, Bounded tA, const Object3D& a, const Hit& h, float tmin) {
     return compareDepths(ray, nullptr, tA, a, h, tmin);
 }

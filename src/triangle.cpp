@@ -35,8 +35,11 @@ Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, c
     if (m_degenerate) {
         m_unitNormal = glm::dvec3(0.0);
     } else {
-        const auto unit = exact::unitVector(m_exactNormal);
+        double unitError = 0.0;
+        const auto unit = exact::unitVector(m_exactNormal, &unitError);
         m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
+        // The measured distance from the 512-bit value, and slack for that value's own error.
+        m_unitNormalError = unitError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
     }
 }
 

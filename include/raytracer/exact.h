@@ -137,6 +137,9 @@ class RaySource {
 public:
     virtual ~RaySource() = default;
     virtual ExactRay exactRay(const ScreenSample& sample) const = 0;
+    // The camera's unit view direction, coordinates in the field of ray (one of its rays), for
+    // a hit's distance from the image plane; nullopt if it cannot say.
+    virtual std::optional<Vec3> exactViewDirection(const ExactRay& /*ray*/) const { return std::nullopt; }
 };
 
 // The exact ray parameter of a hit: t = base + rootSign * sqrt(radicand), with base and

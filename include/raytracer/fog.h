@@ -11,6 +11,8 @@
 
 namespace rt {
 
+class Shader;
+
 // Linear fog (the seed's extra credit): a surface's colour c at distance z from the image plane
 // becomes (1 - f) c + f color with f = clamp((z - near) / (far - near), 0, 1), before
 // quantisation; the background is left as it is. z is t for an orthographic camera and t
@@ -19,12 +21,12 @@ struct Fog {
     Color color;
     SceneNumber near, far;  // exactly different (the parser checks)
 
-    // The bytes of the fogged colour. surface is the hit's colour before quantisation;
-    // exactSurface, when the surface colour is a scene colour as written (flat shading), makes
-    // the bytes exact for rays whose z is their t (parallel rays): decided from error bounds,
-    // or exactly where those cannot. Otherwise they are rounded from doubles.
-    std::array<uint8_t, 3> bytes(const Ray& ray, const Hit& hit, float tmin, const glm::dvec3& viewDirection,
-                                 const glm::dvec3& surface, const Color* exactSurface) const;
+    // The bytes of a hit's fogged colour: its surface colour as shader gives it (flat if no
+    // normal is needed, else shaded, black for a hidden back face). For exact rays the bytes
+    // are exact: decided from error bounds, or exactly where those cannot (for a shaded colour,
+    // as exact as the shader's: see exact_shading.h). Otherwise they are rounded from doubles.
+    std::array<uint8_t, 3> bytes(const Shader& shader, bool needNormal, const Ray& ray, const Hit& hit,
+                                 const glm::dvec3& normal, float tmin, const glm::dvec3& viewDirection) const;
 };
 
 }  // namespace rt

@@ -29,13 +29,15 @@ class Material {
 public:
     explicit Material(const Color& diffuse) : m_diffuse(diffuse) {}
     explicit Material(glm::vec3 diffuse) : m_diffuse(diffuse) {}
-    Material(const Color& diffuse, const Color& specular, double exponent)
-        : m_diffuse(diffuse), m_specular(specular), m_exponent(exponent) {}
+    Material(const Color& diffuse, const Color& specular, const SceneNumber& exponent);
 
     const glm::vec3& getDiffuseColor() const { return m_diffuse.value; }
     const Color& diffuse() const { return m_diffuse; }
     const Color& specular() const { return m_specular; }
     double exponent() const { return m_exponent; }
+    // The exponent as written, and whether it is an integer (then the colour is algebraic).
+    const exact::Rational& exactExponent() const { return m_exactExponent; }
+    bool integerExponent() const { return m_exactExponent.get_den() == 1; }
     bool hasSpecular() const {
         return m_specular.precise.x != 0 || m_specular.precise.y != 0 || m_specular.precise.z != 0;
     }
@@ -44,6 +46,7 @@ private:
     Color m_diffuse;
     Color m_specular;
     double m_exponent = 1.0;
+    exact::Rational m_exactExponent{1};
 };
 
 }  // namespace rt

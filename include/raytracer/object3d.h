@@ -1,9 +1,11 @@
 #pragma once
 
+#include <limits>
 #include <optional>
 
 #include "raytracer/bounding_box.h"
 #include "raytracer/exact.h"
+#include "raytracer/exact_normal.h"
 #include "raytracer/hit.h"
 #include "raytracer/ray.h"
 
@@ -37,6 +39,23 @@ public:
 
     // The unit normal, in the ray's space, at hit (a hit this object recorded on ray with tmin).
     virtual glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const = 0;
+
+    // For exact shading: the normal normalAt gives, facing the same way but not normalised,
+    // exactly, at the hit this object has on the exactly known ray (hit: its exactDepth);
+    // coordinates in hit.field. nullopt if the object cannot say: then shading decides from
+    // normalAt's doubles as they are.
+    virtual std::optional<exact::Vec3> exactNormal(const exact::ExactRay& /*ray*/, const exact::ExactHit& /*hit*/,
+                                                   float /*tmin*/) const {
+        return std::nullopt;
+    }
+    // A bound on every component of |normalAt(ray, hit, tmin) - the exact unit normal|, for the
+    // shading's floating-point filter (infinity: none known, every decision goes exact).
+    virtual double normalError(const Ray& /*ray*/, const Hit& /*hit*/) const {
+        return std::numeric_limits<double>::infinity();
+    }
+    // Whether exactNormal does not depend on the ray (a plane's, a triangle's): shading
+    // decisions that depend on nothing else may then be made once for the object.
+    virtual bool hasConstantNormal() const { return false; }
 
     const Material* getMaterial() const { return m_material; }
 

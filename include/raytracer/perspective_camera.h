@@ -28,6 +28,7 @@ public:
     float getTMin() const override { return 0.0f; }
     glm::dvec3 viewDirection() const override { return m_basis->direction; }
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
+    std::optional<exact::Vec3> exactViewDirection(const exact::ExactRay& ray) const override;
     void setIntersectionMethod(IntersectionMethod method) override;
 
     double tanHalfAngle() const { return m_tanHalf; }

@@ -18,6 +18,11 @@ public:
     BoundingBox boundingBox() const override { return BoundingBox::everything(); }
     glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return m_unitNormal; }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
+    std::optional<exact::Vec3> exactNormal(const exact::ExactRay&, const exact::ExactHit& hit, float) const override {
+        return exact::constantVector(hit.field, m_normal);
+    }
+    double normalError(const Ray&, const Hit&) const override { return m_unitNormalError; }
+    bool hasConstantNormal() const override { return true; }
 
 private:
     // The nearest intersection at t >= tmin with its error bound, without touching a Hit.

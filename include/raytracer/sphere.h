@@ -31,6 +31,10 @@ public:
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
+    // p - c at the exact hit point.
+    std::optional<exact::Vec3> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
+                                           float tmin) const override;
+    double normalError(const Ray& ray, const Hit& hit) const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
                                            float tmin) const override;
 

@@ -25,6 +25,11 @@ public:
     BoundingBox boundingBox() const override;
     glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return m_unitNormal; }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
+    std::optional<exact::Vec3> exactNormal(const exact::ExactRay&, const exact::ExactHit& hit, float) const override {
+        return exact::constantVector(hit.field, m_exactNormal);
+    }
+    double normalError(const Ray&, const Hit&) const override { return m_unitNormalError; }
+    bool hasConstantNormal() const override { return true; }
 
     bool degenerate() const { return m_degenerate; }
 
@@ -37,6 +42,7 @@ private:
     glm::dvec3 m_normal;               // the same, rounded
     double m_normalError;              // per component
     glm::dvec3 m_unitNormal;
+    double m_unitNormalError = 0.0;  // per component
     bool m_degenerate;
 };
 
