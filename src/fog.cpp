@@ -31,17 +31,19 @@ std::array<uint8_t, 3> Fog::bytes(const Shader& shader, bool needNormal, const R
     const RayContext& ctx = ray.context();
     const Material& material = *hit.getMaterial();
     LazyExactHit exactHit(ray, hit, tmin);
-    const bool exactPossible = exactHit.exactRay();
+    const bool exactShading = exactHit.exactShading();
+    const bool flat = !needNormal || shader.isFlat();
+    // A flat colour needs only the exact depth; a shaded one the exact normal too.
+    const bool exactPossible = exactHit.exactRay() && (flat || exactShading);
 
     // The surface's colour in Bounded arithmetic (infinite bounds where the filter cannot say:
     // then every byte is decided exactly, or from the doubles without an exact ray).
     bool flipped = false, black = false;
     std::optional<std::array<Bounded, 3>> surface;
-    const bool flat = !needNormal || shader.isFlat();
     if (!needNormal) {
         const glm::dvec3& k = material.diffuse().precise;
         surface = std::array<Bounded, 3>{nearest(k.x), nearest(k.y), nearest(k.z)};
-    } else if (exactPossible) {
+    } else if (exactShading) {
         surface = shader.filteredSurface(ray, hit, normal, exactHit, flipped, black);
     } else {
         black = shader.paintsBlack(ray, hit, normal, exactHit);

@@ -28,6 +28,7 @@ Color::Color(const SceneVec3& c)
       bytes{colorByte(c.x), colorByte(c.y), colorByte(c.z)} {}
 
 Material::Material(const Color& diffuse, const Color& specular, const SceneNumber& exponent)
-    : m_diffuse(diffuse), m_specular(specular), m_exponent(exponent.value), m_exactExponent(exact::toRational(exponent)) {}
+    : m_diffuse(diffuse), m_specular(specular), m_exponent(exponent.value), m_exactExponent(exact::toRational(exponent)),
+      m_exponentIsDouble(exact::Rational(exponent.value) == m_exactExponent) {}
 
 }  // namespace rt

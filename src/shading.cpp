@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <glm/geometric.hpp>
 
@@ -30,11 +31,17 @@ Bounded nearest(double v) { return Bounded{v, kUnitRoundoff * std::fabs(v)}; }
 
 Bounded dot(const Bounded* a, const Bounded* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-// x^e for the exact x within x's bound (x certainly positive) and the exact exponent within
-// u of e: x^e is monotone in x and in e, so its extremes lie at the corners; libm's pow errs
-// by less than 2 ulp (4u of the result covers it).
-Bounded boundedPower(Bounded x, double e) {
+// x^e for the exact x within x's bound (x certainly positive) and the exact exponent e, or
+// (exponentExact false) within u of e; libm's pow errs by less than 2 ulp (4u of the result
+// covers it). With x = v (1 + s), |s| <= r = error / v < 1, and y = max(e, 1) r < 1/2:
+// 1 - (1 - r)^e <= y (Bernoulli for e >= 1, concavity for e < 1) and (1 + r)^e - 1 <=
+// exp(y) - 1 <= y / (1 - y), so the relative error is at most y / (1 - y): one pow. Else x^e
+// is monotone in x and in e, and its extremes lie at the corners: five.
+Bounded boundedPower(Bounded x, double e, bool exponentExact) {
     const double p = std::pow(x.value, e);
+    const double y = std::max(e, 1.0) * (x.error / x.value) * (1 + 4 * kUnitRoundoff);
+    if (exponentExact && y < 0.5)
+        return Bounded{p, roundBoundUp(p * (y / (1 - y) * (1 + 4 * kUnitRoundoff) + 4 * kUnitRoundoff))};
     const double lo = std::max(x.value - x.error, 0.0), hi = x.value + x.error;
     const double eLo = e * (1 - 2 * kUnitRoundoff), eHi = e * (1 + 2 * kUnitRoundoff);
     const double pLo = std::min(std::pow(lo, eLo), std::pow(lo, eHi)) * (1 - 4 * kUnitRoundoff);
@@ -47,6 +54,14 @@ Bounded boundedPower(Bounded x, double e) {
 bool LazyExactHit::exactRay() const {
     const RayContext& ctx = m_ray.context();
     return ctx.exactSource && ctx.method == IntersectionMethod::Exact && m_hit.getObject();
+}
+
+bool LazyExactHit::exactShading() const {
+    if (!m_checked) {
+        m_exact = exactRay() && std::isfinite(m_normalError = m_hit.getObject()->normalError(m_ray, m_hit));
+        m_checked = true;
+    }
+    return m_exact;
 }
 
 void LazyExactHit::build() {
@@ -84,7 +99,8 @@ Shader::Shader(const std::vector<DirectionalLight>& lights, const Color& ambient
         double error = 0.0;
         const auto unit = exact::unitVector(minus, &error);
         m_lightData.push_back(LightData{glm::dvec3(unit[0], unit[1], unit[2]), error * (1 + 4 * kUnitRoundoff) + 0x1p-200,
-                                        lights[i].colorValue});
+                                        lights[i].colorValue,
+                                        (std::fabs(unit[0]) + std::fabs(unit[1]) + std::fabs(unit[2])) * (1 + 4 * kUnitRoundoff)});
     }
 }
 
@@ -119,14 +135,89 @@ glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, con
     return c;
 }
 
-// The same formula as color, each operation with its error bound.
+// The formula of color in doubles, with one error bound for each quantity worked out from
+// its inputs' bounds (en for the normal's components, eL for a light's, ev for the view's):
+//  - d = N.L: |d - d*| <= eL |N|_1 + en |L|_1 + 3 en eL + gamma(3) |N|_1 (1 + eL);
+//  - H = L + V within eH = eL + ev + 4u per component; N.H / |H| is the cosine of N and H,
+//    within |N|_2 2 sqrt(3) eH / (|H| - sqrt(3) eH) + sqrt(3) en + gamma(8) 4;
+//  - x^e within the relative bound of boundedPower;
+//  - the sum c_j = A kd + sum light (kd d + ks spec) within the propagated bounds of d and spec
+//    plus gamma(4 lights + 8) of the sum of its terms' magnitudes (the roundings of the scene's
+//    decimals and of every product and sum).
+// nullopt where a sign cannot be told (or the power's bound is too loose): boundedColor then
+// works it out operation by operation, or exact arithmetic decides.
+std::optional<std::array<Bounded, 3>> Shader::quickBoundedColor(const Material& material, const glm::dvec3& n,
+                                                                double en, const glm::dvec3& rayDirection,
+                                                                double ev, std::array<bool, 3>* ambientOnly) const {
+    const glm::dvec3& kd = material.diffuse().precise;
+    const glm::dvec3& ks = material.specular().precise;
+    const bool specular = material.hasSpecular();
+    const double e = material.exponent();
+    glm::dvec3 c = m_ambient * kd;
+    glm::dvec3 magnitude = glm::abs(c);
+    glm::dvec3 propagated(0.0);
+    if (ambientOnly) *ambientOnly = {true, true, true};
+    const double n1 = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
+    constexpr double kSqrt3 = 1.7320508075688774;
+    for (const LightData& light : m_lightData) {
+        const double eL = light.towardError;
+        const double d = glm::dot(n, light.towardLight);
+        const double ed = roundBoundUp(eL * n1 + en * light.towardNorm1 + 3 * en * eL + gamma(3) * n1 * (1 + eL));
+        if (d < -ed) continue;
+        if (!(d > ed)) return std::nullopt;
+        double s = 0.0, es = 0.0;
+        if (specular) {
+            const glm::dvec3 half = light.towardLight - rayDirection;
+            const double eH = eL + ev + 4 * kUnitRoundoff;
+            const double length = squareRoot(glm::dot(half, half));
+            const double gap = length - kSqrt3 * eH;
+            if (!(gap > 4 * kSqrt3 * eH)) return std::nullopt;
+            const double nh = glm::dot(n, half) / length;
+            const double enh = roundBoundUp((1 + 2 * en) * 2 * kSqrt3 * eH / gap * (1 + 4 * kUnitRoundoff) +
+                                            kSqrt3 * en + gamma(8) * 4);
+            if (nh > enh) {
+                const double y = std::max(e, 1.0) * (enh / nh) * (1 + 4 * kUnitRoundoff);
+                if (!material.exponentIsDouble() || !(y < 0.5)) return std::nullopt;
+                s = std::pow(nh, e);
+                es = roundBoundUp(s * (y / (1 - y) * (1 + 4 * kUnitRoundoff) + 4 * kUnitRoundoff));
+                if (m_specularFix) {
+                    es = roundBoundUp(es * d + s * ed + es * ed);
+                    s *= d;
+                }
+            } else if (!(nh < -enh)) {
+                return std::nullopt;
+            }
+        }
+        for (int j = 0; j < 3; ++j) {
+            if (light.color[j] == 0 || (kd[j] == 0 && (s == 0 || ks[j] == 0))) continue;
+            if (ambientOnly) (*ambientOnly)[static_cast<size_t>(j)] = false;
+            const double l = std::fabs(light.color[j]);
+            c[j] += light.color[j] * (kd[j] * d + ks[j] * s);
+            magnitude[j] += l * (std::fabs(kd[j]) * d + std::fabs(ks[j]) * s);
+            propagated[j] += l * (std::fabs(kd[j]) * ed + std::fabs(ks[j]) * es);
+        }
+    }
+    const double rounding = gamma(4 * static_cast<int>(m_lightData.size()) + 8);
+    std::array<Bounded, 3> out;
+    for (int j = 0; j < 3; ++j)
+        out[static_cast<size_t>(j)] = Bounded{c[j], roundBoundUp(propagated[j] * (1 + 4 * kUnitRoundoff) * (1 + rounding) +
+                                                               rounding * magnitude[j])};
+    return out;
+}
+
+// The same formula as color, each operation with its error bound (after the quick bound).
 std::optional<std::array<Bounded, 3>> Shader::boundedColor(const Material& material, const glm::dvec3& normal,
                                                            double normalError, const glm::dvec3& rayDirection,
-                                                           double directionError) const {
+                                                           double directionError,
+                                                           std::array<bool, 3>* ambientOnly) const {
+    if (!m_lights.empty() && std::isfinite(normalError))
+        if (auto quick = quickBoundedColor(material, normal, normalError, rayDirection, directionError, ambientOnly))
+            return quick;
     const glm::dvec3& kd = material.diffuse().precise;
     const glm::dvec3& ks = material.specular().precise;
     std::array<Bounded, 3> c;
     for (int j = 0; j < 3; ++j) c[static_cast<size_t>(j)] = nearest(m_ambient[j]) * nearest(kd[j]);
+    if (ambientOnly) *ambientOnly = {true, true, true};
     if (m_lights.empty()) return c;
     if (!std::isfinite(normalError)) return std::nullopt;
     const bool specular = material.hasSpecular();
@@ -150,13 +241,16 @@ std::optional<std::array<Bounded, 3>> Shader::boundedColor(const Material& mater
             if (!hh.certainlyPositive()) return std::nullopt;
             const Bounded nh = dot(n, half) / sqrtOfNonNegative(hh);
             if (nh.certainlyPositive()) {
-                spec = boundedPower(nh, material.exponent());
+                spec = boundedPower(nh, material.exponent(), material.exponentIsDouble());
                 if (m_specularFix) spec = spec * d;
             } else if (!nh.certainlyNegative()) {
                 return std::nullopt;
             }
         }
         for (int j = 0; j < 3; ++j) {
+            const bool adds = light.color[j] != 0 && (kd[j] != 0 || (spec.value != 0 && ks[j] != 0));
+            if (!adds) continue;  // exactly nothing (a light without this channel, say)
+            if (ambientOnly) (*ambientOnly)[static_cast<size_t>(j)] = false;
             const Bounded term = d * nearest(kd[j]) + spec * nearest(ks[j]);
             c[static_cast<size_t>(j)] = c[static_cast<size_t>(j)] + nearest(light.color[j]) * term;
         }
@@ -166,7 +260,7 @@ std::optional<std::array<Bounded, 3>> Shader::boundedColor(const Material& mater
 
 std::optional<std::array<Bounded, 3>> Shader::filteredSurface(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
                                                               LazyExactHit& exactHit, bool& flipped,
-                                                              bool& black) const {
+                                                              bool& black, std::array<bool, 3>* ambientOnly) const {
     const Material& material = *hit.getMaterial();
     flipped = backFacing(ray, hit, normal, exactHit);
     black = flipped && !m_shadeBack;
@@ -175,20 +269,41 @@ std::optional<std::array<Bounded, 3>> Shader::filteredSurface(const Ray& ray, co
         const glm::dvec3& k = material.diffuse().precise;
         return std::array<Bounded, 3>{nearest(k.x), nearest(k.y), nearest(k.z)};
     }
-    return boundedColor(material, flipped ? -normal : normal, hit.getObject()->normalError(ray, hit),
-                        ray.getDirection(), ray.context().directionError);
+    return boundedColor(material, flipped ? -normal : normal, exactHit.normalError(),
+                        ray.getDirection(), ray.context().directionError, ambientOnly);
+}
+
+std::array<uint8_t, 3> Shader::ambientBytes(const Material& material) const {
+    // Asked at every pixel of a face no light reaches when 255 ambient kd is an integer (0.2
+    // of white: 51): the last answer of this thread is kept.
+    thread_local const Shader* lastShader = nullptr;
+    thread_local const Material* lastMaterial = nullptr;
+    thread_local std::array<uint8_t, 3> lastBytes{};
+    if (lastShader == this && lastMaterial == &material) return lastBytes;
+    std::array<uint8_t, 3> bytes{};
+    for (size_t j = 0; j < 3; ++j) {
+        const exact::Rational scaled = m_exact.ambient[j] * material.diffuse().exact[j] * 255;
+        mpz_class floor;
+        mpz_fdiv_q(floor.get_mpz_t(), scaled.get_num_mpz_t(), scaled.get_den_mpz_t());
+        bytes[j] = floor < 0 ? 0 : floor > 255 ? 255 : static_cast<uint8_t>(floor.get_si());
+    }
+    lastShader = this;
+    lastMaterial = &material;
+    lastBytes = bytes;
+    return bytes;
 }
 
 std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const {
     const Material& material = *hit.getMaterial();
     LazyExactHit exactHit(ray, hit, tmin);
-    if (!exactHit.exactRay()) {
+    if (!exactHit.exactShading()) {
         if (!m_shadeBack && backFacing(ray.getDirection(), normal)) return {0, 0, 0};
         if (m_lights.empty()) return material.diffuse().bytes;
         return bytesOf(color(material, normal, ray.getDirection()));
     }
     bool flipped = false, black = false;
-    const auto bounded = filteredSurface(ray, hit, normal, exactHit, flipped, black);
+    std::array<bool, 3> ambientOnly{false, false, false};
+    const auto bounded = filteredSurface(ray, hit, normal, exactHit, flipped, black, &ambientOnly);
     if (black) return {0, 0, 0};
     // Flat colours keep their exact bytes (0.1 gives 25, where a double product could not).
     if (m_lights.empty()) return material.diffuse().bytes;
@@ -199,6 +314,7 @@ std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const 
             const Bounded v = exactly(255.0) * (*bounded)[j];
             lo[j] = clampedFloor(v.value - v.error);
             hi[j] = clampedFloor(v.value + v.error);
+            if (lo[j] != hi[j] && ambientOnly[j]) lo[j] = hi[j] = ambientBytes(material)[j];
             decided = decided && lo[j] == hi[j];
         }
     }
@@ -240,9 +356,9 @@ bool Shader::backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal
 }
 
 bool Shader::backFacing(const Ray& ray, const Hit& hit, const glm::dvec3& normal, LazyExactHit& exactHit) const {
-    if (!exactHit.exactRay()) return backFacing(ray.getDirection(), normal);
-    const double normalError = hit.getObject()->normalError(ray, hit);
-    if (std::isfinite(normalError)) {
+    if (!exactHit.exactShading()) return backFacing(ray.getDirection(), normal);
+    const double normalError = exactHit.normalError();
+    {
         Bounded d[3], n[3];
         for (int i = 0; i < 3; ++i) {
             d[i] = Bounded{ray.getDirection()[i], ray.context().directionError};
@@ -264,12 +380,12 @@ std::array<uint8_t, 3> Shader::normalBytes(const glm::dvec3& n) {
 
 std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const {
     LazyExactHit exactHit(ray, hit, tmin);
-    if (!exactHit.exactRay()) return normalBytes(normal);
+    if (!exactHit.exactShading()) return normalBytes(normal);
     const Object3D* object = hit.getObject();
-    const double normalError = object->normalError(ray, hit);
+    const double normalError = exactHit.normalError();
     std::array<int, 3> lo{0, 0, 0}, hi{255, 255, 255};
-    bool decided = std::isfinite(normalError);
-    if (decided) {
+    bool decided = true;
+    {
         for (size_t i = 0; i < 3; ++i) {
             const Bounded v = exactly(255.0) * Bounded{std::fabs(normal[static_cast<int>(i)]), normalError};
             lo[i] = clampedFloor(v.value - v.error);

@@ -38,6 +38,8 @@ public:
     // The exponent as written, and whether it is an integer (then the colour is algebraic).
     const exact::Rational& exactExponent() const { return m_exactExponent; }
     bool integerExponent() const { return m_exactExponent.get_den() == 1; }
+    // Whether exponent() is the exponent's exact value (not rounded).
+    bool exponentIsDouble() const { return m_exponentIsDouble; }
     bool hasSpecular() const {
         return m_specular.precise.x != 0 || m_specular.precise.y != 0 || m_specular.precise.z != 0;
     }
@@ -47,6 +49,7 @@ private:
     Color m_specular;
     double m_exponent = 1.0;
     exact::Rational m_exactExponent{1};
+    bool m_exponentIsDouble = true;
 };
 
 }  // namespace rt

@@ -49,7 +49,9 @@ public:
         return std::nullopt;
     }
     // A bound on every component of |normalAt(ray, hit, tmin) - the exact unit normal|, for the
-    // shading's floating-point filter (infinity: none known, every decision goes exact).
+    // shading's floating-point filter. Infinity: none known, and then shading decides from
+    // normalAt's doubles as they are, without asking exactNormal (an object that has an exact
+    // normal gives a bound too).
     virtual double normalError(const Ray& /*ray*/, const Hit& /*hit*/) const {
         return std::numeric_limits<double>::infinity();
     }

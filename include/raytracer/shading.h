@@ -25,8 +25,13 @@ class Object3D;
 class LazyExactHit {
 public:
     LazyExactHit(const Ray& ray, const Hit& hit, float tmin) : m_ray(ray), m_hit(hit), m_tmin(tmin) {}
-    // Whether the ray's decisions are exact at all (the exact method, an exact source).
+    // Whether the ray's decisions are exact (the exact method, an exact source).
     bool exactRay() const;
+    // Whether the hit's shading is decided exactly: an exact ray, and the object bounds its
+    // normal's error (then it has an exact normal too).
+    bool exactShading() const;
+    // That bound (Object3D::normalError), after exactShading().
+    double normalError() const { return m_normalError; }
     // Null if the object cannot say (or the ray is not exact).
     const exact::ExactHit* hit();
     const exact::Vec3* normal();
@@ -37,6 +42,9 @@ private:
     const Hit& m_hit;
     float m_tmin;
     bool m_built = false;
+    mutable bool m_checked = false;
+    mutable bool m_exact = false;
+    mutable double m_normalError = 0.0;
     std::optional<exact::ExactHit> m_exactHit;
     std::optional<exact::Vec3> m_normal;
 };
@@ -97,21 +105,31 @@ public:
     std::optional<ExactColor> exactColorOf(const Material& material, LazyExactHit& exactHit, bool flipped) const;
     // The colour in Bounded arithmetic, for the filter (normal: facing as shaded, with its
     // error bound per component; nullopt where a sign the model needs cannot be told).
+    // ambientOnly, if given, receives for each channel whether no light adds to it (then it
+    // is ambient * kd exactly, and ambientBytes gives its exact byte).
     std::optional<std::array<Bounded, 3>> boundedColor(const Material& material, const glm::dvec3& normal,
                                                        double normalError, const glm::dvec3& rayDirection,
-                                                       double directionError) const;
+                                                       double directionError,
+                                                       std::array<bool, 3>* ambientOnly = nullptr) const;
+    // floor(255 ambient kd) of each channel, clamped, exactly.
+    std::array<uint8_t, 3> ambientBytes(const Material& material) const;
     // The colour of a hit as the filter sees it: black, flat or shaded, with its bound, or
     // nullopt where it cannot say. flipped receives whether the hit is shaded as a back face,
     // black whether it shows black.
     std::optional<std::array<Bounded, 3>> filteredSurface(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
-                                                          LazyExactHit& exactHit, bool& flipped, bool& black) const;
+                                                          LazyExactHit& exactHit, bool& flipped, bool& black,
+                                                          std::array<bool, 3>* ambientOnly = nullptr) const;
 
 private:
     struct LightData {
         glm::dvec3 towardLight;  // -direction / |direction|, within towardError per component
         double towardError;
         glm::dvec3 color;        // nearest doubles
+        double towardNorm1;      // |towardLight|_1, rounded up
     };
+    std::optional<std::array<Bounded, 3>> quickBoundedColor(const Material& material, const glm::dvec3& normal,
+                                                            double normalError, const glm::dvec3& rayDirection,
+                                                            double directionError, std::array<bool, 3>* ambientOnly) const;
     std::vector<DirectionalLight> m_lights;
     std::vector<LightData> m_lightData;
     glm::dvec3 m_ambient;
