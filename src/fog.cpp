@@ -27,10 +27,10 @@ Bounded nearest(double v) { return Bounded{v, kUnitRoundoff * std::fabs(v)}; }
 }  // namespace
 
 std::array<uint8_t, 3> Fog::bytes(const Shader& shader, bool needNormal, const Ray& ray, const Hit& hit,
-                                  const glm::dvec3& normal, float tmin, const glm::dvec3& viewDirection) const {
+                                  const glm::dvec3& normal, LazyExactHit& exactHit,
+                                  const glm::dvec3& viewDirection) const {
     const RayContext& ctx = ray.context();
     const Material& material = *hit.getMaterial();
-    LazyExactHit exactHit(ray, hit, tmin);
     const bool exactShading = exactHit.exactShading();
     const bool flat = !needNormal || shader.isFlat();
     // A flat colour needs only the exact depth; a shaded one the exact normal too.

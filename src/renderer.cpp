@@ -179,12 +179,13 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
                         glm::dvec3 normal(0.0);
                         if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
+                        LazyExactHit exactHit(ray, hit, job.tmin);  // worked out only if a byte needs it
                         if (colorRow) {
                             const std::array<uint8_t, 3> c =
                                 !any      ? job.background
-                                : job.fog ? job.fog->bytes(*job.shader, job.needNormal, ray, hit, normal, job.tmin,
+                                : job.fog ? job.fog->bytes(*job.shader, job.needNormal, ray, hit, normal, exactHit,
                                                          job.viewDirection)
-                                : job.needNormal ? job.shader->colorBytes(ray, hit, normal, job.tmin)
+                                : job.needNormal ? job.shader->colorBytes(ray, hit, normal, exactHit)
                                                  : Shader::flatBytes(*hit.getMaterial());
                             colorRow[3 * i] = c[0];
                             colorRow[3 * i + 1] = c[1];
@@ -192,7 +193,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                         }
                         if (normalRow) {
                             const std::array<uint8_t, 3> n =
-                                any ? job.shader->normalBytes(ray, hit, normal, job.tmin) : std::array<uint8_t, 3>{0, 0, 0};
+                                any ? job.shader->normalBytes(ray, hit, normal, exactHit) : std::array<uint8_t, 3>{0, 0, 0};
                             normalRow[3 * i] = n[0];
                             normalRow[3 * i + 1] = n[1];
                             normalRow[3 * i + 2] = n[2];

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "raytracer/object3d.h"
@@ -100,7 +101,10 @@ Shader::Shader(const std::vector<DirectionalLight>& lights, const Color& ambient
         const auto unit = exact::unitVector(minus, &error);
         m_lightData.push_back(LightData{glm::dvec3(unit[0], unit[1], unit[2]), error * (1 + 4 * kUnitRoundoff) + 0x1p-200,
                                         lights[i].colorValue,
-                                        (std::fabs(unit[0]) + std::fabs(unit[1]) + std::fabs(unit[2])) * (1 + 4 * kUnitRoundoff)});
+                                        (std::fabs(unit[0]) + std::fabs(unit[1]) + std::fabs(unit[2])) * (1 + 4 * kUnitRoundoff),
+                                        glm::abs(lights[i].colorValue)});
+        m_maxTowardError = std::max(m_maxTowardError, m_lightData.back().towardError);
+        m_maxTowardNorm1 = std::max(m_maxTowardNorm1, m_lightData.back().towardNorm1);
     }
 }
 
@@ -135,15 +139,17 @@ glm::dvec3 Shader::color(const Material& material, const glm::dvec3& normal, con
     return c;
 }
 
-// The formula of color in doubles, with one error bound for each quantity worked out from
-// its inputs' bounds (en for the normal's components, eL for a light's, ev for the view's):
-//  - d = N.L: |d - d*| <= eL |N|_1 + en |L|_1 + 3 en eL + gamma(3) |N|_1 (1 + eL);
+// The formula of color in doubles, with error bounds worked out from the inputs' bounds (en
+// for the normal's components, eL the largest of the lights', ev the view's):
+//  - d = N.L within ed = eL |N|_1 + en max |L|_1 + 3 en eL + gamma(3) |N|_1 (1 + eL), the
+//    same bound for every light;
 //  - H = L + V within eH = eL + ev + 4u per component; N.H / |H| is the cosine of N and H,
-//    within |N|_2 2 sqrt(3) eH / (|H| - sqrt(3) eH) + sqrt(3) en + gamma(8) 4;
-//  - x^e within the relative bound of boundedPower;
-//  - the sum c_j = A kd + sum light (kd d + ks spec) within the propagated bounds of d and spec
-//    plus gamma(4 lights + 8) of the sum of its terms' magnitudes (the roundings of the scene's
-//    decimals and of every product and sum).
+//    within |N|_2 2 sqrt(3) eH / (|H| - sqrt(3) eH) + sqrt(3) en + gamma(8) 4; x^e within the
+//    relative bound of boundedPower (es; with the lobe fix, of the product with d);
+//  - c_j = A_j kd_j + sum over lit lights of lc_j (kd_j d + ks_j s) then errs by at most
+//    S_j (|kd_j| ed + |ks_j| max es) from those bounds (S_j: the sum of the lit lights' |lc_j|),
+//    plus gamma(4 lights + 8) of its terms' magnitudes, |A_j kd_j| + S_j (|kd_j| max d +
+//    |ks_j| max s): the roundings of the scene's decimals and of every product and sum.
 // nullopt where a sign cannot be told (or the power's bound is too loose): boundedColor then
 // works it out operation by operation, or exact arithmetic decides.
 std::optional<std::array<Bounded, 3>> Shader::quickBoundedColor(const Material& material, const glm::dvec3& n,
@@ -153,19 +159,18 @@ std::optional<std::array<Bounded, 3>> Shader::quickBoundedColor(const Material& 
     const glm::dvec3& ks = material.specular().precise;
     const bool specular = material.hasSpecular();
     const double e = material.exponent();
-    glm::dvec3 c = m_ambient * kd;
-    glm::dvec3 magnitude = glm::abs(c);
-    glm::dvec3 propagated(0.0);
-    if (ambientOnly) *ambientOnly = {true, true, true};
-    const double n1 = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
     constexpr double kSqrt3 = 1.7320508075688774;
+    const double eL = m_maxTowardError;
+    const double n1 = std::fabs(n.x) + std::fabs(n.y) + std::fabs(n.z);
+    const double ed = roundBoundUp(eL * n1 + en * m_maxTowardNorm1 + 3 * en * eL + gamma(3) * n1 * (1 + eL));
+    glm::dvec3 c = m_ambient * kd;
+    glm::dvec3 litColor(0.0);  // S_j
+    double dMax = 0.0, sMax = 0.0, esMax = 0.0;
     for (const LightData& light : m_lightData) {
-        const double eL = light.towardError;
         const double d = glm::dot(n, light.towardLight);
-        const double ed = roundBoundUp(eL * n1 + en * light.towardNorm1 + 3 * en * eL + gamma(3) * n1 * (1 + eL));
         if (d < -ed) continue;
         if (!(d > ed)) return std::nullopt;
-        double s = 0.0, es = 0.0;
+        double s = 0.0;
         if (specular) {
             const glm::dvec3 half = light.towardLight - rayDirection;
             const double eH = eL + ev + 4 * kUnitRoundoff;
@@ -179,29 +184,32 @@ std::optional<std::array<Bounded, 3>> Shader::quickBoundedColor(const Material& 
                 const double y = std::max(e, 1.0) * (enh / nh) * (1 + 4 * kUnitRoundoff);
                 if (!material.exponentIsDouble() || !(y < 0.5)) return std::nullopt;
                 s = std::pow(nh, e);
-                es = roundBoundUp(s * (y / (1 - y) * (1 + 4 * kUnitRoundoff) + 4 * kUnitRoundoff));
+                double es = roundBoundUp(s * (y / (1 - y) * (1 + 4 * kUnitRoundoff) + 4 * kUnitRoundoff));
                 if (m_specularFix) {
                     es = roundBoundUp(es * d + s * ed + es * ed);
                     s *= d;
                 }
+                esMax = std::max(esMax, es);
+                sMax = std::max(sMax, s);
             } else if (!(nh < -enh)) {
                 return std::nullopt;
             }
         }
-        for (int j = 0; j < 3; ++j) {
-            if (light.color[j] == 0 || (kd[j] == 0 && (s == 0 || ks[j] == 0))) continue;
-            if (ambientOnly) (*ambientOnly)[static_cast<size_t>(j)] = false;
-            const double l = std::fabs(light.color[j]);
-            c[j] += light.color[j] * (kd[j] * d + ks[j] * s);
-            magnitude[j] += l * (std::fabs(kd[j]) * d + std::fabs(ks[j]) * s);
-            propagated[j] += l * (std::fabs(kd[j]) * ed + std::fabs(ks[j]) * es);
-        }
+        c += light.color * (kd * d + ks * s);
+        litColor += light.absColor;
+        dMax = std::max(dMax, d);
     }
     const double rounding = gamma(4 * static_cast<int>(m_lightData.size()) + 8);
     std::array<Bounded, 3> out;
-    for (int j = 0; j < 3; ++j)
-        out[static_cast<size_t>(j)] = Bounded{c[j], roundBoundUp(propagated[j] * (1 + 4 * kUnitRoundoff) * (1 + rounding) +
-                                                               rounding * magnitude[j])};
+    for (int j = 0; j < 3; ++j) {
+        const double akd = std::fabs(kd[j]), aks = std::fabs(ks[j]);
+        const double propagated = litColor[j] * (akd * ed + aks * esMax);
+        const double magnitude = std::fabs(m_ambient[j] * kd[j]) + litColor[j] * (akd * dMax + aks * sMax);
+        // No error propagated: no light adds to the channel (a light without it, a black kd).
+        if (ambientOnly) (*ambientOnly)[static_cast<size_t>(j)] = propagated == 0;
+        out[static_cast<size_t>(j)] =
+            Bounded{c[j], roundBoundUp(propagated * (1 + 4 * kUnitRoundoff) * (1 + rounding) + rounding * magnitude)};
+    }
     return out;
 }
 
@@ -294,8 +302,13 @@ std::array<uint8_t, 3> Shader::ambientBytes(const Material& material) const {
 }
 
 std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const {
-    const Material& material = *hit.getMaterial();
     LazyExactHit exactHit(ray, hit, tmin);
+    return colorBytes(ray, hit, normal, exactHit);
+}
+
+std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
+                                          LazyExactHit& exactHit) const {
+    const Material& material = *hit.getMaterial();
     if (!exactHit.exactShading()) {
         if (!m_shadeBack && backFacing(ray.getDirection(), normal)) return {0, 0, 0};
         if (m_lights.empty()) return material.diffuse().bytes;
@@ -311,9 +324,11 @@ std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const 
     bool decided = bounded.has_value();
     if (bounded) {
         for (size_t j = 0; j < 3; ++j) {
-            const Bounded v = exactly(255.0) * (*bounded)[j];
-            lo[j] = clampedFloor(v.value - v.error);
-            hi[j] = clampedFloor(v.value + v.error);
+            // 255 c, within 255 e and its own rounding (u of it).
+            const double v = 255.0 * (*bounded)[j].value;
+            const double e = roundBoundUp(255.0 * (*bounded)[j].error + kUnitRoundoff * std::fabs(v));
+            lo[j] = clampedFloor(v - e);
+            hi[j] = clampedFloor(v + e);
             if (lo[j] != hi[j] && ambientOnly[j]) lo[j] = hi[j] = ambientBytes(material)[j];
             decided = decided && lo[j] == hi[j];
         }
@@ -357,16 +372,17 @@ bool Shader::backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal
 
 bool Shader::backFacing(const Ray& ray, const Hit& hit, const glm::dvec3& normal, LazyExactHit& exactHit) const {
     if (!exactHit.exactShading()) return backFacing(ray.getDirection(), normal);
-    const double normalError = exactHit.normalError();
     {
-        Bounded d[3], n[3];
-        for (int i = 0; i < 3; ++i) {
-            d[i] = Bounded{ray.getDirection()[i], ray.context().directionError};
-            n[i] = Bounded{normal[i], normalError};
-        }
-        const Bounded dn = dot(d, n);
-        if (dn.certainlyPositive()) return true;
-        if (dn.certainlyNegative()) return false;
+        // |d.n - exact| <= ed |n|_1 + en |d|_1 + 3 ed en + gamma(3) sum |d_i n_i| (the dot's
+        // roundings), with sum |d_i n_i| <= |n|_1 max |d_i|.
+        const double en = exactHit.normalError(), ed = ray.context().directionError;
+        const glm::dvec3& d = ray.getDirection();
+        const double d1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+        const double n1 = std::fabs(normal.x) + std::fabs(normal.y) + std::fabs(normal.z);
+        const double dn = glm::dot(d, normal);
+        const double bound = roundBoundUp(ed * n1 + en * d1 + 3 * ed * en + gamma(3) * n1 * d1);
+        if (dn > bound) return true;
+        if (dn < -bound) return false;
     }
     const exact::Vec3* exactNormal = exactHit.normal();
     if (!exactNormal) return backFacing(ray.getDirection(), normal);
@@ -380,6 +396,11 @@ std::array<uint8_t, 3> Shader::normalBytes(const glm::dvec3& n) {
 
 std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const {
     LazyExactHit exactHit(ray, hit, tmin);
+    return normalBytes(ray, hit, normal, exactHit);
+}
+
+std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
+                                           LazyExactHit& exactHit) const {
     if (!exactHit.exactShading()) return normalBytes(normal);
     const Object3D* object = hit.getObject();
     const double normalError = exactHit.normalError();

@@ -80,6 +80,9 @@ public:
     glm::dvec3 color(const Material& material, const glm::dvec3& normal, const glm::dvec3& rayDirection) const;
     // The bytes of a hit's colour (normal: normalAt's), exact for exact rays.
     std::array<uint8_t, 3> colorBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const;
+    // The same, sharing the hit's exact state with the other images of the pixel.
+    std::array<uint8_t, 3> colorBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
+                                      LazyExactHit& exactHit) const;
     static std::array<uint8_t, 3> bytesOf(const glm::dvec3& c);
     // The colour of a hit when no normal is needed: the material's own bytes (exact).
     static const std::array<uint8_t, 3>& flatBytes(const Material& material) { return material.diffuse().bytes; }
@@ -97,6 +100,8 @@ public:
     // The normals image: (|n_x|, |n_y|, |n_z|) of the unit normal, as bytes; exact for exact
     // rays: floor(255 |n_i| / |n|) of the exact normal.
     std::array<uint8_t, 3> normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal, float tmin) const;
+    std::array<uint8_t, 3> normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
+                                       LazyExactHit& exactHit) const;
     static std::array<uint8_t, 3> normalBytes(const glm::dvec3& normal);
 
     // The colour of a hit exactly (facing: whether it is shaded as a back face, normal
@@ -126,12 +131,15 @@ private:
         double towardError;
         glm::dvec3 color;        // nearest doubles
         double towardNorm1;      // |towardLight|_1, rounded up
+        glm::dvec3 absColor;
     };
     std::optional<std::array<Bounded, 3>> quickBoundedColor(const Material& material, const glm::dvec3& normal,
                                                             double normalError, const glm::dvec3& rayDirection,
                                                             double directionError, std::array<bool, 3>* ambientOnly) const;
     std::vector<DirectionalLight> m_lights;
     std::vector<LightData> m_lightData;
+    double m_maxTowardError = 0.0;  // the largest towardError
+    double m_maxTowardNorm1 = 0.0;  // the largest towardNorm1
     glm::dvec3 m_ambient;
     ExactShadingModel m_exact;
     bool m_shadeBack;

@@ -1,0 +1,145 @@
+// Exact shading: scenes built so that a colour byte, a normal byte or a back-face test lies
+// exactly on its boundary, where the doubles of the shading formula land on the wrong side
+// (every test but SphereNormalAndColourOnABoundary was checked to fail with the double-precision
+// shading this replaced).
+#include <gtest/gtest.h>
+
+#include <array>
+#include <string>
+
+#include "raytracer/renderer.h"
+#include "raytracer/scene_parser.h"
+
+namespace rt {
+namespace {
+
+// An orthographic view down -z over [-1, 1]^2, one white light shining along -z (so L = +z
+// and, with V = +z, the half vector H = +z too), no ambient light.
+const std::string kHeadOnLight = "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }\n"
+                                 "Lights { numLights 1 DirectionalLight { direction 0 0 -1 color 1 1 1 } }\n"
+                                 "Background { color 0 0 0 ambientLight 0 0 0 }\n";
+
+struct Pixel {
+    std::array<int, 3> color;
+    std::array<int, 3> normal;
+};
+
+// Pixel (i, j) (j from the bottom) of a w x h render, colour and normals image.
+Pixel render(const std::string& text, int w = 2, int h = 2, int i = 0, int j = 0, bool shadeBack = false) {
+    Scene scene = parseScene(text, "scene.txt");
+    RenderSettings settings;
+    settings.width = w;
+    settings.height = h;
+    settings.normals = true;
+    settings.shadeBack = shadeBack;
+    const RenderedImages images = rt::render(scene, settings);
+    const uint8_t* c = images.color.row(h - 1 - j) + 3 * i;
+    const uint8_t* n = images.normals.row(h - 1 - j) + 3 * i;
+    return Pixel{{c[0], c[1], c[2]}, {n[0], n[1], n[2]}};
+}
+
+TEST(ExactShading, DiffuseByteOnABoundary) {
+    // N = (0, 3, 4) / 5, so N.L = 4/5 exactly and c = kd 4/5 = (0.8, 0.4, 0.72): 255 c =
+    // (204, 102, 183.6). The rounded unit normal's 0.8 lies below 4/5: doubles gave 203, 101.
+    const Pixel p = render(kHeadOnLight + "Materials { numMaterials 1 Material { diffuseColor 1 0.5 0.9 } }\n"
+                                          "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 3 4 offset 0 } }\n");
+    EXPECT_EQ(p.color, (std::array<int, 3>{204, 102, 183}));
+}
+
+TEST(ExactShading, NormalByteOnABoundary) {
+    // |n| = (0, 3/5, 4/5): 255 |n| = (0, 153, 204) exactly (doubles gave 203 for 4/5).
+    const std::string objects = "Materials { numMaterials 1 Material { diffuseColor 1 1 1 } }\n"
+                                "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 3 4 offset 0 } }\n";
+    EXPECT_EQ(render(kHeadOnLight + objects).normal, (std::array<int, 3>{0, 153, 204}));
+    // A triangle's normal (b - a) x (c - a) = (0, -12, 16): the same bytes.
+    const std::string triangle = "Materials { numMaterials 1 Material { diffuseColor 1 1 1 } }\n"
+                                 "Group { numObjects 1 MaterialIndex 0 Triangle { vertex0 -4 -3 0 vertex1 4 -3 0 "
+                                 "vertex2 0 3 4.5 } }\n";
+    EXPECT_EQ(render(kHeadOnLight + triangle, 2, 2, 1, 1).normal, (std::array<int, 3>{0, 153, 204}));
+}
+
+TEST(ExactShading, SphereNormalAndColourOnABoundary) {
+    // Pixel 3 of a 4x1 view of size 8 samples x = 3, 4 from the centre (-1, 0, 0) of a sphere
+    // of radius 5: it meets it at (4, 0, 3) from the centre, n = (4/5, 0, 3/5), and a light
+    // shining along -x gives N.L = 4/5 exactly. (Doubles happen to get these right: p - c is
+    // computed exactly here. The test holds the sphere's exact normal to the same answer.)
+    const std::string text = "OrthographicCamera { center 0 0 100 direction 0 0 -1 up 0 1 0 size 8 }\n"
+                             "Lights { numLights 1 DirectionalLight { direction -1 0 0 color 1 1 1 } }\n"
+                             "Background { color 0 0 0 ambientLight 0 0 0 }\n"
+                             "Materials { numMaterials 1 Material { diffuseColor 1 0.5 0.9 } }\n"
+                             "Group { numObjects 1 MaterialIndex 0 Sphere { center -1 0 0 radius 5 } }\n";
+    const Pixel p = render(text, 4, 1, 3, 0);
+    EXPECT_EQ(p.normal, (std::array<int, 3>{204, 0, 153}));
+    EXPECT_EQ(p.color, (std::array<int, 3>{204, 102, 183}));
+}
+
+TEST(ExactShading, BackFaceAtADotOfTenToTheMinusThirteen) {
+    // A plane almost along the view: d.n = +1e-13 / |n| is a back face (black without
+    // -shade_back), -1e-13 / |n| a front face. Doubles called both edge-on (front).
+    const std::string camera = "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }\n"
+                               "Materials { numMaterials 1 Material { diffuseColor 1 1 1 } }\n";
+    const Pixel back = render(camera + "Group { numObjects 1 MaterialIndex 0 Plane { normal 1 0 -1e-13 offset 0 } }\n");
+    EXPECT_EQ(back.color, (std::array<int, 3>{0, 0, 0}));
+    EXPECT_EQ(back.normal, (std::array<int, 3>{254, 0, 0}));  // shown as it is: 255 (1 - 5e-27)
+    const Pixel front = render(camera + "Group { numObjects 1 MaterialIndex 0 Plane { normal 1 0 1e-13 offset 0 } }\n");
+    EXPECT_EQ(front.color, (std::array<int, 3>{255, 255, 255}));
+    const Pixel shaded =
+        render(camera + "Group { numObjects 1 MaterialIndex 0 Plane { normal 1 0 -1e-13 offset 0 } }\n", 2, 2, 0, 0, true);
+    EXPECT_EQ(shaded.color, (std::array<int, 3>{255, 255, 255}));
+}
+
+TEST(ExactShading, PhongHighlightWithAnIntegerExponentOnABoundary) {
+    // N = (0, 3, 4) / 5 and H = +z: N.H = 4/5, spec = (4/5)^2 = 0.64; c = 0.5 * 0.8 + 0.625 *
+    // 0.64 = 0.8, 255 c = 204 exactly (doubles gave 203).
+    const Pixel p = render(kHeadOnLight +
+                           "Materials { numMaterials 1 PhongMaterial { diffuseColor 0.5 0.5 0.5 "
+                           "specularColor 0.625 0.625 0.625 exponent 2 } }\n"
+                           "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 3 4 offset 0 } }\n");
+    EXPECT_EQ(p.color, (std::array<int, 3>{204, 204, 204}));
+}
+
+TEST(ExactShading, NonIntegerExponentAtTheHighlightsCentre) {
+    // N = H = +z: N.H = 1, and 1^0.3 = 1 whatever the exponent; c = kd + ks = (0.2, 0.4, 0.8):
+    // 255 c = (51, 102, 204) exactly, where 0.02 + 0.18 in doubles is below 0.2 (they gave 50,
+    // 101, 203). The Ziv loop cannot separate it from the boundary; a power of exactly 1 is
+    // then decided exactly.
+    const Pixel p = render(kHeadOnLight +
+                           "Materials { numMaterials 1 PhongMaterial { diffuseColor 0.02 0.04 0.08 "
+                           "specularColor 0.18 0.36 0.72 exponent 0.3 } }\n"
+                           "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 0 1 offset 0 } }\n");
+    EXPECT_EQ(p.color, (std::array<int, 3>{51, 102, 204}));
+}
+
+TEST(ExactShading, NonIntegerExponentDecidedByRisingPrecision) {
+    // N.H = 4/5 and exponent 1.5: spec = (4/5)^1.5 = 0.7155417527999327..., c = 0.5 * 0.8 +
+    // ks spec. With ks = 0.3 the value 255 c = 156.73... is far from a boundary, and the
+    // bytes are those of the formula.
+    const Pixel p = render(kHeadOnLight +
+                           "Materials { numMaterials 1 PhongMaterial { diffuseColor 0.5 0.5 0.5 "
+                           "specularColor 0.3 0 1 exponent 1.5 } }\n"
+                           "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 3 4 offset 0 } }\n");
+    EXPECT_EQ(p.color, (std::array<int, 3>{156, 102, 255}));
+}
+
+TEST(ExactShading, FogUnderAPerspectiveCamera) {
+    // A 3x1 perspective view of angle 90 from z = 10 at the plane z = 0: pixel 0's ray has
+    // direction (-2/3, 0, -1) / sqrt(13/9), so t = 10 sqrt(13) / 3 and z = t cos = 10 exactly;
+    // near 8 and far 12 give f = 1/2, and (0.7 + 0.1) / 2 = 0.4: 255 c = 102 exactly.
+    const std::string text = "PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 90 }\n"
+                             "Background { color 0 0 0 }\n"
+                             "Fog { color 0.1 0.1 0.1 near 8 far 12 }\n"
+                             "Materials { numMaterials 1 Material { diffuseColor 0.7 0.7 0.7 } }\n"
+                             "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 0 1 offset 0 } }\n";
+    EXPECT_EQ(render(text, 3, 1, 0, 0).color, (std::array<int, 3>{102, 102, 102}));
+    // The same under a light along -z: N.L = 1, c = 0.7 before the fog.
+    const std::string lit = "PerspectiveCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 angle 90 }\n"
+                            "Lights { numLights 1 DirectionalLight { direction 0 0 -1 color 1 1 1 } }\n"
+                            "Background { color 0 0 0 ambientLight 0 0 0 }\n"
+                            "Fog { color 0.1 0.1 0.1 near 8 far 12 }\n"
+                            "Materials { numMaterials 1 Material { diffuseColor 0.7 0.7 0.7 } }\n"
+                            "Group { numObjects 1 MaterialIndex 0 Plane { normal 0 0 1 offset 0 } }\n";
+    EXPECT_EQ(render(lit, 3, 1, 0, 0).color, (std::array<int, 3>{102, 102, 102}));
+}
+
+}  // namespace
+}  // namespace rt
