@@ -416,10 +416,21 @@ std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const
     }
     if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
     const bool constant = object->hasConstantNormal();
+    // The last object of this thread first: a plane along an axis asks at every pixel (255 |1|
+    // is a boundary), and the shared map's lock would cost each of them.
+    thread_local const Shader* lastShader = nullptr;
+    thread_local const Object3D* lastObject = nullptr;
+    thread_local std::array<uint8_t, 3> lastBytes{};
+    if (constant && lastShader == this && lastObject == object) return lastBytes;
     if (constant) {
         const std::lock_guard lock(m_cacheMutex);
         const auto found = m_normalCache.find(object);
-        if (found != m_normalCache.end()) return found->second;
+        if (found != m_normalCache.end()) {
+            lastShader = this;
+            lastObject = object;
+            lastBytes = found->second;
+            return found->second;
+        }
     }
     const exact::Vec3* n = exactHit.normal();
     if (!n) return normalBytes(normal);
@@ -440,6 +451,9 @@ std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const
     if (constant) {
         const std::lock_guard lock(m_cacheMutex);
         m_normalCache.emplace(object, out);
+        lastShader = this;
+        lastObject = object;
+        lastBytes = out;
     }
     return out;
 }
