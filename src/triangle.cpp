@@ -35,11 +35,11 @@ Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, c
     if (m_degenerate) {
         m_unitNormal = glm::dvec3(0.0);
     } else {
-        double unitError = 0.0;
-        const auto unit = exact::unitVector(m_exactNormal, &unitError);
+        const auto unit = exact::unitVector(m_exactNormal);
         m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
-        // The measured distance from the 512-bit value, and slack for that value's own error.
-        m_unitNormalError = unitError * (1 + 4 * kUnitRoundoff) + 0x1p-200;
+        // Each coordinate (at most 1) is its 512-bit value truncated, within 2u, plus slack for
+        // that value's own error: a bound known without measuring it (a mesh has millions).
+        m_unitNormalError = roundBoundUp(2 * kUnitRoundoff) + 0x1p-200;
     }
 }
 
