@@ -11,4 +11,6 @@ class ExactRay;
 class RaySource;
 class Tower;
 struct Depth;
+struct ExactHit;
+struct NormalVector;
 }  // namespace rt::exact

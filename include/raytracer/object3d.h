@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <optional>
 
 #include "raytracer/bounding_box.h"
@@ -45,6 +46,23 @@ public:
     // arithmetic (duplicates, however written): such hits tie without exact arithmetic. The
     // default, false, is always safe.
     virtual bool hasSameExactSurface(const Object3D& /*other*/) const { return false; }
+
+    // For exact shading: the normal normalAt gives, facing the same way but not normalised,
+    // exactly, at the hit this object has on the exactly known ray (hit: its exactDepth);
+    // coordinates in hit.field. nullopt if the object cannot say: then shading decides from
+    // normalAt's doubles as they are.
+    virtual std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
+                                                           float tmin) const;
+    // A bound on every component of |normalAt(ray, hit, tmin) - the exact unit normal|, for the
+    // shading's floating-point filter. Infinity: none known, and then shading decides from
+    // normalAt's doubles as they are, without asking exactNormal (an object that has an exact
+    // normal gives a bound too).
+    virtual double normalError(const Ray& /*ray*/, const Hit& /*hit*/) const {
+        return std::numeric_limits<double>::infinity();
+    }
+    // Whether exactNormal does not depend on the ray (a plane's, a triangle's): shading
+    // decisions that depend on nothing else may then be made once for the object.
+    virtual bool hasConstantNormal() const { return false; }
 
     const Material* getMaterial() const { return m_material; }
 

@@ -6,6 +6,7 @@
 #include <typeinfo>
 
 #include "raytracer/exact.h"
+#include "raytracer/exact_normal.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"
@@ -39,6 +40,10 @@ public:
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
+    // p - c at the exact hit point.
+    std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
+                                           float tmin) const override;
+    double normalError(const Ray& ray, const Hit& hit) const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
                                            float tmin) const override;
 
