@@ -32,6 +32,10 @@ LongDecimalStore& longDecimalStore() {
 
 constexpr int kMaxInlineDigits = 18;  // 10^18 < 2^63
 
+// The powers of ten that are exact doubles (Clinger's fast path).
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
 }  // namespace
 
 ExactValue ExactValue::fromDouble(double value) {
@@ -108,6 +112,29 @@ ExactValue ExactValue::fromLongDecimal(bool negative, std::string digits, int32_
     return v;
 }
 
+ExactValue ExactValue::shortestDecimalOf(double value) {
+    char text[32];
+    const auto written = std::to_chars(text, text + sizeof text, value);
+    SceneNumber number;
+    if (written.ec != std::errc() ||
+        parseSceneNumber(std::string_view(text, static_cast<size_t>(written.ptr - text)), number) != NumberStatus::Ok)
+        return fromDouble(value);  // not reached for a finite, normal double
+    return number.exact;
+}
+
+bool isShortestDecimal(const SceneNumber& number) {
+    const ExactValue& e = number.exact;
+    if (e.kind() != ExactValue::Kind::Decimal) return false;
+    if (e.significand() == 0) return number.value == 0;
+    constexpr int64_t kFifteenDigits = 1'000'000'000'000'000;
+    const int64_t s = e.significand() < 0 ? -e.significand() : e.significand();
+    if (s >= kFifteenDigits || e.exponent() < -22 || e.exponent() > 22) return false;
+    // Clinger's fast path again (both factors exact): the double nearest the decimal.
+    const double sig = static_cast<double>(e.significand());
+    const double nearest = e.exponent() >= 0 ? sig * kPowersOfTen[e.exponent()] : sig / kPowersOfTen[-e.exponent()];
+    return nearest == number.value;
+}
+
 double ExactValue::binaryValue() const { return std::bit_cast<double>(m_significand); }
 
 const std::string& ExactValue::longDigits() const {
@@ -176,12 +203,9 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
                                         static_cast<int32_t>(exponent));
         // Clinger's fast path: a significand below 2^53 and a power of ten up to 10^22 are
         // both exact doubles, so one multiplication or division rounds correctly.
-        static constexpr double kPowers[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                             1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                             1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
         if (significand < (int64_t{1} << 53) && exponent >= -22 && exponent <= 22) {
             const double sig = static_cast<double>(significand);
-            value = exponent >= 0 ? sig * kPowers[exponent] : sig / kPowers[-exponent];
+            value = exponent >= 0 ? sig * kPowersOfTen[exponent] : sig / kPowersOfTen[-exponent];
         } else if (std::from_chars(unsignedBegin, end, value).ec != std::errc()) {
             return NumberStatus::OutOfRange;
         }

@@ -1,5 +1,6 @@
 #include "raytracer/sphere.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -119,7 +120,19 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& o, double originError,
     return {Bounded{g, eg}, Bounded{b, 2 * eb + kUnderflowSlack}};
 }
 
-Sphere::~Sphere() { delete m_exactInFrame.load(); }
+Sphere::~Sphere() {
+    delete m_exactInFrame.load();
+    if (m_exact > kExactIsShortestDecimal) delete reinterpret_cast<ExactGeometry*>(m_exact);
+}
+
+SceneNumber Sphere::exactNumber(int i) const {
+    const double value = valueOf(i);
+    switch (m_exact) {
+        case kExactIsDouble: return SceneNumber(value);
+        case kExactIsShortestDecimal: return SceneNumber(value, ExactValue::shortestDecimalOf(value));
+        default: return reinterpret_cast<const ExactGeometry*>(m_exact)->numbers[i];
+    }
+}
 
 std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
     // With w = centre - frame centre (rational), pu = w.axisU, pv = w.axisV, pz = w.direction:
@@ -127,8 +140,8 @@ std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay
     const exact::Tower& K = ray.field;
     const exact::PlaneFrame& frame = *ray.plane;
     std::array<exact::Rational, 3> w;
-    for (int i = 0; i < 3; ++i) w[i] = exact::toRational(m_exactCenter[i]) - frame.center[i];
-    const exact::Rational r = exact::toRational(m_exactRadius);
+    for (int i = 0; i < 3; ++i) w[i] = exact::toRational(exactNumber(i)) - frame.center[i];
+    const exact::Rational r = exact::toRational(exactNumber(3));
     return std::make_unique<ExactInFrame>(
         ExactInFrame{frame.id, frame.axisU.dot(K, w), frame.axisV.dot(K, w), frame.direction.dot(K, w), r * r});
 }
@@ -147,19 +160,26 @@ const Sphere::ExactInFrame& Sphere::inFrame(const exact::ExactRay& ray,
 Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material)
     : Object3D(material),
       m_center(center.x.value, center.y.value, center.z.value),
-      m_radius(radius.value),
-      m_exactCenter(center),
-      m_exactRadius(radius) {
+      m_radius(radius.value) {
     if (!(m_radius > 0) || !isGeometryMagnitude(m_radius))
         throw std::invalid_argument("sphere radius must be positive, from 1e-100 to 1e100");
     for (int i = 0; i < 3; ++i)
         if (!isGeometryMagnitude(m_center[i]))
             throw std::invalid_argument("sphere center coordinates must be 0 or of magnitude 1e-100 to 1e100");
+    const SceneNumber numbers[4] = {center.x, center.y, center.z, radius};
+    if (std::all_of(std::begin(numbers), std::end(numbers), [](const SceneNumber& n) { return isShortestDecimal(n); })) {
+        m_exact = kExactIsShortestDecimal;
+    } else if (!std::all_of(std::begin(numbers), std::end(numbers),
+                            [](const SceneNumber& n) { return n.exact == ExactValue::fromDouble(n.value); })) {
+        m_exact = reinterpret_cast<uintptr_t>(new ExactGeometry{{numbers[0], numbers[1], numbers[2], numbers[3]}});
+    }
 }
 
 int Sphere::compareExactRadius(const Sphere& o) const {
-    if (m_exactRadius.exact == o.m_exactRadius.exact) return 0;
-    return cmp(exact::toRational(m_exactRadius), exact::toRational(o.m_exactRadius));
+    // Rounding to nearest keeps order: different doubles order their exact values alike.
+    if (m_radius != o.m_radius) return m_radius < o.m_radius ? -1 : 1;
+    if (sameExact(o, 3)) return 0;
+    return cmp(exact::toRational(exactNumber(3)), exact::toRational(o.exactNumber(3)));
 }
 
 BoundingBox Sphere::boundingBox() const {
@@ -261,12 +281,12 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
         const exact::Vec3& direction = ray.direction();
         exact::Number f[3];
         for (int i = 0; i < 3; ++i)
-            f[i] = K.sub(origin[i], K.constant(exact::toRational(m_exactCenter[i])));
+            f[i] = K.sub(origin[i], K.constant(exact::toRational(exactNumber(i))));
         const exact::Number b = K.add(K.add(K.mul(f[0], direction[0]), K.mul(f[1], direction[1])),
                                       K.mul(f[2], direction[2]));
         const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
         // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
-        const exact::Rational r = exact::toRational(m_exactRadius);
+        const exact::Rational r = exact::toRational(exactNumber(3));
         near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
         near.base = K.scale(b, exact::Rational(-1));
     }

@@ -26,6 +26,8 @@ public:
     static ExactValue fromDecimal(int64_t significand, int32_t exponent);
     // -+digits * 10^exponent, digits a decimal digit string of any length.
     static ExactValue fromLongDecimal(bool negative, std::string digits, int32_t exponent);
+    // The shortest decimal that rounds to value (finite): std::to_chars's, read back.
+    static ExactValue shortestDecimalOf(double value);
 
     enum class Kind : int32_t { Decimal, Binary, LongDecimal };
     Kind kind() const { return m_kind; }
@@ -63,6 +65,12 @@ struct SceneVec3 {
     SceneVec3(SceneNumber a, SceneNumber b, SceneNumber c) : x(a), y(b), z(c) {}
     const SceneNumber& operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
 };
+
+// Whether number.exact is the shortest decimal that rounds to number.value, so that it need
+// not be kept: ExactValue::shortestDecimalOf(number.value) gives it back. True for every decimal
+// of at most 15 significant digits (no two such decimals round to the same double: DBL_DIG),
+// which is what scene files write; checked cheaply, so a few others answer false.
+bool isShortestDecimal(const SceneNumber& number);
 
 enum class NumberStatus { Ok, NotANumber, OutOfRange, TooManyDigits };
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -39,14 +40,13 @@ public:
     std::optional<Bounded> nearestT(const Ray& r, float tmin) const;
 
     // Exactly the same centre and radius, however written (then every ray meets both at the
-    // same t): canonical values (scene_number.h) make this a comparison of representations.
+    // same t): canonical values (scene_number.h) make this a comparison of representations,
+    // and different doubles mean different values.
     bool hasSameExactGeometry(const Sphere& o) const {
-        return m_exactRadius.exact == o.m_exactRadius.exact && hasSameExactCenter(o);
+        return m_radius == o.m_radius && hasSameExactCenter(o) && sameExact(o, 3);
     }
     bool hasSameExactCenter(const Sphere& o) const {
-        return m_exactCenter.x.exact == o.m_exactCenter.x.exact &&
-               m_exactCenter.y.exact == o.m_exactCenter.y.exact &&
-               m_exactCenter.z.exact == o.m_exactCenter.z.exact;
+        return m_center == o.m_center && sameExact(o, 0) && sameExact(o, 1) && sameExact(o, 2);
     }
 
     // sign(radius - o's radius), exactly.
@@ -54,6 +54,9 @@ public:
 
     const glm::dvec3& getCenter() const { return m_center; }
     double getRadius() const { return m_radius; }
+    // The centre and radius as written.
+    SceneVec3 exactCenter() const { return SceneVec3(exactNumber(0), exactNumber(1), exactNumber(2)); }
+    SceneNumber exactRadius() const { return exactNumber(3); }
 
     // The sphere in one plane frame, exactly: its centre's plane coordinates (pu, pv) and
     // depth pz (each an element of the ray's field) and r^2. A sphere on a silhouette needs
@@ -69,10 +72,27 @@ public:
 private:
     std::unique_ptr<ExactInFrame> exactInFrame(const exact::ExactRay& ray) const;
 
+    // Coordinate i of the centre (0 to 2) or the radius (3), as written.
+    SceneNumber exactNumber(int i) const;
+    double valueOf(int i) const { return i < 3 ? m_center[i] : m_radius; }
+    // Whether number i has the same exact value in both (their doubles being equal).
+    bool sameExact(const Sphere& o, int i) const {
+        if (m_exact == o.m_exact && m_exact <= kExactIsShortestDecimal) return true;
+        return exactNumber(i).exact == o.exactNumber(i).exact;
+    }
+
     glm::dvec3 m_center;
     double m_radius;
-    SceneVec3 m_exactCenter;
-    SceneNumber m_exactRadius;
+    // Where the exact values of centre and radius come from, rather than 96 bytes of them in
+    // every sphere (a million spheres are read from files of short decimals): each is the
+    // exact value of its double (spheres made from doubles), or each is the shortest decimal
+    // that rounds to its double (every number of at most 15 significant digits: scene files),
+    // or else this points to an owned ExactGeometry.
+    struct ExactGeometry {
+        SceneNumber numbers[4];
+    };
+    static constexpr uintptr_t kExactIsDouble = 0, kExactIsShortestDecimal = 1;
+    uintptr_t m_exact = kExactIsDouble;
     // For the first frame asked about (set once, then read by any thread; owned).
     mutable std::atomic<const ExactInFrame*> m_exactInFrame{nullptr};
 };

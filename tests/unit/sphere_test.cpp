@@ -476,5 +476,33 @@ TEST(Sphere, ExactMethodSurvivesAPoorDoubleBasis) {
     expectExactSilhouette(camera, sphere, 5);
 }
 
+// A sphere keeps its centre and radius as written without storing them: short decimals come
+// back from their doubles, numbers made from doubles are those doubles, anything else is kept.
+TEST(Sphere, KeepsTheExactValuesAsWritten) {
+    const Sphere written({number("0.1"), number("-2.5e-3"), number("0")}, number("0.0106238"), &red);
+    EXPECT_EQ(written.exactCenter().x.exact, number("0.1").exact);
+    EXPECT_EQ(written.exactCenter().y.exact, number("-0.0025").exact);
+    EXPECT_EQ(written.exactCenter().z.exact, number("0").exact);
+    EXPECT_EQ(written.exactRadius().exact, number("0.0106238").exact);
+    const Sphere fromDoubles(glm::dvec3(0.1, -2.5e-3, 0), 0.0106238, &red);
+    EXPECT_EQ(fromDoubles.exactCenter().x.exact, SceneNumber(0.1).exact);
+    EXPECT_FALSE(fromDoubles.exactCenter().x.exact == number("0.1").exact);
+    EXPECT_EQ(fromDoubles.exactRadius().exact, SceneNumber(0.0106238).exact);
+    // Same doubles, different values: not the same geometry.
+    EXPECT_FALSE(written.hasSameExactCenter(fromDoubles));
+    EXPECT_NE(written.compareExactRadius(fromDoubles), 0);
+    // 17 and 40 significant digits are kept as given, and told apart from their doubles.
+    const SceneNumber long17 = number("0.10000000000000001");
+    const SceneNumber long40 = number("1.000000000000000000000000000000000000001");
+    const Sphere longer({long17, number("1"), number("2")}, long40, &red);
+    EXPECT_EQ(longer.exactCenter().x.exact, long17.exact);
+    EXPECT_EQ(longer.exactRadius().exact, long40.exact);
+    EXPECT_EQ(longer.compareExactRadius(Sphere({number("0"), number("1"), number("2")}, number("1"), &red)), 1);
+    const Sphere same({number("1e-1"), number("-0.00250"), number("-0")}, number("106238e-7"), &red);
+    EXPECT_TRUE(written.hasSameExactGeometry(same));
+    EXPECT_TRUE(written.hasSameExactGeometry(written));
+    EXPECT_TRUE(longer.hasSameExactGeometry(longer));
+}
+
 }  // namespace
 }  // namespace rt
