@@ -389,12 +389,12 @@ bool intersectInCell(const Group::Accel& accel, const PlaneGrid& grid, size_t ce
                      bool planeFast, NearestHit& nearest) {
     const uint64_t begin = grid.cellStart[cell], end = grid.cellStart[cell + 1];
     for (uint64_t k = begin; k < end; ++k) {
-        const PlaneGrid::Entry& e = grid.entries[k];
+        const PlaneGrid::Entry& e = grid.cellEntry(k);
         if (e.tNear > nearest.limit()) return true;  // all the rest are behind
         considerInPlane(accel, grid, e, u, v, planeFast, nearest);
     }
     // (A kContinueInTree entry, always last, is passed over as a disc no ray reaches.)
-    return end == begin || grid.entries[end - 1].primitive != PlaneGrid::kContinueInTree;
+    return end == begin || grid.cellEntry(end - 1).primitive != PlaneGrid::kContinueInTree;
 }
 
 // Every disc of the grid's tree that may hold the ray and may start before its nearest hit,
@@ -413,7 +413,7 @@ void intersectInTree(const Group::Accel& accel, const PlaneGrid& grid, double u,
         if (du * du + dv * dv > node.reach2) continue;
         if (node.count > 0) {
             for (uint32_t k = node.first; k < node.first + node.count; ++k) {
-                const PlaneGrid::Entry& e = grid.treeEntries[k];
+                const PlaneGrid::Entry& e = grid.treeEntry(k);
                 if (e.tNear <= nearest.limit())
                     considerInPlane(accel, grid, e, u, v, planeFast, nearest);
             }

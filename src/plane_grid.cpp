@@ -128,12 +128,12 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
         return false;
     }
     std::partial_sum(grid.cellStart.begin(), grid.cellStart.end(), grid.cellStart.begin());
-    grid.entries.resize(grid.cellStart.back());
+    grid.cellDiscs.resize(grid.cellStart.back());
     // Each cell's start serves as its next free place, and ends as the next cell's start.
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
+    for (uint32_t j = 0; j < entries.size(); ++j) {
+        const CellRange r = cellRange(grid, entries[j]);
         for (int iv = r.iv0; iv <= r.iv1; ++iv)
-            for (int iu = r.iu0; iu <= r.iu1; ++iu) grid.entries[grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu]++] = e;
+            for (int iu = r.iu0; iu <= r.iu1; ++iu) grid.cellDiscs[grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu]++] = j;
     }
     std::copy_backward(grid.cellStart.begin(), grid.cellStart.end() - 1, grid.cellStart.end());
     grid.cellStart[0] = 0;
@@ -145,7 +145,7 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
 // the cells: each disc visits only the cells still open among those it touches. Where every
 // list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
 // have always been.
-void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, const Spans& spanned,
+void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Spans& spanned,
                bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
@@ -226,12 +226,17 @@ void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, co
         grid.cellStart[c + 1] = grid.cellStart[c] + count[c] + (continues ? 1 : 0);
     }
     count = {};
-    grid.entries.resize(grid.cellStart[cells]);
+    grid.cellDiscs.resize(grid.cellStart[cells]);
     std::vector<uint64_t> next(grid.cellStart.begin(), grid.cellStart.end() - 1);
     for (size_t j = 0; j < k; ++j)
-        for (size_t p = placedFrom[j]; p < placedFrom[j + 1]; ++p) grid.entries[next[placedCell[p]]++] = entries[j];
+        for (size_t p = placedFrom[j]; p < placedFrom[j + 1]; ++p)
+            grid.cellDiscs[next[placedCell[p]]++] = static_cast<uint32_t>(j);
+    // The entries that end lists early go after the discs (finish builds the tree over those).
     for (size_t c = 0; c < cells; ++c)
-        if (continueFrom[c] != inf) grid.entries[next[c]] = {0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree};
+        if (continueFrom[c] != inf) {
+            grid.cellDiscs[next[c]] = static_cast<uint32_t>(entries.size());
+            entries.push_back({0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree});
+        }
 }
 
 // The tree over entries[begin, end): a disc around the centres' box that holds every disc
@@ -239,24 +244,25 @@ void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, co
 // err), then halves split at a median: of the wider side of the centres' box, or of tNear
 // where the discs are wider than that box (a stack, shells), since halving in the plane
 // would not shrink them. Returns the node's index.
-uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, std::vector<PlaneGrid::Entry>& entries,
-                   size_t begin, size_t end) {
+uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<PlaneGrid::Entry>& discs,
+                   std::vector<uint32_t>& order, size_t begin, size_t end) {
     const uint32_t self = static_cast<uint32_t>(nodes.size());
     nodes.emplace_back();
-    double uLo = entries[begin].u, uHi = uLo, vLo = entries[begin].v, vHi = vLo;
-    double tNear = entries[begin].tNear;
+    auto entry = [&](size_t i) -> const PlaneGrid::Entry& { return discs[order[i]]; };
+    double uLo = entry(begin).u, uHi = uLo, vLo = entry(begin).v, vHi = vLo;
+    double tNear = entry(begin).tNear;
     for (size_t i = begin + 1; i < end; ++i) {
-        uLo = std::min(uLo, entries[i].u);
-        uHi = std::max(uHi, entries[i].u);
-        vLo = std::min(vLo, entries[i].v);
-        vHi = std::max(vHi, entries[i].v);
-        tNear = std::min(tNear, entries[i].tNear);
+        uLo = std::min(uLo, entry(i).u);
+        uHi = std::max(uHi, entry(i).u);
+        vLo = std::min(vLo, entry(i).v);
+        vHi = std::max(vHi, entry(i).v);
+        tNear = std::min(tNear, entry(i).tNear);
     }
     const double cu = uLo + (uHi - uLo) * 0.5, cv = vLo + (vHi - vLo) * 0.5;
     double reach = 0, widest = 0;
     for (size_t i = begin; i < end; ++i) {
-        const double du = entries[i].u - cu, dv = entries[i].v - cv;
-        const double own = squareRoot(entries[i].reach2);
+        const double du = entry(i).u - cu, dv = entry(i).v - cv;
+        const double own = squareRoot(entry(i).reach2);
         reach = std::max(reach, squareRoot(du * du + dv * dv) + own);
         widest = std::max(widest, own);
     }
@@ -266,23 +272,28 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, std::vector<PlaneGri
     if (end - begin <= 4) return self;
     const size_t mid = begin + (end - begin) / 2;
     const int axis = std::max(uHi - uLo, vHi - vLo) <= widest ? 2 : uHi - uLo >= vHi - vLo ? 0 : 1;
-    std::nth_element(entries.begin() + static_cast<ptrdiff_t>(begin), entries.begin() + static_cast<ptrdiff_t>(mid),
-                     entries.begin() + static_cast<ptrdiff_t>(end), [&](const auto& a, const auto& b) {
+    std::nth_element(order.begin() + static_cast<ptrdiff_t>(begin), order.begin() + static_cast<ptrdiff_t>(mid),
+                     order.begin() + static_cast<ptrdiff_t>(end), [&](uint32_t x, uint32_t y) {
+                         const PlaneGrid::Entry& a = discs[x];
+                         const PlaneGrid::Entry& b = discs[y];
                          return axis == 0 ? a.u < b.u : axis == 1 ? a.v < b.v : a.tNear < b.tNear;
                      });
-    buildTree(nodes, entries, begin, mid);
-    const uint32_t right = buildTree(nodes, entries, mid, end);
+    buildTree(nodes, discs, order, begin, mid);
+    const uint32_t right = buildTree(nodes, discs, order, mid, end);
     nodes[self].first = right;
     nodes[self].count = 0;
     return self;
 }
 
-// The tree, if some list ends early.
-void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries) {
-    if (!grid.truncated || entries.empty()) return;
-    grid.treeEntries = std::move(entries);
-    grid.tree.reserve(grid.treeEntries.size() / 2 + 1);
-    buildTree(grid.tree, grid.treeEntries, 0, grid.treeEntries.size());
+// The grid keeps the discs (the first discCount of entries; fillCells added the rest), and
+// builds the tree over them if some list ends early.
+void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount) {
+    grid.discs = std::move(entries);
+    if (!grid.truncated || discCount == 0) return;
+    grid.treeDiscs.resize(discCount);
+    std::iota(grid.treeDiscs.begin(), grid.treeDiscs.end(), uint32_t{0});
+    grid.tree.reserve(discCount / 2 + 1);
+    buildTree(grid.tree, grid.discs, grid.treeDiscs, 0, discCount);
 }
 
 // Spheres with exactly the same centre (however written: scene_number.h) never show but for
@@ -564,8 +575,9 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         grid->nu = grid->nv = 1;
         grid->nuLimit = grid->nvLimit = 1;
         grid->invCell = 0;
+        const size_t discCount = entries.size();
         fillCells(*grid, entries, spans(*grid, entries), false);
-        finish(*grid, std::move(entries));
+        finish(*grid, std::move(entries), discCount);
         return grid;
     }
     const double width = uMax - uMin, height = vMax - vMin;
@@ -592,8 +604,9 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool exactDecisions =
         grid->exactKernel && context.exactSource &&
         std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
+    const size_t discCount = entries.size();
     fillCells(*grid, entries, spanned, exactDecisions);
-    finish(*grid, std::move(entries));
+    finish(*grid, std::move(entries), discCount);
     return grid;
 }
 

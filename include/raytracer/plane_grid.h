@@ -66,8 +66,15 @@ struct PlaneGrid {
     double u0 = 0, v0 = 0, invCell = 0;
     int nu = 0, nv = 0;
     double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
-    std::vector<uint64_t> cellStart;  // nu * nv + 1 offsets into entries
-    std::vector<Entry> entries;
+    std::vector<uint64_t> cellStart;  // nu * nv + 1 offsets into cellDiscs
+    // Each cell's list, nearest first, as indices into discs: a disc is listed in about six
+    // cells, and 4 bytes a listing instead of a copy of the disc keep a million spheres' grid
+    // to about 60 MB.
+    std::vector<uint32_t> cellDiscs;
+    // Every disc, nearest first (so a list in index order is nearest first), then one
+    // kContinueInTree entry for each list that ends early.
+    std::vector<Entry> discs;
+    const Entry& cellEntry(uint64_t k) const { return discs[cellDiscs[k]]; }
     // Some list leaves out discs hidden behind a nearer one, or some entries hold only for
     // the plane kernel (spheres placed by their exact plane coordinates, concentric spheres
     // left out): right for tmin = -infinity only; a ray with a finite tmin takes the BVH.
@@ -84,7 +91,8 @@ struct PlaneGrid {
         uint32_t first, count;
     };
     std::vector<TreeNode> tree;
-    std::vector<Entry> treeEntries;
+    std::vector<uint32_t> treeDiscs;  // indices into discs
+    const Entry& treeEntry(uint32_t k) const { return discs[treeDiscs[k]]; }
 };
 
 // The plane grid of primitives for the parallel rays of context (context.parallel set).

@@ -43,7 +43,7 @@ TEST(PlaneGrid, StackedSpheresHideEachOther) {
     EXPECT_TRUE(grid->leavesOutHidden);
     EXPECT_FALSE(grid->truncated);
     EXPECT_LE(longestList(*grid), 2u);
-    EXPECT_EQ(grid->cellStart.back(), grid->entries.size());
+    EXPECT_EQ(grid->cellStart.back(), grid->cellDiscs.size());
     EXPECT_TRUE(grid->tree.empty());
 }
 
@@ -58,8 +58,8 @@ TEST(PlaneGrid, StackedSpheresForAnInexactMethodEndInTheTree) {
     EXPECT_FALSE(grid->leavesOutHidden);
     EXPECT_TRUE(grid->truncated);
     EXPECT_LE(longestList(*grid), 65u);  // 64 discs and the entry that leads to the tree
-    EXPECT_LE(grid->entries.size(), 8 * spheres.size() + 6 * cellsOf(*grid));
-    EXPECT_EQ(grid->treeEntries.size(), spheres.size());
+    EXPECT_LE(grid->cellDiscs.size(), 8 * spheres.size() + 6 * cellsOf(*grid));
+    EXPECT_EQ(grid->treeDiscs.size(), spheres.size());
 }
 
 // Nearly concentric shells: every disc covers every cell, none hides the next everywhere.
@@ -74,9 +74,9 @@ TEST(PlaneGrid, ShellsStayWithinTheBudget) {
     const auto grid = buildPlaneGrid(flat(spheres), camera.context());
     EXPECT_TRUE(grid->truncated);
     EXPECT_LE(longestList(*grid), 65u);
-    EXPECT_LE(grid->entries.size(), 8 * spheres.size() + 6 * cellsOf(*grid));
-    EXPECT_EQ(grid->treeEntries.size(), spheres.size());
-    EXPECT_EQ(grid->cellStart.back(), grid->entries.size());
+    EXPECT_LE(grid->cellDiscs.size(), 8 * spheres.size() + 6 * cellsOf(*grid));
+    EXPECT_EQ(grid->treeDiscs.size(), spheres.size());
+    EXPECT_EQ(grid->cellStart.back(), grid->cellDiscs.size());
 }
 
 // An ordinary scene keeps its lists whole: no tree, nothing sent elsewhere.
