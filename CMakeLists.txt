@@ -57,6 +57,7 @@ add_library(raytracer_core STATIC
     src/orthographic_camera.cpp
     src/output_file.cpp
     src/perspective_camera.cpp
+    src/plain_sphere_block.cpp
     src/plane.cpp
     src/plane_grid.cpp
     src/ray_parameter.cpp

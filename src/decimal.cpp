@@ -32,10 +32,6 @@ LongDecimalStore& longDecimalStore() {
 
 constexpr int kMaxInlineDigits = 18;  // 10^18 < 2^63
 
-// The powers of ten that are exact doubles (Clinger's fast path).
-constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
 }  // namespace
 
 ExactValue ExactValue::fromDouble(double value) {
@@ -131,7 +127,7 @@ bool isShortestDecimal(const SceneNumber& number) {
     if (s >= kFifteenDigits || e.exponent() < -22 || e.exponent() > 22) return false;
     // Clinger's fast path again (both factors exact): the double nearest the decimal.
     const double sig = static_cast<double>(e.significand());
-    const double nearest = e.exponent() >= 0 ? sig * kPowersOfTen[e.exponent()] : sig / kPowersOfTen[-e.exponent()];
+    const double nearest = e.exponent() >= 0 ? sig * kExactPowersOfTen[e.exponent()] : sig / kExactPowersOfTen[-e.exponent()];
     return nearest == number.value;
 }
 
@@ -205,7 +201,7 @@ NumberStatus parseSceneNumber(std::string_view text, SceneNumber& out) {
         // both exact doubles, so one multiplication or division rounds correctly.
         if (significand < (int64_t{1} << 53) && exponent >= -22 && exponent <= 22) {
             const double sig = static_cast<double>(significand);
-            value = exponent >= 0 ? sig * kPowersOfTen[exponent] : sig / kPowersOfTen[-exponent];
+            value = exponent >= 0 ? sig * kExactPowersOfTen[exponent] : sig / kExactPowersOfTen[-exponent];
         } else if (std::from_chars(unsignedBegin, end, value).ec != std::errc()) {
             return NumberStatus::OutOfRange;
         }

@@ -15,6 +15,7 @@
 #include "raytracer/obj_reader.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/perspective_camera.h"
+#include "raytracer/plain_sphere_block.h"
 #include "raytracer/plane.h"
 #include "raytracer/text_file.h"
 #include "raytracer/tokenizer.h"
@@ -525,6 +526,13 @@ void SceneParser::parseMaterialIndex() {
 }
 
 Sphere& SceneParser::parseSphere() {
+    if (m_currentMaterial) {
+        if (const auto plain = readPlainSphereBlock(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()))) {
+            m_tokens.resumeAt(plain->end);
+            return m_scene.spheres.emplace_back(
+                SceneVec3(plain->center[0], plain->center[1], plain->center[2]), plain->radius, m_currentMaterial);
+        }
+    }
     const Token keyword = m_tokens.next();
     const Material* material = currentMaterial(keyword);
     expectOpen(keyword);

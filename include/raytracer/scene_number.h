@@ -72,6 +72,12 @@ struct SceneVec3 {
 // which is what scene files write; checked cheaply, so a few others answer false.
 bool isShortestDecimal(const SceneNumber& number);
 
+// The powers of ten that are exact doubles: a significand below 2^53 times or divided by one of
+// them rounds correctly in one operation (Clinger's fast path).
+inline constexpr double kExactPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                               1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                               1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
 enum class NumberStatus { Ok, NotANumber, OutOfRange, TooManyDigits };
 
 // Exact arithmetic on a number costs in proportion to its digits; more than this many

@@ -29,6 +29,16 @@ public:
     const std::string& fileName() const { return m_fileName; }
     SourceLoc locOf(const Token& token) const;
 
+    // The whole text, and where a token of it starts: for a reader that reads a stretch of it
+    // without tokens (plain_sphere_block.h) and then lets the tokenizer go on after it.
+    std::string_view text() const { return m_text; }
+    size_t offsetOf(const Token& token) const { return static_cast<size_t>(token.text.data() - m_text.data()); }
+    // The next token is the first at or after offset (<= the text's size).
+    void resumeAt(size_t offset) {
+        m_pos = offset;
+        advance();
+    }
+
 private:
     void advance();
 

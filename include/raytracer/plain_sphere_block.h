@@ -1,0 +1,27 @@
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string_view>
+
+#include "raytracer/scene_number.h"
+
+namespace rt {
+
+// A Sphere block as scene files write it a million times over, read in one pass over its
+// bytes: "Sphere" '{' "center" x y z "radius" r '}', separated by spaces (the tokenizer's),
+// each number plain decimal ([+-] digits [. digits]) of at most 15 significant digits and at
+// most 22 after the point, and r > 0. Such numbers are exactly what parseSceneNumber makes of
+// them (Clinger's fast path, and within the geometry's range), so the block gives the same
+// sphere as the grammar's rules.
+struct PlainSphereBlock {
+    SceneNumber center[3];
+    SceneNumber radius;
+    size_t end = 0;  // the offset just past the closing brace
+};
+
+// The block whose "Sphere" keyword starts at offset in text, if written plainly; otherwise
+// nothing, and the parser reads it by the rules (which also say what is wrong with it).
+std::optional<PlainSphereBlock> readPlainSphereBlock(std::string_view text, size_t offset);
+
+}  // namespace rt
