@@ -53,6 +53,7 @@ add_library(raytracer_core STATIC
     src/light.cpp
     src/material.cpp
     src/matrix.cpp
+    src/nearest_first.cpp
     src/obj_reader.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp

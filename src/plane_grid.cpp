@@ -10,6 +10,7 @@
 
 #include "raytracer/bounding_box.h"
 #include "raytracer/depth_origin.h"
+#include "raytracer/nearest_first.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
@@ -548,11 +549,26 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
         }
     }
-    // Nearest first; among equal depths, the depth-first order.
-    std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-        if (a.tNear != b.tNear) return a.tNear < b.tNear;
+    // Nearest first; among equal depths, the depth-first order: the entries are in primitive
+    // order, which is the depth-first order when the orders rise (a stable sort in linear
+    // time), else they are sorted by comparison.
+    const bool depthFirst = std::is_sorted(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
         return primitives[a.primitive].order < primitives[b.primitive].order;
     });
+    if (depthFirst) {
+        std::vector<double> depths(entries.size());
+        for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
+        const std::vector<uint32_t> order = nearestFirstOrder(depths);
+        depths = {};
+        std::vector<PlaneGrid::Entry> sorted(entries.size());
+        for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[order[k]];
+        entries.swap(sorted);
+    } else {
+        std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+            if (a.tNear != b.tNear) return a.tNear < b.tNear;
+            return primitives[a.primitive].order < primitives[b.primitive].order;
+        });
+    }
     if (grid->exactFrame) hideInnerConcentricSpheres(primitives, *grid, entries);
 
     // About two cells per disc, over the part of the plane the rays cover.
