@@ -12,6 +12,7 @@
 #include "raytracer/depth_origin.h"
 #include "raytracer/nearest_first.h"
 #include "raytracer/object3d.h"
+#include "raytracer/parallel_parts.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
 
@@ -116,28 +117,47 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
 // Every disc (nearest first) in every cell it touches, counted, then placed: what the grid
 // holds when that fits the budget (the caller checked) and no cell holds more than
 // kMaxPerCell (false, and nothing placed, if one would).
+// A counting sort by cell, in parts of the discs on threads of their own: each part counts its
+// listings per cell, then places them from where the parts before it end in that cell, so each
+// list is in disc order, nearest first, as one pass would leave it.
 bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
-    grid.cellStart.assign(cells + 1, 0);
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
-        for (int iv = r.iv0; iv <= r.iv1; ++iv)
-            for (int iu = r.iu0; iu <= r.iu1; ++iu) ++grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu + 1];
-    }
-    if (*std::max_element(grid.cellStart.begin(), grid.cellStart.end()) > kMaxPerCell) {
-        grid.cellStart = {};
-        return false;
-    }
-    std::partial_sum(grid.cellStart.begin(), grid.cellStart.end(), grid.cellStart.begin());
-    grid.cellDiscs.resize(grid.cellStart.back());
-    // Each cell's start serves as its next free place, and ends as the next cell's start.
-    for (uint32_t j = 0; j < entries.size(); ++j) {
+    const int parts = preparationParts(entries.size());
+    // Listings per cell and part (at most kMaxPerCell each, checked below), then where the part
+    // places its next one.
+    std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
+    auto eachCellOf = [&](size_t j, auto&& f) {
         const CellRange r = cellRange(grid, entries[j]);
         for (int iv = r.iv0; iv <= r.iv1; ++iv)
-            for (int iu = r.iu0; iu <= r.iu1; ++iu) grid.cellDiscs[grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu]++] = j;
+            for (int iu = r.iu0; iu <= r.iu1; ++iu) f(static_cast<size_t>(iv) * grid.nu + iu);
+    };
+    runParts(parts, [&](int part) {
+        std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
+        count.assign(cells, 0);
+        for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { ++count[c]; });
+    });
+    grid.cellStart.assign(cells + 1, 0);
+    for (size_t c = 0; c < cells; ++c) {
+        uint64_t inCell = 0;
+        for (auto& count : next) {
+            const uint32_t mine = count[c];
+            count[c] = static_cast<uint32_t>(grid.cellStart[c] + inCell);  // fits: see below
+            inCell += mine;
+        }
+        if (inCell > kMaxPerCell) {
+            grid.cellStart = {};
+            return false;
+        }
+        grid.cellStart[c + 1] = grid.cellStart[c] + inCell;
+        // At most kMaxPerCell per cell and at most 4097^2 cells: under 2^32 listings in all.
     }
-    std::copy_backward(grid.cellStart.begin(), grid.cellStart.end() - 1, grid.cellStart.end());
-    grid.cellStart[0] = 0;
+    grid.cellDiscs.resize(grid.cellStart.back());
+    runParts(parts, [&](int part) {
+        std::vector<uint32_t>& place = next[static_cast<size_t>(part)];
+        for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { grid.cellDiscs[place[c]++] = static_cast<uint32_t>(j); });
+    });
     return true;
 }
 
@@ -492,13 +512,14 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
     const DepthOrigin* origin = grid->origin.get();
 
-    std::vector<PlaneGrid::Entry> entries;
-    entries.reserve(primitives.size());
     grid->spheres.resize(primitives.size());
-    for (uint32_t i = 0; i < primitives.size(); ++i) {
+    // Each primitive's entry, if it may be seen (and its SphereInPlane): in parts on threads of
+    // their own when every sphere stays in double (exact placements share the frame's field),
+    // each part's entries in primitive order, joined in part order.
+    auto placeEntry = [&](uint32_t i, std::vector<PlaneGrid::Entry>& entries) {
         const FlatPrimitive& prim = primitives[i];
         Placed p = placeInDouble(i);
-        if (p.skip) continue;
+        if (p.skip) return;
         p.inExactFrame = p.inExactFrame && anyInExactFrame;
         double z = p.z;
         double zError = 0;  // of z as an offset from the origin, beyond p.err
@@ -528,7 +549,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             zError = offset.error;
         }
         const double reach = (p.radius + p.pad) * (1 + 4 * kUnitRoundoff);
-        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) continue;
+        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) return;
         const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
         const Bounded near = Bounded{z, zError} - exactly(reach);
         entries.push_back({p.u, p.v, reach2, near.value - near.error, i});
@@ -548,6 +569,20 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
                                            kUnderflowSlack);
             grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
         }
+    };
+    const int parts = anyInExactFrame ? 1 : preparationParts(primitives.size());
+    std::vector<std::vector<PlaneGrid::Entry>> partEntries(static_cast<size_t>(parts));
+    runParts(parts, [&](int part) {
+        const size_t end = partBegin(primitives.size(), parts, part + 1);
+        std::vector<PlaneGrid::Entry>& out = partEntries[static_cast<size_t>(part)];
+        // The first part's vector gathers all: room for every primitive, as before.
+        out.reserve(part == 0 ? primitives.size() : end - partBegin(primitives.size(), parts, part));
+        for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i) placeEntry(static_cast<uint32_t>(i), out);
+    });
+    std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);
+    for (int part = 1; part < parts; ++part) {
+        entries.insert(entries.end(), partEntries[static_cast<size_t>(part)].begin(), partEntries[static_cast<size_t>(part)].end());
+        partEntries[static_cast<size_t>(part)] = {};
     }
     // Nearest first; among equal depths, the depth-first order: the entries are in primitive
     // order, which is the depth-first order when the orders rise (a stable sort in linear
