@@ -529,8 +529,7 @@ Sphere& SceneParser::parseSphere() {
     if (m_currentMaterial) {
         if (const auto plain = readPlainSphereBlock(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()))) {
             m_tokens.resumeAt(plain->end);
-            return m_scene.spheres.emplace_back(
-                SceneVec3(plain->center[0], plain->center[1], plain->center[2]), plain->radius, m_currentMaterial);
+            return m_scene.spheres.emplace_back(*plain, m_currentMaterial);
         }
     }
     const Token keyword = m_tokens.next();

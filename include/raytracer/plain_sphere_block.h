@@ -13,7 +13,8 @@ namespace rt {
 // each number plain decimal ([+-] digits [. digits]) of at most 15 significant digits and at
 // most 22 after the point, and r > 0. Such numbers are exactly what parseSceneNumber makes of
 // them (Clinger's fast path, and within the geometry's range), so the block gives the same
-// sphere as the grammar's rules.
+// sphere as the grammar's rules. Every number is the shortest decimal of its double
+// (isShortestDecimal), and the geometry is within range (isGeometryMagnitude).
 struct PlainSphereBlock {
     SceneNumber center[3];
     SceneNumber radius;

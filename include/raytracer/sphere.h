@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "raytracer/object3d.h"
+#include "raytracer/plain_sphere_block.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"
 
@@ -25,6 +26,8 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& origin, double originEr
 class Sphere final : public Object3D {
 public:
     Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material);
+    // A block read plainly: its numbers are short decimals, nothing to check about them.
+    Sphere(const PlainSphereBlock& block, const Material* material);
     Sphere(const glm::dvec3& center, double radius, const Material* material)
         : Sphere(SceneVec3(center.x, center.y, center.z), SceneNumber(radius), material) {}
     ~Sphere() override;

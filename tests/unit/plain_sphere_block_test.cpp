@@ -40,7 +40,10 @@ TEST(PlainSphereBlock, ReadsNumbersAsParseSceneNumberDoes) {
         const std::string text = "Sphere { center " + x + " " + x + " " + x + " radius 0.25 }";
         const auto block = readPlainSphereBlock(text, 0);
         ASSERT_TRUE(block) << text;
-        for (const SceneNumber& c : block->center) expectSame(c, parsed(x), x);
+        for (const SceneNumber& c : block->center) {
+            expectSame(c, parsed(x), x);
+            EXPECT_TRUE(isShortestDecimal(c)) << x;  // what Sphere's constructor from a block takes for granted
+        }
         expectSame(block->radius, parsed("0.25"), "0.25");
         EXPECT_EQ(block->end, text.size());
     }
