@@ -68,6 +68,7 @@ add_library(raytracer_core STATIC
     src/scene_parser.cpp
     src/shading.cpp
     src/sphere.cpp
+    src/sphere_run.cpp
     src/standard_output.cpp
     src/text_file.cpp
     src/tga_writer.cpp

@@ -1,7 +1,9 @@
 #include "raytracer/plain_sphere_block.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 
 namespace rt {
 
@@ -20,30 +22,32 @@ constexpr std::array<uint8_t, 256> makeClasses() {
 }
 constexpr std::array<uint8_t, 256> kClasses = makeClasses();
 
+// A cursor over one block, which ends at its first '}' (last): every loop below stops there,
+// since '}' is no digit, space or letter, so none needs to look for the end of the text.
 class Cursor {
 public:
-    Cursor(std::string_view text, size_t offset) : m_p(text.data() + offset), m_end(text.data() + text.size()) {}
+    Cursor(const char* p, const char* last) : m_p(p), m_last(last) {}
 
-    size_t offsetIn(std::string_view text) const { return static_cast<size_t>(m_p - text.data()); }
+    const char* position() const { return m_p; }
 
-    // At least one space, then the next token's first byte.
+    // At least one space.
     bool spaces() {
         if (!is(kSpace)) return false;
         optionalSpaces();
-        return m_p != m_end;
+        return true;
     }
     // Spaces, maybe none (around braces, which are tokens of their own).
     void optionalSpaces() {
         while (is(kSpace)) ++m_p;
     }
     bool brace(char c) {
-        if (m_p == m_end || *m_p != c) return false;
+        if (*m_p != c) return false;
         ++m_p;
         return true;
     }
+    // The word, then a space.
     bool word(std::string_view w) {
-        if (static_cast<size_t>(m_end - m_p) <= w.size() || std::string_view(m_p, w.size()) != w)
-            return false;
+        if (static_cast<size_t>(m_last - m_p) <= w.size() || std::string_view(m_p, w.size()) != w) return false;
         m_p += w.size();
         return is(kSpace);
     }
@@ -51,13 +55,13 @@ public:
     // the rules), ending at a space or a brace.
     bool number(SceneNumber& out) {
         bool negative = false;
-        if (m_p != m_end && (*m_p == '-' || *m_p == '+')) negative = *m_p++ == '-';
+        if (*m_p == '-' || *m_p == '+') negative = *m_p++ == '-';
         const char* const first = m_p;
         int64_t significand = 0;
         while (is(kDigit)) significand = significand * 10 + (*m_p++ - '0');
         const char* const point = m_p;
         int afterPoint = 0;
-        if (m_p != m_end && *m_p == '.') {
+        if (*m_p == '.') {
             ++m_p;
             while (is(kDigit)) significand = significand * 10 + (*m_p++ - '0');
             afterPoint = static_cast<int>(m_p - point - 1);
@@ -71,18 +75,24 @@ public:
     }
 
 private:
-    bool is(uint8_t kind) const { return m_p != m_end && kClasses[static_cast<unsigned char>(*m_p)] == kind; }
+    bool is(uint8_t kind) const { return kClasses[static_cast<unsigned char>(*m_p)] == kind; }
 
     const char* m_p;
-    const char* m_end;
+    const char* m_last;
 };
 
 }  // namespace
 
 std::optional<PlainSphereBlock> readPlainSphereBlock(std::string_view text, size_t offset) {
     constexpr std::string_view kKeyword = "Sphere";
+    // A plain block is short: its '}' within this many bytes, or the rules read it.
+    constexpr size_t kLongestPlainBlock = 256;
     if (text.substr(offset, kKeyword.size()) != kKeyword) return std::nullopt;
-    Cursor c(text, offset + kKeyword.size());
+    const char* const from = text.data() + offset + kKeyword.size();
+    const size_t window = std::min(kLongestPlainBlock, text.size() - offset - kKeyword.size());
+    const char* const last = static_cast<const char*>(std::memchr(from, '}', window));
+    if (!last) return std::nullopt;
+    Cursor c(from, last);
     PlainSphereBlock block;
     c.optionalSpaces();
     if (!c.brace('{')) return std::nullopt;
@@ -93,8 +103,8 @@ std::optional<PlainSphereBlock> readPlainSphereBlock(std::string_view text, size
     if (!c.spaces() || !c.word("radius") || !c.spaces() || !c.number(block.radius) || !(block.radius.value > 0))
         return std::nullopt;
     c.optionalSpaces();
-    if (!c.brace('}')) return std::nullopt;
-    block.end = c.offsetIn(text);
+    if (c.position() != last) return std::nullopt;
+    block.end = static_cast<size_t>(last + 1 - text.data());
     return block;
 }
 

@@ -17,6 +17,7 @@
 #include "raytracer/perspective_camera.h"
 #include "raytracer/plain_sphere_block.h"
 #include "raytracer/plane.h"
+#include "raytracer/sphere_run.h"
 #include "raytracer/text_file.h"
 #include "raytracer/tokenizer.h"
 #include "raytracer/transform.h"
@@ -69,6 +70,9 @@ private:
     void parseMaterials();
     void parseMaterial();
     Group& parseGroup(int depth);
+    // A long run of plain Sphere blocks and MaterialIndex lines at the current token, read in
+    // parts on threads of their own (sphere_run.h); stops before anything else.
+    void parseSphereRun(Group& group, int& filled, int count);
     // One object of a group or a transform, named by the current token; nullptr if that is no
     // object keyword.
     Object3D* parseObject(int depth);
@@ -103,6 +107,9 @@ private:
     bool m_sawFog = false;
     bool m_sawMaterials = false;
 };
+
+// Objects left in a group from which a run of spheres is read in parts (parseSphereRun).
+constexpr int kLongRun = 4096;
 
 constexpr const char* kTopLevel =
     "expected 'OrthographicCamera', 'PerspectiveCamera', 'Background', 'Lights', 'Materials', 'Fog' or 'Group', found ";
@@ -295,9 +302,15 @@ Group& SceneParser::parseGroup(int depth) {
     const int count = parseCount(countKw);
     Group& group = m_scene.groups.emplace_back(count);
     int filled = 0;
+    bool readRun = false;
     for (;;) {
         const Token& t = m_tokens.peek();
         if (t.kind != Token::Kind::Word) break;
+        if (!readRun && count - filled >= kLongRun && (t.text == "Sphere" || t.text == "MaterialIndex")) {
+            readRun = true;  // once a group: if the run stops early, the rules read the rest
+            parseSphereRun(group, filled, count);
+            continue;
+        }
         if (t.text == "MaterialIndex") {
             parseMaterialIndex();
             continue;
@@ -326,6 +339,33 @@ Object3D* SceneParser::parseObject(int depth) {
     if (k == "Transform") return &parseTransform(depth);
     if (k == "Cylinder" || k == "Cone") return &parseCappedQuadric();
     return nullptr;
+}
+
+void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
+    const std::string_view text = m_tokens.text();
+    const SphereRunParts parts = readSphereRunInParts(text, m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    auto material = [&](int32_t index) {
+        return index < 0 ? m_currentMaterial : m_scene.materials[static_cast<size_t>(index)].get();
+    };
+    // Part by part, as the rules would read them: a part counts only if the one before ended
+    // exactly where it starts. The first item the rules must see (a sphere with no material
+    // or one too many, or whatever stopped a part) is where they take over.
+    size_t resumeAt = parts.starts[0];
+    for (const SphereRun& run : parts.runs) {
+        for (const SphereRun::Item& item : run.spheres) {
+            const Material* m = material(item.material);
+            if (!m || filled == count) {
+                m_currentMaterial = m;
+                m_tokens.resumeAt(item.offset);
+                return;
+            }
+            group.addObject(filled++, &m_scene.spheres.emplace_back(item.center, item.radius, m, Sphere::ShortestDecimals{}));
+        }
+        m_currentMaterial = material(run.material);
+        resumeAt = run.stop;
+        if (!run.reachedUntil) break;
+    }
+    m_tokens.resumeAt(resumeAt);
 }
 
 const Material* SceneParser::currentMaterial(const Token& keyword) const {
@@ -529,7 +569,8 @@ Sphere& SceneParser::parseSphere() {
     if (m_currentMaterial) {
         if (const auto plain = readPlainSphereBlock(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()))) {
             m_tokens.resumeAt(plain->end);
-            return m_scene.spheres.emplace_back(*plain, m_currentMaterial);
+            return m_scene.spheres.emplace_back(plain->centerValue(), plain->radius.value, m_currentMaterial,
+                                                Sphere::ShortestDecimals{});
         }
     }
     const Token keyword = m_tokens.next();

@@ -175,11 +175,8 @@ Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Materia
     }
 }
 
-Sphere::Sphere(const PlainSphereBlock& block, const Material* material)
-    : Object3D(material),
-      m_center(block.center[0].value, block.center[1].value, block.center[2].value),
-      m_radius(block.radius.value),
-      m_exact(kExactIsShortestDecimal) {}
+Sphere::Sphere(const glm::dvec3& center, double radius, const Material* material, ShortestDecimals)
+    : Object3D(material), m_center(center), m_radius(radius), m_exact(kExactIsShortestDecimal) {}
 
 int Sphere::compareExactRadius(const Sphere& o) const {
     // Rounding to nearest keeps order: different doubles order their exact values alike.

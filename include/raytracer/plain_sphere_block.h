@@ -4,6 +4,8 @@
 #include <optional>
 #include <string_view>
 
+#include <glm/vec3.hpp>
+
 #include "raytracer/scene_number.h"
 
 namespace rt {
@@ -19,6 +21,8 @@ struct PlainSphereBlock {
     SceneNumber center[3];
     SceneNumber radius;
     size_t end = 0;  // the offset just past the closing brace
+
+    glm::dvec3 centerValue() const { return {center[0].value, center[1].value, center[2].value}; }
 };
 
 // The block whose "Sphere" keyword starts at offset in text, if written plainly; otherwise

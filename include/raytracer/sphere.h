@@ -6,7 +6,6 @@
 #include <optional>
 
 #include "raytracer/object3d.h"
-#include "raytracer/plain_sphere_block.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"
 
@@ -26,8 +25,10 @@ SphereDiscriminant boundedDiscriminant(const glm::dvec3& origin, double originEr
 class Sphere final : public Object3D {
 public:
     Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material);
-    // A block read plainly: its numbers are short decimals, nothing to check about them.
-    Sphere(const PlainSphereBlock& block, const Material* material);
+    // Numbers read plainly (plain_sphere_block.h): each exact value is the shortest decimal of
+    // its double, and within the geometry's range, so there is nothing to check about them.
+    struct ShortestDecimals {};
+    Sphere(const glm::dvec3& center, double radius, const Material* material, ShortestDecimals);
     Sphere(const glm::dvec3& center, double radius, const Material* material)
         : Sphere(SceneVec3(center.x, center.y, center.z), SceneNumber(radius), material) {}
     ~Sphere() override;

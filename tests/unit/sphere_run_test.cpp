@@ -1,0 +1,99 @@
+// A long run of spheres is read in parts (sphere_run.h), yet the parse is the rules': the same
+// spheres and materials, and every error where one pass reports it, wherever in the run it is.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "raytracer/diagnostics.h"
+#include "raytracer/scene_parser.h"
+#include "raytracer/sphere_run.h"
+
+namespace rt {
+namespace {
+
+constexpr int kSpheres = 60000;  // about 3.5 MB: more than one part on a machine of two processors
+
+// A scene of kSpheres spheres, one per line from line 6 (sphere k on line 6 + k + k / 7, a
+// MaterialIndex before every seventh), with the text of sphere `odd` replaced by oddText.
+std::string scene(int numObjects, int odd = -1, const std::string& oddText = "") {
+    std::string s =
+        "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }\n"
+        "Materials { numMaterials 3 Material { } Material { } Material { } }\n"
+        "Background { color 0 0 0 }\n"
+        "Group {\n"
+        "numObjects " + std::to_string(numObjects) + "\n";
+    for (int k = 0; k < kSpheres; ++k) {
+        if (k % 7 == 0) s += "MaterialIndex " + std::to_string(k / 7 % 3) + "\n";
+        if (k == odd) {
+            s += oddText + "\n";
+            continue;
+        }
+        s += "Sphere { center " + std::to_string(k % 1000) + ".25 -" + std::to_string(k / 1000) +
+             ".5 0.125 radius 0.0" + std::to_string(1 + k % 9) + " }\n";
+    }
+    return s + "}\n";
+}
+
+int lineOf(int k) { return 6 + k + k / 7 + 1; }
+
+std::string errorOf(const std::string& text) {
+    try {
+        parseScene(text, "s.txt");
+    } catch (const ParseError& e) {
+        return e.what();
+    }
+    return "(parsed)";
+}
+
+TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
+    const Scene s = parseScene(scene(kSpheres), "s.txt");
+    ASSERT_EQ(s.spheres.size(), static_cast<size_t>(kSpheres));
+    ASSERT_EQ(s.root->getNumFilled(), kSpheres);
+    for (const int k : {0, 1, 6, 7, 29999, 30000, 45678, kSpheres - 1}) {
+        const auto* sphere = dynamic_cast<const Sphere*>(s.root->getObject(k));
+        ASSERT_NE(sphere, nullptr);
+        EXPECT_EQ(sphere->getCenter().x, (k % 1000) + 0.25) << k;
+        EXPECT_EQ(sphere->getCenter().y, -(k / 1000) - 0.5) << k;
+        EXPECT_EQ(sphere->getRadius(), (1 + k % 9) / 100.0) << k;
+        EXPECT_EQ(sphere->exactRadius().exact, ExactValue::fromDecimal(1 + k % 9, -2)) << k;
+        EXPECT_EQ(sphere->getMaterial(), s.materials[static_cast<size_t>(k / 7 % 3)].get()) << k;
+    }
+}
+
+// Whatever stops a part is read by the rules, in any part: other objects, spellings that are
+// not plain, errors (with the line and column of one pass).
+TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
+    for (const int k : {5, 31000, 55555}) {
+        const std::string at = "s.txt:" + std::to_string(lineOf(k)) + ":";
+        EXPECT_EQ(parseScene(scene(kSpheres, k, "Sphere { center 1e1 2 3 radius 1 }"), "s.txt").spheres.size(),
+                  static_cast<size_t>(kSpheres));
+        EXPECT_EQ(parseScene(scene(kSpheres, k, "Transform { Translate 1 2 3 Sphere { center 1 2 3 radius 1 } }"),
+                             "s.txt").root->getNumFilled(),
+                  kSpheres);
+        EXPECT_EQ(errorOf(scene(kSpheres, k, "Sphere { center 1 2 3 radius -1 }")),
+                  at + "30: error: sphere radius must be positive, found '-1'");
+        EXPECT_EQ(errorOf(scene(kSpheres, k, "MaterialIndex 3 Sphere { center 1 2 3 radius 1 }")),
+                  at + "15: error: material index 3 is out of range: there are 3 materials (0 to 2)");
+        EXPECT_EQ(errorOf(scene(kSpheres, k, "Sphere { center 1 2 3 radius 1 } }")),
+                  at + "34: error: numObjects is " + std::to_string(kSpheres) + " but " + std::to_string(k + 1) +
+                      " objects are given");
+        // One object too many: reported at the first sphere past numObjects.
+        EXPECT_EQ(errorOf(scene(k)), "s.txt:" + std::to_string(lineOf(k)) + ":1: error: more objects than numObjects " +
+                                         std::to_string(k));
+    }
+}
+
+// A "Sphere" where a part would start that is no object of the run: the part before it does not
+// end there, so the guess is dropped.
+TEST(SphereRun, AGuessedStartInsideSomethingElseIsDropped) {
+    const std::string t = "Sphere { center 1 2 3 radius 1 }\n" + std::string(3 << 20, ' ') +
+                          "Plane { normal Sphere 1 0 offset 0 }\nSphere { center 1 2 3 radius 1 }\n";
+    const SphereRunParts parts = readSphereRunInParts(t, 0, 1);
+    ASSERT_FALSE(parts.runs.empty());
+    EXPECT_EQ(parts.runs[0].spheres.size(), 1u);
+    EXPECT_FALSE(parts.runs[0].reachedUntil);
+    EXPECT_EQ(t.substr(parts.runs[0].stop, 5), "Plane");
+}
+
+}  // namespace
+}  // namespace rt
