@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 #include <thread>
+#include <malloc.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -188,6 +189,10 @@ void printError(const char* prefix, const std::string& message, const char* suff
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Blocks of 1 MiB and more are mapped and go back to the system when freed: glibc would
+    // otherwise raise that threshold to the largest block freed so far (the scene's text),
+    // and the tens of megabytes a large scene's preparation frees would stay resident.
+    mallopt(M_MMAP_THRESHOLD, 1 << 20);
     std::vector<std::string> args(argv + 1, argv + argc);
     try {
         return run(args);

@@ -131,9 +131,11 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
         for (int iv = r.iv0; iv <= r.iv1; ++iv)
             for (int iu = r.iu0; iu <= r.iu1; ++iu) f(static_cast<size_t>(iv) * grid.nu + iu);
     };
+    // (Every buffer a part fills is allocated here, on the calling thread: memory a thread of
+    // its own allocates stays in its malloc arena, resident, after it is freed.)
+    for (auto& count : next) count.assign(cells, 0);
     runParts(parts, [&](int part) {
         std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
-        count.assign(cells, 0);
         for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
             eachCellOf(j, [&](size_t c) { ++count[c]; });
     });
@@ -572,11 +574,15 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     };
     const int parts = anyInExactFrame ? 1 : preparationParts(primitives.size());
     std::vector<std::vector<PlaneGrid::Entry>> partEntries(static_cast<size_t>(parts));
+    // Allocated here, not on the parts' threads (fillWholeLists says why); the first part's
+    // vector gathers all: room for every primitive, as before.
+    for (int part = 0; part < parts; ++part)
+        partEntries[static_cast<size_t>(part)].reserve(
+            part == 0 ? primitives.size()
+                      : partBegin(primitives.size(), parts, part + 1) - partBegin(primitives.size(), parts, part));
     runParts(parts, [&](int part) {
         const size_t end = partBegin(primitives.size(), parts, part + 1);
         std::vector<PlaneGrid::Entry>& out = partEntries[static_cast<size_t>(part)];
-        // The first part's vector gathers all: room for every primitive, as before.
-        out.reserve(part == 0 ? primitives.size() : end - partBegin(primitives.size(), parts, part));
         for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i) placeEntry(static_cast<uint32_t>(i), out);
     });
     std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);

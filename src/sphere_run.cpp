@@ -16,10 +16,8 @@ bool wordAt(std::string_view text, size_t at, std::string_view word) {
     return text.substr(at, word.size()) == word && endsToken(text, at + word.size());
 }
 
-}  // namespace
-
-SphereRun readSphereRun(std::string_view text, size_t from, size_t until, size_t materialCount) {
-    SphereRun run;
+// Reads the run into run (whose vector may have room already).
+void readInto(SphereRun& run, std::string_view text, size_t from, size_t until, size_t materialCount) {
     size_t at = from;
     for (;;) {
         while (at < text.size() && isSpace(text[at])) ++at;
@@ -48,6 +46,13 @@ SphereRun readSphereRun(std::string_view text, size_t from, size_t until, size_t
         }
     }
     run.stop = at;
+}
+
+}  // namespace
+
+SphereRun readSphereRun(std::string_view text, size_t from, size_t until, size_t materialCount) {
+    SphereRun run;
+    readInto(run, text, from, until, materialCount);
     return run;
 }
 
@@ -71,10 +76,14 @@ SphereRunParts readSphereRunInParts(std::string_view text, size_t from, size_t m
     }
     const size_t count = result.starts.size();
     result.runs.resize(count);
+    // Room for a sphere every 64 bytes (a line of a large scene is about that), allocated on
+    // this thread: what a thread of its own allocates stays resident in its malloc arena.
+    for (size_t p = 0; p < count; ++p)
+        result.runs[p].spheres.reserve(((p + 1 < count ? result.starts[p + 1] : text.size()) - result.starts[p]) / 64 + 16);
     runParts(static_cast<int>(count), [&](int part) {
         const size_t p = static_cast<size_t>(part);
-        result.runs[p] = readSphereRun(text, result.starts[p], p + 1 < count ? result.starts[p + 1] : std::string_view::npos,
-                                       materialCount);
+        readInto(result.runs[p], text, result.starts[p], p + 1 < count ? result.starts[p + 1] : std::string_view::npos,
+                 materialCount);
     });
     return result;
 }
