@@ -360,7 +360,7 @@ private:
     const double q = du * du + dv * dv;
     if (q > e.reach2) return;
     const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
-    if (!planeFast || !ps.isSphere) {
+    if (!planeFast || !ps.isSphere()) {
         nearest.consider(e.primitive);
         return;
     }

@@ -151,7 +151,7 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
             grid.cellStart = {};
             return false;
         }
-        grid.cellStart[c + 1] = grid.cellStart[c] + inCell;
+        grid.cellStart[c + 1] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
         // At most kMaxPerCell per cell and at most 4097^2 cells: under 2^32 listings in all.
     }
     grid.cellDiscs.resize(grid.cellStart.back());
@@ -172,7 +172,10 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Sp
                bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
-    const double budget = 8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells);
+    // The listings, with one kContinueInTree entry a cell at most, stay under 2^32 (cellStart's
+    // offsets are 32 bits): only a scene of some 500 million discs reaches that bound.
+    const double budget = std::min(8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells),
+                                   4e9 - static_cast<double>(cells));
     if (spanned.cells <= budget && fillWholeLists(grid, entries)) return;
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
@@ -199,7 +202,7 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Sp
         const PlaneGrid::Entry& e = entries[k];
         const CellRange r = cellRange(grid, e);
         const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
-        const bool mayCover = hideBehindCovers && ps.isSphere;
+        const bool mayCover = hideBehindCovers && ps.isSphere();
         for (uint32_t iv = openRows.find(static_cast<uint32_t>(r.iv0)); iv <= static_cast<uint32_t>(r.iv1);
              iv = openRows.find(iv + 1)) {
             const uint32_t last = slotOf(iv, static_cast<uint32_t>(r.iu1));
@@ -569,7 +572,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
                                                 gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
                                            kUnderflowSlack);
-            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
+            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg};
         }
     };
     const int parts = anyInExactFrame ? 1 : preparationParts(primitives.size());

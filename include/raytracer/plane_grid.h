@@ -38,7 +38,9 @@ struct PlaneGrid {
         double radius2 = 0;            // radius^2 as rounded
         double coordinateError = 0;    // of u, v and z alike
         double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
-        bool isSphere = false;
+        // A sphere's radius2 is positive (radius >= 1e-100); any other primitive's is 0: no
+        // flag of its own, so a million of these take 32 bytes each.
+        bool isSphere() const { return radius2 > 0; }
     };
 
     // The cell of plane point (u, v); false outside the grid (and for NaN).
@@ -66,7 +68,8 @@ struct PlaneGrid {
     double u0 = 0, v0 = 0, invCell = 0;
     int nu = 0, nv = 0;
     double nuLimit = 0, nvLimit = 0;  // nu and nv as doubles, for the per-ray test
-    std::vector<uint64_t> cellStart;  // nu * nv + 1 offsets into cellDiscs
+    // nu * nv + 1 offsets into cellDiscs: under 2^32 listings in all (fillCells).
+    std::vector<uint32_t> cellStart;
     // Each cell's list, nearest first, as indices into discs: a disc is listed in about six
     // cells, and 4 bytes a listing instead of a copy of the disc keep a million spheres' grid
     // to about 60 MB.
