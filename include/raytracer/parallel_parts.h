@@ -11,6 +11,7 @@ namespace rt {
 // How many parts to split n items of a scene's preparation into: one per processor (at most
 // 8), and one for fewer than minPerPart items each, where a thread would cost more than it saves.
 inline int preparationParts(size_t n, size_t minPerPart = 65536) {
+    if (n < 2 * minPerPart) return 1;  // without asking the system (a file read) for a small scene
     const size_t processors = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
     return static_cast<int>(std::clamp<size_t>(n / minPerPart, 1, processors));
 }
