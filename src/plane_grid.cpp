@@ -314,6 +314,31 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<Pl
 // The grid keeps the discs (the first discCount of entries; fillCells added the rest), and
 // builds the tree over them if some list ends early.
 void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount) {
+    // The discs stored in the order of the cells their centres lie in (a stable counting sort)
+    // rather than nearest first: a cell's discs overlap it, so they then lie near each other
+    // in memory, and a ray reads a few cache lines for them instead of one each. The lists
+    // keep their order (nearest first); only the indices in them change.
+    const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
+    if (discCount >= 4096 && cells > 1) {
+        auto cellOfCentre = [&](const PlaneGrid::Entry& e) {
+            return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
+                   static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
+        };
+        std::vector<uint32_t> place(cells + 1, 0);
+        for (size_t j = 0; j < discCount; ++j) ++place[cellOfCentre(entries[j]) + 1];
+        std::partial_sum(place.begin(), place.end(), place.begin());
+        std::vector<uint32_t> newIndex(discCount);
+        std::vector<PlaneGrid::Entry> spatial(entries.size());
+        for (size_t j = 0; j < discCount; ++j) {
+            newIndex[j] = place[cellOfCentre(entries[j])]++;
+            spatial[newIndex[j]] = entries[j];
+        }
+        std::copy(entries.begin() + static_cast<ptrdiff_t>(discCount), entries.end(),
+                  spatial.begin() + static_cast<ptrdiff_t>(discCount));  // the kContinueInTree entries stay
+        entries = std::move(spatial);
+        for (uint32_t& k : grid.cellDiscs)
+            if (k < discCount) k = newIndex[k];
+    }
     grid.discs = std::move(entries);
     if (!grid.truncated || discCount == 0) return;
     grid.treeDiscs.resize(discCount);

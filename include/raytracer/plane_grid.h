@@ -74,8 +74,8 @@ struct PlaneGrid {
     // cells, and 4 bytes a listing instead of a copy of the disc keep a million spheres' grid
     // to about 60 MB.
     std::vector<uint32_t> cellDiscs;
-    // Every disc, nearest first (so a list in index order is nearest first), then one
-    // kContinueInTree entry for each list that ends early.
+    // Every disc, in the order of the cells their centres lie in (so that a cell's discs lie
+    // near each other in memory), then one kContinueInTree entry for each list that ends early.
     std::vector<Entry> discs;
     const Entry& cellEntry(uint64_t k) const { return discs[cellDiscs[k]]; }
     // Some list leaves out discs hidden behind a nearer one, or some entries hold only for
