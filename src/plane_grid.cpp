@@ -336,8 +336,12 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discC
         std::copy(entries.begin() + static_cast<ptrdiff_t>(discCount), entries.end(),
                   spatial.begin() + static_cast<ptrdiff_t>(discCount));  // the kContinueInTree entries stay
         entries = std::move(spatial);
-        for (uint32_t& k : grid.cellDiscs)
-            if (k < discCount) k = newIndex[k];
+        const int parts = preparationParts(grid.cellDiscs.size());
+        runParts(parts, [&](int part) {
+            const size_t end = partBegin(grid.cellDiscs.size(), parts, part + 1);
+            for (size_t i = partBegin(grid.cellDiscs.size(), parts, part); i < end; ++i)
+                if (grid.cellDiscs[i] < discCount) grid.cellDiscs[i] = newIndex[grid.cellDiscs[i]];
+        });
     }
     grid.discs = std::move(entries);
     if (!grid.truncated || discCount == 0) return;
