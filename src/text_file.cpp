@@ -3,12 +3,28 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <cstdint>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
 
 namespace rt {
+
+namespace {
+
+// A scene of tens of megabytes is read into memory the system has not yet given us: asked for
+// in 2 MiB pages where it can (transparent huge pages in their "madvise" mode), it takes a few
+// dozen page faults instead of one for every 4 KiB (21,000 for a million spheres' 85 MB).
+void adviseHugePages(char* data, size_t size) {
+    constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+    const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+    const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + size) & ~(kHuge - 1);
+    if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
+}
+
+}  // namespace
 
 std::string readTextFile(const std::string& path, const char* what) {
     const std::string named = std::string(what) + " '" + path + "'";
@@ -30,6 +46,8 @@ std::string readTextFile(const std::string& path, const char* what) {
                          what + "s are limited to " + std::to_string(kMaxBytes >> 20) + " MiB");
     }
     std::string text;
+    text.reserve(static_cast<size_t>(st.st_size));
+    adviseHugePages(text.data(), text.capacity());
     text.resize(static_cast<size_t>(st.st_size));
     size_t got = 0;
     while (got < text.size()) {
