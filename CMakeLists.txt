@@ -94,11 +94,13 @@ add_library(raytracer_core STATIC
     src/light.cpp
     src/material.cpp
     src/matrix.cpp
+    src/nearest_first.cpp
     src/obj_reader.cpp
     src/object3d.cpp
     src/orthographic_camera.cpp
     src/output_file.cpp
     src/perspective_camera.cpp
+    src/plain_sphere_block.cpp
     src/plane.cpp
     src/plane_grid.cpp
     src/ray_parameter.cpp
@@ -108,6 +110,7 @@ add_library(raytracer_core STATIC
     src/scene_parser.cpp
     src/shading.cpp
     src/sphere.cpp
+    src/sphere_run.cpp
     src/standard_output.cpp
     src/text_file.cpp
     src/tga_writer.cpp

@@ -10,7 +10,9 @@
 
 #include "raytracer/bounding_box.h"
 #include "raytracer/depth_origin.h"
+#include "raytracer/nearest_first.h"
 #include "raytracer/object3d.h"
+#include "raytracer/parallel_parts.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
 
@@ -115,28 +117,49 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
 // Every disc (nearest first) in every cell it touches, counted, then placed: what the grid
 // holds when that fits the budget (the caller checked) and no cell holds more than
 // kMaxPerCell (false, and nothing placed, if one would).
+// A counting sort by cell, in parts of the discs on threads of their own: each part counts its
+// listings per cell, then places them from where the parts before it end in that cell, so each
+// list is in disc order, nearest first, as one pass would leave it.
 bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
+    const int parts = preparationParts(entries.size());
+    // Listings per cell and part (at most kMaxPerCell each, checked below), then where the part
+    // places its next one.
+    std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
+    auto eachCellOf = [&](size_t j, auto&& f) {
+        const CellRange r = cellRange(grid, entries[j]);
+        for (int iv = r.iv0; iv <= r.iv1; ++iv)
+            for (int iu = r.iu0; iu <= r.iu1; ++iu) f(static_cast<size_t>(iv) * grid.nu + iu);
+    };
+    // (Every buffer a part fills is allocated here, on the calling thread: memory a thread of
+    // its own allocates stays in its malloc arena, resident, after it is freed.)
+    for (auto& count : next) count.assign(cells, 0);
+    runParts(parts, [&](int part) {
+        std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
+        for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { ++count[c]; });
+    });
     grid.cellStart.assign(cells + 1, 0);
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
-        for (int iv = r.iv0; iv <= r.iv1; ++iv)
-            for (int iu = r.iu0; iu <= r.iu1; ++iu) ++grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu + 1];
+    for (size_t c = 0; c < cells; ++c) {
+        uint64_t inCell = 0;
+        for (auto& count : next) {
+            const uint32_t mine = count[c];
+            count[c] = static_cast<uint32_t>(grid.cellStart[c] + inCell);  // fits: see below
+            inCell += mine;
+        }
+        if (inCell > kMaxPerCell) {
+            grid.cellStart = {};
+            return false;
+        }
+        grid.cellStart[c + 1] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
+        // At most kMaxPerCell per cell and at most 4097^2 cells: under 2^32 listings in all.
     }
-    if (*std::max_element(grid.cellStart.begin(), grid.cellStart.end()) > kMaxPerCell) {
-        grid.cellStart = {};
-        return false;
-    }
-    std::partial_sum(grid.cellStart.begin(), grid.cellStart.end(), grid.cellStart.begin());
-    grid.entries.resize(grid.cellStart.back());
-    // Each cell's start serves as its next free place, and ends as the next cell's start.
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
-        for (int iv = r.iv0; iv <= r.iv1; ++iv)
-            for (int iu = r.iu0; iu <= r.iu1; ++iu) grid.entries[grid.cellStart[static_cast<size_t>(iv) * grid.nu + iu]++] = e;
-    }
-    std::copy_backward(grid.cellStart.begin(), grid.cellStart.end() - 1, grid.cellStart.end());
-    grid.cellStart[0] = 0;
+    grid.cellDiscs.resize(grid.cellStart.back());
+    runParts(parts, [&](int part) {
+        std::vector<uint32_t>& place = next[static_cast<size_t>(part)];
+        for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { grid.cellDiscs[place[c]++] = static_cast<uint32_t>(j); });
+    });
     return true;
 }
 
@@ -145,11 +168,14 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
 // the cells: each disc visits only the cells still open among those it touches. Where every
 // list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
 // have always been.
-void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, const Spans& spanned,
+void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Spans& spanned,
                bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
-    const double budget = 8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells);
+    // The listings, with one kContinueInTree entry a cell at most, stay under 2^32 (cellStart's
+    // offsets are 32 bits): only a scene of some 500 million discs reaches that bound.
+    const double budget = std::min(8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells),
+                                   4e9 - static_cast<double>(cells));
     if (spanned.cells <= budget && fillWholeLists(grid, entries)) return;
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
@@ -176,7 +202,7 @@ void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, co
         const PlaneGrid::Entry& e = entries[k];
         const CellRange r = cellRange(grid, e);
         const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
-        const bool mayCover = hideBehindCovers && ps.isSphere;
+        const bool mayCover = hideBehindCovers && ps.isSphere();
         for (uint32_t iv = openRows.find(static_cast<uint32_t>(r.iv0)); iv <= static_cast<uint32_t>(r.iv1);
              iv = openRows.find(iv + 1)) {
             const uint32_t last = slotOf(iv, static_cast<uint32_t>(r.iu1));
@@ -226,12 +252,17 @@ void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, co
         grid.cellStart[c + 1] = grid.cellStart[c] + count[c] + (continues ? 1 : 0);
     }
     count = {};
-    grid.entries.resize(grid.cellStart[cells]);
+    grid.cellDiscs.resize(grid.cellStart[cells]);
     std::vector<uint64_t> next(grid.cellStart.begin(), grid.cellStart.end() - 1);
     for (size_t j = 0; j < k; ++j)
-        for (size_t p = placedFrom[j]; p < placedFrom[j + 1]; ++p) grid.entries[next[placedCell[p]]++] = entries[j];
+        for (size_t p = placedFrom[j]; p < placedFrom[j + 1]; ++p)
+            grid.cellDiscs[next[placedCell[p]]++] = static_cast<uint32_t>(j);
+    // The entries that end lists early go after the discs (finish builds the tree over those).
     for (size_t c = 0; c < cells; ++c)
-        if (continueFrom[c] != inf) grid.entries[next[c]] = {0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree};
+        if (continueFrom[c] != inf) {
+            grid.cellDiscs[next[c]] = static_cast<uint32_t>(entries.size());
+            entries.push_back({0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree});
+        }
 }
 
 // The tree over entries[begin, end): a disc around the centres' box that holds every disc
@@ -239,24 +270,25 @@ void fillCells(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, co
 // err), then halves split at a median: of the wider side of the centres' box, or of tNear
 // where the discs are wider than that box (a stack, shells), since halving in the plane
 // would not shrink them. Returns the node's index.
-uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, std::vector<PlaneGrid::Entry>& entries,
-                   size_t begin, size_t end) {
+uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<PlaneGrid::Entry>& discs,
+                   std::vector<uint32_t>& order, size_t begin, size_t end) {
     const uint32_t self = static_cast<uint32_t>(nodes.size());
     nodes.emplace_back();
-    double uLo = entries[begin].u, uHi = uLo, vLo = entries[begin].v, vHi = vLo;
-    double tNear = entries[begin].tNear;
+    auto entry = [&](size_t i) -> const PlaneGrid::Entry& { return discs[order[i]]; };
+    double uLo = entry(begin).u, uHi = uLo, vLo = entry(begin).v, vHi = vLo;
+    double tNear = entry(begin).tNear;
     for (size_t i = begin + 1; i < end; ++i) {
-        uLo = std::min(uLo, entries[i].u);
-        uHi = std::max(uHi, entries[i].u);
-        vLo = std::min(vLo, entries[i].v);
-        vHi = std::max(vHi, entries[i].v);
-        tNear = std::min(tNear, entries[i].tNear);
+        uLo = std::min(uLo, entry(i).u);
+        uHi = std::max(uHi, entry(i).u);
+        vLo = std::min(vLo, entry(i).v);
+        vHi = std::max(vHi, entry(i).v);
+        tNear = std::min(tNear, entry(i).tNear);
     }
     const double cu = uLo + (uHi - uLo) * 0.5, cv = vLo + (vHi - vLo) * 0.5;
     double reach = 0, widest = 0;
     for (size_t i = begin; i < end; ++i) {
-        const double du = entries[i].u - cu, dv = entries[i].v - cv;
-        const double own = squareRoot(entries[i].reach2);
+        const double du = entry(i).u - cu, dv = entry(i).v - cv;
+        const double own = squareRoot(entry(i).reach2);
         reach = std::max(reach, squareRoot(du * du + dv * dv) + own);
         widest = std::max(widest, own);
     }
@@ -266,23 +298,57 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, std::vector<PlaneGri
     if (end - begin <= 4) return self;
     const size_t mid = begin + (end - begin) / 2;
     const int axis = std::max(uHi - uLo, vHi - vLo) <= widest ? 2 : uHi - uLo >= vHi - vLo ? 0 : 1;
-    std::nth_element(entries.begin() + static_cast<ptrdiff_t>(begin), entries.begin() + static_cast<ptrdiff_t>(mid),
-                     entries.begin() + static_cast<ptrdiff_t>(end), [&](const auto& a, const auto& b) {
+    std::nth_element(order.begin() + static_cast<ptrdiff_t>(begin), order.begin() + static_cast<ptrdiff_t>(mid),
+                     order.begin() + static_cast<ptrdiff_t>(end), [&](uint32_t x, uint32_t y) {
+                         const PlaneGrid::Entry& a = discs[x];
+                         const PlaneGrid::Entry& b = discs[y];
                          return axis == 0 ? a.u < b.u : axis == 1 ? a.v < b.v : a.tNear < b.tNear;
                      });
-    buildTree(nodes, entries, begin, mid);
-    const uint32_t right = buildTree(nodes, entries, mid, end);
+    buildTree(nodes, discs, order, begin, mid);
+    const uint32_t right = buildTree(nodes, discs, order, mid, end);
     nodes[self].first = right;
     nodes[self].count = 0;
     return self;
 }
 
-// The tree, if some list ends early.
-void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries) {
-    if (!grid.truncated || entries.empty()) return;
-    grid.treeEntries = std::move(entries);
-    grid.tree.reserve(grid.treeEntries.size() / 2 + 1);
-    buildTree(grid.tree, grid.treeEntries, 0, grid.treeEntries.size());
+// The grid keeps the discs (the first discCount of entries; fillCells added the rest), and
+// builds the tree over them if some list ends early.
+void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount) {
+    // The discs stored in the order of the cells their centres lie in (a stable counting sort)
+    // rather than nearest first: a cell's discs overlap it, so they then lie near each other
+    // in memory, and a ray reads a few cache lines for them instead of one each. The lists
+    // keep their order (nearest first); only the indices in them change.
+    const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
+    if (discCount >= 4096 && cells > 1) {
+        auto cellOfCentre = [&](const PlaneGrid::Entry& e) {
+            return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
+                   static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
+        };
+        std::vector<uint32_t> place(cells + 1, 0);
+        for (size_t j = 0; j < discCount; ++j) ++place[cellOfCentre(entries[j]) + 1];
+        std::partial_sum(place.begin(), place.end(), place.begin());
+        std::vector<uint32_t> newIndex(discCount);
+        std::vector<PlaneGrid::Entry> spatial(entries.size());
+        for (size_t j = 0; j < discCount; ++j) {
+            newIndex[j] = place[cellOfCentre(entries[j])]++;
+            spatial[newIndex[j]] = entries[j];
+        }
+        std::copy(entries.begin() + static_cast<ptrdiff_t>(discCount), entries.end(),
+                  spatial.begin() + static_cast<ptrdiff_t>(discCount));  // the kContinueInTree entries stay
+        entries = std::move(spatial);
+        const int parts = preparationParts(grid.cellDiscs.size());
+        runParts(parts, [&](int part) {
+            const size_t end = partBegin(grid.cellDiscs.size(), parts, part + 1);
+            for (size_t i = partBegin(grid.cellDiscs.size(), parts, part); i < end; ++i)
+                if (grid.cellDiscs[i] < discCount) grid.cellDiscs[i] = newIndex[grid.cellDiscs[i]];
+        });
+    }
+    grid.discs = std::move(entries);
+    if (!grid.truncated || discCount == 0) return;
+    grid.treeDiscs.resize(discCount);
+    std::iota(grid.treeDiscs.begin(), grid.treeDiscs.end(), uint32_t{0});
+    grid.tree.reserve(discCount / 2 + 1);
+    buildTree(grid.tree, grid.discs, grid.treeDiscs, 0, discCount);
 }
 
 // Spheres with exactly the same centre (however written: scene_number.h) never show but for
@@ -480,13 +546,14 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
     const DepthOrigin* origin = grid->origin.get();
 
-    std::vector<PlaneGrid::Entry> entries;
-    entries.reserve(primitives.size());
     grid->spheres.resize(primitives.size());
-    for (uint32_t i = 0; i < primitives.size(); ++i) {
+    // Each primitive's entry, if it may be seen (and its SphereInPlane): in parts on threads of
+    // their own when every sphere stays in double (exact placements share the frame's field),
+    // each part's entries in primitive order, joined in part order.
+    auto placeEntry = [&](uint32_t i, std::vector<PlaneGrid::Entry>& entries) {
         const FlatPrimitive& prim = primitives[i];
         Placed p = placeInDouble(i);
-        if (p.skip) continue;
+        if (p.skip) return;
         p.inExactFrame = p.inExactFrame && anyInExactFrame;
         double z = p.z;
         double zError = 0;  // of z as an offset from the origin, beyond p.err
@@ -516,7 +583,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             zError = offset.error;
         }
         const double reach = (p.radius + p.pad) * (1 + 4 * kUnitRoundoff);
-        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) continue;
+        if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) return;
         const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
         const Bounded near = Bounded{z, zError} - exactly(reach);
         entries.push_back({p.u, p.v, reach2, near.value - near.error, i});
@@ -534,14 +601,47 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
                                                 gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
                                            kUnderflowSlack);
-            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg, true};
+            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg};
         }
+    };
+    const int parts = anyInExactFrame ? 1 : preparationParts(primitives.size());
+    std::vector<std::vector<PlaneGrid::Entry>> partEntries(static_cast<size_t>(parts));
+    // Allocated here, not on the parts' threads (fillWholeLists says why); the first part's
+    // vector gathers all: room for every primitive, as before.
+    for (int part = 0; part < parts; ++part)
+        partEntries[static_cast<size_t>(part)].reserve(
+            part == 0 ? primitives.size()
+                      : partBegin(primitives.size(), parts, part + 1) - partBegin(primitives.size(), parts, part));
+    runParts(parts, [&](int part) {
+        const size_t end = partBegin(primitives.size(), parts, part + 1);
+        std::vector<PlaneGrid::Entry>& out = partEntries[static_cast<size_t>(part)];
+        for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i) placeEntry(static_cast<uint32_t>(i), out);
+    });
+    std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);
+    for (int part = 1; part < parts; ++part) {
+        entries.insert(entries.end(), partEntries[static_cast<size_t>(part)].begin(), partEntries[static_cast<size_t>(part)].end());
+        partEntries[static_cast<size_t>(part)] = {};
     }
-    // Nearest first; among equal depths, the depth-first order.
-    std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-        if (a.tNear != b.tNear) return a.tNear < b.tNear;
+    // Nearest first; among equal depths, the depth-first order: the entries are in primitive
+    // order, which is the depth-first order when the orders rise (a stable sort in linear
+    // time), else they are sorted by comparison.
+    const bool depthFirst = std::is_sorted(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
         return primitives[a.primitive].order < primitives[b.primitive].order;
     });
+    if (depthFirst) {
+        std::vector<double> depths(entries.size());
+        for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
+        const std::vector<uint32_t> order = nearestFirstOrder(depths);
+        depths = {};
+        std::vector<PlaneGrid::Entry> sorted(entries.size());
+        for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[order[k]];
+        entries.swap(sorted);
+    } else {
+        std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+            if (a.tNear != b.tNear) return a.tNear < b.tNear;
+            return primitives[a.primitive].order < primitives[b.primitive].order;
+        });
+    }
     if (grid->exactFrame) hideInnerConcentricSpheres(primitives, *grid, entries);
 
     // About two cells per disc, over the part of the plane the rays cover.
@@ -564,8 +664,9 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         grid->nu = grid->nv = 1;
         grid->nuLimit = grid->nvLimit = 1;
         grid->invCell = 0;
+        const size_t discCount = entries.size();
         fillCells(*grid, entries, spans(*grid, entries), false);
-        finish(*grid, std::move(entries));
+        finish(*grid, std::move(entries), discCount);
         return grid;
     }
     const double width = uMax - uMin, height = vMax - vMin;
@@ -592,8 +693,9 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool exactDecisions =
         grid->exactKernel && context.exactSource &&
         std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
+    const size_t discCount = entries.size();
     fillCells(*grid, entries, spanned, exactDecisions);
-    finish(*grid, std::move(entries));
+    finish(*grid, std::move(entries), discCount);
     return grid;
 }
 

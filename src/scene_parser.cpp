@@ -10,6 +10,8 @@
 #include "raytracer/diagnostics.h"
 #include "raytracer/exact.h"
 #include "raytracer/scene_grammar.h"
+#include "raytracer/sphere.h"
+#include "raytracer/sphere_run.h"
 #include "raytracer/text_file.h"
 #include "raytracer/tokenizer.h"
 
@@ -56,6 +58,9 @@ const std::string& cameraKeywords() {
     static const std::string text = keywordList(cameraRules(), ", ", " or ");
     return text;
 }
+
+// Objects left in a group from which a run of spheres is read in parts (parseSphereRun).
+constexpr int kLongRun = 4096;
 
 }  // namespace
 
@@ -229,9 +234,15 @@ Group& SceneParser::parseGroup(int depth) {
     const int count = parseCount(countKw);
     Group& group = m_scene.groups.emplace_back(count);
     int filled = 0;
+    bool readRun = false;
     for (;;) {
         const Token& t = m_tokens.peek();
         if (t.kind != Token::Kind::Word) break;
+        if (!readRun && count - filled >= kLongRun && (t.text == "Sphere" || t.text == "MaterialIndex")) {
+            readRun = true;  // once a group: if the run stops early, the rules read the rest
+            parseSphereRun(group, filled, count);
+            continue;
+        }
         if (t.text == "MaterialIndex") {
             parseMaterialIndex();
             continue;
@@ -253,6 +264,33 @@ Group& SceneParser::parseGroup(int depth) {
 Object3D* SceneParser::parseObject(int depth) {
     const ObjectRule* rule = findObjectRule(m_tokens.peek().text);
     return rule ? &rule->parse(*this, depth) : nullptr;
+}
+
+void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
+    const std::string_view text = m_tokens.text();
+    const SphereRunParts parts = readSphereRunInParts(text, m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    auto material = [&](int32_t index) {
+        return index < 0 ? m_currentMaterial : m_scene.materials[static_cast<size_t>(index)].get();
+    };
+    // Part by part, as the rules would read them: a part counts only if the one before ended
+    // exactly where it starts. The first item the rules must see (a sphere with no material
+    // or one too many, or whatever stopped a part) is where they take over.
+    size_t resumeAt = parts.starts[0];
+    for (const SphereRun& run : parts.runs) {
+        for (const SphereRun::Item& item : run.spheres) {
+            const Material* m = material(item.material);
+            if (!m || filled == count) {
+                m_currentMaterial = m;
+                m_tokens.resumeAt(item.offset);
+                return;
+            }
+            group.addObject(filled++, &m_scene.spheres.emplace_back(item.center, item.radius, m, Sphere::ShortestDecimals{}));
+        }
+        m_currentMaterial = material(run.material);
+        resumeAt = run.stop;
+        if (!run.reachedUntil) break;
+    }
+    m_tokens.resumeAt(resumeAt);
 }
 
 const Material* SceneParser::currentMaterial(const Token& keyword) const {

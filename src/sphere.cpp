@@ -1,5 +1,6 @@
 #include "raytracer/sphere.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -9,6 +10,7 @@
 
 #include "raytracer/depth_order.h"
 #include "raytracer/flattening.h"
+#include "raytracer/plain_sphere_block.h"
 #include "raytracer/scene_grammar.h"
 
 namespace rt {
@@ -175,7 +177,19 @@ namespace {
 
 }  // namespace
 
-Sphere::~Sphere() { delete m_exactInFrame.load(); }
+Sphere::~Sphere() {
+    delete m_exactInFrame.load();
+    if (m_exact > kExactIsShortestDecimal) delete reinterpret_cast<ExactGeometry*>(m_exact);
+}
+
+SceneNumber Sphere::exactNumber(int i) const {
+    const double value = valueOf(i);
+    switch (m_exact) {
+        case kExactIsDouble: return SceneNumber(value);
+        case kExactIsShortestDecimal: return SceneNumber(value, ExactValue::shortestDecimalOf(value));
+        default: return reinterpret_cast<const ExactGeometry*>(m_exact)->numbers[i];
+    }
+}
 
 std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
     // With w = centre - frame centre (rational), pu = w.axisU, pv = w.axisV, pz = w.direction:
@@ -183,8 +197,8 @@ std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay
     const exact::Tower& K = ray.field;
     const exact::PlaneFrame& frame = *ray.plane;
     std::array<exact::Rational, 3> w;
-    for (int i = 0; i < 3; ++i) w[i] = exact::toRational(m_exactCenter[i]) - frame.center[i];
-    const exact::Rational r = exact::toRational(m_exactRadius);
+    for (int i = 0; i < 3; ++i) w[i] = exact::toRational(exactNumber(i)) - frame.center[i];
+    const exact::Rational r = exact::toRational(exactNumber(3));
     return std::make_unique<ExactInFrame>(
         ExactInFrame{frame.id, frame.axisU.dot(K, w), frame.axisV.dot(K, w), frame.direction.dot(K, w), r * r});
 }
@@ -203,19 +217,29 @@ const Sphere::ExactInFrame& Sphere::inFrame(const exact::ExactRay& ray,
 Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material)
     : Object3D(material),
       m_center(center.x.value, center.y.value, center.z.value),
-      m_radius(radius.value),
-      m_exactCenter(center),
-      m_exactRadius(radius) {
+      m_radius(radius.value) {
     if (!(m_radius > 0) || !isGeometryMagnitude(m_radius))
         throw std::invalid_argument("sphere radius must be positive, from 1e-100 to 1e100");
     for (int i = 0; i < 3; ++i)
         if (!isGeometryMagnitude(m_center[i]))
             throw std::invalid_argument("sphere center coordinates must be 0 or of magnitude 1e-100 to 1e100");
+    const SceneNumber numbers[4] = {center.x, center.y, center.z, radius};
+    if (std::all_of(std::begin(numbers), std::end(numbers), [](const SceneNumber& n) { return isShortestDecimal(n); })) {
+        m_exact = kExactIsShortestDecimal;
+    } else if (!std::all_of(std::begin(numbers), std::end(numbers),
+                            [](const SceneNumber& n) { return n.exact == ExactValue::fromDouble(n.value); })) {
+        m_exact = reinterpret_cast<uintptr_t>(new ExactGeometry{{numbers[0], numbers[1], numbers[2], numbers[3]}});
+    }
 }
 
+Sphere::Sphere(const glm::dvec3& center, double radius, const Material* material, ShortestDecimals)
+    : Object3D(material), m_center(center), m_radius(radius), m_exact(kExactIsShortestDecimal) {}
+
 int Sphere::compareExactRadius(const Sphere& o) const {
-    if (m_exactRadius.exact == o.m_exactRadius.exact) return 0;
-    return cmp(exact::toRational(m_exactRadius), exact::toRational(o.m_exactRadius));
+    // Rounding to nearest keeps order: different doubles order their exact values alike.
+    if (m_radius != o.m_radius) return m_radius < o.m_radius ? -1 : 1;
+    if (sameExact(o, 3)) return 0;
+    return cmp(exact::toRational(exactNumber(3)), exact::toRational(o.exactNumber(3)));
 }
 
 BoundingBox Sphere::boundingBox() const {
@@ -317,11 +341,11 @@ std::optional<exact::Depth> Sphere::exactDepth(const exact::ExactRay& ray, float
         const exact::Vec3& direction = ray.direction();
         exact::Number f[3];
         for (int i = 0; i < 3; ++i)
-            f[i] = K.sub(origin[i], K.constant(exact::toRational(m_exactCenter[i])));
+            f[i] = K.sub(origin[i], K.constant(exact::toRational(exactNumber(i))));
         const exact::Number b = K.add(K.add(K.mul(f[0], direction[0]), K.mul(f[1], direction[1])),
                                       K.mul(f[2], direction[2]));
         const exact::Number ff = K.add(K.add(K.mul(f[0], f[0]), K.mul(f[1], f[1])), K.mul(f[2], f[2]));
-        const exact::Rational r = exact::toRational(m_exactRadius);
+        const exact::Rational r = exact::toRational(exactNumber(3));
         if (ray.unitDirection) {
             // The direction is exactly unit: g = r^2 - |f - b d|^2 = r^2 - (f.f - b^2).
             near.radicand = K.add(K.sub(K.constant(r * r), ff), K.mul(b, b));
@@ -359,7 +383,7 @@ glm::dvec3 Sphere::normalAt(const Ray& ray, const Hit& hit, float) const {
 
 std::optional<exact::NormalVector> Sphere::exactNormal(const exact::ExactRay&, const exact::ExactHit& hit, float) const {
     exact::Vec3 n = hit.point();
-    for (int i = 0; i < 3; ++i) n[i] = hit.field.sub(n[i], hit.field.constant(exact::toRational(m_exactCenter[i])));
+    for (int i = 0; i < 3; ++i) n[i] = hit.field.sub(n[i], hit.field.constant(exact::toRational(exactNumber(i))));
     return exact::NormalVector{std::move(n)};
 }
 
@@ -422,6 +446,14 @@ void Sphere::appendPrimitives(Flattening& into) { into.addSphere(*this, *this); 
 namespace {
 
 Object3D& parseSphere(SceneParser& in, int) {
+    // A block written plainly (plain_sphere_block.h) is read in one pass over its bytes.
+    if (const Material* material = in.materialSoFar()) {
+        if (const auto plain = readPlainSphereBlock(in.tokens().text(), in.tokens().offsetOf(in.tokens().peek()))) {
+            in.tokens().resumeAt(plain->end);
+            return in.scene().spheres.emplace_back(plain->centerValue(), plain->radius.value, material,
+                                                   Sphere::ShortestDecimals{});
+        }
+    }
     const Token keyword = in.tokens().next();
     const Material* material = in.currentMaterial(keyword);
     in.expectOpen(keyword);

@@ -65,6 +65,8 @@ public:
     Group& parseGroup(int depth);
     // The material of the next primitive: fails at keyword if no MaterialIndex came before.
     const Material* currentMaterial(const Token& keyword) const;
+    // The material of the next primitive, or null if no MaterialIndex came before.
+    const Material* materialSoFar() const { return m_currentMaterial; }
     // geometry: a coordinate, radius or size, limited to kMinGeometryMagnitude to
     // kMaxGeometryMagnitude (colours may be any finite number: they are only clamped).
     SceneVec3 parseVec3(const Token& after, bool geometry = true);
@@ -85,6 +87,9 @@ private:
     void parseMaterial();
     void parseMaterialIndex();
     void parseFog();
+    // A long run of plain Sphere blocks and MaterialIndex lines at the current token, read in
+    // parts on threads of their own (sphere_run.h); stops before anything else.
+    void parseSphereRun(Group& group, int& filled, int count);
 
     Tokenizer m_tokens;
     Scene m_scene;
