@@ -76,6 +76,7 @@ add_library(raytracer_core STATIC
     src/correctly_rounded.cpp
     src/cylinder.cpp
     src/decimal.cpp
+    src/decimal_normal.cpp
     src/depth_origin.cpp
     src/depth_order.cpp
     src/diagnostics.cpp

@@ -87,7 +87,7 @@ ObjMesh parseObj(std::string_view text, const std::string& fileName) {
                         fail(w.column, "vertex coordinate " + quoted(w.text) +
                                            " is out of range: geometry is limited to magnitudes from 1e-100 to 1e100 (or 0)");
                 }
-                mesh.vertices.emplace_back(c[0], c[1], c[2]);
+                mesh.vertices.add(SceneVec3(c[0], c[1], c[2]));
             } else if (kind.text == "f") {
                 if (words.size() != 4)
                     fail(words.size() < 4 ? static_cast<int>(line.size()) + 1 : words[4].column,

@@ -4,48 +4,95 @@
 #include <cmath>
 #include <limits>
 
+#include "raytracer/decimal_normal.h"
 #include "raytracer/depth_order.h"
 #include "raytracer/hit.h"
 #include "raytracer/scene_grammar.h"
 
 namespace rt {
 
+namespace {
+
+std::shared_ptr<const TriangleVertices> ownVertices(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c) {
+    auto v = std::make_shared<TriangleVertices>();
+    v->reserve(3);
+    v->add(a);
+    v->add(b);
+    v->add(c);
+    return v;
+}
+
+}  // namespace
+
 Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material)
-    : Object3D(material) {
-    const SceneVec3* v[3] = {&a, &b, &c};
-    for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) {
-            m_vertex[k][i] = (*v[k])[i].value;
-            m_exactVertex[k][i] = exact::toRational((*v[k])[i]);
-        }
+    : Object3D(material), m_vertices(ownVertices(a, b, c)), m_index{0, 1, 2} {
+    computeNormal();
+}
+
+Triangle::Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
+                   const Material* material)
+    : Object3D(material), m_vertices(std::move(vertices)), m_index{i, j, k} {
+    computeNormal();
+}
+
+exact::Rational Triangle::exactCoordinate(int k, int i) const {
+    return exact::toRational(m_vertices->exact[m_index[k]][static_cast<size_t>(i)]);
+}
+
+void Triangle::exactNormal(exact::Rational out[3]) const {
     exact::Rational e1[3], e2[3];
     for (int i = 0; i < 3; ++i) {
-        e1[i] = m_exactVertex[1][i] - m_exactVertex[0][i];
-        e2[i] = m_exactVertex[2][i] - m_exactVertex[0][i];
+        const exact::Rational a = exactCoordinate(0, i);
+        e1[i] = exactCoordinate(1, i) - a;
+        e2[i] = exactCoordinate(2, i) - a;
     }
-    m_exactNormal[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    m_exactNormal[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    m_exactNormal[2] = e1[0] * e2[1] - e1[1] * e2[0];
-    m_degenerate = m_exactNormal[0] == 0 && m_exactNormal[1] == 0 && m_exactNormal[2] == 0;
+    out[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    out[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    out[2] = e1[0] * e2[1] - e1[1] * e2[0];
+}
+
+// The rounded normal and whether the triangle is degenerate, both exact: from 128-bit
+// integers for plain decimal vertices (no allocation), from GMP otherwise or when the
+// integers' approximation cannot tell a rounding.
+void Triangle::computeNormal() {
+    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
+                                                    &m_vertices->exact[m_index[2]]};
+    std::optional<std::array<double, 3>> rounded;
+    if (const auto n = decimalNormal(v)) {
+        m_degenerate = n->zero();
+        rounded = truncatedNormal(*n);
+    }
+    if (!rounded) {
+        exact::Rational n[3];
+        exactNormal(n);
+        m_degenerate = n[0] == 0 && n[1] == 0 && n[2] == 0;
+        rounded = std::array<double, 3>{n[0].get_d(), n[1].get_d(), n[2].get_d()};  // truncated
+    }
     double error = 0.0;
     for (int i = 0; i < 3; ++i) {
-        m_normal[i] = m_exactNormal[i].get_d();  // truncated: within 2u
+        m_normal[i] = (*rounded)[static_cast<size_t>(i)];  // truncated: within 2u
         error = std::max(error, 2 * kUnitRoundoff * std::fabs(m_normal[i]));
     }
     m_normalError = roundBoundUp(error) + kUnderflowSlack;
-    if (m_degenerate) {
-        m_unitNormal = glm::dvec3(0.0);
-    } else {
-        const auto unit = exact::unitVector(m_exactNormal);
-        m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
-    }
+}
+
+glm::dvec3 Triangle::unitNormal() const {
+    if (m_degenerate) return glm::dvec3(0.0);
+    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
+                                                    &m_vertices->exact[m_index[2]]};
+    if (const auto n = decimalNormal(v))
+        if (const auto unit = truncatedUnitNormal(*n)) return glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
+    exact::Rational n[3];
+    exactNormal(n);
+    const auto unit = exact::unitVector(n);
+    return glm::dvec3(unit[0], unit[1], unit[2]);
 }
 
 BoundingBox Triangle::boundingBox() const {
     BoundingBox box;
     for (int i = 0; i < 3; ++i) {
-        const double lo = std::min({m_vertex[0][i], m_vertex[1][i], m_vertex[2][i]});
-        const double hi = std::max({m_vertex[0][i], m_vertex[1][i], m_vertex[2][i]});
+        const double lo = std::min({vertex(0)[i], vertex(1)[i], vertex(2)[i]});
+        const double hi = std::max({vertex(0)[i], vertex(1)[i], vertex(2)[i]});
         // Rounded vertices: widen by what their rounding and the box test's may cost.
         const double pad = roundBoundUp(4 * kUnitRoundoff * std::max(std::fabs(lo), std::fabs(hi))) + 1e-300;
         box.min[i] = lo - pad;
@@ -85,9 +132,12 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     for (int i = 0; i < 3; ++i) dn = dn + Bounded{d[i], ctx.directionError} * Bounded{m_normal[i], m_normalError};
     int sn = certainSign(dn);
     // Quick rejection before the edge functions: the plane's t must be reachable.
-    const Bounded e[3] = {edgeFunction(m_vertex[1], m_vertex[2], o, ctx.originError, d, ctx.directionError),
-                          edgeFunction(m_vertex[2], m_vertex[0], o, ctx.originError, d, ctx.directionError),
-                          edgeFunction(m_vertex[0], m_vertex[1], o, ctx.originError, d, ctx.directionError)};
+    const glm::dvec3& a = vertex(0);
+    const glm::dvec3& b = vertex(1);
+    const glm::dvec3& c = vertex(2);
+    const Bounded e[3] = {edgeFunction(b, c, o, ctx.originError, d, ctx.directionError),
+                          edgeFunction(c, a, o, ctx.originError, d, ctx.directionError),
+                          edgeFunction(a, b, o, ctx.originError, d, ctx.directionError)};
     bool unsure = sn == 2;
     if (!unsure) {
         for (const Bounded& ek : e) {
@@ -112,7 +162,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     // t = ((a - o) . N) / (d . N).
     Bounded num = exactly(0.0);
     for (int i = 0; i < 3; ++i)
-        num = num + (Bounded{m_vertex[0][i], kUnitRoundoff * std::fabs(m_vertex[0][i])} - Bounded{o[i], ctx.originError}) *
+        num = num + (Bounded{a[i], kUnitRoundoff * std::fabs(a[i])} - Bounded{o[i], ctx.originError}) *
                         Bounded{m_normal[i], m_normalError};
     Bounded t;
     if (dn.certainlyPositive() || dn.certainlyNegative()) {
@@ -134,13 +184,15 @@ std::optional<exact::Depth> Triangle::exactDepth(const exact::ExactRay& ray, flo
     const exact::Vec3& o = ray.origin();
     const exact::Vec3& d = ray.direction();
     exact::Number dn = K.constant(0);
-    for (int i = 0; i < 3; ++i) dn = K.add(dn, K.scale(d[i], m_exactNormal[i]));
+    exact::Rational normal[3];
+    exactNormal(normal);
+    for (int i = 0; i < 3; ++i) dn = K.add(dn, K.scale(d[i], normal[i]));
     const int sn = K.sign(dn);
     if (sn == 0) return std::nullopt;
     // P_k = vertex_k - o in the field.
     exact::Vec3 P[3];
     for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) P[k][i] = K.sub(K.constant(m_exactVertex[k][i]), o[i]);
+        for (int i = 0; i < 3; ++i) P[k][i] = K.sub(K.constant(exactCoordinate(k, i)), o[i]);
     static constexpr int kEdges[3][2] = {{1, 2}, {2, 0}, {0, 1}};
     for (const auto& edge : kEdges) {
         const exact::Vec3& p = P[edge[0]];
@@ -152,7 +204,7 @@ std::optional<exact::Depth> Triangle::exactDepth(const exact::ExactRay& ray, flo
         if (K.sign(e) == -sn) return std::nullopt;
     }
     exact::Number num = K.constant(0);
-    for (int i = 0; i < 3; ++i) num = K.add(num, K.scale(P[0][i], m_exactNormal[i]));
+    for (int i = 0; i < 3; ++i) num = K.add(num, K.scale(P[0][i], normal[i]));
     exact::Depth depth;
     depth.base = K.div(num, dn);
     depth.radicand = K.constant(0);

@@ -1,9 +1,12 @@
 // TriangleMesh: the triangles of an .obj file (obj_reader.h), in a group of their own.
 #include <sys/stat.h>
 
+#include <memory>
 #include <string>
+#include <utility>
 
 #include "raytracer/obj_reader.h"
+#include "raytracer/scene.h"
 #include "raytracer/scene_grammar.h"
 
 namespace rt {
@@ -36,10 +39,11 @@ Object3D& parseTriangleMesh(SceneParser& in, int) {
     }
     in.expectClose(keyword);
     Group& group = in.scene().groups.emplace_back(static_cast<int>(mesh.faces.size()));
+    // The triangles share the mesh's vertices (indices, not copies).
+    const auto vertices = std::make_shared<const TriangleVertices>(std::move(mesh.vertices));
     int index = 0;
     for (const auto& f : mesh.faces)
-        group.addObject(index++, &in.scene().triangles.emplace_back(mesh.vertices[f[0]], mesh.vertices[f[1]],
-                                                                    mesh.vertices[f[2]], material));
+        group.addObject(index++, &in.scene().triangles.emplace_back(vertices, f[0], f[1], f[2], material));
     in.scene().backFacesPossible = true;
     return group;
 }

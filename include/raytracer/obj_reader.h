@@ -6,13 +6,13 @@
 #include <string_view>
 #include <vector>
 
-#include "raytracer/scene_number.h"
+#include "raytracer/triangle_vertices.h"
 
 namespace rt {
 
 // A triangle mesh as an .obj file gives it: vertices, and faces as three 0-based indices.
 struct ObjMesh {
-    std::vector<SceneVec3> vertices;
+    TriangleVertices vertices;
     std::vector<std::array<uint32_t, 3>> faces;
 };
 

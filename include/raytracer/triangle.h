@@ -1,9 +1,13 @@
 #pragma once
 
+#include <cstdint>
+#include <memory>
+
 #include "raytracer/exact.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"
+#include "raytracer/triangle_vertices.h"
 
 namespace rt {
 
@@ -18,27 +22,40 @@ namespace rt {
 // coordinates; the same predicate for every triangle sharing an edge, so a mesh is
 // watertight). Each sign comes from doubles with an error bound, or exactly when that bound
 // cannot settle it.
+//
+// Its corners are indices into shared vertices (triangle_vertices.h): a mesh's triangles share
+// one array. Nothing GMP is kept: the exact normal and vertices are rebuilt from the vertices'
+// exact decimals when a decision needs them, and the rounded normal is worked out at
+// construction without GMP when the vertices are plain decimals (decimal_normal.h).
 class Triangle final : public Object3D {
 public:
     Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material);
+    // The triangle of vertices i, j, k (counter-clockwise) of a shared array.
+    Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
+             const Material* material);
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
-    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return m_unitNormal; }
+    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return unitNormal(); }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
 
     bool degenerate() const { return m_degenerate; }
 
 private:
+    void computeNormal();
     std::optional<Bounded> parameter(const Ray& r, float tmin) const;
+    const glm::dvec3& vertex(int k) const { return m_vertices->positions[m_index[k]]; }
+    // (b - a) x (c - a), exactly, and the corners' exact coordinates.
+    void exactNormal(exact::Rational out[3]) const;
+    exact::Rational exactCoordinate(int k, int i) const;
+    // The unit normal, each component truncated (zero for a degenerate triangle).
+    glm::dvec3 unitNormal() const;
 
-    glm::dvec3 m_vertex[3];
-    exact::Rational m_exactVertex[3][3];
-    exact::Rational m_exactNormal[3];  // (b - a) x (c - a), not normalised
-    glm::dvec3 m_normal;               // the same, rounded
-    double m_normalError;              // per component
-    glm::dvec3 m_unitNormal;
-    bool m_degenerate;
+    std::shared_ptr<const TriangleVertices> m_vertices;
+    uint32_t m_index[3];
+    bool m_degenerate = false;
+    glm::dvec3 m_normal;  // (b - a) x (c - a), each component truncated
+    double m_normalError;  // per component
 };
 
 }  // namespace rt

@@ -1,0 +1,167 @@
+#include "raytracer/decimal_normal.h"
+
+#include <cmath>
+
+namespace rt {
+
+namespace {
+
+// Edges at most this large keep every product of two below 2^124, every difference of two
+// products below 2^125: no component overflows.
+constexpr Int128 kMaxEdge = Int128(1) << 62;
+// Powers of ten exact in 80-bit long double (5^27 < 2^64), and in 128-bit integers.
+constexpr int kMaxLongDoublePower = 27;
+constexpr int kMaxShift = 19;
+
+// 2^-64: the unit roundoff of the 64-bit significand of x87 long double.
+constexpr long double kLongRoundoff = 0x1p-64L;
+
+Int128 power(int base, int exponent) {
+    Int128 p = 1;
+    for (int i = 0; i < exponent; ++i) p *= base;
+    return p;
+}
+
+long double powerOfTen(int exponent) {
+    long double p = 1;
+    for (int i = 0; i < exponent; ++i) p *= 10;
+    return p;
+}
+
+Int128 magnitude(Int128 x) { return x < 0 ? -x : x; }
+
+// x * 10^e as a long double, within 2 roundings (the conversion, the scaling); nullopt if
+// 10^|e| is not exact.
+std::optional<long double> approximate(Int128 x, int e) {
+    if (e > kMaxLongDoublePower || e < -kMaxLongDoublePower) return std::nullopt;
+    const auto v = static_cast<long double>(x);
+    return e >= 0 ? v * powerOfTen(e) : v / powerOfTen(-e);
+}
+
+// x * 10^e when that is a double exactly (the common case of integer or binary-fraction
+// coordinates, where an approximation could never tell the truncation).
+std::optional<double> exactDouble(Int128 x, int e) {
+    if (e < -kMaxLongDoublePower || e > kMaxLongDoublePower) return std::nullopt;
+    Int128 m = x;
+    const int k = e < 0 ? -e : e;
+    const Int128 five = power(5, k);
+    if (e < 0) {
+        if (m % five != 0) return std::nullopt;
+        m /= five;
+    } else {
+        if (magnitude(m) > (Int128(1) << 124) / five) return std::nullopt;
+        m *= five;
+    }
+    const auto d = static_cast<double>(m);
+    if (static_cast<Int128>(d) != m) return std::nullopt;
+    return std::ldexp(d, e);
+}
+
+// The double nearest zero... precisely: trunc toward zero of a value known to lie within
+// error of approx, if every value there truncates alike (truncation is monotonic, so the
+// ends decide).
+double truncate(long double v) {
+    double d = static_cast<double>(v);
+    if (std::fabs(static_cast<long double>(d)) > std::fabs(v)) d = std::nextafter(d, 0.0);
+    return d;
+}
+std::optional<double> truncation(long double approx, long double error) {
+    const long double lo = approx - error;
+    const long double hi = approx + error;
+    if (lo <= 0 && hi >= 0) return std::nullopt;
+    const double a = truncate(lo);
+    const double b = truncate(hi);
+    if (a != b) return std::nullopt;
+    return a;
+}
+
+}  // namespace
+
+std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* const v[3]) {
+    Int128 e1[3], e2[3];
+    int scale[3];
+    for (int i = 0; i < 3; ++i) {
+        int lowest = 0;
+        for (int k = 0; k < 3; ++k) {
+            const ExactValue& x = (*v[k])[static_cast<size_t>(i)];
+            if (x.kind() != ExactValue::Kind::Decimal) return std::nullopt;
+            if (k == 0 || x.exponent() < lowest) lowest = x.exponent();
+        }
+        Int128 at[3];
+        for (int k = 0; k < 3; ++k) {
+            const ExactValue& x = (*v[k])[static_cast<size_t>(i)];
+            const int shift = x.exponent() - lowest;
+            if (shift > kMaxShift) return std::nullopt;
+            at[k] = Int128(x.significand()) * power(10, shift);  // |significand| < 10^18
+        }
+        e1[i] = at[1] - at[0];
+        e2[i] = at[2] - at[0];
+        if (magnitude(e1[i]) >= kMaxEdge || magnitude(e2[i]) >= kMaxEdge) return std::nullopt;
+        scale[i] = lowest;
+    }
+    DecimalNormal n;
+    n.component[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    n.component[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    n.component[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    n.exponent[0] = scale[1] + scale[2];
+    n.exponent[1] = scale[2] + scale[0];
+    n.exponent[2] = scale[0] + scale[1];
+    return n;
+}
+
+std::optional<std::array<double, 3>> truncatedNormal(const DecimalNormal& n) {
+    std::array<double, 3> out{};
+    for (int i = 0; i < 3; ++i) {
+        if (const auto d = exactDouble(n.component[i], n.exponent[i])) {
+            out[static_cast<size_t>(i)] = *d;
+            continue;
+        }
+        const auto approx = approximate(n.component[i], n.exponent[i]);
+        if (!approx) return std::nullopt;
+        // Within 2 roundings; 8 leaves room for the roundings of the interval's ends.
+        const auto d = truncation(*approx, 8 * kLongRoundoff * std::fabs(*approx));
+        if (!d) return std::nullopt;
+        out[static_cast<size_t>(i)] = *d;
+    }
+    return out;
+}
+
+std::optional<std::array<double, 3>> truncatedUnitNormal(const DecimalNormal& n) {
+    std::array<double, 3> out{};
+    long double c[3];
+    int nonZero = 0;
+    for (int i = 0; i < 3; ++i) {
+        const auto approx = approximate(n.component[i], n.exponent[i]);
+        if (!approx) return std::nullopt;
+        c[i] = *approx;
+        if (n.component[i] != 0) ++nonZero;
+    }
+    // A rational unit-vector component is a double only when it is 0 or +-1 (p / 2^k with p
+    // odd would need 4^k - p^2, which is 3 mod 4, to be a sum of two squares). +-1 is what
+    // exact::unitVector's 512-bit arithmetic gives only if that is exact, for a component that
+    // is itself a double; otherwise its rounded root may leave it a step below: let it say.
+    if (nonZero == 1) {
+        for (int i = 0; i < 3; ++i) {
+            if (n.component[i] == 0) continue;
+            if (!exactDouble(n.component[i], n.exponent[i])) return std::nullopt;
+            out[static_cast<size_t>(i)] = n.component[i] > 0 ? 1.0 : -1.0;
+        }
+        return out;
+    }
+    const long double length = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    for (int i = 0; i < 3; ++i) {
+        if (n.component[i] == 0) {
+            out[static_cast<size_t>(i)] = 0.0;
+            continue;
+        }
+        const long double u = c[i] / length;
+        // Components within 2 roundings, squares and sum 7, the root 4.5, the quotient 7.5
+        // (first order); 12 covers those, the higher orders and the interval's ends.
+        const auto d = truncation(u, 12 * kLongRoundoff * std::fabs(u));
+        if (!d) return std::nullopt;
+        out[static_cast<size_t>(i)] = *d;
+    }
+    return out;
+}
+
+}  // namespace rt
