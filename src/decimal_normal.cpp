@@ -1,6 +1,8 @@
 #include "raytracer/decimal_normal.h"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace rt {
 
@@ -16,17 +18,19 @@ constexpr int kMaxShift = 19;
 // 2^-64: the unit roundoff of the 64-bit significand of x87 long double.
 constexpr long double kLongRoundoff = 0x1p-64L;
 
-Int128 power(int base, int exponent) {
-    Int128 p = 1;
-    for (int i = 0; i < exponent; ++i) p *= base;
-    return p;
-}
+template <typename T, int N>
+struct Powers {
+    T value[N + 1];
+    constexpr Powers(int base) : value{} {
+        value[0] = 1;
+        for (int i = 1; i <= N; ++i) value[i] = value[i - 1] * base;
+    }
+};
+constexpr Powers<Int128, kMaxLongDoublePower> kPowersOfFive(5);
+constexpr Powers<Int128, kMaxShift> kPowersOfTen(10);
+constexpr Powers<long double, kMaxLongDoublePower> kLongPowersOfTen(10);
 
-long double powerOfTen(int exponent) {
-    long double p = 1;
-    for (int i = 0; i < exponent; ++i) p *= 10;
-    return p;
-}
+long double powerOfTen(int exponent) { return kLongPowersOfTen.value[exponent]; }
 
 Int128 magnitude(Int128 x) { return x < 0 ? -x : x; }
 
@@ -44,7 +48,7 @@ std::optional<double> exactDouble(Int128 x, int e) {
     if (e < -kMaxLongDoublePower || e > kMaxLongDoublePower) return std::nullopt;
     Int128 m = x;
     const int k = e < 0 ? -e : e;
-    const Int128 five = power(5, k);
+    const Int128 five = kPowersOfFive.value[k];
     if (e < 0) {
         if (m % five != 0) return std::nullopt;
         m /= five;
@@ -62,7 +66,9 @@ std::optional<double> exactDouble(Int128 x, int e) {
 // ends decide).
 double truncate(long double v) {
     double d = static_cast<double>(v);
-    if (std::fabs(static_cast<long double>(d)) > std::fabs(v)) d = std::nextafter(d, 0.0);
+    // One step toward zero if rounding went away from it (d is then finite and non-zero:
+    // its magnitude's bit pattern less one is the next double down).
+    if (std::fabs(static_cast<long double>(d)) > std::fabs(v)) d = std::bit_cast<double>(std::bit_cast<uint64_t>(d) - 1);
     return d;
 }
 std::optional<double> truncation(long double approx, long double error) {
@@ -92,7 +98,7 @@ std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* cons
             const ExactValue& x = (*v[k])[static_cast<size_t>(i)];
             const int shift = x.exponent() - lowest;
             if (shift > kMaxShift) return std::nullopt;
-            at[k] = Int128(x.significand()) * power(10, shift);  // |significand| < 10^18
+            at[k] = Int128(x.significand()) * kPowersOfTen.value[shift];  // |significand| < 10^18
         }
         e1[i] = at[1] - at[0];
         e2[i] = at[2] - at[0];
@@ -112,14 +118,12 @@ std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* cons
 std::optional<std::array<double, 3>> truncatedNormal(const DecimalNormal& n) {
     std::array<double, 3> out{};
     for (int i = 0; i < 3; ++i) {
-        if (const auto d = exactDouble(n.component[i], n.exponent[i])) {
-            out[static_cast<size_t>(i)] = *d;
-            continue;
-        }
         const auto approx = approximate(n.component[i], n.exponent[i]);
         if (!approx) return std::nullopt;
-        // Within 2 roundings; 8 leaves room for the roundings of the interval's ends.
-        const auto d = truncation(*approx, 8 * kLongRoundoff * std::fabs(*approx));
+        // Within 2 roundings; 8 leaves room for the roundings of the interval's ends. A value
+        // that is a double itself is never told this way: it is recognised exactly.
+        auto d = truncation(*approx, 8 * kLongRoundoff * std::fabs(*approx));
+        if (!d) d = exactDouble(n.component[i], n.exponent[i]);
         if (!d) return std::nullopt;
         out[static_cast<size_t>(i)] = *d;
     }

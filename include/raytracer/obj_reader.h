@@ -19,7 +19,8 @@ struct ObjMesh {
 // Reads the .obj subset the course's meshes use, line by line (COURSE.md section 9, rule 10):
 // "v x y z" and "f i j k" with 1-based indices ("i/j/k" forms use the first number), comment
 // lines starting with '#', empty lines. Anything else is a ParseError naming the .obj file,
-// line and column, as are indices out of range and numbers that are not numbers.
+// line and column, as are indices out of range and numbers that are not numbers. One pass over
+// the text, nothing allocated per line.
 ObjMesh parseObj(std::string_view text, const std::string& fileName);
 
 // Reads and parses a file; throws InputError if it cannot be read.
