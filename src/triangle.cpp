@@ -103,20 +103,40 @@ BoundingBox Triangle::boundingBox() const {
 
 namespace {
 
-// d . (P x Q) with P = p - o, Q = q - o, in Bounded arithmetic (every operation's error
-// propagated, robust.h).
+// d . (P x Q) with P = p - o, Q = q - o: the value as doubles compute it (the operations and
+// their order are those Bounded arithmetic would make, so the value is the same), and one
+// bound on its error worked out from the magnitudes at the end, instead of a bound carried
+// through each of the 17 operations (a third of the cost). With u the unit roundoff,
+// mp = max |p_i|, mP = max |P_i| and likewise for q:
+//  - |P_i - P*_i| <= u mp + eo + u mP =: dP (the rounded vertex, the origin's error, the
+//    subtraction), likewise dQ;
+//  - a cross product component errs by at most 2 (mP dQ + mQ dP + dP dQ) (the inputs) plus
+//    4u mP mQ (two products and a difference rounded): errC, bounded by 5u mP mQ there;
+//  - the dot product with d (each component within ed) errs by at most
+//    sum |d_i| errC + ed sum |c_i| + 3 ed errC + 3u sum |d_i| |c_i| (three products and two
+//    sums rounded; 4u used);
+// and evaluating that bound (about 20 roundings of non-negative terms) is covered by the
+// factor 1 + 32u, which exceeds (1 + u)^20, plus the underflow slack of each product.
 Bounded edgeFunction(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& o, double eo,
                      const glm::dvec3& d, double ed) {
-    Bounded P[3], Q[3], D[3];
-    for (int i = 0; i < 3; ++i) {
-        P[i] = Bounded{p[i], kUnitRoundoff * std::fabs(p[i])} - Bounded{o[i], eo};
-        Q[i] = Bounded{q[i], kUnitRoundoff * std::fabs(q[i])} - Bounded{o[i], eo};
-        D[i] = Bounded{d[i], ed};
-    }
-    const Bounded cx = P[1] * Q[2] - P[2] * Q[1];
-    const Bounded cy = P[2] * Q[0] - P[0] * Q[2];
-    const Bounded cz = P[0] * Q[1] - P[1] * Q[0];
-    return D[0] * cx + D[1] * cy + D[2] * cz;
+    const double P0 = p[0] - o[0], P1 = p[1] - o[1], P2 = p[2] - o[2];
+    const double Q0 = q[0] - o[0], Q1 = q[1] - o[1], Q2 = q[2] - o[2];
+    const double cx = P1 * Q2 - P2 * Q1;
+    const double cy = P2 * Q0 - P0 * Q2;
+    const double cz = P0 * Q1 - P1 * Q0;
+    const double value = d[0] * cx + d[1] * cy + d[2] * cz;
+    const double mp = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])});
+    const double mq = std::max({std::fabs(q[0]), std::fabs(q[1]), std::fabs(q[2])});
+    const double mP = std::max({std::fabs(P0), std::fabs(P1), std::fabs(P2)});
+    const double mQ = std::max({std::fabs(Q0), std::fabs(Q1), std::fabs(Q2)});
+    const double dP = kUnitRoundoff * (mp + mP) + eo;
+    const double dQ = kUnitRoundoff * (mq + mQ) + eo;
+    const double errC = 2 * (mP * dQ + mQ * dP + dP * dQ) + 5 * kUnitRoundoff * (mP * mQ);
+    const double ad0 = std::fabs(d[0]), ad1 = std::fabs(d[1]), ad2 = std::fabs(d[2]);
+    const double ac0 = std::fabs(cx), ac1 = std::fabs(cy), ac2 = std::fabs(cz);
+    const double error = (ad0 + ad1 + ad2) * errC + ed * (ac0 + ac1 + ac2) + 3 * ed * errC +
+                         4 * kUnitRoundoff * (ad0 * ac0 + ad1 * ac1 + ad2 * ac2);
+    return {value, error * (1 + 32 * kUnitRoundoff) + 16 * kUnderflowSlack};
 }
 
 int certainSign(const Bounded& b) { return b.certainlyPositive() ? 1 : b.certainlyNegative() ? -1 : 2; }
