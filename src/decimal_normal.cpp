@@ -1,12 +1,17 @@
 #include "raytracer/decimal_normal.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 
+#include <gmpxx.h>
+
 namespace rt {
 
 namespace {
+
+__extension__ typedef unsigned __int128 UInt128;
 
 // Edges at most this large keep every product of two below 2^124, every difference of two
 // products below 2^125: no component overflows.
@@ -71,14 +76,59 @@ double truncate(long double v) {
     if (std::fabs(static_cast<long double>(d)) > std::fabs(v)) d = std::bit_cast<double>(std::bit_cast<uint64_t>(d) - 1);
     return d;
 }
-std::optional<double> truncation(long double approx, long double error) {
+// When the ends of the interval truncate to neighbouring doubles, the exact value truncates
+// to the one farther from zero iff its magnitude is at least that double's: atLeast(c)
+// answers that exactly.
+template <typename AtLeast>
+std::optional<double> truncation(long double approx, long double error, AtLeast atLeast) {
     const long double lo = approx - error;
     const long double hi = approx + error;
     if (lo <= 0 && hi >= 0) return std::nullopt;
     const double a = truncate(lo);
     const double b = truncate(hi);
-    if (a != b) return std::nullopt;
-    return a;
+    if (a == b) return a;
+    const double inner = std::fabs(a) < std::fabs(b) ? a : b;
+    const double outer = std::fabs(a) < std::fabs(b) ? b : a;
+    if (std::nextafter(inner, outer) != outer) return std::nullopt;
+    const std::optional<bool> reaches = atLeast(outer);
+    if (!reaches) return std::nullopt;
+    return *reaches ? outer : inner;
+}
+
+// |x| as an exact integer.
+mpz_class toMpz(Int128 x) {
+    const auto m = static_cast<UInt128>(x < 0 ? -x : x);
+    const uint64_t words[2] = {static_cast<uint64_t>(m), static_cast<uint64_t>(m >> 64)};
+    mpz_class z;
+    mpz_import(z.get_mpz_t(), 2, -1, sizeof(uint64_t), 0, 0, words);
+    return z;
+}
+
+// A non-zero finite double's magnitude as significand * 2^exponent, the significand an integer.
+void split(double c, mpz_class& significand, int& exponent) {
+    int e = 0;
+    const double m = std::frexp(std::fabs(c), &e);
+    significand = mpz_class(std::ldexp(m, 53));  // exact: 53 bits
+    exponent = e - 53;
+}
+
+mpz_class powerOfTenMpz(int k) {
+    mpz_class p;
+    mpz_ui_pow_ui(p.get_mpz_t(), 10, static_cast<unsigned long>(k));
+    return p;
+}
+
+// Whether |x| * 10^e >= |c|, exactly.
+bool atLeast(Int128 x, int e, double c) {
+    mpz_class m;
+    int q = 0;
+    split(c, m, q);
+    mpz_class left = toMpz(x);
+    if (e > 0) left *= powerOfTenMpz(e);
+    if (e < 0) m *= powerOfTenMpz(-e);
+    if (q < 0) left <<= static_cast<unsigned>(-q);
+    if (q > 0) m <<= static_cast<unsigned>(q);
+    return left >= m;
 }
 
 }  // namespace
@@ -122,7 +172,10 @@ std::optional<std::array<double, 3>> truncatedNormal(const DecimalNormal& n) {
         if (!approx) return std::nullopt;
         // Within 2 roundings; 8 leaves room for the roundings of the interval's ends. A value
         // that is a double itself is never told this way: it is recognised exactly.
-        auto d = truncation(*approx, 8 * kLongRoundoff * std::fabs(*approx));
+        const Int128 x = n.component[i];
+        const int e = n.exponent[i];
+        auto d = truncation(*approx, 8 * kLongRoundoff * std::fabs(*approx),
+                            [&](double c) -> std::optional<bool> { return atLeast(x, e, c); });
         if (!d) d = exactDouble(n.component[i], n.exponent[i]);
         if (!d) return std::nullopt;
         out[static_cast<size_t>(i)] = *d;
@@ -153,6 +206,31 @@ std::optional<std::array<double, 3>> truncatedUnitNormal(const DecimalNormal& n)
         return out;
     }
     const long double length = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    // For a component the approximation leaves between two doubles: u_i^2 = T_i / S with
+    // T_j = I_j^2 10^(2 (e_j - lowest)), S = sum T_j, integers; |u_i| >= c iff T_i >= c^2 S.
+    std::optional<std::array<mpz_class, 3>> squares;
+    mpz_class sum;
+    auto reaches = [&](int i, double c) -> std::optional<bool> {
+        if (!squares) {
+            squares.emplace();
+            const int lowest = std::min({n.exponent[0], n.exponent[1], n.exponent[2]});
+            for (size_t j = 0; j < 3; ++j) {
+                mpz_class t = toMpz(n.component[j]);
+                t *= t;
+                t *= powerOfTenMpz(2 * (n.exponent[j] - lowest));
+                (*squares)[j] = t;
+            }
+            sum = (*squares)[0] + (*squares)[1] + (*squares)[2];
+        }
+        mpz_class m;
+        int q = 0;
+        split(c, m, q);
+        mpz_class left = (*squares)[static_cast<size_t>(i)];
+        mpz_class right = m * m * sum;
+        if (q < 0) left <<= static_cast<unsigned>(-2 * q);
+        if (q > 0) right <<= static_cast<unsigned>(2 * q);
+        return left >= right;
+    };
     for (int i = 0; i < 3; ++i) {
         if (n.component[i] == 0) {
             out[static_cast<size_t>(i)] = 0.0;
@@ -161,7 +239,7 @@ std::optional<std::array<double, 3>> truncatedUnitNormal(const DecimalNormal& n)
         const long double u = c[i] / length;
         // Components within 2 roundings, squares and sum 7, the root 4.5, the quotient 7.5
         // (first order); 12 covers those, the higher orders and the interval's ends.
-        const auto d = truncation(u, 12 * kLongRoundoff * std::fabs(u));
+        const auto d = truncation(u, 12 * kLongRoundoff * std::fabs(u), [&](double c) { return reaches(i, c); });
         if (!d) return std::nullopt;
         out[static_cast<size_t>(i)] = *d;
     }

@@ -92,8 +92,9 @@ TEST(DecimalNormal, RandomDecimalTrianglesRoundAsGmpDoes) {
                     text[k][i] = text[0][i].substr(0, text[0][i].size() - 1) + std::to_string(t % 10);
         decided += agreesWithGmp(corners(text)) ? 1 : 0;
     }
-    // The 80-bit approximation settles all but a few percent; GMP the rest.
-    EXPECT_GT(decided, kTriangles * 9 / 10);
+    // The 80-bit approximation settles all but a few percent, exact integer comparisons the
+    // rest: none is left to the rational fallback.
+    EXPECT_EQ(decided, kTriangles);
 }
 
 TEST(DecimalNormal, AxisAlignedAndIntegerTrianglesAreExact) {
