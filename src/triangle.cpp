@@ -139,6 +139,22 @@ Bounded edgeFunction(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3&
     return {value, error * (1 + 32 * kUnitRoundoff) + 16 * kUnderflowSlack};
 }
 
+// x . n as doubles compute it, in the order Bounded arithmetic would (0 + x0 n0 + x1 n1 + x2 n2:
+// the same value), each x_i within ex_i and each n_i within en; the bound from magnitudes:
+// sum (|x_i| en + |n_i| ex_i + ex_i en) for the inputs, 4u sum |x_i n_i| for three products
+// and two sums rounded (3u would do), and 1 + 32u for the roundings of the bound itself.
+Bounded dotWithNormal(const glm::dvec3& x, const glm::dvec3& ex, const glm::dvec3& n, double en) {
+    double value = 0.0;
+    double inputs = 0.0, products = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        const double p = x[i] * n[i];
+        value = value + p;
+        inputs += std::fabs(x[i]) * en + std::fabs(n[i]) * ex[i] + ex[i] * en;
+        products += std::fabs(p);
+    }
+    return {value, (inputs + 4 * kUnitRoundoff * products) * (1 + 32 * kUnitRoundoff) + 8 * kUnderflowSlack};
+}
+
 int certainSign(const Bounded& b) { return b.certainlyPositive() ? 1 : b.certainlyNegative() ? -1 : 2; }
 
 }  // namespace
@@ -148,8 +164,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
-    Bounded dn = exactly(0.0);
-    for (int i = 0; i < 3; ++i) dn = dn + Bounded{d[i], ctx.directionError} * Bounded{m_normal[i], m_normalError};
+    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_normal, m_normalError);
     int sn = certainSign(dn);
     // Quick rejection before the edge functions: the plane's t must be reachable.
     const glm::dvec3& a = vertex(0);
@@ -180,10 +195,12 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
         if (dn.value == 0) return std::nullopt;
     }
     // t = ((a - o) . N) / (d . N).
-    Bounded num = exactly(0.0);
-    for (int i = 0; i < 3; ++i)
-        num = num + (Bounded{a[i], kUnitRoundoff * std::fabs(a[i])} - Bounded{o[i], ctx.originError}) *
-                        Bounded{m_normal[i], m_normalError};
+    glm::dvec3 toA, toAError;
+    for (int i = 0; i < 3; ++i) {
+        toA[i] = a[i] - o[i];
+        toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError;
+    }
+    const Bounded num = dotWithNormal(toA, toAError, m_normal, m_normalError);
     Bounded t;
     if (dn.certainlyPositive() || dn.certainlyNegative()) {
         t = num / dn;
