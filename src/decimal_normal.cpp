@@ -66,9 +66,8 @@ std::optional<double> exactDouble(Int128 x, int e) {
     return std::ldexp(d, e);
 }
 
-// The double nearest zero... precisely: trunc toward zero of a value known to lie within
-// error of approx, if every value there truncates alike (truncation is monotonic, so the
-// ends decide).
+// A long double rounded toward zero to a double. Truncation is monotonic, so a value known
+// to lie within an interval truncates as both its ends do, when they agree (truncation()).
 double truncate(long double v) {
     double d = static_cast<double>(v);
     // One step toward zero if rounding went away from it (d is then finite and non-zero:

@@ -52,8 +52,8 @@ void Triangle::exactNormal(exact::Rational out[3]) const {
 }
 
 // The rounded normal and whether the triangle is degenerate, both exact: from 128-bit
-// integers for plain decimal vertices (no allocation), from GMP otherwise or when the
-// integers' approximation cannot tell a rounding.
+// integers for plain decimal vertices (decimal_normal.h), from GMP rationals for any other
+// (long decimals, magnitudes too far apart).
 void Triangle::computeNormal() {
     const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
                                                     &m_vertices->exact[m_index[2]]};

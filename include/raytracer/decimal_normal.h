@@ -3,8 +3,9 @@
 // decimals: per axis the three coordinates share a power of ten, so the edges are integers
 // and so is each component of (b - a) x (c - a), times a power of ten. From those, the
 // roundings the triangle keeps (the normal truncated to doubles, the unit normal truncated)
-// are found in 80-bit arithmetic with a bound on its error, and whenever that bound cannot
-// tell which double is meant, the caller falls back to GMP.
+// are found in 80-bit arithmetic with a bound on its error; where that bound leaves two
+// doubles, an exact comparison of integers picks one. Only corners that are not short
+// decimals (or spread too far in magnitude) leave it to the caller's rationals.
 
 #include <array>
 #include <optional>
@@ -26,11 +27,11 @@ struct DecimalNormal {
 std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* const v[3]);
 
 // Each component rounded toward zero to a double (as mpq_get_d rounds); nullopt when the
-// approximation cannot tell.
+// powers of ten are beyond the 80-bit range.
 std::optional<std::array<double, 3>> truncatedNormal(const DecimalNormal& n);
 
 // The unit normal, each component n_i / |n| rounded toward zero (as exact::unitVector
-// rounds); nullopt when the approximation cannot tell. n must not be zero.
+// rounds); nullopt in the same case, or for +-1 that is not exactly one. n must not be zero.
 std::optional<std::array<double, 3>> truncatedUnitNormal(const DecimalNormal& n);
 
 }  // namespace rt
