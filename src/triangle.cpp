@@ -4,51 +4,110 @@
 #include <cmath>
 #include <limits>
 
+#include "raytracer/decimal_normal.h"
 #include "raytracer/depth_order.h"
 #include "raytracer/hit.h"
 #include "raytracer/scene_grammar.h"
 
 namespace rt {
 
+namespace {
+
+std::shared_ptr<const TriangleVertices> ownVertices(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c) {
+    auto v = std::make_shared<TriangleVertices>();
+    v->reserve(3);
+    v->add(a);
+    v->add(b);
+    v->add(c);
+    return v;
+}
+
+}  // namespace
+
 Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material)
-    : Object3D(material) {
-    const SceneVec3* v[3] = {&a, &b, &c};
-    for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) {
-            m_vertex[k][i] = (*v[k])[i].value;
-            m_exactVertex[k][i] = exact::toRational((*v[k])[i]);
-        }
+    : Object3D(material), m_vertices(ownVertices(a, b, c)), m_index{0, 1, 2} {
+    computeNormal();
+}
+
+Triangle::Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
+                   const Material* material)
+    : Object3D(material), m_vertices(std::move(vertices)), m_index{i, j, k} {
+    computeNormal();
+}
+
+exact::Rational Triangle::exactCoordinate(int k, int i) const {
+    return exact::toRational(m_vertices->exact[m_index[k]][static_cast<size_t>(i)]);
+}
+
+void Triangle::exactNormal(exact::Rational out[3]) const {
     exact::Rational e1[3], e2[3];
     for (int i = 0; i < 3; ++i) {
-        e1[i] = m_exactVertex[1][i] - m_exactVertex[0][i];
-        e2[i] = m_exactVertex[2][i] - m_exactVertex[0][i];
+        const exact::Rational a = exactCoordinate(0, i);
+        e1[i] = exactCoordinate(1, i) - a;
+        e2[i] = exactCoordinate(2, i) - a;
     }
-    m_exactNormal[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    m_exactNormal[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    m_exactNormal[2] = e1[0] * e2[1] - e1[1] * e2[0];
-    m_degenerate = m_exactNormal[0] == 0 && m_exactNormal[1] == 0 && m_exactNormal[2] == 0;
+    out[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    out[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    out[2] = e1[0] * e2[1] - e1[1] * e2[0];
+}
+
+// The rounded normal and whether the triangle is degenerate, both exact: from 128-bit
+// integers for plain decimal vertices (decimal_normal.h), from GMP rationals for any other
+// (long decimals, magnitudes too far apart).
+void Triangle::computeNormal() {
+    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
+                                                    &m_vertices->exact[m_index[2]]};
+    std::optional<std::array<double, 3>> rounded;
+    if (const auto n = decimalNormal(v)) {
+        m_degenerate = n->zero();
+        rounded = truncatedNormal(*n);
+    }
+    if (!rounded) {
+        exact::Rational n[3];
+        exactNormal(n);
+        m_degenerate = n[0] == 0 && n[1] == 0 && n[2] == 0;
+        rounded = std::array<double, 3>{n[0].get_d(), n[1].get_d(), n[2].get_d()};  // truncated
+    }
     double error = 0.0;
     for (int i = 0; i < 3; ++i) {
-        m_normal[i] = m_exactNormal[i].get_d();  // truncated: within 2u
+        m_normal[i] = (*rounded)[static_cast<size_t>(i)];  // truncated: within 2u
         error = std::max(error, 2 * kUnitRoundoff * std::fabs(m_normal[i]));
     }
     m_normalError = roundBoundUp(error) + kUnderflowSlack;
-    if (m_degenerate) {
-        m_unitNormal = glm::dvec3(0.0);
-    } else {
-        const auto unit = exact::unitVector(m_exactNormal);
-        m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
-        // Each coordinate (at most 1) is its 512-bit value truncated, within 2u, plus slack for
-        // that value's own error: a bound known without measuring it (a mesh has millions).
-        m_unitNormalError = roundBoundUp(2 * kUnitRoundoff) + 0x1p-200;
-    }
+}
+
+glm::dvec3 Triangle::unitNormal() const {
+    if (m_degenerate) return glm::dvec3(0.0);
+    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
+                                                    &m_vertices->exact[m_index[2]]};
+    if (const auto n = decimalNormal(v))
+        if (const auto unit = truncatedUnitNormal(*n)) return glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
+    exact::Rational n[3];
+    exactNormal(n);
+    const auto unit = exact::unitVector(n);
+    return glm::dvec3(unit[0], unit[1], unit[2]);
+}
+
+std::optional<exact::NormalVector> Triangle::exactNormal(const exact::ExactRay&, const exact::ExactHit& hit,
+                                                        float) const {
+    exact::Rational n[3];
+    exactNormal(n);
+    return exact::NormalVector{exact::constantVector(hit.field, n)};
+}
+
+double Triangle::normalError(const Ray&, const Hit&) const {
+    if (m_degenerate) return 0.0;
+    // Each coordinate of unitNormal (at most 1) is its exact value truncated, within 2u, plus
+    // slack for the 512-bit value's own error: a bound known without measuring it (a mesh has
+    // millions).
+    return roundBoundUp(2 * kUnitRoundoff) + 0x1p-200;
 }
 
 BoundingBox Triangle::boundingBox() const {
     BoundingBox box;
     for (int i = 0; i < 3; ++i) {
-        const double lo = std::min({m_vertex[0][i], m_vertex[1][i], m_vertex[2][i]});
-        const double hi = std::max({m_vertex[0][i], m_vertex[1][i], m_vertex[2][i]});
+        const double lo = std::min({vertex(0)[i], vertex(1)[i], vertex(2)[i]});
+        const double hi = std::max({vertex(0)[i], vertex(1)[i], vertex(2)[i]});
         // Rounded vertices: widen by what their rounding and the box test's may cost.
         const double pad = roundBoundUp(4 * kUnitRoundoff * std::max(std::fabs(lo), std::fabs(hi))) + 1e-300;
         box.min[i] = lo - pad;
@@ -59,20 +118,56 @@ BoundingBox Triangle::boundingBox() const {
 
 namespace {
 
-// d . (P x Q) with P = p - o, Q = q - o, in Bounded arithmetic (every operation's error
-// propagated, robust.h).
+// d . (P x Q) with P = p - o, Q = q - o: the value as doubles compute it (the operations and
+// their order are those Bounded arithmetic would make, so the value is the same), and one
+// bound on its error worked out from the magnitudes at the end, instead of a bound carried
+// through each of the 17 operations (a third of the cost). With u the unit roundoff,
+// mp = max |p_i|, mP = max |P_i| and likewise for q:
+//  - |P_i - P*_i| <= u mp + eo + u mP =: dP (the rounded vertex, the origin's error, the
+//    subtraction), likewise dQ;
+//  - a cross product component errs by at most 2 (mP dQ + mQ dP + dP dQ) (the inputs) plus
+//    4u mP mQ (two products and a difference rounded): errC, bounded by 5u mP mQ there;
+//  - the dot product with d (each component within ed) errs by at most
+//    sum |d_i| errC + ed sum |c_i| + 3 ed errC + 3u sum |d_i| |c_i| (three products and two
+//    sums rounded; 4u used);
+// and evaluating that bound (about 20 roundings of non-negative terms) is covered by the
+// factor 1 + 32u, which exceeds (1 + u)^20, plus the underflow slack of each product.
 Bounded edgeFunction(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& o, double eo,
                      const glm::dvec3& d, double ed) {
-    Bounded P[3], Q[3], D[3];
+    const double P0 = p[0] - o[0], P1 = p[1] - o[1], P2 = p[2] - o[2];
+    const double Q0 = q[0] - o[0], Q1 = q[1] - o[1], Q2 = q[2] - o[2];
+    const double cx = P1 * Q2 - P2 * Q1;
+    const double cy = P2 * Q0 - P0 * Q2;
+    const double cz = P0 * Q1 - P1 * Q0;
+    const double value = d[0] * cx + d[1] * cy + d[2] * cz;
+    const double mp = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])});
+    const double mq = std::max({std::fabs(q[0]), std::fabs(q[1]), std::fabs(q[2])});
+    const double mP = std::max({std::fabs(P0), std::fabs(P1), std::fabs(P2)});
+    const double mQ = std::max({std::fabs(Q0), std::fabs(Q1), std::fabs(Q2)});
+    const double dP = kUnitRoundoff * (mp + mP) + eo;
+    const double dQ = kUnitRoundoff * (mq + mQ) + eo;
+    const double errC = 2 * (mP * dQ + mQ * dP + dP * dQ) + 5 * kUnitRoundoff * (mP * mQ);
+    const double ad0 = std::fabs(d[0]), ad1 = std::fabs(d[1]), ad2 = std::fabs(d[2]);
+    const double ac0 = std::fabs(cx), ac1 = std::fabs(cy), ac2 = std::fabs(cz);
+    const double error = (ad0 + ad1 + ad2) * errC + ed * (ac0 + ac1 + ac2) + 3 * ed * errC +
+                         4 * kUnitRoundoff * (ad0 * ac0 + ad1 * ac1 + ad2 * ac2);
+    return {value, error * (1 + 32 * kUnitRoundoff) + 16 * kUnderflowSlack};
+}
+
+// x . n as doubles compute it, in the order Bounded arithmetic would (0 + x0 n0 + x1 n1 + x2 n2:
+// the same value), each x_i within ex_i and each n_i within en; the bound from magnitudes:
+// sum (|x_i| en + |n_i| ex_i + ex_i en) for the inputs, 4u sum |x_i n_i| for three products
+// and two sums rounded (3u would do), and 1 + 32u for the roundings of the bound itself.
+Bounded dotWithNormal(const glm::dvec3& x, const glm::dvec3& ex, const glm::dvec3& n, double en) {
+    double value = 0.0;
+    double inputs = 0.0, products = 0.0;
     for (int i = 0; i < 3; ++i) {
-        P[i] = Bounded{p[i], kUnitRoundoff * std::fabs(p[i])} - Bounded{o[i], eo};
-        Q[i] = Bounded{q[i], kUnitRoundoff * std::fabs(q[i])} - Bounded{o[i], eo};
-        D[i] = Bounded{d[i], ed};
+        const double p = x[i] * n[i];
+        value = value + p;
+        inputs += std::fabs(x[i]) * en + std::fabs(n[i]) * ex[i] + ex[i] * en;
+        products += std::fabs(p);
     }
-    const Bounded cx = P[1] * Q[2] - P[2] * Q[1];
-    const Bounded cy = P[2] * Q[0] - P[0] * Q[2];
-    const Bounded cz = P[0] * Q[1] - P[1] * Q[0];
-    return D[0] * cx + D[1] * cy + D[2] * cz;
+    return {value, (inputs + 4 * kUnitRoundoff * products) * (1 + 32 * kUnitRoundoff) + 8 * kUnderflowSlack};
 }
 
 int certainSign(const Bounded& b) { return b.certainlyPositive() ? 1 : b.certainlyNegative() ? -1 : 2; }
@@ -84,13 +179,15 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
-    Bounded dn = exactly(0.0);
-    for (int i = 0; i < 3; ++i) dn = dn + Bounded{d[i], ctx.directionError} * Bounded{m_normal[i], m_normalError};
+    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_normal, m_normalError);
     int sn = certainSign(dn);
     // Quick rejection before the edge functions: the plane's t must be reachable.
-    const Bounded e[3] = {edgeFunction(m_vertex[1], m_vertex[2], o, ctx.originError, d, ctx.directionError),
-                          edgeFunction(m_vertex[2], m_vertex[0], o, ctx.originError, d, ctx.directionError),
-                          edgeFunction(m_vertex[0], m_vertex[1], o, ctx.originError, d, ctx.directionError)};
+    const glm::dvec3& a = vertex(0);
+    const glm::dvec3& b = vertex(1);
+    const glm::dvec3& c = vertex(2);
+    const Bounded e[3] = {edgeFunction(b, c, o, ctx.originError, d, ctx.directionError),
+                          edgeFunction(c, a, o, ctx.originError, d, ctx.directionError),
+                          edgeFunction(a, b, o, ctx.originError, d, ctx.directionError)};
     bool unsure = sn == 2;
     if (!unsure) {
         for (const Bounded& ek : e) {
@@ -113,10 +210,12 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
         if (dn.value == 0) return std::nullopt;
     }
     // t = ((a - o) . N) / (d . N).
-    Bounded num = exactly(0.0);
-    for (int i = 0; i < 3; ++i)
-        num = num + (Bounded{m_vertex[0][i], kUnitRoundoff * std::fabs(m_vertex[0][i])} - Bounded{o[i], ctx.originError}) *
-                        Bounded{m_normal[i], m_normalError};
+    glm::dvec3 toA, toAError;
+    for (int i = 0; i < 3; ++i) {
+        toA[i] = a[i] - o[i];
+        toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError;
+    }
+    const Bounded num = dotWithNormal(toA, toAError, m_normal, m_normalError);
     Bounded t;
     if (dn.certainlyPositive() || dn.certainlyNegative()) {
         t = num / dn;
@@ -137,13 +236,15 @@ std::optional<exact::Depth> Triangle::exactDepth(const exact::ExactRay& ray, flo
     const exact::Vec3& o = ray.origin();
     const exact::Vec3& d = ray.direction();
     exact::Number dn = K.constant(0);
-    for (int i = 0; i < 3; ++i) dn = K.add(dn, K.scale(d[i], m_exactNormal[i]));
+    exact::Rational normal[3];
+    exactNormal(normal);
+    for (int i = 0; i < 3; ++i) dn = K.add(dn, K.scale(d[i], normal[i]));
     const int sn = K.sign(dn);
     if (sn == 0) return std::nullopt;
     // P_k = vertex_k - o in the field.
     exact::Vec3 P[3];
     for (int k = 0; k < 3; ++k)
-        for (int i = 0; i < 3; ++i) P[k][i] = K.sub(K.constant(m_exactVertex[k][i]), o[i]);
+        for (int i = 0; i < 3; ++i) P[k][i] = K.sub(K.constant(exactCoordinate(k, i)), o[i]);
     static constexpr int kEdges[3][2] = {{1, 2}, {2, 0}, {0, 1}};
     for (const auto& edge : kEdges) {
         const exact::Vec3& p = P[edge[0]];
@@ -155,7 +256,7 @@ std::optional<exact::Depth> Triangle::exactDepth(const exact::ExactRay& ray, flo
         if (K.sign(e) == -sn) return std::nullopt;
     }
     exact::Number num = K.constant(0);
-    for (int i = 0; i < 3; ++i) num = K.add(num, K.scale(P[0][i], m_exactNormal[i]));
+    for (int i = 0; i < 3; ++i) num = K.add(num, K.scale(P[0][i], normal[i]));
     exact::Depth depth;
     depth.base = K.div(num, dn);
     depth.radicand = K.constant(0);
