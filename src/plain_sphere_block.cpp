@@ -58,12 +58,19 @@ public:
         if (*m_p == '-' || *m_p == '+') negative = *m_p++ == '-';
         const char* const first = m_p;
         int64_t significand = 0;
-        while (is(kDigit)) significand = significand * 10 + (*m_p++ - '0');
+        long counted = 0;
+        // Digits past the fifteenth are scanned but not accumulated (the number goes to the
+        // rules then), so the significand cannot overflow.
+        auto digit = [&] {
+            if (++counted <= 15) significand = significand * 10 + (*m_p - '0');
+            ++m_p;
+        };
+        while (is(kDigit)) digit();
         const char* const point = m_p;
         int afterPoint = 0;
         if (*m_p == '.') {
             ++m_p;
-            while (is(kDigit)) significand = significand * 10 + (*m_p++ - '0');
+            while (is(kDigit)) digit();
             afterPoint = static_cast<int>(m_p - point - 1);
         }
         const long digits = (point - first) + afterPoint;
