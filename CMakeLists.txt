@@ -83,6 +83,7 @@ add_library(raytracer_core STATIC
     src/float_image_output.cpp
     src/fog.cpp
     src/bvh.cpp
+    src/wide_bvh.cpp
     src/group.cpp
     src/image_plane_grid.cpp
     src/image_diff.cpp

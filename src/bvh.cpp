@@ -25,9 +25,8 @@ struct BuildItem {
 uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
                    uint32_t begin, uint32_t end, int depth);
 
-}  // namespace
-
-Bvh::Bvh(const FlatPrimitives& flat) : m_primitives(flat) {
+// The binary tree over the bounded primitives, their indices in leaf order into leafPrimitives.
+std::vector<Bvh::Node> buildBinaryTree(const FlatPrimitives& flat, std::vector<uint32_t>& leafPrimitives) {
     const std::vector<FlatPrimitive>& primitives = flat.list;
     std::vector<BuildItem> items;
     items.reserve(primitives.size());
@@ -39,15 +38,15 @@ Bvh::Bvh(const FlatPrimitives& flat) : m_primitives(flat) {
         item.index = static_cast<uint32_t>(i);
         items.push_back(item);
     }
+    std::vector<Bvh::Node> nodes;
     if (!items.empty()) {
-        m_nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
-        buildNode(m_nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
+        nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
+        buildNode(nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
     }
-    m_leafPrimitives.resize(items.size());
-    for (size_t i = 0; i < items.size(); ++i) m_leafPrimitives[i] = items[i].index;
+    leafPrimitives.resize(items.size());
+    for (size_t i = 0; i < items.size(); ++i) leafPrimitives[i] = items[i].index;
+    return nodes;
 }
-
-namespace {
 
 uint32_t makeLeaf(std::vector<Bvh::Node>& nodes, const std::vector<BuildItem>& items,
                   uint32_t begin, uint32_t end) {
@@ -61,7 +60,7 @@ uint32_t makeLeaf(std::vector<Bvh::Node>& nodes, const std::vector<BuildItem>& i
 
 // An inner node over [begin, mid) and [mid, end); the left child follows it directly.
 uint32_t makeInner(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
-                   uint32_t begin, uint32_t mid, uint32_t end, int axis, int depth) {
+                   uint32_t begin, uint32_t mid, uint32_t end, int depth) {
     const uint32_t self = static_cast<uint32_t>(nodes.size());
     nodes.emplace_back();
     buildNode(nodes, items, begin, mid, depth + 1);
@@ -69,7 +68,6 @@ uint32_t makeInner(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
     nodes[self].box = nodes[self + 1].box;
     nodes[self].box.extend(nodes[right].box);
     nodes[self].first = right;
-    nodes[self].axis = axis;
     return self;
 }
 
@@ -86,7 +84,7 @@ uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
     if (extent.z > extent[axis]) axis = 2;
     if (!(extent[axis] > 0)) {
         // Every centroid coincides: split in the middle to keep the tree shallow.
-        return makeInner(nodes, items, begin, begin + n / 2, end, axis, depth);
+        return makeInner(nodes, items, begin, begin + n / 2, end, depth);
     }
 
     // Bin the centroids along the widest axis and sweep for the cheapest split.
@@ -131,83 +129,31 @@ uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
     uint32_t mid = static_cast<uint32_t>(middle - items.begin());
     if (mid == begin || mid == end) mid = begin + n / 2;  // degenerate binning: halve instead
 
-    return makeInner(nodes, items, begin, mid, end, axis, depth);
-}
-
-// The interval of t over which the ray is inside the box widened by pad, with each end
-// rounded outward past the three roundings of (bound - o) * invDir (pbrt-v4 uses the same
-// 1 + 2 gamma(3) factor). Conservative: it may report a box that the ray misses, never the
-// other way round.
-bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& invD,
-                    const BoundingBox& box, double pad, double tMin, double tMax, double& tNear) {
-    double lo = -std::numeric_limits<double>::infinity();
-    double hi = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < 3; ++i) {
-        const double bMin = box.min[i] - pad;
-        const double bMax = box.max[i] + pad;
-        if (d[i] == 0) {
-            if (o[i] < bMin || o[i] > bMax) return false;
-            continue;
-        }
-        double t1 = (bMin - o[i]) * invD[i];
-        double t2 = (bMax - o[i]) * invD[i];
-        if (t1 > t2) std::swap(t1, t2);
-        t1 -= 2 * gamma(3) * std::fabs(t1);
-        t2 += 2 * gamma(3) * std::fabs(t2);
-        if (t1 > lo) lo = t1;
-        if (t2 < hi) hi = t2;
-    }
-    tNear = lo;
-    return lo <= hi && hi >= tMin && lo <= tMax;
+    return makeInner(nodes, items, begin, mid, end, depth);
 }
 
 }  // namespace
 
+Bvh::Bvh(const FlatPrimitives& flat)
+    : m_primitives(flat), m_tree(buildBinaryTree(flat, m_leafPrimitives)) {}
+
 // Every primitive whose box the ray may cross, nearer boxes first.
 bool Bvh::intersect(const Ray& r, Hit& h, float tmin) const {
     NearestHit nearest(m_primitives.list, r, h, tmin);
-    if (!m_nodes.empty()) walk(r, tmin, nearest);
+    if (!m_leafPrimitives.empty()) {
+        const RayContext& ctx = r.context();
+        const glm::dvec3& o = r.getOrigin();
+        // The exact ray may lie up to originError + directionError * |t| away from this one;
+        // t is at most the L1 distance from the origin to the far side of the bounds.
+        double reach = 0.0;
+        for (int i = 0; i < 3; ++i)
+            reach += std::max(std::fabs(o[i] - m_primitives.bounds.min[i]), std::fabs(o[i] - m_primitives.bounds.max[i]));
+        const double pad =
+            roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
+        m_tree.walk(r, pad, m_leafPrimitives.data(), nearest);
+    }
     for (const uint32_t i : m_primitives.unbounded) nearest.consider(i);
     return nearest.changed();
-}
-
-void Bvh::walk(const Ray& r, float tmin, NearestHit& nearest) const {
-    const RayContext& ctx = r.context();
-    const glm::dvec3& o = r.getOrigin();
-    const glm::dvec3& d = r.getDirection();
-    const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
-    // The exact ray may lie up to originError + directionError * |t| away from this one; t is
-    // at most the L1 distance from the origin to the far side of the bounds.
-    double reach = 0.0;
-    for (int i = 0; i < 3; ++i)
-        reach += std::max(std::fabs(o[i] - m_primitives.bounds.min[i]), std::fabs(o[i] - m_primitives.bounds.max[i]));
-    const double pad =
-        roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
-
-    uint32_t stack[128];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const Node& node = m_nodes[stack[--top]];
-        double tNear;
-        const double tLimit = nearest.best().getT() + nearest.best().getTError();
-        if (!rayOverlapsBox(o, d, invD, node.box, pad, tmin, tLimit, tNear)) continue;
-        if (node.count == 0) {
-            // Visit the nearer child first: push it last.
-            const uint32_t left = static_cast<uint32_t>(&node - m_nodes.data()) + 1;
-            const uint32_t right = node.first;
-            if (d[node.axis] < 0) {
-                stack[top++] = left;
-                stack[top++] = right;
-            } else {
-                stack[top++] = right;
-                stack[top++] = left;
-            }
-            continue;
-        }
-        for (uint32_t i = node.first; i < node.first + node.count; ++i)
-            nearest.consider(m_leafPrimitives[i]);
-    }
 }
 
 }  // namespace rt

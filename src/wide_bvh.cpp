@@ -1,0 +1,261 @@
+#include "raytracer/wide_bvh.h"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "raytracer/nearest_hit.h"
+#include "raytracer/robust.h"
+
+namespace rt {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+float roundDownToFloat(double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) > x) f = std::nextafter(f, -kInf);
+    return f;
+}
+
+float roundUpToFloat(double x) {
+    float f = static_cast<float>(x);
+    if (static_cast<double>(f) < x) f = std::nextafter(f, kInf);
+    return f;
+}
+
+// A child on the walk's stack: a node or a leaf, and where the ray may enter its box.
+struct Pending {
+    uint32_t child;
+    uint32_t count;
+    float tNear;
+};
+
+// Pushes the hit children of one node, the farthest first, so that the nearest is walked next.
+inline void pushNearestLast(Pending* stack, int& top, Pending* hits, int n) {
+    for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && hits[j - 1].tNear < hits[j].tNear; --j) std::swap(hits[j - 1], hits[j]);
+    for (int i = 0; i < n; ++i) stack[top++] = hits[i];
+}
+
+// The double slab test of the old one-ray walk: the interval of t over which the ray is
+// inside the box widened by pad, each end rounded outward past the three roundings of
+// (bound - o) * invDir (pbrt-v4's 1 + 2 gamma(3) factor).
+bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& invD, const glm::dvec3& boxMin,
+                    const glm::dvec3& boxMax, double pad, double tMin, double tMax, double& tNear) {
+    double lo = -std::numeric_limits<double>::infinity();
+    double hi = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+        const double bMin = boxMin[i] - pad;
+        const double bMax = boxMax[i] + pad;
+        if (d[i] == 0) {
+            if (o[i] < bMin || o[i] > bMax) return false;
+            continue;
+        }
+        double t1 = (bMin - o[i]) * invD[i];
+        double t2 = (bMax - o[i]) * invD[i];
+        if (t1 > t2) std::swap(t1, t2);
+        t1 -= 2 * gamma(3) * std::fabs(t1);
+        t2 += 2 * gamma(3) * std::fabs(t2);
+        if (t1 > lo) lo = t1;
+        if (t2 < hi) hi = t2;
+    }
+    tNear = lo;
+    return lo <= hi && hi >= tMin && lo <= tMax;
+}
+
+}  // namespace
+
+WideBvh::WideBvh(const std::vector<BinaryNode>& binary) {
+    if (binary.empty()) return;
+    m_nodes.reserve(binary.size() / 2 + 1);
+    if (binary[0].count > 0) {
+        // A single leaf: a root with one child.
+        m_nodes.emplace_back();
+        Node& root = m_nodes[0];
+        for (int a = 0; a < 3; ++a)
+            for (int k = 0; k < 4; ++k) {
+                root.bounds[a][0][k] = kInf;
+                root.bounds[a][1][k] = -kInf;
+                root.child[k] = root.count[k] = 0;
+            }
+        for (int a = 0; a < 3; ++a) {
+            root.bounds[a][0][0] = roundDownToFloat(binary[0].box.min[a]);
+            root.bounds[a][1][0] = roundUpToFloat(binary[0].box.max[a]);
+        }
+        root.child[0] = binary[0].first;
+        root.count[0] = binary[0].count;
+        return;
+    }
+    collapse(binary, 0);
+}
+
+// One wide node for the binary inner node at index: its children are the binary node's,
+// with the largest inner ones replaced by their own children until there are four.
+uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index) {
+    uint32_t kids[4] = {index + 1, binary[index].first, 0, 0};
+    int n = 2;
+    while (n < 4) {
+        int widest = -1;
+        double widestArea = -1;
+        for (int k = 0; k < n; ++k) {
+            const BinaryNode& b = binary[kids[k]];
+            if (b.count == 0 && b.box.surfaceArea() > widestArea) {
+                widest = k;
+                widestArea = b.box.surfaceArea();
+            }
+        }
+        if (widest < 0) break;
+        const uint32_t split = kids[widest];
+        kids[widest] = split + 1;
+        kids[n++] = binary[split].first;
+    }
+
+    const uint32_t self = static_cast<uint32_t>(m_nodes.size());
+    m_nodes.emplace_back();
+    for (int k = 0; k < 4; ++k) {
+        uint32_t child = 0;
+        uint32_t count = 0;
+        float lo[3] = {kInf, kInf, kInf};
+        float hi[3] = {-kInf, -kInf, -kInf};
+        if (k < n) {
+            const BinaryNode& b = binary[kids[k]];
+            for (int a = 0; a < 3; ++a) {
+                lo[a] = roundDownToFloat(b.box.min[a]);
+                hi[a] = roundUpToFloat(b.box.max[a]);
+            }
+            if (b.count > 0) {
+                child = b.first;
+                count = b.count;
+            } else {
+                child = collapse(binary, kids[k]);
+            }
+        }
+        Node& node = m_nodes[self];  // collapse may have moved it
+        for (int a = 0; a < 3; ++a) {
+            node.bounds[a][0][k] = lo[a];
+            node.bounds[a][1][k] = hi[a];
+        }
+        node.child[k] = child;
+        node.count[k] = count;
+    }
+    return self;
+}
+
+void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const {
+    if (m_nodes.empty()) return;
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+
+    // In float, t = (bound - o) / d is computed as fl(fl(bound - of) * invf), with of and
+    // invf the origin and 1/d rounded to float: within 3.01 float roundings of
+    // (bound - of) / d, and (of - o) / d away from the t wanted. Each end is moved outward
+    // by a relative kSlack (2^-20, over 16 float roundings: those three and the two of the
+    // widening itself) and by an absolute e per axis, bounding (|of - o| + pad) / |d| and
+    // underflow. A box is then culled only if the double ray, padded, misses it.
+    constexpr double kMaxInverse = 0x1p100;
+    float of[3], inv[3], e[3];
+    int nearSide[3];
+    for (int a = 0; a < 3; ++a) {
+        const double invD = 1.0 / d[a];
+        of[a] = static_cast<float>(o[a]);
+        if (!(std::fabs(invD) < kMaxInverse) || !std::isfinite(of[a])) {
+            walkInDouble(r, pad, leafPrimitives, nearest);
+            return;
+        }
+        inv[a] = static_cast<float>(invD);
+        const double shift = (std::fabs(static_cast<double>(of[a]) - o[a]) + pad) * std::fabs(invD);
+        e[a] = roundUpToFloat(shift * (1 + 0x1p-18) + 0x1p-100);
+        nearSide[a] = d[a] < 0 ? 1 : 0;
+    }
+    constexpr float kDown = 1.0f - 0x1p-20f;
+    constexpr float kUp = 1.0f + 0x1p-20f;
+    const __m128 down = _mm_set1_ps(kDown);
+    const __m128 up = _mm_set1_ps(kUp);
+    const __m128 ox = _mm_set1_ps(of[0]), oy = _mm_set1_ps(of[1]), oz = _mm_set1_ps(of[2]);
+    const __m128 ix = _mm_set1_ps(inv[0]), iy = _mm_set1_ps(inv[1]), iz = _mm_set1_ps(inv[2]);
+    const __m128 ex = _mm_set1_ps(e[0]), ey = _mm_set1_ps(e[1]), ez = _mm_set1_ps(e[2]);
+    const __m128 tMin = _mm_set1_ps(nearest.tmin());
+
+    auto limitOf = [&nearest]() { return roundUpToFloat(nearest.best().getT() + nearest.best().getTError()); };
+    float limit = limitOf();
+
+    Pending stack[256];
+    int top = 0;
+    stack[top++] = Pending{0, 0, -kInf};
+    while (top > 0) {
+        const Pending item = stack[--top];
+        if (item.tNear > limit) continue;  // a nearer hit was found since it was pushed
+        if (item.count > 0) {
+            for (uint32_t i = item.child; i < item.child + item.count; ++i) nearest.consider(leafPrimitives[i]);
+            limit = limitOf();
+            continue;
+        }
+        const Node& node = m_nodes[item.child];
+        auto slab = [&](int a, __m128 oa, __m128 ia, __m128 ea, __m128& lo, __m128& hi) {
+            const __m128 tn = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(node.bounds[a][nearSide[a]]), oa), ia);
+            const __m128 tf = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(node.bounds[a][1 - nearSide[a]]), oa), ia);
+            lo = _mm_sub_ps(_mm_min_ps(_mm_mul_ps(tn, down), _mm_mul_ps(tn, up)), ea);
+            hi = _mm_add_ps(_mm_max_ps(_mm_mul_ps(tf, down), _mm_mul_ps(tf, up)), ea);
+        };
+        __m128 lx, hx, ly, hy, lz, hz;
+        slab(0, ox, ix, ex, lx, hx);
+        slab(1, oy, iy, ey, ly, hy);
+        slab(2, oz, iz, ez, lz, hz);
+        const __m128 lo = _mm_max_ps(lx, _mm_max_ps(ly, lz));
+        const __m128 hi = _mm_min_ps(hx, _mm_min_ps(hy, hz));
+        const __m128 ok = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(lo, hi), _mm_cmple_ps(lo, _mm_set1_ps(limit))),
+                                     _mm_cmpge_ps(hi, tMin));
+        int mask = _mm_movemask_ps(ok);
+        if (!mask) continue;
+        alignas(16) float los[4];
+        _mm_store_ps(los, lo);
+        Pending hits[4];
+        int n = 0;
+        for (; mask; mask &= mask - 1) {
+            const int k = __builtin_ctz(static_cast<unsigned>(mask));
+            hits[n++] = Pending{node.child[k], node.count[k], los[k]};
+        }
+        pushNearestLast(stack, top, hits, n);
+    }
+}
+
+void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const {
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+    const double tMin = nearest.tmin();
+    auto limitOf = [&nearest]() { return nearest.best().getT() + nearest.best().getTError(); };
+    double limit = limitOf();
+
+    Pending stack[256];
+    int top = 0;
+    stack[top++] = Pending{0, 0, -kInf};
+    while (top > 0) {
+        const Pending item = stack[--top];
+        if (item.tNear > limit) continue;
+        if (item.count > 0) {
+            for (uint32_t i = item.child; i < item.child + item.count; ++i) nearest.consider(leafPrimitives[i]);
+            limit = limitOf();
+            continue;
+        }
+        const Node& node = m_nodes[item.child];
+        Pending hits[4];
+        int n = 0;
+        for (int k = 0; k < 4; ++k) {
+            const glm::dvec3 lo(node.bounds[0][0][k], node.bounds[1][0][k], node.bounds[2][0][k]);
+            const glm::dvec3 hi(node.bounds[0][1][k], node.bounds[1][1][k], node.bounds[2][1][k]);
+            if (lo.x > hi.x) continue;  // an empty slot
+            double tNear;
+            if (!rayOverlapsBox(o, d, invD, lo, hi, pad, tMin, limit, tNear)) continue;
+            // Rounded down, so that a pending child is never dropped against a limit it meets.
+            hits[n++] = Pending{node.child[k], node.count[k], roundDownToFloat(tNear)};
+        }
+        pushNearestLast(stack, top, hits, n);
+    }
+}
+
+}  // namespace rt
