@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "raytracer/nearest_hit.h"
 #include "raytracer/robust.h"
@@ -134,6 +135,17 @@ uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
 
 }  // namespace
 
+double Bvh::padFor(const Ray& r) const {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    // The exact ray may lie up to originError + directionError * |t| away from this one; t is
+    // at most the L1 distance from the origin to the far side of the bounds.
+    double reach = 0.0;
+    for (int i = 0; i < 3; ++i)
+        reach += std::max(std::fabs(o[i] - m_primitives.bounds.min[i]), std::fabs(o[i] - m_primitives.bounds.max[i]));
+    return roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
+}
+
 Bvh::Bvh(const FlatPrimitives& flat)
     : m_primitives(flat), m_tree(buildBinaryTree(flat, m_leafPrimitives)) {}
 
@@ -141,19 +153,30 @@ Bvh::Bvh(const FlatPrimitives& flat)
 bool Bvh::intersect(const Ray& r, Hit& h, float tmin) const {
     NearestHit nearest(m_primitives.list, r, h, tmin);
     if (!m_leafPrimitives.empty()) {
-        const RayContext& ctx = r.context();
-        const glm::dvec3& o = r.getOrigin();
-        // The exact ray may lie up to originError + directionError * |t| away from this one;
-        // t is at most the L1 distance from the origin to the far side of the bounds.
-        double reach = 0.0;
-        for (int i = 0; i < 3; ++i)
-            reach += std::max(std::fabs(o[i] - m_primitives.bounds.min[i]), std::fabs(o[i] - m_primitives.bounds.max[i]));
-        const double pad =
-            roundBoundUp(ctx.originError + (ctx.directionError + 4 * kUnitRoundoff) * reach * 2);
+        const double pad = padFor(r);
         m_tree.walk(r, pad, m_leafPrimitives.data(), nearest);
     }
     for (const uint32_t i : m_primitives.unbounded) nearest.consider(i);
     return nearest.changed();
+}
+
+void Bvh::intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int n, float tmin) const {
+    if (n > WideBvh::kMaxPacket) {
+        for (int k = 0; k < n; ++k) changed[k] = intersect(*rays[k], hits[k], tmin);
+        return;
+    }
+    std::optional<NearestHit> nearest[WideBvh::kMaxPacket];
+    NearestHit* each[WideBvh::kMaxPacket];
+    double pads[WideBvh::kMaxPacket];
+    for (int k = 0; k < n; ++k) {
+        each[k] = &nearest[k].emplace(m_primitives.list, *rays[k], hits[k], tmin);
+        pads[k] = padFor(*rays[k]);
+    }
+    if (!m_leafPrimitives.empty()) m_tree.walkPacket(rays, n, pads, m_leafPrimitives.data(), each);
+    for (int k = 0; k < n; ++k) {
+        for (const uint32_t i : m_primitives.unbounded) each[k]->consider(i);
+        changed[k] = each[k]->changed();
+    }
 }
 
 }  // namespace rt

@@ -117,6 +117,18 @@ bool Group::intersectOther(const Ray& r, Hit& h, float tmin) {
     return accel.bvh->intersect(r, h, tmin);
 }
 
+void Group::intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int n, float tmin) {
+    if (n <= 0) return;
+    build();
+    const Accel& accel = *m_accel;
+    if (rays[0]->context().parallel || accel.primitives.list.empty()) {
+        for (int k = 0; k < n; ++k) changed[k] = intersect(*rays[k], hits[k], tmin);
+        return;
+    }
+    if (!accel.bvhBuilt.load(std::memory_order_acquire)) prepare(RayContext{});
+    accel.bvh->intersectPacket(rays, hits, changed, n, tmin);
+}
+
 const DepthOrigin* Group::depthOrigin(const RayContext& context) const {
     const Accel* accel = m_planeReady.load(std::memory_order_acquire);
     if (!accel || accel->grid->grid().contextId != context.id) return nullptr;

@@ -178,50 +178,78 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
         Shared& counters = *job.shared;
         int lastReported = -1;
         int y0 = 0, y1 = 0;  // the band held
+        // Everything a pixel gets from its ray and nearest hit: colour, normal, depth, t.
+        auto writePixel = [&job](int i, int y, const Ray& ray, const Hit& hit, bool any) {
+            uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
+            uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
+            float* tRow = job.rayParameter ? job.rayParameter->row(y) : nullptr;
+            uint8_t* normalRow = job.normals ? job.normals->row(y) : nullptr;
+            glm::dvec3 normal(0.0);
+            if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
+            if (colorRow) {
+                const std::array<uint8_t, 3> c =
+                    !any      ? job.background
+                    : job.fog ? foggedBytes(*job.shader, *job.fog, job.needNormal, job.viewDirection, ray,
+                                            hit, normal, job.tmin)
+                    : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
+                                     : Shader::flatBytes(*hit.getMaterial());
+                colorRow[3 * i] = c[0];
+                colorRow[3 * i + 1] = c[1];
+                colorRow[3 * i + 2] = c[2];
+            }
+            if (normalRow) {
+                const std::array<uint8_t, 3> n =
+                    any ? Shader::normalBytes(normal) : std::array<uint8_t, 3>{0, 0, 0};
+                normalRow[3 * i] = n[0];
+                normalRow[3 * i + 1] = n[1];
+                normalRow[3 * i + 2] = n[2];
+            }
+            if (depthRow) {
+                const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
+                depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
+            }
+            if (tRow)
+                tRow[i] = any ? rayParameterOf(ray, hit, job.tmin)
+                              : std::numeric_limits<float>::infinity();
+        };
+        // A camera whose rays are not parallel has its tiles of kTile x kBand pixels walk the
+        // BVH together (Group::intersectPacket): the same hits, a fraction of the walk.
+        constexpr int kTile = 8;
+        std::vector<Ray> tileRays;
         try {
+            tileRays.reserve(kTile * kBand);
             for (;;) {
                 y0 = counters.nextBand.fetch_add(kBand);
                 if (y0 >= job.h) break;
                 y1 = std::min(job.h, y0 + kBand);
-                for (int y = y0; y < y1; ++y) {
-                    const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
-                    uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
-                    uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
-                    float* tRow = job.rayParameter ? job.rayParameter->row(y) : nullptr;
-                    uint8_t* normalRow = job.normals ? job.normals->row(y) : nullptr;
-                    for (int i = 0; i < job.w; ++i) {
-                        const ScreenSample sample = pixelSample(i, j, job.w, job.h);
-                        const Ray ray = job.parallel ? parallelRay(*job.parallel, sample)
-                                                         : job.camera->generateRay(sample);
-                        Hit hit;
-                        const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
-                        glm::dvec3 normal(0.0);
-                        if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
-                        if (colorRow) {
-                            const std::array<uint8_t, 3> c =
-                                !any      ? job.background
-                                : job.fog ? foggedBytes(*job.shader, *job.fog, job.needNormal, job.viewDirection, ray,
-                                                        hit, normal, job.tmin)
-                                : job.needNormal ? job.shader->colorBytes(*hit.getMaterial(), normal, ray.getDirection())
-                                                 : Shader::flatBytes(*hit.getMaterial());
-                            colorRow[3 * i] = c[0];
-                            colorRow[3 * i + 1] = c[1];
-                            colorRow[3 * i + 2] = c[2];
+                if (!job.parallel && job.root) {
+                    for (int x0 = 0; x0 < job.w; x0 += kTile) {
+                        const int x1 = std::min(job.w, x0 + kTile);
+                        tileRays.clear();
+                        for (int y = y0; y < y1; ++y)
+                            for (int i = x0; i < x1; ++i)
+                                tileRays.push_back(job.camera->generateRay(pixelSample(i, job.h - 1 - y, job.w, job.h)));
+                        const int n = static_cast<int>(tileRays.size());
+                        const Ray* rays[kTile * kBand];
+                        Hit hits[kTile * kBand];
+                        bool any[kTile * kBand];
+                        for (int k = 0; k < n; ++k) rays[k] = &tileRays[static_cast<size_t>(k)];
+                        job.root->intersectPacket(rays, hits, any, n, job.tmin);
+                        int k = 0;
+                        for (int y = y0; y < y1; ++y)
+                            for (int i = x0; i < x1; ++i, ++k) writePixel(i, y, tileRays[static_cast<size_t>(k)], hits[k], any[k]);
+                    }
+                } else {
+                    for (int y = y0; y < y1; ++y) {
+                        const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
+                        for (int i = 0; i < job.w; ++i) {
+                            const ScreenSample sample = pixelSample(i, j, job.w, job.h);
+                            const Ray ray = job.parallel ? parallelRay(*job.parallel, sample)
+                                                             : job.camera->generateRay(sample);
+                            Hit hit;
+                            const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
+                            writePixel(i, y, ray, hit, any);
                         }
-                        if (normalRow) {
-                            const std::array<uint8_t, 3> n =
-                                any ? Shader::normalBytes(normal) : std::array<uint8_t, 3>{0, 0, 0};
-                            normalRow[3 * i] = n[0];
-                            normalRow[3 * i + 1] = n[1];
-                            normalRow[3 * i + 2] = n[2];
-                        }
-                        if (depthRow) {
-                            const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
-                            depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
-                        }
-                        if (tRow)
-                            tRow[i] = any ? rayParameterOf(ray, hit, job.tmin)
-                                          : std::numeric_limits<float>::infinity();
                     }
                 }
                 const int done = counters.rowsDone.fetch_add(y1 - y0) + (y1 - y0);

@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -15,24 +16,50 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-float roundDownToFloat(double x) {
+// x rounded to a float toward -infinity and +infinity (per ray these are hot: the rare
+// steps past zero or infinity go to nextafter).
+inline float roundDownToFloat(double x) {
     float f = static_cast<float>(x);
-    if (static_cast<double>(f) > x) f = std::nextafter(f, -kInf);
+    if (static_cast<double>(f) > x) {
+        if (f > 0 && f <= std::numeric_limits<float>::max())
+            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) - 1);
+        else if (f < 0)
+            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) + 1);
+        else
+            f = std::nextafter(f, -kInf);
+    }
     return f;
 }
 
-float roundUpToFloat(double x) {
+inline float roundUpToFloat(double x) {
     float f = static_cast<float>(x);
-    if (static_cast<double>(f) < x) f = std::nextafter(f, kInf);
+    if (static_cast<double>(f) < x) {
+        if (f > 0)
+            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) + 1);
+        else if (f < 0 && f >= -std::numeric_limits<float>::max())
+            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) - 1);
+        else
+            f = std::nextafter(f, kInf);
+    }
     return f;
 }
 
-// A child on the walk's stack: a node or a leaf, and where the ray may enter its box.
+// A child on the walk's stack: a node or a leaf, where the ray may enter its box, and (a
+// packet's leaf) which node slot holds that box.
 struct Pending {
     uint32_t child;
     uint32_t count;
     float tNear;
+    uint32_t slot = 0;  // node * 4 + child
 };
+
+// Float ray data, and the widening that makes a float slab test conservative (walk).
+constexpr double kMaxInverse = 0x1p100;
+constexpr float kDown = 1.0f - 0x1p-20f;
+constexpr float kUp = 1.0f + 0x1p-20f;
+
+// Whether float can take the ray; if so its origin, inverse direction and per-axis shift.
+bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e);
 
 // Pushes the hit children of one node, the farthest first, so that the nearest is walked next.
 inline void pushNearestLast(Pending* stack, int& top, Pending* hits, int n) {
@@ -65,6 +92,26 @@ bool rayOverlapsBox(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& 
     }
     tNear = lo;
     return lo <= hi && hi >= tMin && lo <= tMax;
+}
+
+// In float, t = (bound - o) / d is computed as fl(fl(bound - of) * invf), with of and invf
+// the origin and 1/d rounded to float: within 3.01 float roundings of (bound - of) / d, and
+// (of - o) / d away from the t wanted. Each end is moved outward by a relative 2^-20 (kDown,
+// kUp: over 16 float roundings, those three and the two of the widening itself) and by an
+// absolute e per axis, bounding (|of - o| + pad) / |d| and underflow. A box is then culled
+// only if the double ray, padded, misses it.
+bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e) {
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    for (int a = 0; a < 3; ++a) {
+        const double invD = 1.0 / d[a];
+        of[a] = static_cast<float>(o[a]);
+        if (!(std::fabs(invD) < kMaxInverse) || !std::isfinite(of[a])) return false;
+        inv[a] = static_cast<float>(invD);
+        const double shift = (std::fabs(static_cast<double>(of[a]) - o[a]) + pad) * std::fabs(invD);
+        e[a] = roundUpToFloat(shift * (1 + 0x1p-18) + 0x1p-100);
+    }
+    return true;
 }
 
 }  // namespace
@@ -147,32 +194,15 @@ uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index
 
 void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const {
     if (m_nodes.empty()) return;
-    const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
 
-    // In float, t = (bound - o) / d is computed as fl(fl(bound - of) * invf), with of and
-    // invf the origin and 1/d rounded to float: within 3.01 float roundings of
-    // (bound - of) / d, and (of - o) / d away from the t wanted. Each end is moved outward
-    // by a relative kSlack (2^-20, over 16 float roundings: those three and the two of the
-    // widening itself) and by an absolute e per axis, bounding (|of - o| + pad) / |d| and
-    // underflow. A box is then culled only if the double ray, padded, misses it.
-    constexpr double kMaxInverse = 0x1p100;
     float of[3], inv[3], e[3];
-    int nearSide[3];
-    for (int a = 0; a < 3; ++a) {
-        const double invD = 1.0 / d[a];
-        of[a] = static_cast<float>(o[a]);
-        if (!(std::fabs(invD) < kMaxInverse) || !std::isfinite(of[a])) {
-            walkInDouble(r, pad, leafPrimitives, nearest);
-            return;
-        }
-        inv[a] = static_cast<float>(invD);
-        const double shift = (std::fabs(static_cast<double>(of[a]) - o[a]) + pad) * std::fabs(invD);
-        e[a] = roundUpToFloat(shift * (1 + 0x1p-18) + 0x1p-100);
-        nearSide[a] = d[a] < 0 ? 1 : 0;
+    if (!floatRay(r, pad, of, inv, e)) {
+        walkInDouble(r, pad, leafPrimitives, nearest);
+        return;
     }
-    constexpr float kDown = 1.0f - 0x1p-20f;
-    constexpr float kUp = 1.0f + 0x1p-20f;
+    int nearSide[3];
+    for (int a = 0; a < 3; ++a) nearSide[a] = d[a] < 0 ? 1 : 0;
     const __m128 down = _mm_set1_ps(kDown);
     const __m128 up = _mm_set1_ps(kUp);
     const __m128 ox = _mm_set1_ps(of[0]), oy = _mm_set1_ps(of[1]), oz = _mm_set1_ps(of[2]);
@@ -255,6 +285,127 @@ void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimiti
             hits[n++] = Pending{node.child[k], node.count[k], roundDownToFloat(tNear)};
         }
         pushNearestLast(stack, top, hits, n);
+    }
+}
+
+void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, const uint32_t* leafPrimitives,
+                         NearestHit* const* nearest) const {
+    if (m_nodes.empty() || n <= 0) return;
+    auto eachAlone = [&]() {
+        for (int k = 0; k < n; ++k) walk(*rays[k], pads[k], leafPrimitives, *nearest[k]);
+    };
+    if (n > kMaxPacket) return eachAlone();
+
+    // Per ray, four rays to a group (lanes past n never pass: their limit is -infinity).
+    const glm::dvec3& o = rays[0]->getOrigin();
+    const float tmin = nearest[0]->tmin();
+    int nearSide[3];
+    for (int a = 0; a < 3; ++a) nearSide[a] = rays[0]->getDirection()[a] < 0 ? 1 : 0;
+    alignas(16) float inv[3][kMaxPacket];
+    alignas(16) float e[3][kMaxPacket];
+    alignas(16) float limit[kMaxPacket];
+    float of[3] = {0, 0, 0};
+    float invLo[3] = {kInf, kInf, kInf}, invHi[3] = {-kInf, -kInf, -kInf}, eMax[3] = {0, 0, 0};
+    const int groups = (n + 3) / 4;
+    for (int k = 0; k < 4 * groups; ++k) {
+        if (k >= n) {
+            for (int a = 0; a < 3; ++a) inv[a][k] = e[a][k] = 0;
+            limit[k] = -kInf;
+            continue;
+        }
+        const Ray& r = *rays[k];
+        float rayOrigin[3], rayInv[3], rayE[3];
+        if (r.getOrigin() != o || nearest[k]->tmin() != tmin || !floatRay(r, pads[k], rayOrigin, rayInv, rayE))
+            return eachAlone();
+        for (int a = 0; a < 3; ++a) {
+            const double da = r.getDirection()[a];
+            if (da == 0 || (da < 0 ? 1 : 0) != nearSide[a]) return eachAlone();
+            of[a] = rayOrigin[a];
+            inv[a][k] = rayInv[a];
+            e[a][k] = rayE[a];
+            invLo[a] = std::min(invLo[a], rayInv[a]);
+            invHi[a] = std::max(invHi[a], rayInv[a]);
+            eMax[a] = std::max(eMax[a], rayE[a]);
+        }
+        limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
+    }
+    auto packetLimit = [&]() {
+        float m = -kInf;
+        for (int k = 0; k < n; ++k) m = std::max(m, limit[k]);
+        return m;
+    };
+    float tileLimit = packetLimit();
+
+    const __m128 down = _mm_set1_ps(kDown);
+    const __m128 up = _mm_set1_ps(kUp);
+    const __m128 tMin = _mm_set1_ps(tmin);
+    // t = (bound - o) * inv over an interval of inv of one sign is smallest and largest at
+    // its ends (for either sign of bound - o); both widened as walk's.
+    auto lower = [&](__m128 t) { return _mm_min_ps(_mm_mul_ps(t, down), _mm_mul_ps(t, up)); };
+    auto upper = [&](__m128 t) { return _mm_max_ps(_mm_mul_ps(t, down), _mm_mul_ps(t, up)); };
+
+    Pending stack[256];
+    int top = 0;
+    stack[top++] = Pending{0, 0, -kInf};
+    while (top > 0) {
+        const Pending item = stack[--top];
+        if (item.tNear > tileLimit) continue;
+        if (item.count > 0) {
+            // The leaf's box, for each ray on its own.
+            const Node& node = m_nodes[item.slot / 4];
+            const uint32_t lane = item.slot % 4;
+            __m128 bNear[3], bFar[3];
+            for (int a = 0; a < 3; ++a) {
+                bNear[a] = _mm_set1_ps(node.bounds[a][nearSide[a]][lane]);
+                bFar[a] = _mm_set1_ps(node.bounds[a][1 - nearSide[a]][lane]);
+            }
+            for (int g = 0; g < groups; ++g) {
+                __m128 lo = tMin;
+                __m128 hi = _mm_load_ps(&limit[4 * g]);
+                for (int a = 0; a < 3; ++a) {
+                    const __m128 oa = _mm_set1_ps(of[a]);
+                    const __m128 ia = _mm_load_ps(&inv[a][4 * g]);
+                    const __m128 ea = _mm_load_ps(&e[a][4 * g]);
+                    lo = _mm_max_ps(lo, _mm_sub_ps(lower(_mm_mul_ps(_mm_sub_ps(bNear[a], oa), ia)), ea));
+                    hi = _mm_min_ps(hi, _mm_add_ps(upper(_mm_mul_ps(_mm_sub_ps(bFar[a], oa), ia)), ea));
+                }
+                // lo <= hi here means: the slabs overlap, reach tmin and start within the limit.
+                for (int mask = _mm_movemask_ps(_mm_cmple_ps(lo, hi)); mask; mask &= mask - 1) {
+                    const int k = 4 * g + __builtin_ctz(static_cast<unsigned>(mask));
+                    for (uint32_t i = item.child; i < item.child + item.count; ++i)
+                        nearest[k]->consider(leafPrimitives[i]);
+                    limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
+                }
+            }
+            tileLimit = packetLimit();
+            continue;
+        }
+        const Node& node = m_nodes[item.child];
+        __m128 lo = tMin;
+        __m128 hi = _mm_set1_ps(tileLimit);
+        for (int a = 0; a < 3; ++a) {
+            const __m128 oa = _mm_set1_ps(of[a]);
+            const __m128 iLo = _mm_set1_ps(invLo[a]);
+            const __m128 iHi = _mm_set1_ps(invHi[a]);
+            const __m128 ea = _mm_set1_ps(eMax[a]);
+            const __m128 xn = _mm_sub_ps(_mm_load_ps(node.bounds[a][nearSide[a]]), oa);
+            const __m128 xf = _mm_sub_ps(_mm_load_ps(node.bounds[a][1 - nearSide[a]]), oa);
+            const __m128 tn = _mm_min_ps(_mm_mul_ps(xn, iLo), _mm_mul_ps(xn, iHi));
+            const __m128 tf = _mm_max_ps(_mm_mul_ps(xf, iLo), _mm_mul_ps(xf, iHi));
+            lo = _mm_max_ps(lo, _mm_sub_ps(lower(tn), ea));
+            hi = _mm_min_ps(hi, _mm_add_ps(upper(tf), ea));
+        }
+        int mask = _mm_movemask_ps(_mm_cmple_ps(lo, hi));
+        if (!mask) continue;
+        alignas(16) float los[4];
+        _mm_store_ps(los, lo);
+        Pending hits[4];
+        int m = 0;
+        for (; mask; mask &= mask - 1) {
+            const int k = __builtin_ctz(static_cast<unsigned>(mask));
+            hits[m++] = Pending{node.child[k], node.count[k], los[k], item.child * 4 + static_cast<uint32_t>(k)};
+        }
+        pushNearestLast(stack, top, hits, m);
     }
 }
 

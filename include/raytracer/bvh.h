@@ -26,8 +26,14 @@ public:
     bool accepts(const Ray&, float) const override { return true; }
     const DepthOrigin* depthOrigin() const override { return nullptr; }
     bool intersect(const Ray& ray, Hit& h, float tmin) const override;
+    // intersect for n rays at once (a camera tile: WideBvh::walkPacket), changed[k] whether
+    // hits[k] changed; the same hits as n calls of intersect.
+    void intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int n, float tmin) const;
 
 private:
+    // The pad of walk for r: how far the exact ray may be from it within the bounds.
+    double padFor(const Ray& r) const;
+
     const FlatPrimitives& m_primitives;
     std::vector<uint32_t> m_leafPrimitives;  // primitive indices in leaf order (before m_tree: it fills them)
     WideBvh m_tree;

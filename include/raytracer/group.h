@@ -30,6 +30,9 @@ public:
     Object3D* getObject(int index) const;
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
+    // intersect for n rays of one context at once (a camera tile); changed[k] is what
+    // intersect(*rays[k], hits[k], tmin) returns, and hits[k] what it leaves.
+    void intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int n, float tmin);
     BoundingBox boundingBox() const override;
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,

@@ -35,6 +35,17 @@ public:
     // exact ray up to pad away from r, per component), nearer boxes first.
     void walk(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const;
 
+    // The largest packet walkPacket takes.
+    static constexpr int kMaxPacket = 64;
+
+    // The same for n <= kMaxPacket rays at once (a camera tile): where they share one origin
+    // and each direction component keeps one sign across them, the tree is walked once for
+    // all, a node culled only if no ray of the packet can cross it (interval arithmetic over
+    // the directions' inverses), each ray testing a leaf's box on its own before its
+    // primitives; otherwise each ray walks alone. nearest[k] and pads[k] belong to rays[k].
+    void walkPacket(const Ray* const* rays, int n, const double* pads, const uint32_t* leafPrimitives,
+                    NearestHit* const* nearest) const;
+
 private:
     // The same in double, for a ray that float cannot take (a zero or tiny direction
     // component, a far origin): as conservative, only slower.
