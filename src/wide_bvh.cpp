@@ -50,7 +50,7 @@ struct Pending {
     uint32_t child;
     uint32_t count;
     float tNear;
-    uint32_t slot = 0;  // node * 4 + child
+    uint32_t slot;  // node * 4 + child; no initializer: a stack of them is not to be zeroed per ray
 };
 
 // Float ray data, and the widening that makes a float slab test conservative (walk).
@@ -61,11 +61,14 @@ constexpr float kUp = 1.0f + 0x1p-20f;
 // Whether float can take the ray; if so its origin, inverse direction and per-axis shift.
 bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e);
 
-// Pushes the hit children of one node, the farthest first, so that the nearest is walked next.
-inline void pushNearestLast(Pending* stack, int& top, Pending* hits, int n) {
+// Pushes the hit children of one node (hits[0, n), of four), the farthest first, so that the
+// nearest is walked next. All four are copied, a fixed size (a copy of n compiles to a rep
+// movs that costs more than a node's test); the stack keeps room for them.
+inline void pushNearestLast(Pending* stack, int& top, Pending (&hits)[4], int n) {
     for (int i = 1; i < n; ++i)
         for (int j = i; j > 0 && hits[j - 1].tNear < hits[j].tNear; --j) std::swap(hits[j - 1], hits[j]);
-    for (int i = 0; i < n; ++i) stack[top++] = hits[i];
+    for (int i = 0; i < 4; ++i) stack[top + i] = hits[i];
+    top += n;
 }
 
 // The double slab test of the old one-ray walk: the interval of t over which the ray is
@@ -215,7 +218,7 @@ void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, Nea
 
     Pending stack[256];
     int top = 0;
-    stack[top++] = Pending{0, 0, -kInf};
+    stack[top++] = Pending{0, 0, -kInf, 0};
     while (top > 0) {
         const Pending item = stack[--top];
         if (item.tNear > limit) continue;  // a nearer hit was found since it was pushed
@@ -247,7 +250,7 @@ void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, Nea
         int n = 0;
         for (; mask; mask &= mask - 1) {
             const int k = __builtin_ctz(static_cast<unsigned>(mask));
-            hits[n++] = Pending{node.child[k], node.count[k], los[k]};
+            hits[n++] = Pending{node.child[k], node.count[k], los[k], 0};
         }
         pushNearestLast(stack, top, hits, n);
     }
@@ -263,7 +266,7 @@ void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimiti
 
     Pending stack[256];
     int top = 0;
-    stack[top++] = Pending{0, 0, -kInf};
+    stack[top++] = Pending{0, 0, -kInf, 0};
     while (top > 0) {
         const Pending item = stack[--top];
         if (item.tNear > limit) continue;
@@ -282,7 +285,7 @@ void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimiti
             double tNear;
             if (!rayOverlapsBox(o, d, invD, lo, hi, pad, tMin, limit, tNear)) continue;
             // Rounded down, so that a pending child is never dropped against a limit it meets.
-            hits[n++] = Pending{node.child[k], node.count[k], roundDownToFloat(tNear)};
+            hits[n++] = Pending{node.child[k], node.count[k], roundDownToFloat(tNear), 0};
         }
         pushNearestLast(stack, top, hits, n);
     }
@@ -346,7 +349,7 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
 
     Pending stack[256];
     int top = 0;
-    stack[top++] = Pending{0, 0, -kInf};
+    stack[top++] = Pending{0, 0, -kInf, 0};
     while (top > 0) {
         const Pending item = stack[--top];
         if (item.tNear > tileLimit) continue;
