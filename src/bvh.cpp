@@ -13,7 +13,7 @@ namespace rt {
 
 namespace {
 
-constexpr uint32_t kMaxLeafSize = 4;
+constexpr uint32_t kMaxLeafSize = 2;
 constexpr int kBins = 16;
 
 struct BuildItem {

@@ -112,7 +112,9 @@ bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e) {
         if (!(std::fabs(invD) < kMaxInverse) || !std::isfinite(of[a])) return false;
         inv[a] = static_cast<float>(invD);
         const double shift = (std::fabs(static_cast<double>(of[a]) - o[a]) + pad) * std::fabs(invD);
-        e[a] = roundUpToFloat(shift * (1 + 0x1p-18) + 0x1p-100);
+        // Rounded to nearest (a normal float: at least 2^-100), then up by more than that
+        // rounding and the product's own: no compare and step per axis.
+        e[a] = static_cast<float>(shift * (1 + 0x1p-18) + 0x1p-100) * (1.0f + 0x1p-20f);
     }
     return true;
 }
