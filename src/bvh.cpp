@@ -26,8 +26,8 @@ struct BuildItem {
 uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
                    uint32_t begin, uint32_t end, int depth);
 
-// The binary tree over the bounded primitives, their indices in leaf order into leafPrimitives.
-std::vector<Bvh::Node> buildBinaryTree(const FlatPrimitives& flat, std::vector<uint32_t>& leafPrimitives) {
+// The binary tree over the bounded primitives, their entries copied in leaf order into leaves.
+std::vector<Bvh::Node> buildBinaryTree(const FlatPrimitives& flat, std::vector<FlatPrimitive>& leaves) {
     const std::vector<FlatPrimitive>& primitives = flat.list;
     std::vector<BuildItem> items;
     items.reserve(primitives.size());
@@ -44,8 +44,8 @@ std::vector<Bvh::Node> buildBinaryTree(const FlatPrimitives& flat, std::vector<u
         nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
         buildNode(nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
     }
-    leafPrimitives.resize(items.size());
-    for (size_t i = 0; i < items.size(); ++i) leafPrimitives[i] = items[i].index;
+    leaves.resize(items.size());
+    for (size_t i = 0; i < items.size(); ++i) leaves[i] = primitives[items[i].index];
     return nodes;
 }
 
@@ -147,14 +147,14 @@ double Bvh::padFor(const Ray& r) const {
 }
 
 Bvh::Bvh(const FlatPrimitives& flat)
-    : m_primitives(flat), m_tree(buildBinaryTree(flat, m_leafPrimitives)) {}
+    : m_primitives(flat), m_tree(buildBinaryTree(flat, m_leaves)) {}
 
 // Every primitive whose box the ray may cross, nearer boxes first.
 bool Bvh::intersect(const Ray& r, Hit& h, float tmin) const {
     NearestHit nearest(m_primitives.list, r, h, tmin);
-    if (!m_leafPrimitives.empty()) {
+    if (!m_leaves.empty()) {
         const double pad = padFor(r);
-        m_tree.walk(r, pad, m_leafPrimitives.data(), nearest);
+        m_tree.walk(r, pad, m_leaves.data(), nearest);
     }
     for (const uint32_t i : m_primitives.unbounded) nearest.consider(i);
     return nearest.changed();
@@ -172,7 +172,7 @@ void Bvh::intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int 
         each[k] = &nearest[k].emplace(m_primitives.list, *rays[k], hits[k], tmin);
         pads[k] = padFor(*rays[k]);
     }
-    if (!m_leafPrimitives.empty()) m_tree.walkPacket(rays, n, pads, m_leafPrimitives.data(), each);
+    if (!m_leaves.empty()) m_tree.walkPacket(rays, n, pads, m_leaves.data(), each);
     for (int k = 0; k < n; ++k) {
         for (const uint32_t i : m_primitives.unbounded) each[k]->consider(i);
         changed[k] = each[k]->changed();

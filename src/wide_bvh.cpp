@@ -9,6 +9,7 @@
 
 #include "raytracer/nearest_hit.h"
 #include "raytracer/robust.h"
+#include "raytracer/sphere.h"
 
 namespace rt {
 
@@ -197,13 +198,13 @@ uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index
     return self;
 }
 
-void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const {
+void WideBvh::walk(const Ray& r, double pad, const FlatPrimitive* leaves, NearestHit& nearest) const {
     if (m_nodes.empty()) return;
     const glm::dvec3& d = r.getDirection();
 
     float of[3], inv[3], e[3];
     if (!floatRay(r, pad, of, inv, e)) {
-        walkInDouble(r, pad, leafPrimitives, nearest);
+        walkInDouble(r, pad, leaves, nearest);
         return;
     }
     int nearSide[3];
@@ -225,7 +226,7 @@ void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, Nea
         const Pending item = stack[--top];
         if (item.tNear > limit) continue;  // a nearer hit was found since it was pushed
         if (item.count > 0) {
-            for (uint32_t i = item.child; i < item.child + item.count; ++i) nearest.consider(leafPrimitives[i]);
+            for (uint32_t i = item.child; i < item.child + item.count; ++i) nearest.consider(leaves[i]);
             limit = limitOf();
             continue;
         }
@@ -258,7 +259,7 @@ void WideBvh::walk(const Ray& r, double pad, const uint32_t* leafPrimitives, Nea
     }
 }
 
-void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const {
+void WideBvh::walkInDouble(const Ray& r, double pad, const FlatPrimitive* leaves, NearestHit& nearest) const {
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
     const glm::dvec3 invD(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
@@ -273,7 +274,7 @@ void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimiti
         const Pending item = stack[--top];
         if (item.tNear > limit) continue;
         if (item.count > 0) {
-            for (uint32_t i = item.child; i < item.child + item.count; ++i) nearest.consider(leafPrimitives[i]);
+            for (uint32_t i = item.child; i < item.child + item.count; ++i) nearest.consider(leaves[i]);
             limit = limitOf();
             continue;
         }
@@ -293,11 +294,11 @@ void WideBvh::walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimiti
     }
 }
 
-void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, const uint32_t* leafPrimitives,
+void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, const FlatPrimitive* leaves,
                          NearestHit* const* nearest) const {
     if (m_nodes.empty() || n <= 0) return;
     auto eachAlone = [&]() {
-        for (int k = 0; k < n; ++k) walk(*rays[k], pads[k], leafPrimitives, *nearest[k]);
+        for (int k = 0; k < n; ++k) walk(*rays[k], pads[k], leaves, *nearest[k]);
     };
     if (n > kMaxPacket) return eachAlone();
 
@@ -356,6 +357,12 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         const Pending item = stack[--top];
         if (item.tNear > tileLimit) continue;
         if (item.count > 0) {
+            // Its primitives are fetched while the rays test its box: the leaves' copies are in
+            // leaf order, but the objects they name are wherever the scene put them.
+            for (uint32_t i = item.child; i < item.child + item.count; ++i) {
+                __builtin_prefetch(leaves[i].object);
+                if (leaves[i].sphere) __builtin_prefetch(&leaves[i].sphere->getCenter());
+            }
             // The leaf's box, for each ray on its own.
             const Node& node = m_nodes[item.slot / 4];
             const uint32_t lane = item.slot % 4;
@@ -378,7 +385,7 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                 for (int mask = _mm_movemask_ps(_mm_cmple_ps(lo, hi)); mask; mask &= mask - 1) {
                     const int k = 4 * g + __builtin_ctz(static_cast<unsigned>(mask));
                     for (uint32_t i = item.child; i < item.child + item.count; ++i)
-                        nearest[k]->consider(leafPrimitives[i]);
+                        nearest[k]->consider(leaves[i]);
                     limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
                 }
             }

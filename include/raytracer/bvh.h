@@ -35,7 +35,9 @@ private:
     double padFor(const Ray& r) const;
 
     const FlatPrimitives& m_primitives;
-    std::vector<uint32_t> m_leafPrimitives;  // primitive indices in leaf order (before m_tree: it fills them)
+    // Copies of the bounded primitives' entries, in leaf order (before m_tree: its build fills
+    // them): a leaf's primitives are read from one place, not from across the whole list.
+    std::vector<FlatPrimitive> m_leaves;
     WideBvh m_tree;
 };
 

@@ -51,8 +51,9 @@ public:
     }
 
     // Tests primitive i with its own intersection code and keeps what it finds.
-    void consider(uint32_t i) {
-        const FlatPrimitive& prim = m_primitives[i];
+    void consider(uint32_t i) { consider(m_primitives[i]); }
+    // The same for a copy of one of the list's entries (an accelerator's, in its own order).
+    void consider(const FlatPrimitive& prim) {
         std::optional<Bounded> t;
         const Material* material = prim.object->getMaterial();
         if (prim.sphere) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "raytracer/bounding_box.h"
+#include "raytracer/flat_primitive.h"
 
 namespace rt {
 
@@ -31,9 +32,9 @@ public:
     };
     explicit WideBvh(const std::vector<BinaryNode>& binary);
 
-    // Offers nearest leafPrimitives[i] for every leaf whose box the ray may cross (with the
+    // Offers nearest leaves[i] for every leaf whose box the ray may cross (with the
     // exact ray up to pad away from r, per component), nearer boxes first.
-    void walk(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const;
+    void walk(const Ray& r, double pad, const FlatPrimitive* leaves, NearestHit& nearest) const;
 
     // The largest packet walkPacket takes.
     static constexpr int kMaxPacket = 64;
@@ -43,13 +44,13 @@ public:
     // all, a node culled only if no ray of the packet can cross it (interval arithmetic over
     // the directions' inverses), each ray testing a leaf's box on its own before its
     // primitives; otherwise each ray walks alone. nearest[k] and pads[k] belong to rays[k].
-    void walkPacket(const Ray* const* rays, int n, const double* pads, const uint32_t* leafPrimitives,
+    void walkPacket(const Ray* const* rays, int n, const double* pads, const FlatPrimitive* leaves,
                     NearestHit* const* nearest) const;
 
 private:
     // The same in double, for a ray that float cannot take (a zero or tiny direction
     // component, a far origin): as conservative, only slower.
-    void walkInDouble(const Ray& r, double pad, const uint32_t* leafPrimitives, NearestHit& nearest) const;
+    void walkInDouble(const Ray& r, double pad, const FlatPrimitive* leaves, NearestHit& nearest) const;
 
     uint32_t collapse(const std::vector<BinaryNode>& binary, uint32_t index);
 
