@@ -13,9 +13,9 @@ class NearestHit;
 
 // A bounding volume hierarchy over the bounded primitives of a flat list, built with the
 // binned surface area heuristic (Wald, "On fast Construction of SAH-based Bounding Volume
-// Hierarchies", 2007), for rays of any direction. Leaves keep the primitives' depth-first
-// indices: ties go to the lowest. The binary tree is built, then collapsed to the four-wide
-// float tree that rays walk (wide_bvh.h).
+// Hierarchies", 2007), for rays of any direction. Leaves keep copies of the primitives'
+// entries, with their depth-first order: ties go to the lowest. The binary tree is built,
+// then collapsed to the four-wide float tree that rays walk (wide_bvh.h).
 class Bvh final : public Accelerator {
 public:
     using Node = WideBvh::BinaryNode;
