@@ -5,6 +5,7 @@
 
 #include "raytracer/accelerator.h"
 #include "raytracer/flat_primitive.h"
+#include "raytracer/wide_bvh.h"
 
 namespace rt {
 
@@ -12,16 +13,12 @@ class NearestHit;
 
 // A bounding volume hierarchy over the bounded primitives of a flat list, built with the
 // binned surface area heuristic (Wald, "On fast Construction of SAH-based Bounding Volume
-// Hierarchies", 2007), for rays of any direction. Leaves keep the primitives' depth-first
-// indices: ties go to the lowest.
+// Hierarchies", 2007), for rays of any direction. Leaves keep copies of the primitives'
+// entries, with their depth-first order: ties go to the lowest. The binary tree is built,
+// then collapsed to the four-wide float tree that rays walk (wide_bvh.h).
 class Bvh final : public Accelerator {
 public:
-    struct Node {
-        BoundingBox box;
-        uint32_t first = 0;  // leaf: first primitive; inner: right child (left is next)
-        uint32_t count = 0;  // 0 for an inner node
-        int axis = 0;
-    };
+    using Node = WideBvh::BinaryNode;
 
     // primitives must outlive it (the group's).
     explicit Bvh(const FlatPrimitives& primitives);
@@ -29,14 +26,19 @@ public:
     bool accepts(const Ray&, float) const override { return true; }
     const DepthOrigin* depthOrigin() const override { return nullptr; }
     bool intersect(const Ray& ray, Hit& h, float tmin) const override;
+    // intersect for n rays at once (a camera tile: WideBvh::walkPacket), changed[k] whether
+    // hits[k] changed; the same hits as n calls of intersect.
+    void intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int n, float tmin) const;
 
 private:
-    // Offers nearest every bounded primitive whose box the ray may cross, nearer boxes first.
-    void walk(const Ray& ray, float tmin, NearestHit& nearest) const;
+    // The pad of walk for r: how far the exact ray may be from it within the bounds.
+    double padFor(const Ray& r) const;
 
     const FlatPrimitives& m_primitives;
-    std::vector<Node> m_nodes;
-    std::vector<uint32_t> m_leafPrimitives;  // primitive indices in leaf order
+    // Copies of the bounded primitives' entries, in leaf order (before m_tree: its build fills
+    // them): a leaf's primitives are read from one place, not from across the whole list.
+    std::vector<FlatPrimitive> m_leaves;
+    WideBvh m_tree;
 };
 
 }  // namespace rt
