@@ -290,7 +290,7 @@ bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
     if (v == Verdict::Miss) return false;
     if (v == Verdict::Unsure) {
         const RayContext& ctx = r.context();
-        if (!ctx.exactSource || ctx.method != IntersectionMethod::Exact) return false;
+        if (!ctx.exactSource || !ctx.arithmetic.exact) return false;
         const exact::ExactRay ray = ctx.exactSource->exactRay(r.sample());
         const auto exactHit = exactNearest(ray, tmin);
         if (!exactHit) return false;
@@ -311,7 +311,7 @@ glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) c
         candidates.push_back(candidate);
     } else {
         const RayContext& ctx = ray.context();
-        if (ctx.exactSource && ctx.method == IntersectionMethod::Exact)
+        if (ctx.exactSource && ctx.arithmetic.exact)
             exactNearest(ctx.exactSource->exactRay(ray.sample()), tmin, &candidates);
     }
     const glm::dvec3 unitAxis = m_axis / std::sqrt(m_axis2);

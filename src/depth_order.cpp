@@ -10,7 +10,7 @@ std::optional<Bounded> atOrAfterTMin(const Ray& ray, const Object3D& object, Bou
     if (s > 0) return t;
     if (s < 0) return std::nullopt;
     const RayContext& ctx = ray.context();
-    if (ctx.exactSource && ctx.method == IntersectionMethod::Exact)
+    if (ctx.exactSource && ctx.arithmetic.exact)
         return object.exactDepth(ctx.exactSource->exactRay(ray.sample()), tmin) ? std::optional<Bounded>(t)
                                                                                  : std::nullopt;
     return t.value >= tmin ? std::optional<Bounded>(t) : std::nullopt;

@@ -3,6 +3,8 @@
 #include <array>
 #include <utility>
 
+#include "raytracer/sphere.h"
+
 namespace rt {
 
 namespace {
@@ -28,6 +30,18 @@ std::string_view intersectionMethodName(IntersectionMethod method) {
     for (const auto& [m, n] : kNames)
         if (m == method) return n;
     return "unknown";
+}
+
+RayArithmetic arithmeticOf(IntersectionMethod method) {
+    switch (method) {
+        case IntersectionMethod::FloatAlgebraic: return {false, true, floatAlgebraicSphereRoots};
+        case IntersectionMethod::DoubleAlgebraic: return {false, false, doubleAlgebraicSphereRoots};
+        case IntersectionMethod::FloatGeometric: return {false, true, floatGeometricSphereRoots};
+        case IntersectionMethod::DoubleGeometric: return {false, false, doubleGeometricSphereRoots};
+        case IntersectionMethod::Robust: return {false, false, nullptr};
+        case IntersectionMethod::Exact: break;
+    }
+    return {true, false, nullptr};
 }
 
 }  // namespace rt

@@ -130,7 +130,7 @@ int run(const std::vector<std::string>& args) {
     auto start = Clock::now();
     rt::Scene scene = rt::loadScene(options.input);
     const double parseMs = millisecondsSince(start);
-    scene.camera->setIntersectionMethod(options.method);
+    scene.camera->setArithmetic(rt::arithmeticOf(options.method));
 
     start = Clock::now();
     scene.root->prepare(scene.camera->generateRay(rt::pixelSample(0, 0, options.width, options.height)).context());

@@ -58,7 +58,7 @@ OrthographicCamera::OrthographicCamera(const SceneVec3& center, const SceneVec3&
     m_context.originError =
         roundBoundUp((cMax + reach) * gamma(8) * (1 + basisError) * 2 + reach * basisError);
     m_context.directionError = directionError;
-    m_context.method = IntersectionMethod::Exact;
+    m_context.arithmetic.exact = true;
     m_context.exactSource = this;
     m_parallel = ParallelRays{m_direction, m_center, m_horizontal, m_up, basisError, reach / 2, m_size};
     m_context.parallel = &m_parallel;
@@ -71,9 +71,9 @@ Ray OrthographicCamera::generateRay(glm::vec2 point) {
     return Ray(m_center + u * m_horizontal + v * m_up, m_direction);
 }
 
-void OrthographicCamera::setIntersectionMethod(IntersectionMethod method) {
-    m_context.method = method;
-    m_context.id = newRayContextId();  // structures built for the old method's rays are stale
+void OrthographicCamera::setArithmetic(const RayArithmetic& arithmetic) {
+    m_context.arithmetic = arithmetic;
+    m_context.id = newRayContextId();  // structures built for the old arithmetic's rays are stale
 }
 
 uint64_t newRayContextId() {

@@ -34,7 +34,7 @@ PerspectiveCamera::PerspectiveCamera(const SceneVec3& center, const SceneVec3& d
     m_context.originError = roundBoundUp(kUnitRoundoff * cMax);
     const double T = m_tanHalf * (1 + 4 * kUnitRoundoff);
     m_context.directionError = roundBoundUp(8 * (1 + 2 * T) * (b.basisError + gamma(6)) + gamma(8));
-    m_context.method = IntersectionMethod::Exact;
+    m_context.arithmetic.exact = true;
     m_context.exactSource = this;
     m_context.parallel = nullptr;
     m_context.id = newRayContextId();
@@ -61,8 +61,8 @@ Ray PerspectiveCamera::generateRay(glm::vec2 point) {
     return Ray(m_basis->centerDouble, unitDirection(a, c));
 }
 
-void PerspectiveCamera::setIntersectionMethod(IntersectionMethod method) {
-    m_context.method = method;
+void PerspectiveCamera::setArithmetic(const RayArithmetic& arithmetic) {
+    m_context.arithmetic = arithmetic;
     m_context.id = newRayContextId();
 }
 

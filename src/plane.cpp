@@ -39,7 +39,7 @@ std::optional<Bounded> Plane::parameter(const Ray& r, float tmin) const {
     }
     bool grazing = false;  // the divisor's sign was decided exactly; its bound is useless
     if (!dn.certainlyPositive() && !dn.certainlyNegative()) {
-        if (ctx.exactSource && ctx.method == IntersectionMethod::Exact) {
+        if (ctx.exactSource && ctx.arithmetic.exact) {
             if (!exactDepth(ctx.exactSource->exactRay(r.sample()), tmin)) return std::nullopt;
         }
         if (dn.value == 0) return std::nullopt;  // parallel as far as doubles can tell

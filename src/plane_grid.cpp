@@ -431,11 +431,10 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const ParallelRays& rays = *context.parallel;
     auto grid = std::make_unique<PlaneGrid>();
     grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
-    grid->exactKernel = context.method == IntersectionMethod::Exact;
+    grid->exactKernel = context.arithmetic.exact;
     const glm::dvec3& c = rays.planeOrigin;
     const double cMax = std::max({std::fabs(c.x), std::fabs(c.y), std::fabs(c.z)});
-    const bool single = context.method == IntersectionMethod::FloatAlgebraic ||
-                        context.method == IntersectionMethod::FloatGeometric;
+    const bool single = context.arithmetic.singlePrecision;
     // Rays start within extent of the plane origin: discs beyond cannot be hit.
     const double view = rays.extent * (1 + 16 * kUnitRoundoff) + context.originError * 4;
     grid->view = view;

@@ -43,7 +43,7 @@ float rayParameterOf(const Ray& ray, const Hit& hit, float tmin) {
     const double t = hit.getT();
     const float rounded = static_cast<float>(t);
     const RayContext& context = ray.context();
-    if (context.method != IntersectionMethod::Exact || !context.exactSource || !std::isfinite(rounded))
+    if (!context.arithmetic.exact || !context.exactSource || !std::isfinite(rounded))
         return rounded;
     // The exact t lies within hit.getTError() of t. If that interval, widened by the rounding
     // of the two subtractions below, is strictly inside the float's rounding interval, the

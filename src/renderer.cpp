@@ -28,15 +28,6 @@ ScreenSample pixelSample(int i, int j, int width, int height) {
     return ScreenSample{2 * int64_t{i} + 1 + s - width, 2 * int64_t{j} + 1 + s - height, 2 * s};
 }
 
-namespace {
-
-// Single-precision methods convert depth in single precision too, as such a renderer would.
-bool isSinglePrecision(IntersectionMethod m) {
-    return m == IntersectionMethod::FloatAlgebraic || m == IntersectionMethod::FloatGeometric;
-}
-
-}  // namespace
-
 // q = 255 (dmax - t) / (dmax - dmin), as (dmax - t) * (255 / (dmax - dmin)) in Bounded
 // arithmetic. The scale is computed from the exact decimals, not from their doubles: for a
 // window narrower than the doubles' spacing (dmin 1, dmax 1.00000000000000001, or 10^15 and
@@ -60,8 +51,9 @@ DepthMapping::DepthMapping(const DepthRange& range, const DepthOrigin* origin)
     }
 }
 
-uint8_t DepthMapping::roundedByte(IntersectionMethod method, const Hit& hit) const {
-    if (isSinglePrecision(method))
+uint8_t DepthMapping::roundedByte(bool singlePrecision, const Hit& hit) const {
+    // Single precision converts depth in single precision too, as such a renderer would.
+    if (singlePrecision)
         return clampByte(255.0f * (m_singleDmax - static_cast<float>(hit.getT())) / (m_singleDmax - m_singleDmin));
     return clampByte((m_dmax.value - hit.getT()) * m_roundedScale);
 }

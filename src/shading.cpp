@@ -54,7 +54,7 @@ Bounded boundedPower(Bounded x, double e, bool exponentExact) {
 
 bool LazyExactHit::exactRay() const {
     const RayContext& ctx = m_ray.context();
-    return ctx.exactSource && ctx.method == IntersectionMethod::Exact && m_hit.getObject();
+    return ctx.exactSource && ctx.arithmetic.exact && m_hit.getObject();
 }
 
 bool LazyExactHit::exactShading() const {

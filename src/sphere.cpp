@@ -17,11 +17,7 @@ namespace rt {
 
 namespace {
 
-struct Roots {
-    double t0, t1;  // t0 <= t1
-};
-
-std::optional<double> firstAtOrAfter(const Roots& roots, float tmin) {
+std::optional<double> firstAtOrAfter(const SphereRoots& roots, float tmin) {
     if (roots.t0 >= tmin) return roots.t0;
     if (roots.t1 >= tmin) return roots.t1;
     return std::nullopt;
@@ -30,7 +26,7 @@ std::optional<double> firstAtOrAfter(const Roots& roots, float tmin) {
 // Textbook algebraic form: a t^2 + b t + c = 0 with b = 2 f.d, discriminant b^2 - 4ac. It
 // cancels catastrophically when |f| >> r: b^2 and 4ac are both about 4|f|^2.
 template <typename T>
-std::optional<Roots> algebraicRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
+std::optional<SphereRoots> algebraicRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
                                     double radius) {
     using V = glm::vec<3, T>;
     const V f = V(o) - V(p);
@@ -42,14 +38,14 @@ std::optional<Roots> algebraicRoots(const glm::dvec3& o, const glm::dvec3& d, co
     const T disc = b * b - T(4) * a * c;
     if (disc < T(0)) return std::nullopt;
     const T root = squareRoot(disc);
-    return Roots{static_cast<double>((-b - root) / (T(2) * a)),
+    return SphereRoots{static_cast<double>((-b - root) / (T(2) * a)),
                  static_cast<double>((-b + root) / (T(2) * a))};
 }
 
 // Textbook geometric form: the closest approach tca along the normalised direction, the
 // squared distance |L|^2 - tca^2 from the centre. It cancels the same way.
 template <typename T>
-std::optional<Roots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
+std::optional<SphereRoots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
                                     double radius) {
     using V = glm::vec<3, T>;
     const V dir = V(d);
@@ -61,7 +57,7 @@ std::optional<Roots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, co
     const T d2 = glm::dot(L, L) - tca * tca;
     if (d2 > r * r) return std::nullopt;
     const T thc = squareRoot(r * r - d2);
-    return Roots{static_cast<double>((tca - thc) / len), static_cast<double>((tca + thc) / len)};
+    return SphereRoots{static_cast<double>((tca - thc) / len), static_cast<double>((tca + thc) / len)};
 }
 
 // Ray Tracing Gems ch. 7 (Haines, Guenther, Akenine-Moeller, "Precision Improvements for
@@ -69,7 +65,7 @@ std::optional<Roots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, co
 // a (r^2 - |f - (b'/a) d|^2): the perpendicular vector is small where it matters, so nothing
 // cancels. The roots are q/a and c/q with q = -(b' + copysign(sqrt(disc), b')), which never
 // cancels either; q = 0 only for the double root t = 0 (b' = 0 = disc).
-std::optional<Roots> robustRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
+std::optional<SphereRoots> robustRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
                                  double radius) {
     const glm::dvec3 f = o - p;
     const double a = glm::dot(d, d);
@@ -78,14 +74,27 @@ std::optional<Roots> robustRoots(const glm::dvec3& o, const glm::dvec3& d, const
     const double disc = a * (radius * radius - glm::dot(perp, perp));
     if (disc < 0) return std::nullopt;
     const double q = -(b + std::copysign(squareRoot(disc), b));
-    if (q == 0) return Roots{0.0, 0.0};
+    if (q == 0) return SphereRoots{0.0, 0.0};
     const double c = glm::dot(f, f) - radius * radius;
     const double r0 = q / a;
     const double r1 = c / q;
-    return r0 < r1 ? Roots{r0, r1} : Roots{r1, r0};
+    return r0 < r1 ? SphereRoots{r0, r1} : SphereRoots{r1, r0};
 }
 
 }  // namespace
+
+std::optional<SphereRoots> floatAlgebraicSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
+    return algebraicRoots<float>(o, d, c, r);
+}
+std::optional<SphereRoots> doubleAlgebraicSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
+    return algebraicRoots<double>(o, d, c, r);
+}
+std::optional<SphereRoots> floatGeometricSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
+    return geometricRoots<float>(o, d, c, r);
+}
+std::optional<SphereRoots> doubleGeometricSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
+    return geometricRoots<double>(o, d, c, r);
+}
 
 // With f = o - c, b = f.d, p = f - b d and g = r^2 - p.p evaluated in double, the bound
 // follows each quantity's error through the standard model (robust.h), in Euclidean norms,
@@ -257,16 +266,9 @@ std::optional<Bounded> Sphere::nearestT(const Ray& r, float tmin) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
-    std::optional<Roots> roots;
-    switch (ctx.method) {
-        case IntersectionMethod::FloatAlgebraic: roots = algebraicRoots<float>(o, d, m_center, m_radius); break;
-        case IntersectionMethod::DoubleAlgebraic: roots = algebraicRoots<double>(o, d, m_center, m_radius); break;
-        case IntersectionMethod::FloatGeometric: roots = geometricRoots<float>(o, d, m_center, m_radius); break;
-        case IntersectionMethod::DoubleGeometric: roots = geometricRoots<double>(o, d, m_center, m_radius); break;
-        case IntersectionMethod::Robust: roots = robustRoots(o, d, m_center, m_radius); break;
-        case IntersectionMethod::Exact: break;
-    }
-    if (ctx.method != IntersectionMethod::Exact) {
+    if (!ctx.arithmetic.exact) {
+        const auto roots = ctx.arithmetic.sphereRoots ? ctx.arithmetic.sphereRoots(o, d, m_center, m_radius)
+                                                      : robustRoots(o, d, m_center, m_radius);
         if (!roots) return std::nullopt;
         const auto t = firstAtOrAfter(*roots, tmin);
         if (!t) return std::nullopt;

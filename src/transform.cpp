@@ -79,7 +79,7 @@ Ray Transform::objectRay(const Ray& r, ObjectSpace& space) const {
         (1 + 2 * kUnitRoundoff) * m_maxRowAbsSum * world.directionError + gamma(5) * m_maxRowAbsSum * maxD;
     space.transform = this;
     space.world = world.exactSource;
-    space.context.method = world.method;
+    space.context.arithmetic = world.arithmetic;
     space.context.originError = roundBoundUp(2 * originError);
     space.context.directionError = roundBoundUp(2 * directionError);
     space.context.exactSource = world.exactSource ? &space : nullptr;
@@ -136,7 +136,7 @@ std::optional<exact::Depth> Transform::exactDepth(const exact::ExactRay& worldRa
     const exact::ExactRay ray = toObject(worldRay);
     const FixedSource source(ray);
     RayContext context;
-    context.method = IntersectionMethod::Exact;
+    context.arithmetic.exact = true;
     context.exactSource = &source;
     context.unitDirection = false;
     glm::dvec3 o, d;

@@ -99,7 +99,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
             if (s == 2) unsure = true;
         }
     }
-    const bool exactAvailable = ctx.exactSource && ctx.method == IntersectionMethod::Exact;
+    const bool exactAvailable = ctx.exactSource && ctx.arithmetic.exact;
     if (unsure) {
         if (exactAvailable) {
             if (!exactDepth(ctx.exactSource->exactRay(r.sample()), tmin)) return std::nullopt;

@@ -22,7 +22,7 @@ public:
     // plane are measured along it (fog).
     virtual glm::dvec3 viewDirection() const = 0;
     // How the rays it makes are intersected (the default is exact).
-    virtual void setIntersectionMethod(IntersectionMethod method) = 0;
+    virtual void setArithmetic(const RayArithmetic& arithmetic) = 0;
     // The context of its rays if they are all parallel (RayContext::parallel set), whose rays
     // parallelRay then makes from the context alone, with no virtual call; else null.
     virtual const RayContext* parallelRayContext() const { return nullptr; }

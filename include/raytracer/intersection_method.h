@@ -5,6 +5,8 @@
 #include <optional>
 #include <string_view>
 
+#include "raytracer/ray_arithmetic.h"
+
 namespace rt {
 
 enum class IntersectionMethod {
@@ -18,5 +20,7 @@ enum class IntersectionMethod {
 
 std::optional<IntersectionMethod> intersectionMethodFromName(std::string_view name);
 std::string_view intersectionMethodName(IntersectionMethod method);
+// The arithmetic that a camera's rays are intersected with under the method.
+RayArithmetic arithmeticOf(IntersectionMethod method);
 
 }  // namespace rt

@@ -31,7 +31,7 @@ public:
     glm::dvec3 viewDirection() const override { return m_direction; }
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
 
-    void setIntersectionMethod(IntersectionMethod method) override;
+    void setArithmetic(const RayArithmetic& arithmetic) override;
 
     const glm::dvec3& getCenter() const { return m_center; }
     const glm::dvec3& getDirection() const { return m_direction; }

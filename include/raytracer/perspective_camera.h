@@ -29,7 +29,7 @@ public:
     glm::dvec3 viewDirection() const override { return m_basis->direction; }
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
     std::optional<exact::Vec3> exactViewDirection(const exact::ExactRay& ray) const override;
-    void setIntersectionMethod(IntersectionMethod method) override;
+    void setArithmetic(const RayArithmetic& arithmetic) override;
 
     double tanHalfAngle() const { return m_tanHalf; }
     const RayContext& context() const { return m_context; }

@@ -54,7 +54,7 @@ struct PlaneGrid {
 
     // The RayContext::id it was built for; never matches if that was 0 (ids count from 1).
     uint64_t contextId = 0;
-    bool exactKernel = false;  // the context's method is the exact one: the plane kernel decides
+    bool exactKernel = false;  // the context's arithmetic is exact: the plane kernel decides
     // The context can rebuild its rays exactly (exact.h): a sphere the plane kernel cannot
     // decide is settled exactly in the frame, and spheres whose double plane coordinates
     // would be too coarse (a camera far away) have them worked out exactly.

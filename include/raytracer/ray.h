@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <glm/vec3.hpp>
 
-#include "raytracer/intersection_method.h"
+#include "raytracer/ray_arithmetic.h"
 
 namespace rt {
 
@@ -34,10 +34,10 @@ struct ParallelRays {
     double size = 0.0;
 };
 
-// What all rays of one render share: the intersection method, how far the computed origin
+// What all rays of one render share: how they are intersected, how far the computed origin
 // and direction may be from the exact ones, and who can rebuild a ray exactly.
 struct RayContext {
-    IntersectionMethod method = IntersectionMethod::Robust;
+    RayArithmetic arithmetic;  // by default the robust formula in double
     double originError = 0.0;     // per component, |origin - exact origin| <= originError
     double directionError = 0.0;  // per component, for the (unit) direction
     const exact::RaySource* exactSource = nullptr;  // null: the doubles are the exact ray

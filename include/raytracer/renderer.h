@@ -55,8 +55,8 @@ public:
     // Inline for the common case of the exact method, where the bounds decide the byte.
     uint8_t byteOf(const Ray& ray, const Hit& hit, float tmin) const {
         const RayContext& ctx = ray.context();
-        if (ctx.method != IntersectionMethod::Exact || !ctx.exactSource)
-            return roundedByte(ctx.method, hit);
+        if (!ctx.arithmetic.exact || !ctx.exactSource)
+            return roundedByte(ctx.arithmetic.singlePrecision, hit);
         // The byte lies in [floor(q - e), floor(q + e)] clamped; the bounds usually agree.
         const Bounded q = scaled(hit);
         const uint8_t lo = clampByte(q.value - q.error);
@@ -76,8 +76,8 @@ private:
         if (m_origin && hit.getDepthOrigin() == m_origin) return (m_dmaxFromOrigin - hit.getDepthOffset()) * m_scale;
         return (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
     }
-    // The byte as the other methods round it.
-    uint8_t roundedByte(IntersectionMethod method, const Hit& hit) const;
+    // The byte as arithmetic that is not exact rounds it.
+    uint8_t roundedByte(bool singlePrecision, const Hit& hit) const;
     // The byte in floor(q - e)..floor(q + e) that exact arithmetic picks, q = scaled(hit).
     uint8_t exactByte(const Ray& ray, const Hit& hit, float tmin, Bounded q) const;
 

@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/exact.h"
+#include "raytracer/intersection_method.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_number.h"
@@ -104,13 +105,17 @@ TEST(OrthographicCamera, TMinIsMinusInfinity) {
     EXPECT_EQ(camera.getTMin(), -std::numeric_limits<float>::infinity());
 }
 
-TEST(OrthographicCamera, DefaultsToTheExactMethodAndCanBeSwitched) {
+TEST(OrthographicCamera, DefaultsToExactArithmeticAndCanBeSwitched) {
     OrthographicCamera camera({0, 0, 0}, {0, 0, -1}, {0, 1, 0}, 1.0);
-    EXPECT_EQ(camera.context().method, IntersectionMethod::Exact);
-    camera.setIntersectionMethod(IntersectionMethod::FloatAlgebraic);
-    EXPECT_EQ(camera.context().method, IntersectionMethod::FloatAlgebraic);
-    EXPECT_EQ(camera.generateRay(ScreenSample{1, 1, 2}).context().method,
-              IntersectionMethod::FloatAlgebraic);
+    EXPECT_TRUE(camera.context().arithmetic.exact);
+    const uint64_t exactId = camera.context().id;
+    camera.setArithmetic(arithmeticOf(IntersectionMethod::FloatAlgebraic));
+    const RayArithmetic& a = camera.generateRay(ScreenSample{1, 1, 2}).context().arithmetic;
+    EXPECT_FALSE(a.exact);
+    EXPECT_TRUE(a.singlePrecision);
+    EXPECT_NE(a.sphereRoots, nullptr);
+    // Structures built for the exact rays (a plane grid) must not serve these.
+    EXPECT_NE(camera.context().id, exactId);
 }
 
 // Constructs a camera that must be refused, returning what it was refused for.

@@ -25,7 +25,7 @@ const std::string kCamera = "OrthographicCamera { center 0 0 10 direction 0 0 -1
 Image colorOf(const std::string& objects, int w = 64, int h = 64,
               IntersectionMethod method = IntersectionMethod::Exact) {
     Scene scene = parseScene(kCamera + "Group { numObjects 1 MaterialIndex 0 " + objects + " }\n", "scene.txt");
-    scene.camera->setIntersectionMethod(method);
+    scene.camera->setArithmetic(arithmeticOf(method));
     RenderSettings settings;
     settings.width = w;
     settings.height = h;

@@ -16,6 +16,7 @@
 
 #include "raytracer/depth_origin.h"
 #include "raytracer/group.h"
+#include "raytracer/intersection_method.h"
 #include "raytracer/material.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/sphere.h"
@@ -329,7 +330,7 @@ TEST(Group, PlaneGridAgreesWithEachSphereOnAStack) {
     std::deque<Sphere> spheres = stackedSpheres(300);
     for (IntersectionMethod method : kEveryMethod) {
         OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 4.0);
-        camera.setIntersectionMethod(method);
+        camera.setArithmetic(arithmeticOf(method));
         int hits = 0;
         expectGroupAgreesWithEachSphere(spheres, camera, 48, camera.getTMin(), ScreenSample{0, 0, 48}, 1, hits);
         EXPECT_GT(hits, 48 * 48 / 3) << intersectionMethodName(method);
@@ -378,7 +379,7 @@ TEST(Group, PlaneGridAgreesWithEachSphereOnNearlyConcentricShells) {
                              k % 2 ? &red : &green);
     for (IntersectionMethod method : kEveryMethod) {
         OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 1.0);
-        camera.setIntersectionMethod(method);
+        camera.setArithmetic(arithmeticOf(method));
         int hits = 0;
         expectGroupAgreesWithEachSphere(spheres, camera, 24, camera.getTMin(), ScreenSample{0, 0, 24}, 1, hits);
         EXPECT_EQ(hits, 27 * 27) << intersectionMethodName(method);
@@ -401,7 +402,7 @@ TEST(Group, PlaneGridAgreesWithEachSphereWhenAllAreInOneCell) {
     for (IntersectionMethod method : {IntersectionMethod::Exact, IntersectionMethod::Robust,
                                       IntersectionMethod::DoubleGeometric, IntersectionMethod::DoubleAlgebraic}) {
         OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 4.0);
-        camera.setIntersectionMethod(method);
+        camera.setArithmetic(arithmeticOf(method));
         int hits = 0;
         // Screen x = 0.5 + u / 4: u from 0.31 to 0.32 is x from 0.5775 to 0.58.
         expectGroupAgreesWithEachSphere(spheres, camera, 40, camera.getTMin(), ScreenSample{57750, 54250, 100000},

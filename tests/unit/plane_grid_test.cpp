@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "raytracer/intersection_method.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/plane_grid.h"
 #include "raytracer/sphere.h"
@@ -53,7 +54,7 @@ TEST(PlaneGrid, StackedSpheresForAnInexactMethodEndInTheTree) {
     std::deque<Sphere> spheres;
     for (int k = 0; k < 20000; ++k) spheres.emplace_back(glm::dvec3(0, 0, -k), 1.0, &red);
     OrthographicCamera camera({0, 0, 10}, {0, 0, -1}, {0, 1, 0}, 1.0);
-    camera.setIntersectionMethod(IntersectionMethod::FloatAlgebraic);
+    camera.setArithmetic(arithmeticOf(IntersectionMethod::FloatAlgebraic));
     const auto grid = buildPlaneGrid(flat(spheres), camera.context());
     EXPECT_FALSE(grid->leavesOutHidden);
     EXPECT_TRUE(grid->truncated);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "raytracer/intersection_method.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/ray_parameter.h"
 #include "raytracer/renderer.h"
@@ -32,7 +33,7 @@ struct AxisHit {
         EXPECT_TRUE(sphere.intersect(ray, hit, camera.getTMin()));
     }
     static Ray axisRay(OrthographicCamera& camera, IntersectionMethod method) {
-        camera.setIntersectionMethod(method);
+        camera.setArithmetic(arithmeticOf(method));
         return camera.generateRay(ScreenSample{1, 1, 2});
     }
     float t() const { return rayParameterOf(ray, hit, camera.getTMin()); }

@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/intersection_method.h"
 #include "raytracer/material.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/sphere.h"
@@ -254,7 +255,7 @@ TEST(Sphere, EveryMethodAgreesOnAnEasyCase) {
     Sphere sphere({0, 0, 0}, 5.0, &red);
     for (IntersectionMethod method : kAllMethods) {
         SCOPED_TRACE(std::string(intersectionMethodName(method)));
-        camera.setIntersectionMethod(method);
+        camera.setArithmetic(arithmeticOf(method));
         Hit h;
         EXPECT_TRUE(sphere.intersect(camera.generateRay(ScreenSample{8, 5, 10}), h, camera.getTMin()));
         EXPECT_EQ(h.getT(), 6.0);
@@ -318,12 +319,12 @@ TEST(Sphere, FarSmallSphereDefeatsFloatAlgebraicNotExact) {
     const ScreenSample outside{7, 5, 10};  // u = 0.2 * 0.1 = 0.02
     const ScreenSample inside{11, 10, 20};  // u = 0.05 * 0.1 = 0.005
 
-    camera.setIntersectionMethod(IntersectionMethod::FloatAlgebraic);
+    camera.setArithmetic(arithmeticOf(IntersectionMethod::FloatAlgebraic));
     Hit wrong;
     EXPECT_TRUE(sphere.intersect(camera.generateRay(outside), wrong, camera.getTMin()))
         << "float-algebraic no longer fails here: pick a harder case";
 
-    camera.setIntersectionMethod(IntersectionMethod::Exact);
+    camera.setArithmetic(arithmeticOf(IntersectionMethod::Exact));
     Hit h;
     EXPECT_FALSE(sphere.intersect(camera.generateRay(outside), h, camera.getTMin()));
     EXPECT_FALSE(h.hasHit());

@@ -251,7 +251,7 @@ TEST(TransformExact, SphereBoundHoldsForDirectionsOfAnyLength) {
         const Sphere sphere(c, radius, &test::red);
 
         RayContext context;
-        context.method = IntersectionMethod::Exact;
+        context.arithmetic.exact = true;
         context.originError = originError;
         context.directionError = directionError;
         context.unitDirection = false;

@@ -15,6 +15,7 @@
 #include <string_view>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/intersection_method.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
 
@@ -75,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         rt::IntersectionMethod::Exact,          rt::IntersectionMethod::FloatGeometric,
         rt::IntersectionMethod::DoubleAlgebraic, rt::IntersectionMethod::FloatAlgebraic,
     };
-    scene->camera->setIntersectionMethod(kMethods[size % 8]);
+    scene->camera->setArithmetic(rt::arithmeticOf(kMethods[size % 8]));
     rt::RenderSettings settings;
     settings.width = 4;
     settings.height = 4;
