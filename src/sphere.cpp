@@ -23,43 +23,6 @@ std::optional<double> firstAtOrAfter(const SphereRoots& roots, float tmin) {
     return std::nullopt;
 }
 
-// Textbook algebraic form: a t^2 + b t + c = 0 with b = 2 f.d, discriminant b^2 - 4ac. It
-// cancels catastrophically when |f| >> r: b^2 and 4ac are both about 4|f|^2.
-template <typename T>
-std::optional<SphereRoots> algebraicRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
-                                    double radius) {
-    using V = glm::vec<3, T>;
-    const V f = V(o) - V(p);
-    const V dir = V(d);
-    const T r = static_cast<T>(radius);
-    const T a = glm::dot(dir, dir);
-    const T b = T(2) * glm::dot(f, dir);
-    const T c = glm::dot(f, f) - r * r;
-    const T disc = b * b - T(4) * a * c;
-    if (disc < T(0)) return std::nullopt;
-    const T root = squareRoot(disc);
-    return SphereRoots{static_cast<double>((-b - root) / (T(2) * a)),
-                 static_cast<double>((-b + root) / (T(2) * a))};
-}
-
-// Textbook geometric form: the closest approach tca along the normalised direction, the
-// squared distance |L|^2 - tca^2 from the centre. It cancels the same way.
-template <typename T>
-std::optional<SphereRoots> geometricRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& p,
-                                    double radius) {
-    using V = glm::vec<3, T>;
-    const V dir = V(d);
-    const T len = glm::length(dir);
-    const V unit = dir / len;
-    const V L = V(p) - V(o);
-    const T r = static_cast<T>(radius);
-    const T tca = glm::dot(L, unit);
-    const T d2 = glm::dot(L, L) - tca * tca;
-    if (d2 > r * r) return std::nullopt;
-    const T thc = squareRoot(r * r - d2);
-    return SphereRoots{static_cast<double>((tca - thc) / len), static_cast<double>((tca + thc) / len)};
-}
-
 // Ray Tracing Gems ch. 7 (Haines, Guenther, Akenine-Moeller, "Precision Improvements for
 // Ray/Sphere Intersection", 2019): with f = o - p, b' = f.d, a = d.d, the discriminant is
 // a (r^2 - |f - (b'/a) d|^2): the perpendicular vector is small where it matters, so nothing
@@ -82,19 +45,6 @@ std::optional<SphereRoots> robustRoots(const glm::dvec3& o, const glm::dvec3& d,
 }
 
 }  // namespace
-
-std::optional<SphereRoots> floatAlgebraicSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
-    return algebraicRoots<float>(o, d, c, r);
-}
-std::optional<SphereRoots> doubleAlgebraicSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
-    return algebraicRoots<double>(o, d, c, r);
-}
-std::optional<SphereRoots> floatGeometricSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
-    return geometricRoots<float>(o, d, c, r);
-}
-std::optional<SphereRoots> doubleGeometricSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r) {
-    return geometricRoots<double>(o, d, c, r);
-}
 
 // With f = o - c, b = f.d, p = f - b d and g = r^2 - p.p evaluated in double, the bound
 // follows each quantity's error through the standard model (robust.h), in Euclidean norms,

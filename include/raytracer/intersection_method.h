@@ -1,6 +1,8 @@
 #pragma once
-// How a ray is intersected with a sphere. The default is exact; the others exist so the
-// benchmark can measure what exactness costs and what the textbook formulas get wrong.
+// The -intersect methods: how a ray is intersected with a sphere. The default is exact; the
+// others exist so the benchmark can measure what exactness costs and what the textbook
+// formulas get wrong. A benchmark concern, outside the core: each is a setting of the core's
+// RayArithmetic (ray_arithmetic.h), and the textbook formulas live in intersection_method.cpp.
 
 #include <optional>
 #include <string_view>

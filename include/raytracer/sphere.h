@@ -31,12 +31,6 @@ SphereDiscriminant boundedDiscriminantAnyLength(const glm::dvec3& origin, double
                                                 const glm::dvec3& direction, double directionError,
                                                 const glm::dvec3& center, double radius);
 
-// The textbook formulas of the benchmark's methods (intersection_method.cpp).
-std::optional<SphereRoots> floatAlgebraicSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r);
-std::optional<SphereRoots> doubleAlgebraicSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r);
-std::optional<SphereRoots> floatGeometricSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r);
-std::optional<SphereRoots> doubleGeometricSphereRoots(const glm::dvec3& o, const glm::dvec3& d, const glm::dvec3& c, double r);
-
 class Sphere final : public Object3D {
 public:
     Sphere(const SceneVec3& center, const SceneNumber& radius, const Material* material);
