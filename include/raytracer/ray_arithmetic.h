@@ -16,8 +16,8 @@ struct SphereRoots {
 using SphereRootsFormula = std::optional<SphereRoots> (*)(const glm::dvec3& origin, const glm::dvec3& direction,
                                                           const glm::dvec3& center, double radius);
 
-// How the rays of one context are intersected. The core knows only these fields; the
-// benchmark's named methods (intersection_method.h) are settings of them.
+// How the rays of one context are intersected. The core knows only these fields; each of
+// the benchmark's named methods (-intersect) is a setting of them, made at the command line.
 struct RayArithmetic {
     // Every decision exact: rigorous error bounds, settled exactly where they cannot tell
     // (given an exact source). Otherwise plain floating point, rounded as it falls.
