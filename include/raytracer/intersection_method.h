@@ -1,9 +1,13 @@
 #pragma once
-// How a ray is intersected with a sphere. The default is exact; the others exist so the
-// benchmark can measure what exactness costs and what the textbook formulas get wrong.
+// The -intersect methods: how a ray is intersected with a sphere. The default is exact; the
+// others exist so the benchmark can measure what exactness costs and what the textbook
+// formulas get wrong. A benchmark concern, outside the core: each is a setting of the core's
+// RayArithmetic (ray_arithmetic.h), and the textbook formulas live in intersection_method.cpp.
 
 #include <optional>
 #include <string_view>
+
+#include "raytracer/ray_arithmetic.h"
 
 namespace rt {
 
@@ -18,5 +22,7 @@ enum class IntersectionMethod {
 
 std::optional<IntersectionMethod> intersectionMethodFromName(std::string_view name);
 std::string_view intersectionMethodName(IntersectionMethod method);
+// The arithmetic that a camera's rays are intersected with under the method.
+RayArithmetic arithmeticOf(IntersectionMethod method);
 
 }  // namespace rt
