@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "raytracer/depth_order.h"
+#include "raytracer/exact_normal.h"
 #include "raytracer/hit.h"
 
 namespace rt {
@@ -329,6 +330,75 @@ glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) c
         if (glm::dot(n, ray.getDirection()) <= 0) return n;
     }
     return normalOf(candidates.front());
+}
+
+std::optional<exact::NormalVector> CappedQuadric::exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
+                                                              float tmin) const {
+    std::vector<int> tied;
+    if (!exactNearest(ray, tmin, &tied) || tied.empty()) return std::nullopt;
+    const exact::Tower& K = hit.field;
+    const exact::Vec3 p = hit.point();
+    exact::Vec3 w;
+    for (size_t i = 0; i < 3; ++i) w[i] = K.sub(p[i], K.constant(m_exactBase[i]));
+    const exact::Vec3 axis = exact::constantVector(K, m_exactAxis);
+    auto normalOf = [&](int k) {
+        if (k == 3) return axis;
+        if (k == 2) {
+            exact::Vec3 n;
+            for (size_t i = 0; i < 3; ++i) n[i] = K.scale(axis[i], exact::Rational(-1));
+            return n;
+        }
+        exact::Vec3 n = sideNormal(K, w);
+        // No gradient only at a cone's apex, where outward is along the axis.
+        if (K.sign(n[0]) == 0 && K.sign(n[1]) == 0 && K.sign(n[2]) == 0) return axis;
+        return n;
+    };
+    for (const int k : tied) {
+        exact::Vec3 n = normalOf(k);
+        if (K.sign(exact::dot(K, hit.direction, n)) <= 0) return exact::NormalVector{std::move(n)};
+    }
+    return exact::NormalVector{normalOf(tied.front())};
+}
+
+// normalAt's normal, from the face filtered() names: on a cap +-a / |a| in doubles, within a few
+// roundings (3.5u relative) of the exact unit axis; on the side its gradient n at w = p - base
+// with p = o + t d, normalised. Each coordinate of w errs by at most
+// eo + |t| ed + et (|d_i| + ed) plus the roundings of t d_i, the sum, the base and the
+// difference (4u of the magnitudes involved, as for a sphere); the gradient in Bounded
+// arithmetic at those bounds holds the exact one, so |n - exact| <= E per coordinate with E
+// the distance of normalAt's doubles from that enclosure plus its bound. The exact gradient
+// is then at least |n| - sqrt(3) E long, and normalising maps the error to at most
+// 2 sqrt(3) E / that, plus the normalisation's own roundings (gamma(4)).
+double CappedQuadric::normalError(const Ray& ray, const Hit& hit, float tmin) const {
+    constexpr double kNothingKnown = 2.0;
+    int candidate = -1;
+    Bounded tFiltered;
+    if (filtered(ray, tmin, candidate, tFiltered) != Verdict::Hit) return kNothingKnown;
+    if (candidate >= 2) return gamma(6);
+    const RayContext& ctx = ray.context();
+    const double t = hit.getT(), et = hit.getTError();
+    if (!std::isfinite(t) || !std::isfinite(et)) return kNothingKnown;
+    const glm::dvec3& o = ray.getOrigin();
+    const glm::dvec3& d = ray.getDirection();
+    const glm::dvec3 wDouble = ray.pointAtParameter(t) - m_base;
+    Bounded w[3];
+    for (int i = 0; i < 3; ++i) {
+        const double magnitude = std::fabs(o[i]) + std::fabs(t) * std::fabs(d[i]) + std::fabs(m_base[i]);
+        w[i] = Bounded{wDouble[i], roundBoundUp(ctx.originError + std::fabs(t) * ctx.directionError +
+                                                et * (std::fabs(d[i]) + ctx.directionError) +
+                                                4 * kUnitRoundoff * magnitude)};
+    }
+    Bounded enclosure[3];
+    sideNormal(w, enclosure);
+    const glm::dvec3 n = sideNormal(wDouble);
+    double e = 0.0;
+    for (int i = 0; i < 3; ++i) e = std::max(e, std::fabs(n[i] - enclosure[i].value) + enclosure[i].error);
+    e = roundBoundUp(e);
+    constexpr double kSqrt3 = 1.7320508075688774;
+    const double shortest = squareRoot(glm::dot(n, n)) * (1 - 4 * kUnitRoundoff) - kSqrt3 * e * (1 + 4 * kUnitRoundoff);
+    if (!(shortest > 0) || !std::isfinite(e)) return kNothingKnown;
+    const double bound = roundBoundUp(2 * kSqrt3 * e / shortest * (1 + 4 * kUnitRoundoff)) + gamma(4);
+    return std::min(bound, kNothingKnown);
 }
 
 }  // namespace rt

@@ -13,10 +13,6 @@ Cylinder::Cylinder(const SceneVec3& base, const SceneVec3& top, const SceneNumbe
     setCaps(m_radius2, m_radius2);
 }
 
-glm::dvec3 Cylinder::sideNormal(const glm::dvec3& w) const {
-    return w - (glm::dot(w, m_axis) / m_axis2) * m_axis;  // the radial direction
-}
-
 // The scene grammar's rule (scene_grammar.h): a closed cylinder from base to top.
 namespace {
 

@@ -59,7 +59,7 @@ bool LazyExactHit::exactRay() const {
 
 bool LazyExactHit::exactShading() const {
     if (!m_checked) {
-        m_exact = exactRay() && std::isfinite(m_normalError = m_hit.getObject()->normalError(m_ray, m_hit));
+        m_exact = exactRay() && std::isfinite(m_normalError = m_hit.getObject()->normalError(m_ray, m_hit, m_tmin));
         m_checked = true;
     }
     return m_exact;

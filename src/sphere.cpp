@@ -391,7 +391,7 @@ std::optional<exact::NormalVector> Sphere::exactNormal(const exact::ExactRay&, c
 // E = eo + |t| ed + et (|d_i| + ed) plus the roundings of t d_i, the sum, the centre and the
 // difference (4u of the magnitudes involved); the exact p - c has length r, and normalising
 // maps an error of |dv| <= sqrt(3) E to at most 2 |dv| / r, plus its own roundings (gamma(6)).
-double Sphere::normalError(const Ray& ray, const Hit& hit) const {
+double Sphere::normalError(const Ray& ray, const Hit& hit, float) const {
     const RayContext& ctx = ray.context();
     const double t = std::fabs(hit.getT());
     const double et = hit.getTError();

@@ -38,6 +38,15 @@ public:
     BoundingBox boundingBox() const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
+    // The side's gradient (the axis at a cone's apex), -a on the base cap, a on the end cap; on
+    // a rim the first of them, in that order, whose face the ray sees (n.d <= 0), else the
+    // first (as normalAt picks it).
+    std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
+                                                   float tmin) const override;
+    // From the side's gradient in Bounded arithmetic at the hit point's bounds; 2 (nothing
+    // known) where the filter cannot name the face alone (a rim, an exact fallback) or cannot
+    // bound the gradient away from zero (near a cone's apex).
+    double normalError(const Ray& ray, const Hit& hit, float tmin) const override;
 
 protected:
     // base and end as written; capSquaredRadii[k] for the cap at s = 0 (k = 0) and s = a.a
@@ -60,8 +69,12 @@ protected:
     virtual Coefficients side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const = 0;
     virtual ExactCoefficients side(const FieldScalar& dd, const FieldScalar& da, const FieldScalar& wd,
                                    const FieldScalar& wa, const FieldScalar& ww) const = 0;
-    // The side's outward normal (not normalised) at a point p of it, w = p - base.
+    // The side's outward normal (not normalised) at a point p of it, w = p - base: in doubles
+    // (normalAt's), in Bounded arithmetic (the same formula, for normalError's bound) and
+    // exactly (w an element vector of field).
     virtual glm::dvec3 sideNormal(const glm::dvec3& w) const = 0;
+    virtual void sideNormal(const Bounded w[3], Bounded n[3]) const = 0;
+    virtual exact::Vec3 sideNormal(const exact::Tower& field, const exact::Vec3& w) const = 0;
 
     glm::dvec3 m_base, m_axis;  // rounded; axis = end - base
     exact::Rational m_radius2;  // the solid's radius squared (at its base)
@@ -87,7 +100,8 @@ private:
 };
 
 // A solid whose side's quadratic Derived::coefficients(dd, da, wd, wa, ww, aa, r2, a, b, c)
-// gives once, for any number type: this writes CappedQuadric's two side() overloads with it.
+// and outward normal Derived::gradient(w, a, aa, r2, n) give once, for any number type: this
+// writes CappedQuadric's side() and sideNormal() overloads with them.
 template <typename Derived>
 class CappedQuadricOf : public CappedQuadric {
 protected:
@@ -108,6 +122,28 @@ private:
         Derived::coefficients(dd, da, wd, wa, ww, FieldScalar{&K, K.constant(m_exactAxis2)},
                               FieldScalar{&K, K.constant(m_radius2)}, q.a, q.b, q.c);
         return q;
+    }
+    glm::dvec3 sideNormal(const glm::dvec3& w) const override {
+        const double wv[3] = {w.x, w.y, w.z}, a[3] = {m_axis.x, m_axis.y, m_axis.z};
+        double n[3];
+        Derived::gradient(wv, a, m_axis2, m_radius2Double, n);
+        return {n[0], n[1], n[2]};
+    }
+    void sideNormal(const Bounded w[3], Bounded n[3]) const override {
+        Bounded a[3];
+        for (int i = 0; i < 3; ++i) a[i] = Bounded{m_axis[i], kUnitRoundoff * std::fabs(m_axis[i])};
+        const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
+        const Bounded r2{m_radius2Double, 2 * kUnitRoundoff * m_radius2Double};
+        Derived::gradient(w, a, aa, r2, n);
+    }
+    exact::Vec3 sideNormal(const exact::Tower& K, const exact::Vec3& w) const override {
+        FieldScalar ws[3], a[3], n[3];
+        for (int i = 0; i < 3; ++i) {
+            ws[i] = FieldScalar{&K, w[static_cast<size_t>(i)]};
+            a[i] = FieldScalar{&K, K.constant(m_exactAxis[i])};
+        }
+        Derived::gradient(ws, a, FieldScalar{&K, K.constant(m_exactAxis2)}, FieldScalar{&K, K.constant(m_radius2)}, n);
+        return {std::move(n[0].value), std::move(n[1].value), std::move(n[2].value)};
     }
 };
 

@@ -24,9 +24,15 @@ public:
         b = aa2 * wd - aa * wa * da + r2 * rest * da;
         c = aa2 * ww - aa * wa * wa - r2 * rest * rest;
     }
-
-private:
-    glm::dvec3 sideNormal(const glm::dvec3& w) const override;
+    // The side's outward normal at w = p - base, for CappedQuadricOf: half the gradient of
+    // a.a (|w|^2 a.a - (w.a)^2) - r^2 (a.a - w.a)^2, aa (aa w - (w.a) a) + r^2 (aa - w.a) a,
+    // which vanishes at the apex (w = a) alone.
+    template <typename T>
+    static void gradient(const T w[3], const T a[3], const T& aa, const T& r2, T n[3]) {
+        const T wa = w[0] * a[0] + w[1] * a[1] + w[2] * a[2];
+        const T along = r2 * (aa - wa);
+        for (int i = 0; i < 3; ++i) n[i] = aa * (aa * w[i] - wa * a[i]) + along * a[i];
+    }
 };
 
 }  // namespace rt

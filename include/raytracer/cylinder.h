@@ -21,9 +21,13 @@ public:
         b = wd * aa - wa * da;
         c = ww * aa - wa * wa - r2 * aa;
     }
-
-private:
-    glm::dvec3 sideNormal(const glm::dvec3& w) const override;
+    // The side's outward normal at w = p - base, for CappedQuadricOf: aa w - (w.a) a, the
+    // radial direction times a.a.
+    template <typename T>
+    static void gradient(const T w[3], const T a[3], const T& aa, const T& /*r2*/, T n[3]) {
+        const T wa = w[0] * a[0] + w[1] * a[1] + w[2] * a[2];
+        for (int i = 0; i < 3; ++i) n[i] = aa * w[i] - wa * a[i];
+    }
 };
 
 }  // namespace rt

@@ -56,8 +56,9 @@ public:
     // A bound on every component of |normalAt(ray, hit, tmin) - the exact unit normal|, for the
     // shading's floating-point filter. Infinity: none known, and then shading decides from
     // normalAt's doubles as they are, without asking exactNormal (an object that has an exact
-    // normal gives a bound too).
-    virtual double normalError(const Ray& /*ray*/, const Hit& /*hit*/) const {
+    // normal gives a bound too). 2 bounds any two unit vectors: it sends every decision that
+    // depends on the normal to exact arithmetic (a normal the doubles cannot tell at all).
+    virtual double normalError(const Ray& /*ray*/, const Hit& /*hit*/, float /*tmin*/) const {
         return std::numeric_limits<double>::infinity();
     }
     // Whether exactNormal does not depend on the ray (a plane's, a triangle's): shading

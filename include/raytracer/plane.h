@@ -23,7 +23,7 @@ public:
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay&, const exact::ExactHit& hit, float) const override {
         return exact::NormalVector{exact::constantVector(hit.field, m_normal)};
     }
-    double normalError(const Ray&, const Hit&) const override { return m_unitNormalError; }
+    double normalError(const Ray&, const Hit&, float) const override { return m_unitNormalError; }
     bool hasConstantNormal() const override { return true; }
 
 private:

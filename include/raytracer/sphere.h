@@ -48,7 +48,7 @@ public:
     // p - c at the exact hit point.
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
                                            float tmin) const override;
-    double normalError(const Ray& ray, const Hit& hit) const override;
+    double normalError(const Ray& ray, const Hit& hit, float tmin) const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray,
                                            float tmin) const override;
 

@@ -141,5 +141,60 @@ TEST(ExactShading, FogUnderAPerspectiveCamera) {
     EXPECT_EQ(render(lit, 3, 1, 0, 0).color, (std::array<int, 3>{102, 102, 102}));
 }
 
+// tests/reference/scenes2/cyl_rim_ties_ortho.txt: a cylinder and two cones, lit along the
+// view and along -x, the cones' apexes on the pixel centres (1, 16) and (29, 5) of 33x33.
+const std::string kRimTies = "OrthographicCamera { center 0 4 4 direction 0 -3 -4 up 0 1 0 size 3.96 }\n"
+                             "Lights { numLights 2 DirectionalLight { direction 0 -3 -4 color 0.5 0.5 0.5 }\n"
+                             "DirectionalLight { direction -1 0 0 color 0.25 0.5 0.75 } }\n"
+                             "Background { color 0.25 0.125 0 ambientLight 0.125 0.125 0.125 }\n"
+                             "Materials { numMaterials 2\n"
+                             "PhongMaterial { diffuseColor 0.75 0.75 0.75 specularColor 0.5 0.5 0.5 exponent 2 }\n"
+                             "PhongMaterial { diffuseColor 0.5 0.25 0.75 specularColor 0.25 0.25 0.25 exponent 5 } }\n"
+                             "Group { numObjects 3 MaterialIndex 0 Cylinder { base 0 -1 0 top 0 1 0 radius 1 }\n"
+                             "MaterialIndex 1 Cone { base -1.8 -1 0 apex -1.8 1 0 radius 0.5 }\n"
+                             "Cone { base 1.56 1 0 apex 1.56 -0.2 0.6 radius 0.375 } }\n";
+
+TEST(ExactShading, ConeSideInTheLightsPlaneHasNoHighlight) {
+    // Column 1 lies in the plane of the first cone's axis and the view: there N_x = 0 exactly,
+    // so N.L = 0 for the light along -x, which adds neither diffuse light nor a highlight. The
+    // double gradient's N_x was a rounding residue > 0 and added both (97, 62, 138).
+    EXPECT_EQ(render(kRimTies, 33, 33, 1, 15).color, (std::array<int, 3>{95, 58, 133}));
+}
+
+TEST(ExactShading, ConeApexNormalIsTheAxis) {
+    // At the first cone's apex the side's gradient vanishes: the normal is the axis (0, 1, 0),
+    // not the direction of the doubles' rounding noise (normals (114, 0, 228)).
+    const Pixel apex = render(kRimTies, 33, 33, 1, 16);
+    EXPECT_EQ(apex.normal, (std::array<int, 3>{0, 255, 0}));
+    EXPECT_EQ(apex.color, (std::array<int, 3>{56, 29, 83}));
+    // The second cone's axis (0, -1.2, 0.6) faces away from the ray (0, -3, -4): a back face,
+    // black, where the noise made a front face (108, 68, 147).
+    const Pixel back = render(kRimTies, 33, 33, 29, 5);
+    EXPECT_EQ(back.normal, (std::array<int, 3>{0, 228, 114}));
+    EXPECT_EQ(back.color, (std::array<int, 3>{0, 0, 0}));
+}
+
+TEST(ExactShading, CylinderNormalByteOnABoundary) {
+    // On the columns x = +-0.6 of the cylinder of radius 1 the normal is (0.6, 0, 0.8)
+    // exactly (seen from (0, 4, 4) along (0, -3, -4), the side point is (0.6, y, 0.8)):
+    // 255 |N| = (153, 0, 204). The doubles gave 203 for 0.8.
+    EXPECT_EQ(render(kRimTies, 33, 33, 11, 11).normal, (std::array<int, 3>{153, 0, 204}));
+}
+
+TEST(ExactShading, FogOfAHitFoundByTheExactFallback) {
+    // tests/reference/scenes2/fog_cone_axis_ortho.txt: every ray is perpendicular to the cone's
+    // axis, which the filter cannot tell, so each hit is found exactly and its double t carries
+    // no bound. The fog factor was then taken as 1/2 (104, 132, 234 here); from the exact
+    // depth z = t it is 0.42..., as the reference renderer gives.
+    const std::string text = "OrthographicCamera { center 0 2 6 direction 0 0 -1 up 0 1 0 size 2 }\n"
+                             "Lights { numLights 1 DirectionalLight { direction -1 0 -1 color 0.5 0.75 1 } }\n"
+                             "Background { color 0.25 0.5 0.75 ambientLight 0.25 0.5 0 }\n"
+                             "Fog { color 0.5 0.25 1 near 3 far 7 }\n"
+                             "Materials { numMaterials 1 PhongMaterial { diffuseColor 0.2 0.6 0.4 "
+                             "specularColor 0.75 0.25 1 exponent 2 } }\n"
+                             "Group { numObjects 1 MaterialIndex 0 Cone { base 0.25 2 0.5 apex 1.25 2 0.5 radius 1.5 } }\n";
+    EXPECT_EQ(render(text, 24, 24, 15, 23).color, (std::array<int, 3>{98, 151, 229}));
+}
+
 }  // namespace
 }  // namespace rt
