@@ -9,6 +9,7 @@
 
 #include "raytracer/correctly_rounded.h"
 #include "raytracer/depth_order.h"
+#include "raytracer/exact_normal.h"
 #include "raytracer/hit.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_grammar.h"
@@ -23,6 +24,16 @@ Transform::Transform(const ExactMatrix& objectToWorld, Object3D* child) : m_chil
     m_toObject = inverse->rounded();
     const glm::dmat4 normal = inverse->transposed().rounded();
     m_normalToWorld = glm::dmat3(normal);
+    // |(M^-1)^T n| >= |n| / ||M||_2 >= |n| / ||M||_F (upper 3x3); the rounded entries, within
+    // u of M's, and the sum's roundings are far inside the widening.
+    double frobenius2 = 0;
+    for (int column = 0; column < 3; ++column)
+        for (int row = 0; row < 3; ++row) frobenius2 += m_toWorld[column][row] * m_toWorld[column][row];
+    m_shortestNormal = 1 / (std::sqrt(frobenius2) * (1 + 1e-12));
+    for (int row = 0; row < 3; ++row)
+        m_normalRowAbsSum = std::max(m_normalRowAbsSum, std::fabs(m_normalToWorld[0][row]) +
+                                                            std::fabs(m_normalToWorld[1][row]) +
+                                                            std::fabs(m_normalToWorld[2][row]));
     for (int row = 0; row < 3; ++row) {
         m_maxTranslationAbs = std::max(m_maxTranslationAbs, std::fabs(m_toObject[3][row]));
         m_maxRowAbsSum = std::max(m_maxRowAbsSum, std::fabs(m_toObject[0][row]) + std::fabs(m_toObject[1][row]) +
@@ -130,10 +141,16 @@ bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
 }
 
 std::optional<exact::Depth> Transform::exactDepth(const exact::ExactRay& worldRay, float tmin) const {
+    const exact::ExactRay ray = toObject(worldRay);
+    const Object3D* primitive = nearestPrimitive(ray, tmin);
+    if (!primitive) return std::nullopt;
+    return primitive->exactDepth(ray, tmin);
+}
+
+const Object3D* Transform::nearestPrimitive(const exact::ExactRay& ray, float tmin) const {
     // Which of the child's primitives is the nearest (for a group, one of many) is the child's
     // own decision, made on the exact object-space ray rounded to doubles with the bounds of
     // that rounding (filtered, and exactly where they cannot tell); its depth is then exact.
-    const exact::ExactRay ray = toObject(worldRay);
     const FixedSource source(ray);
     RayContext context;
     context.method = IntersectionMethod::Exact;
@@ -148,13 +165,57 @@ std::optional<exact::Depth> Transform::exactDepth(const exact::ExactRay& worldRa
         d[i] = approximateWithin(ray.field, ray.direction()[i], e);
         directionError = std::max(directionError, e);
     }
-    if (!isFinite(o) || !isFinite(d)) return std::nullopt;
+    if (!isFinite(o) || !isFinite(d)) return nullptr;
     context.originError = originError;
     context.directionError = directionError;
     const Ray rounded(o, d, context, ScreenSample{});
     Hit hit;
-    if (!m_child->intersect(rounded, hit, tmin) || !hit.getObject()) return std::nullopt;
-    return hit.getObject()->exactDepth(ray, tmin);
+    if (!m_child->intersect(rounded, hit, tmin)) return nullptr;
+    return hit.getObject();
+}
+
+std::optional<exact::NormalVector> Transform::exactNormal(const exact::ExactRay& worldRay, const exact::ExactHit& hit,
+                                                          float tmin) const {
+    // The child's hit on the exact object-space ray has the same depth as the world's (t is
+    // the world's t), so its field is hit.field too.
+    const exact::ExactRay ray = toObject(worldRay);
+    const Object3D* primitive = nearestPrimitive(ray, tmin);
+    if (!primitive) return std::nullopt;
+    const auto depth = primitive->exactDepth(ray, tmin);
+    if (!depth) return std::nullopt;
+    const exact::ExactHit inner = exact::exactHitOf(ray, *depth);
+    const auto n = primitive->exactNormal(ray, inner, tmin);
+    if (!n) return std::nullopt;
+    const exact::Tower& K = hit.field;
+    if (inner.field.levels() != K.levels()) return std::nullopt;  // not the world's hit
+    // (M^-1)^T n: coordinate i is sum_j (M^-1)_ji n_j.
+    exact::NormalVector world;
+    for (int i = 0; i < 3; ++i) {
+        exact::Number sum = K.constant(0);
+        for (int j = 0; j < 3; ++j) {
+            const exact::Rational& m = m_exactToObject.at(j, i);
+            if (sgn(m) != 0) sum = K.add(sum, K.scale(K.lift(n->coordinates[static_cast<size_t>(j)]), m));
+        }
+        world.coordinates[static_cast<size_t>(i)] = std::move(sum);
+    }
+    return world;
+}
+
+// normalAt's normal is v / |v| with v = R n' in doubles: R the rounded (M^-1)^T (entries within
+// u of the exact ones) and n' the child's unit normal within e of the exact unit n. Per row,
+// |v_i - (M^-1)^T n|_i <= A_i e + u A_i + gamma(3) A_i (1 + e) (A_i: the row's absolute sum),
+// at most E = A (e + gamma(5) (1 + e)). The exact (M^-1)^T n is at least m_shortestNormal
+// long, so normalising maps the error to 2 sqrt(3) E / that, plus its own roundings.
+double Transform::normalError(const Ray& r, const Hit&, float tmin) const {
+    ObjectSpace space;
+    const Ray ray = objectRay(r, space);
+    Hit inside;
+    if (!m_child->intersect(ray, inside, tmin) || !inside.getObject()) return std::numeric_limits<double>::infinity();
+    const double childError = inside.getObject()->normalError(ray, inside, tmin);
+    if (!std::isfinite(childError)) return childError;
+    const double e = roundBoundUp(m_normalRowAbsSum * (childError + gamma(5) * (1 + childError)));
+    const double bound = roundBoundUp(2 * 1.7320508075688774 * e / m_shortestNormal) + gamma(4);
+    return std::min(bound, 2.0);
 }
 
 glm::dvec3 Transform::normalAt(const Ray& r, const Hit&, float tmin) const {

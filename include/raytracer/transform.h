@@ -24,6 +24,11 @@ public:
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
     // The child's nearest exact depth along the ray taken exactly into object space.
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
+    // (M^-1)^T n, exactly, with n the child's exact normal at its hit on the exact object-space
+    // ray; and a bound on normalAt's normal from the child's bound.
+    std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
+                                                   float tmin) const override;
+    double normalError(const Ray& ray, const Hit& hit, float tmin) const override;
 
     Object3D* child() const { return m_child; }
 
@@ -41,6 +46,9 @@ private:
     };
     // The ray in object space; space receives its context (the ray points to it).
     Ray objectRay(const Ray& r, ObjectSpace& space) const;
+    // Which of the child's primitives the exact object-space ray meets first (exactDepth's
+    // decision), or null.
+    const Object3D* nearestPrimitive(const exact::ExactRay& objectRay, float tmin) const;
 
     Object3D* m_child;  // owned by the scene
     glm::dmat4 m_toWorld;
@@ -50,6 +58,10 @@ private:
     double m_maxRowAbsSum = 0;
     double m_maxTranslationAbs = 0;
     glm::dmat3 m_normalToWorld;  // (M^-1)^T, upper 3x3
+    // For normalError: the largest sum of the absolute values of a row of m_normalToWorld, and
+    // a lower bound on |(M^-1)^T n| over unit vectors n (1 / the Frobenius norm of M's 3x3).
+    double m_normalRowAbsSum = 0;
+    double m_shortestNormal = 0;
     ExactMatrix m_exactToObject;
 };
 

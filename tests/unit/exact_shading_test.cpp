@@ -196,5 +196,29 @@ TEST(ExactShading, FogOfAHitFoundByTheExactFallback) {
     EXPECT_EQ(render(text, 24, 24, 15, 23).color, (std::array<int, 3>{98, 151, 229}));
 }
 
+TEST(ExactShading, NormalAndColourInsideATransform) {
+    // The plane's normal (0, 2.1, 0.4) through the inverse transpose of Scale 0.3 0.7 0.1 is
+    // (0, 3, 4) in the world: N.L = 4/5 and 255 |N| = (0, 153, 204) exactly, as outside a
+    // transform (DiffuseByteOnABoundary). From doubles: (203, 101, 183) and (0, 153, 203).
+    const Pixel p = render(kHeadOnLight + "Materials { numMaterials 1 Material { diffuseColor 1 0.5 0.9 } }\n"
+                                          "Group { numObjects 1 MaterialIndex 0 Transform { Scale 0.3 0.7 0.1 "
+                                          "Plane { normal 0 2.1 0.4 offset 0 } } }\n");
+    EXPECT_EQ(p.color, (std::array<int, 3>{204, 102, 183}));
+    EXPECT_EQ(p.normal, (std::array<int, 3>{0, 153, 204}));
+}
+
+TEST(ExactShading, ConeApexInsideATransform) {
+    // The rim-ties scene with its second cone moved by Translate 0 0 0 (through nested
+    // transforms): its apex normal is still the axis, and a back face.
+    std::string text = kRimTies;
+    const std::string cone = "Cone { base 1.56 1 0 apex 1.56 -0.2 0.6 radius 0.375 }";
+    text.replace(text.find(cone), cone.size(),
+                 "Transform { Translate 0 0 0 Transform { UniformScale 1 " + cone + " } }");
+    const Pixel back = render(text, 33, 33, 29, 5);
+    EXPECT_EQ(back.normal, (std::array<int, 3>{0, 228, 114}));
+    EXPECT_EQ(back.color, (std::array<int, 3>{0, 0, 0}));
+    EXPECT_EQ(render(text, 33, 33, 1, 15).color, (std::array<int, 3>{95, 58, 133}));
+}
+
 }  // namespace
 }  // namespace rt
