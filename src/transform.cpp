@@ -206,25 +206,64 @@ std::optional<exact::NormalVector> Transform::exactNormal(const exact::ExactRay&
 // |v_i - (M^-1)^T n|_i <= A_i e + u A_i + gamma(3) A_i (1 + e) (A_i: the row's absolute sum),
 // at most E = A (e + gamma(5) (1 + e)). The exact (M^-1)^T n is at least m_shortestNormal
 // long, so normalising maps the error to 2 sqrt(3) E / that, plus its own roundings.
-double Transform::normalError(const Ray& r, const Hit&, float tmin) const {
-    ObjectSpace space;
-    const Ray ray = objectRay(r, space);
-    Hit inside;
-    if (!m_child->intersect(ray, inside, tmin) || !inside.getObject()) return std::numeric_limits<double>::infinity();
-    const double childError = inside.getObject()->normalError(ray, inside, tmin);
+namespace {
+
+// The child's normal error at the hit normalAt last worked out on this thread, for
+// normalError right after it (the shading asks for both, in that order): that spares a third
+// intersection of the child, which for a mesh is a whole traversal (a third of the time of a
+// transformed mesh, measured). Keyed by the call's objects and values, so that any other
+// call misses and intersects again.
+struct LastChildError {
+    const Transform* transform = nullptr;
+    const Ray* ray = nullptr;
+    const Hit* hit = nullptr;
+    glm::dvec3 direction{0.0};
+    ScreenSample sample;
+    double t = 0;
+    float tmin = 0;
+    double error = 0;
+
+    bool matches(const Transform* x, const Ray& r, const Hit& h, float m) const {
+        return transform == x && ray == &r && hit == &h && direction == r.getDirection() &&
+               sample.xNumerator == r.sample().xNumerator && sample.yNumerator == r.sample().yNumerator &&
+               sample.denominator == r.sample().denominator && t == h.getT() && tmin == m;
+    }
+};
+thread_local LastChildError lastChildError;
+
+}  // namespace
+
+double Transform::normalError(const Ray& r, const Hit& hit, float tmin) const {
+    double childError;
+    if (lastChildError.matches(this, r, hit, tmin)) {
+        childError = lastChildError.error;
+    } else {
+        ObjectSpace space;
+        const Ray ray = objectRay(r, space);
+        Hit inside;
+        if (!m_child->intersect(ray, inside, tmin) || !inside.getObject())
+            return std::numeric_limits<double>::infinity();
+        childError = inside.getObject()->normalError(ray, inside, tmin);
+    }
     if (!std::isfinite(childError)) return childError;
     const double e = roundBoundUp(m_normalRowAbsSum * (childError + gamma(5) * (1 + childError)));
     const double bound = roundBoundUp(2 * 1.7320508075688774 * e / m_shortestNormal) + gamma(4);
     return std::min(bound, 2.0);
 }
 
-glm::dvec3 Transform::normalAt(const Ray& r, const Hit&, float tmin) const {
+glm::dvec3 Transform::normalAt(const Ray& r, const Hit& hit, float tmin) const {
     // The same intersection again, in object space: only the final hit of a ray asks for it.
     ObjectSpace space;
     const Ray ray = objectRay(r, space);
     Hit inside;
     if (!m_child->intersect(ray, inside, tmin) || !inside.getObject()) return glm::dvec3(0.0);
     const glm::dvec3 n = m_normalToWorld * inside.getObject()->normalAt(ray, inside, tmin);
+    // For normalError next, where exact shading may ask for it (after the child's normalAt,
+    // which for a nested transform fills this in for itself first).
+    if (r.context().exactSource) {
+        const double childError = inside.getObject()->normalError(ray, inside, tmin);
+        lastChildError = LastChildError{this, &r, &hit, r.getDirection(), r.sample(), hit.getT(), tmin, childError};
+    }
     const double length = std::sqrt(glm::dot(n, n));
     return length > 0 ? n / length : glm::dvec3(0.0);
 }
