@@ -70,6 +70,9 @@ std::array<uint8_t, 3> Fog::bytes(const Shader& shader, bool needNormal, const R
     double lo = std::clamp(f.value - f.error, 0.0, 1.0), hi = std::clamp(f.value + f.error, 0.0, 1.0);
     if (std::isnan(lo) || std::isnan(hi)) lo = 0, hi = 1;
     const Bounded fc{(lo + hi) / 2, roundBoundUp((hi - lo) / 2)};
+    // The doubles' own f, for bytes no exact decision reaches: not the middle of the interval,
+    // which for a t without a bound (an exact fallback's) is 1/2 whatever the distance.
+    const double fPlain = std::isnan(f.value) ? fc.value : std::clamp(f.value, 0.0, 1.0);
 
     std::array<int, 3> byteLo{}, byteHi{};
     std::array<uint8_t, 3> out{};
@@ -84,7 +87,7 @@ std::array<uint8_t, 3> Fog::bytes(const Shader& shader, bool needNormal, const R
         byteLo[i] = bounded ? clampedFloor(v.value - v.error) : 0;
         byteHi[i] = bounded ? clampedFloor(v.value + v.error) : 255;
         // The doubles' own answer, for a byte no exact decision reaches.
-        const double plain = 255.0 * (c.value + fc.value * (g.value - c.value));
+        const double plain = 255.0 * (c.value + fPlain * (g.value - c.value));
         out[i] = static_cast<uint8_t>(byteLo[i] == byteHi[i] ? byteLo[i] : clampedFloor(plain));
         decided = decided && byteLo[i] == byteHi[i];
     }

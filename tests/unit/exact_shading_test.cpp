@@ -5,10 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <limits>
 #include <string>
 
+#include "raytracer/fog.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
+#include "raytracer/shading.h"
 
 namespace rt {
 namespace {
@@ -218,6 +221,25 @@ TEST(ExactShading, ConeApexInsideATransform) {
     EXPECT_EQ(back.normal, (std::array<int, 3>{0, 228, 114}));
     EXPECT_EQ(back.color, (std::array<int, 3>{0, 0, 0}));
     EXPECT_EQ(render(text, 33, 33, 1, 15).color, (std::array<int, 3>{95, 58, 133}));
+}
+
+TEST(ExactShading, FogOfAnUnboundedDepthWithoutAnExactRay) {
+    // A hit whose t carries no bound, on a ray no exact arithmetic can rebuild: the bytes come
+    // from the doubles, with f from t (2 of near 0 .. far 8: f = 1/4, 255 * 3/4 = 191.25), not
+    // from the middle of f's unbounded interval (1/2: 127).
+    const Material white(glm::vec3(1.0f));
+    const Shader shader({}, Color(glm::vec3(0.0f)), false);
+    Fog fog;
+    fog.color = Color(glm::vec3(0.0f));
+    fog.near = SceneNumber(0.0);
+    fog.far = SceneNumber(8.0);
+    const Ray ray(glm::dvec3(0.0, 0.0, 10.0), glm::dvec3(0.0, 0.0, -1.0));
+    Hit hit;
+    hit.set(2.0, std::numeric_limits<double>::infinity(), &white, nullptr, glm::dvec3(0.0, 0.0, 8.0));
+    LazyExactHit exactHit(ray, hit, 0.0f);
+    const glm::dvec3 normal(0.0, 0.0, 1.0);
+    EXPECT_EQ(fog.bytes(shader, false, ray, hit, normal, exactHit, glm::dvec3(0.0, 0.0, -1.0)),
+              (std::array<uint8_t, 3>{191, 191, 191}));
 }
 
 }  // namespace
