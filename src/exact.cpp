@@ -1,4 +1,5 @@
 #include "raytracer/exact.h"
+#include "raytracer/robust.h"
 
 #include <algorithm>
 #include <cassert>
@@ -293,6 +294,20 @@ double approximate(const ExactRay& ray, const Depth& a) {
     if (a.rootSign == 0) return base;
     const double radicand = std::max(0.0, ray.field.approximate(a.radicand));
     return base + a.rootSign * std::sqrt(radicand);
+}
+
+// The interval is checked exactly (two signs) and widened until it holds x.
+double approximateWithin(const Tower& K, const Number& x, double& error) {
+    const double v = K.approximate(x);
+    error = 4 * kUnitRoundoff * std::fabs(v) + kUnderflowSlack;  // truncation to double: 2u
+    if (!std::isfinite(v) || isRational(x)) return v;
+    for (int attempt = 0; attempt < 40; ++attempt, error *= 0x1p32) {
+        const Rational lo = Rational(v) - Rational(error);
+        const Rational hi = Rational(v) + Rational(error);
+        if (K.sign(K.sub(x, K.constant(lo))) >= 0 && K.sign(K.sub(x, K.constant(hi))) <= 0) return v;
+    }
+    error = std::numeric_limits<double>::infinity();
+    return v;
 }
 
 bool atOrAfter(const ExactRay& ray, const Depth& t, float tmin) {

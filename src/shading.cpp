@@ -50,6 +50,33 @@ Bounded boundedPower(Bounded x, double e, bool exponentExact) {
     return Bounded{p, roundBoundUp(std::max(pHi - p, p - pLo))};
 }
 
+// The exact normal n / |n| rounded to doubles, within error per coordinate: a second filter
+// for the bytes normalAt's doubles could not decide. It is far tighter than normalAt's bound
+// where that one is loose (a hit's t inside nested transforms, whose error the normal
+// inherits), and far cheaper than the exact colour's tower of square roots.
+bool roundedExactNormal(LazyExactHit& exactHit, glm::dvec3& unit, double& error) {
+    const exact::Vec3* n = exactHit.normal();
+    if (!n) return false;
+    const exact::Tower& K = exactHit.hit()->field;
+    glm::dvec3 v;
+    double e = 0.0;
+    for (int i = 0; i < 3; ++i) {
+        double ei = 0.0;
+        v[i] = exact::approximateWithin(K, (*n)[static_cast<size_t>(i)], ei);
+        e = std::max(e, ei);
+    }
+    if (!std::isfinite(e) || !std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) return false;
+    // As for any normal: the exact n is at least |v| - sqrt(3) e long, and normalising maps the
+    // error to 2 sqrt(3) e / that, plus its own roundings.
+    constexpr double kSqrt3 = 1.7320508075688774;
+    const double length = squareRoot(glm::dot(v, v));
+    const double shortest = length * (1 - 4 * kUnitRoundoff) - kSqrt3 * e * (1 + 4 * kUnitRoundoff);
+    if (!(shortest > 0)) return false;
+    unit = v / length;
+    error = roundBoundUp(2 * kSqrt3 * e / shortest * (1 + 4 * kUnitRoundoff)) + gamma(4);
+    return true;
+}
+
 }  // namespace
 
 bool LazyExactHit::exactRay() const {
@@ -334,9 +361,28 @@ std::array<uint8_t, 3> Shader::colorBytes(const Ray& ray, const Hit& hit, const 
         }
     }
     if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
+    const Object3D* object = hit.getObject();
+    glm::dvec3 unit;
+    double unitError = 0.0;
+    if (!object->hasConstantNormal() && roundedExactNormal(exactHit, unit, unitError)) {
+        std::array<bool, 3> ambient{false, false, false};
+        if (const auto refined = boundedColor(material, flipped ? -unit : unit, unitError, ray.getDirection(),
+                                              ray.context().directionError, &ambient)) {
+            decided = true;
+            for (size_t j = 0; j < 3; ++j) {
+                const double v = 255.0 * (*refined)[j].value;
+                const double e = roundBoundUp(255.0 * (*refined)[j].error + kUnitRoundoff * std::fabs(v));
+                int l = clampedFloor(v - e), h = clampedFloor(v + e);
+                if (l != h && ambient[j]) l = h = ambientBytes(material)[j];
+                lo[j] = std::max(lo[j], l);
+                hi[j] = std::min(hi[j], h);
+                decided = decided && lo[j] == hi[j];
+            }
+            if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
+        }
+    }
 
     // Exactly. A constant normal and no highlight: the colour is the object's, decided once.
-    const Object3D* object = hit.getObject();
     const bool constant = object->hasConstantNormal() && !material.hasSpecular();
     if (constant) {
         const std::lock_guard lock(m_cacheMutex);
@@ -416,6 +462,18 @@ std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const
     }
     if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
     const bool constant = object->hasConstantNormal();
+    glm::dvec3 unit;
+    double unitError = 0.0;
+    if (!constant && roundedExactNormal(exactHit, unit, unitError)) {
+        decided = true;
+        for (size_t i = 0; i < 3; ++i) {
+            const Bounded v = exactly(255.0) * Bounded{std::fabs(unit[static_cast<int>(i)]), unitError};
+            lo[i] = std::max(lo[i], clampedFloor(v.value - v.error));
+            hi[i] = std::min(hi[i], clampedFloor(v.value + v.error));
+            decided = decided && lo[i] == hi[i];
+        }
+        if (decided) return {static_cast<uint8_t>(lo[0]), static_cast<uint8_t>(lo[1]), static_cast<uint8_t>(lo[2])};
+    }
     // The last object of this thread first: a plane along an axis asks at every pixel (255 |1|
     // is a boundary), and the shared map's lock would cost each of them.
     thread_local const Shader* lastShader = nullptr;

@@ -112,22 +112,6 @@ private:
     const exact::ExactRay& m_ray;
 };
 
-// A double within error of x, an element of K. Tower::approximate works at 256 bits, which
-// cancellation in a + b sqrt(R) can eat into: above Q, the interval is checked exactly (two
-// signs) and widened until it holds x.
-double approximateWithin(const exact::Tower& K, const exact::Number& x, double& error) {
-    const double v = K.approximate(x);
-    error = 4 * kUnitRoundoff * std::fabs(v) + kUnderflowSlack;  // truncation to double: 2u
-    if (!std::isfinite(v) || exact::isRational(x)) return v;
-    for (int attempt = 0; attempt < 40; ++attempt, error *= 0x1p32) {
-        const exact::Rational lo = exact::Rational(v) - exact::Rational(error);
-        const exact::Rational hi = exact::Rational(v) + exact::Rational(error);
-        if (K.sign(K.sub(x, K.constant(lo))) >= 0 && K.sign(K.sub(x, K.constant(hi))) <= 0) return v;
-    }
-    error = std::numeric_limits<double>::infinity();
-    return v;
-}
-
 }  // namespace
 
 bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
@@ -160,9 +144,9 @@ const Object3D* Transform::nearestPrimitive(const exact::ExactRay& ray, float tm
     double originError = 0, directionError = 0;
     for (int i = 0; i < 3; ++i) {
         double e = 0;
-        o[i] = approximateWithin(ray.field, ray.origin()[i], e);
+        o[i] = exact::approximateWithin(ray.field, ray.origin()[i], e);
         originError = std::max(originError, e);
-        d[i] = approximateWithin(ray.field, ray.direction()[i], e);
+        d[i] = exact::approximateWithin(ray.field, ray.direction()[i], e);
         directionError = std::max(directionError, e);
     }
     if (!isFinite(o) || !isFinite(d)) return nullptr;

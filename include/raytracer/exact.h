@@ -160,6 +160,9 @@ int compare(const ExactRay& ray, const Depth& a, const Depth& b);
 int compare(const ExactRay& ray, const Depth& a, const Rational& q);
 // a's value, rounded to double (about 200 bits first).
 double approximate(const ExactRay& ray, const Depth& a);
+// A double within error of x, an element of field (checked exactly above Q: Tower::approximate
+// works at 256 bits, which cancellation can eat into); error is infinite if that fails.
+double approximateWithin(const Tower& field, const Number& x, double& error);
 // Whether t lies at or after tmin (always for tmin = -infinity): the test every primitive's
 // exactDepth applies.
 bool atOrAfter(const ExactRay& ray, const Depth& t, float tmin);
