@@ -394,10 +394,31 @@ std::optional<exact::NormalVector> Sphere::exactNormal(const exact::ExactRay&, c
 double Sphere::normalError(const Ray& ray, const Hit& hit, float) const {
     const RayContext& ctx = ray.context();
     const double t = std::fabs(hit.getT());
-    const double et = hit.getTError();
+    double et = hit.getTError();
     if (!std::isfinite(et) || !std::isfinite(t) || !(m_radius > 0)) return std::numeric_limits<double>::infinity();
     const glm::dvec3& o = ray.getOrigin();
     const glm::dvec3& d = ray.getDirection();
+    {
+        // The hit's own bound can be far looser than the ray's (an object-space ray inside
+        // nested transforms: 1e-9): one interval Newton step on f(t) = |o + t d - c|^2 - r^2
+        // at the computed t tightens it. With the exact t* within et of t (the mean value
+        // theorem), t* - t = -f(t) / f'(x) for some x in [t - et, t + et], where
+        // f'(x) = 2 d.(p + (x - t) d) lies within 2 |d|^2 et of 2 d.p.
+        Bounded p[3], db[3];
+        double dd = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            db[i] = Bounded{d[i], ctx.directionError};
+            p[i] = (Bounded{o[i], ctx.originError} - Bounded{m_center[i], kUnitRoundoff * std::fabs(m_center[i])}) +
+                   exactly(hit.getT()) * db[i];
+            dd += (std::fabs(d[i]) + ctx.directionError) * (std::fabs(d[i]) + ctx.directionError);
+        }
+        const Bounded r{m_radius, kUnitRoundoff * m_radius};
+        const Bounded f = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - r * r;
+        const Bounded dp = db[0] * p[0] + db[1] * p[1] + db[2] * p[2];
+        const double slope = 2 * std::fabs(dp.value), slopeError = roundBoundUp(2 * dp.error + 2 * dd * (1 + 4 * kUnitRoundoff) * et);
+        if (slope - slopeError > 0)
+            et = std::min(et, roundBoundUp((std::fabs(f.value) + f.error) / (slope - slopeError) * (1 + 4 * kUnitRoundoff)));
+    }
     double e = 0.0;
     for (int i = 0; i < 3; ++i) {
         const double magnitude = std::fabs(o[i]) + t * std::fabs(d[i]) + std::fabs(m_center[i]);
