@@ -376,10 +376,29 @@ double CappedQuadric::normalError(const Ray& ray, const Hit& hit, float tmin) co
     if (filtered(ray, tmin, candidate, tFiltered) != Verdict::Hit) return kNothingKnown;
     if (candidate >= 2) return gamma(6);
     const RayContext& ctx = ray.context();
-    const double t = hit.getT(), et = hit.getTError();
+    const double t = hit.getT();
+    double et = hit.getTError();
     if (!std::isfinite(t) || !std::isfinite(et)) return kNothingKnown;
     const glm::dvec3& o = ray.getOrigin();
     const glm::dvec3& d = ray.getDirection();
+    {
+        // The root's bound from filtered() can be far looser than the ray's uncertainty (1e-8
+        // against 1e-12, far from the solid): one interval Newton step tightens it. The side's
+        // quadratic taken from the point p = o + t d - base itself has c = f(t) (the side's
+        // function there), b = f'(t) / 2 = n.d and a = f'' / 2, so with the exact t* within
+        // et of t, |t* - t| <= |c| / (2 (|b| - |a| et)) (the mean value theorem).
+        Bounded p[3], db[3], a[3];
+        for (int i = 0; i < 3; ++i) {
+            db[i] = Bounded{d[i], ctx.directionError};
+            a[i] = Bounded{m_axis[i], kUnitRoundoff * std::fabs(m_axis[i])};
+            p[i] = (Bounded{o[i], ctx.originError} - Bounded{m_base[i], kUnitRoundoff * std::fabs(m_base[i])}) +
+                   exactly(t) * db[i];
+        }
+        const Coefficients q = side(dot(db, db), dot(db, a), dot(p, db), dot(p, a), dot(p, p));
+        const double slope = std::fabs(q.b.value) - q.b.error - (std::fabs(q.a.value) + q.a.error) * et * (1 + 4 * kUnitRoundoff);
+        if (slope > 0)
+            et = std::min(et, roundBoundUp((std::fabs(q.c.value) + q.c.error) / (2 * slope) * (1 + 4 * kUnitRoundoff)));
+    }
     const glm::dvec3 wDouble = ray.pointAtParameter(t) - m_base;
     Bounded w[3];
     for (int i = 0; i < 3; ++i) {
