@@ -398,6 +398,19 @@ double Sphere::normalError(const Ray& ray, const Hit& hit, float) const {
     if (!std::isfinite(et) || !std::isfinite(t) || !(m_radius > 0)) return std::numeric_limits<double>::infinity();
     const glm::dvec3& o = ray.getOrigin();
     const glm::dvec3& d = ray.getDirection();
+    auto boundFor = [&](double tError) {
+        double e = 0.0;
+        for (int i = 0; i < 3; ++i) {
+            const double magnitude = std::fabs(o[i]) + t * std::fabs(d[i]) + std::fabs(m_center[i]);
+            e = std::max(e, ctx.originError + t * ctx.directionError + tError * (std::fabs(d[i]) + ctx.directionError) +
+                                4 * kUnitRoundoff * magnitude);
+        }
+        e = roundBoundUp(e);
+        return roundBoundUp(2 * 1.7320508075688774 * e / (m_radius * (1 - 4 * kUnitRoundoff)) + gamma(6));
+    };
+    const double bound = boundFor(et);
+    // Tight enough that a byte rarely lies within it (about 1e-9): no need to tighten.
+    if (bound < 0x1p-30) return bound;
     {
         // The hit's own bound can be far looser than the ray's (an object-space ray inside
         // nested transforms: 1e-9): one interval Newton step on f(t) = |o + t d - c|^2 - r^2
@@ -419,14 +432,7 @@ double Sphere::normalError(const Ray& ray, const Hit& hit, float) const {
         if (slope - slopeError > 0)
             et = std::min(et, roundBoundUp((std::fabs(f.value) + f.error) / (slope - slopeError) * (1 + 4 * kUnitRoundoff)));
     }
-    double e = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        const double magnitude = std::fabs(o[i]) + t * std::fabs(d[i]) + std::fabs(m_center[i]);
-        e = std::max(e, ctx.originError + t * ctx.directionError + et * (std::fabs(d[i]) + ctx.directionError) +
-                            4 * kUnitRoundoff * magnitude);
-    }
-    e = roundBoundUp(e);
-    return roundBoundUp(2 * 1.7320508075688774 * e / (m_radius * (1 - 4 * kUnitRoundoff)) + gamma(6));
+    return std::min(bound, boundFor(et));
 }
 
 int compareDepths(const Ray& ray, Bounded tA, const Object3D& a, const Hit& h, float tmin) {
