@@ -9,6 +9,7 @@
 
 #include "raytracer/correctly_rounded.h"
 #include "raytracer/depth_order.h"
+#include "raytracer/exact_normal.h"
 #include "raytracer/hit.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_grammar.h"
@@ -23,6 +24,16 @@ Transform::Transform(const ExactMatrix& objectToWorld, Object3D* child) : m_chil
     m_toObject = inverse->rounded();
     const glm::dmat4 normal = inverse->transposed().rounded();
     m_normalToWorld = glm::dmat3(normal);
+    // |(M^-1)^T n| >= |n| / ||M||_2 >= |n| / ||M||_F (upper 3x3); the rounded entries, within
+    // u of M's, and the sum's roundings are far inside the widening.
+    double frobenius2 = 0;
+    for (int column = 0; column < 3; ++column)
+        for (int row = 0; row < 3; ++row) frobenius2 += m_toWorld[column][row] * m_toWorld[column][row];
+    m_shortestNormal = 1 / (std::sqrt(frobenius2) * (1 + 1e-12));
+    for (int row = 0; row < 3; ++row)
+        m_normalRowAbsSum = std::max(m_normalRowAbsSum, std::fabs(m_normalToWorld[0][row]) +
+                                                            std::fabs(m_normalToWorld[1][row]) +
+                                                            std::fabs(m_normalToWorld[2][row]));
     for (int row = 0; row < 3; ++row) {
         m_maxTranslationAbs = std::max(m_maxTranslationAbs, std::fabs(m_toObject[3][row]));
         m_maxRowAbsSum = std::max(m_maxRowAbsSum, std::fabs(m_toObject[0][row]) + std::fabs(m_toObject[1][row]) +
@@ -101,22 +112,6 @@ private:
     const exact::ExactRay& m_ray;
 };
 
-// A double within error of x, an element of K. Tower::approximate works at 256 bits, which
-// cancellation in a + b sqrt(R) can eat into: above Q, the interval is checked exactly (two
-// signs) and widened until it holds x.
-double approximateWithin(const exact::Tower& K, const exact::Number& x, double& error) {
-    const double v = K.approximate(x);
-    error = 4 * kUnitRoundoff * std::fabs(v) + kUnderflowSlack;  // truncation to double: 2u
-    if (!std::isfinite(v) || exact::isRational(x)) return v;
-    for (int attempt = 0; attempt < 40; ++attempt, error *= 0x1p32) {
-        const exact::Rational lo = exact::Rational(v) - exact::Rational(error);
-        const exact::Rational hi = exact::Rational(v) + exact::Rational(error);
-        if (K.sign(K.sub(x, K.constant(lo))) >= 0 && K.sign(K.sub(x, K.constant(hi))) <= 0) return v;
-    }
-    error = std::numeric_limits<double>::infinity();
-    return v;
-}
-
 }  // namespace
 
 bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
@@ -130,10 +125,16 @@ bool Transform::intersect(const Ray& r, Hit& h, float tmin) {
 }
 
 std::optional<exact::Depth> Transform::exactDepth(const exact::ExactRay& worldRay, float tmin) const {
+    const exact::ExactRay ray = toObject(worldRay);
+    const Object3D* primitive = nearestPrimitive(ray, tmin);
+    if (!primitive) return std::nullopt;
+    return primitive->exactDepth(ray, tmin);
+}
+
+const Object3D* Transform::nearestPrimitive(const exact::ExactRay& ray, float tmin) const {
     // Which of the child's primitives is the nearest (for a group, one of many) is the child's
     // own decision, made on the exact object-space ray rounded to doubles with the bounds of
     // that rounding (filtered, and exactly where they cannot tell); its depth is then exact.
-    const exact::ExactRay ray = toObject(worldRay);
     const FixedSource source(ray);
     RayContext context;
     context.arithmetic.exact = true;
@@ -143,27 +144,110 @@ std::optional<exact::Depth> Transform::exactDepth(const exact::ExactRay& worldRa
     double originError = 0, directionError = 0;
     for (int i = 0; i < 3; ++i) {
         double e = 0;
-        o[i] = approximateWithin(ray.field, ray.origin()[i], e);
+        o[i] = exact::approximateWithin(ray.field, ray.origin()[i], e);
         originError = std::max(originError, e);
-        d[i] = approximateWithin(ray.field, ray.direction()[i], e);
+        d[i] = exact::approximateWithin(ray.field, ray.direction()[i], e);
         directionError = std::max(directionError, e);
     }
-    if (!isFinite(o) || !isFinite(d)) return std::nullopt;
+    if (!isFinite(o) || !isFinite(d)) return nullptr;
     context.originError = originError;
     context.directionError = directionError;
     const Ray rounded(o, d, context, ScreenSample{});
     Hit hit;
-    if (!m_child->intersect(rounded, hit, tmin) || !hit.getObject()) return std::nullopt;
-    return hit.getObject()->exactDepth(ray, tmin);
+    if (!m_child->intersect(rounded, hit, tmin)) return nullptr;
+    return hit.getObject();
 }
 
-glm::dvec3 Transform::normalAt(const Ray& r, const Hit&, float tmin) const {
+std::optional<exact::NormalVector> Transform::exactNormal(const exact::ExactRay& worldRay, const exact::ExactHit& hit,
+                                                          float tmin) const {
+    // The child's hit on the exact object-space ray has the same depth as the world's (t is
+    // the world's t), so its field is hit.field too.
+    const exact::ExactRay ray = toObject(worldRay);
+    const Object3D* primitive = nearestPrimitive(ray, tmin);
+    if (!primitive) return std::nullopt;
+    const auto depth = primitive->exactDepth(ray, tmin);
+    if (!depth) return std::nullopt;
+    const exact::ExactHit inner = exact::exactHitOf(ray, *depth);
+    const auto n = primitive->exactNormal(ray, inner, tmin);
+    if (!n) return std::nullopt;
+    const exact::Tower& K = hit.field;
+    if (inner.field.levels() != K.levels()) return std::nullopt;  // not the world's hit
+    // (M^-1)^T n: coordinate i is sum_j (M^-1)_ji n_j.
+    exact::NormalVector world;
+    for (int i = 0; i < 3; ++i) {
+        exact::Number sum = K.constant(0);
+        for (int j = 0; j < 3; ++j) {
+            const exact::Rational& m = m_exactToObject.at(j, i);
+            if (sgn(m) != 0) sum = K.add(sum, K.scale(K.lift(n->coordinates[static_cast<size_t>(j)]), m));
+        }
+        world.coordinates[static_cast<size_t>(i)] = std::move(sum);
+    }
+    return world;
+}
+
+// normalAt's normal is v / |v| with v = R n' in doubles: R the rounded (M^-1)^T (entries within
+// u of the exact ones) and n' the child's unit normal within e of the exact unit n. Per row,
+// |v_i - (M^-1)^T n|_i <= A_i e + u A_i + gamma(3) A_i (1 + e) (A_i: the row's absolute sum),
+// at most E = A (e + gamma(5) (1 + e)). The exact (M^-1)^T n is at least m_shortestNormal
+// long, so normalising maps the error to 2 sqrt(3) E / that, plus its own roundings.
+namespace {
+
+// The child's normal error at the hit normalAt last worked out on this thread, for
+// normalError right after it (the shading asks for both, in that order): that spares a third
+// intersection of the child, which for a mesh is a whole traversal (a third of the time of a
+// transformed mesh, measured). Keyed by the call's objects and values, so that any other
+// call misses and intersects again.
+struct LastChildError {
+    const Transform* transform = nullptr;
+    const Ray* ray = nullptr;
+    const Hit* hit = nullptr;
+    glm::dvec3 direction{0.0};
+    ScreenSample sample;
+    double t = 0;
+    float tmin = 0;
+    double error = 0;
+
+    bool matches(const Transform* x, const Ray& r, const Hit& h, float m) const {
+        return transform == x && ray == &r && hit == &h && direction == r.getDirection() &&
+               sample.xNumerator == r.sample().xNumerator && sample.yNumerator == r.sample().yNumerator &&
+               sample.denominator == r.sample().denominator && t == h.getT() && tmin == m;
+    }
+};
+thread_local LastChildError lastChildError;
+
+}  // namespace
+
+double Transform::normalError(const Ray& r, const Hit& hit, float tmin) const {
+    double childError;
+    if (lastChildError.matches(this, r, hit, tmin)) {
+        childError = lastChildError.error;
+    } else {
+        ObjectSpace space;
+        const Ray ray = objectRay(r, space);
+        Hit inside;
+        if (!m_child->intersect(ray, inside, tmin) || !inside.getObject())
+            return std::numeric_limits<double>::infinity();
+        childError = inside.getObject()->normalError(ray, inside, tmin);
+    }
+    if (!std::isfinite(childError)) return childError;
+    const double e = roundBoundUp(m_normalRowAbsSum * (childError + gamma(5) * (1 + childError)));
+    const double bound = roundBoundUp(2 * 1.7320508075688774 * e / m_shortestNormal) + gamma(4);
+    return std::min(bound, 2.0);
+}
+
+glm::dvec3 Transform::normalAt(const Ray& r, const Hit& hit, float tmin) const {
     // The same intersection again, in object space: only the final hit of a ray asks for it.
     ObjectSpace space;
     const Ray ray = objectRay(r, space);
     Hit inside;
     if (!m_child->intersect(ray, inside, tmin) || !inside.getObject()) return glm::dvec3(0.0);
     const glm::dvec3 n = m_normalToWorld * inside.getObject()->normalAt(ray, inside, tmin);
+    // For normalError next, where exact shading may ask for it (after the child's normalAt,
+    // which for a nested transform fills this in for itself first).
+    if (r.context().exactSource) {
+        const double childError = inside.getObject()->normalError(ray, inside, tmin);
+        lastChildError = LastChildError{this, &r, &hit, r.getDirection(), r.sample(), hit.getT(), tmin, childError};
+    }
     const double length = std::sqrt(glm::dot(n, n));
     return length > 0 ? n / length : glm::dvec3(0.0);
 }

@@ -95,7 +95,7 @@ std::optional<exact::NormalVector> Triangle::exactNormal(const exact::ExactRay&,
     return exact::NormalVector{exact::constantVector(hit.field, n)};
 }
 
-double Triangle::normalError(const Ray&, const Hit&) const {
+double Triangle::normalError(const Ray&, const Hit&, float) const {
     if (m_degenerate) return 0.0;
     // Each coordinate of unitNormal (at most 1) is its exact value truncated, within 2u, plus
     // slack for the 512-bit value's own error: a bound known without measuring it (a mesh has

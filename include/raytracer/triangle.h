@@ -41,7 +41,7 @@ public:
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
                                                    float tmin) const override;
-    double normalError(const Ray& ray, const Hit& hit) const override;
+    double normalError(const Ray& ray, const Hit& hit, float tmin) const override;
     bool hasConstantNormal() const override { return true; }
 
     bool degenerate() const { return m_degenerate; }
