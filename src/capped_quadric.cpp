@@ -11,6 +11,7 @@
 
 #include "raytracer/depth_order.h"
 #include "raytracer/exact_normal.h"
+#include "raytracer/scene_grammar.h"
 #include "raytracer/hit.h"
 
 namespace rt {
@@ -418,6 +419,29 @@ double CappedQuadric::normalError(const Ray& ray, const Hit& hit, float tmin) co
     if (!(shortest > 0) || !std::isfinite(e)) return kNothingKnown;
     const double bound = roundBoundUp(2 * kSqrt3 * e / shortest * (1 + 4 * kUnitRoundoff)) + gamma(4);
     return std::min(bound, kNothingKnown);
+}
+
+Object3D& parseCappedQuadric(SceneParser& in, const char* endKeyword, const char* noun, CappedQuadricFactory make) {
+    const Token keyword = in.tokens().next();
+    const Material* material = in.currentMaterial(keyword);
+    in.expectOpen(keyword);
+    const Token baseKw = in.expectKeyword("base");
+    const SceneVec3 base = in.parseVec3(baseKw);
+    const Token endKw = in.expectKeyword(endKeyword);
+    const SceneVec3 end = in.parseVec3(endKw);
+    const Token radiusKw = in.expectKeyword("radius");
+    const Token radiusToken = in.tokens().peek();
+    const SceneNumber radius = in.parseNumber(radiusKw);
+    if (!(radius.value > 0))
+        in.fail(radiusToken, std::string(noun) + " radius must be positive, found " + describe(radiusToken));
+    in.expectClose(keyword);
+    try {
+        in.scene().otherObjects.push_back(make(base, end, radius, material));
+    } catch (const std::invalid_argument& e) {
+        in.fail(endKw, e.what());
+    }
+    in.scene().backFacesPossible = true;
+    return *in.scene().otherObjects.back();
 }
 
 }  // namespace rt

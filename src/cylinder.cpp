@@ -17,26 +17,11 @@ Cylinder::Cylinder(const SceneVec3& base, const SceneVec3& top, const SceneNumbe
 namespace {
 
 Object3D& parseCylinder(SceneParser& in, int) {
-    const Token keyword = in.tokens().next();
-    const Material* material = in.currentMaterial(keyword);
-    in.expectOpen(keyword);
-    const Token baseKw = in.expectKeyword("base");
-    const SceneVec3 base = in.parseVec3(baseKw);
-    const Token endKw = in.expectKeyword("top");
-    const SceneVec3 end = in.parseVec3(endKw);
-    const Token radiusKw = in.expectKeyword("radius");
-    const Token radiusToken = in.tokens().peek();
-    const SceneNumber radius = in.parseNumber(radiusKw);
-    if (!(radius.value > 0))
-        in.fail(radiusToken, "cylinder radius must be positive, found " + describe(radiusToken));
-    in.expectClose(keyword);
-    try {
-        in.scene().otherObjects.push_back(std::make_unique<Cylinder>(base, end, radius, material));
-    } catch (const std::invalid_argument& e) {
-        in.fail(endKw, e.what());
-    }
-    in.scene().backFacesPossible = true;
-    return *in.scene().otherObjects.back();
+    return parseCappedQuadric(in, "top", "cylinder",
+                              [](const SceneVec3& base, const SceneVec3& end, const SceneNumber& radius,
+                                 const Material* material) -> std::unique_ptr<Object3D> {
+                                  return std::make_unique<Cylinder>(base, end, radius, material);
+                              });
 }
 
 }  // namespace

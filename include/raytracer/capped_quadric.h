@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -10,6 +11,15 @@
 #include "raytracer/scene_number.h"
 
 namespace rt {
+
+class SceneParser;
+
+// The grammar rule both solids share, "Keyword { base V <endKeyword> V radius N }" with a
+// positive radius (noun names the solid in errors); make builds it, and what it throws for
+// degenerate input is reported at endKeyword (capped_quadric.cpp).
+using CappedQuadricFactory = std::unique_ptr<Object3D> (*)(const SceneVec3& base, const SceneVec3& end,
+                                                           const SceneNumber& radius, const Material* material);
+Object3D& parseCappedQuadric(SceneParser& in, const char* endKeyword, const char* noun, CappedQuadricFactory make);
 
 // A number of the ray's field, for writing one formula for both the exact path and (with
 // Bounded) the filtered one.
