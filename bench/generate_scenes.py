@@ -48,6 +48,7 @@ import time
 
 import exactness_scenes
 import new_path_scenes
+from vec3 import cross, dot, normalize, scale, sub
 
 BENCH_DIR = os.path.dirname(os.path.abspath(__file__))
 REPO_DIR = os.path.dirname(BENCH_DIR)
@@ -64,28 +65,6 @@ MATERIALS = [
 ]
 
 CHUNK = 1 << 22  # flush the text buffer every ~4 MB
-
-
-# Small vector helpers (tuples of three floats).
-def sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def scale(a, s):
-    return (a[0] * s, a[1] * s, a[2] * s)
-
-
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-            a[0] * b[1] - a[1] * b[0])
-
-
-def normalize(a):
-    return scale(a, 1.0 / math.sqrt(dot(a, a)))
 
 
 class Camera:

@@ -36,6 +36,8 @@ import math
 import os
 import random
 
+from vec3 import cross, dot, norm, normalize, scale, sub
+
 BIG = 2048
 
 MATERIALS = [
@@ -43,30 +45,6 @@ MATERIALS = [
     (0.7, 0.2, 0.8), (0.1, 0.75, 0.8), (1.0, 1.0, 1.0), (0.55, 0.35, 0.15),
 ]
 HALF = 10.0  # the box is [-HALF, HALF]^3
-
-
-def sub(a, b):
-    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
-
-
-def dot(a, b):
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-def scale(a, s):
-    return (a[0] * s, a[1] * s, a[2] * s)
-
-
-def cross(a, b):
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def norm(a):
-    return math.sqrt(dot(a, a))
-
-
-def normalize(a):
-    return scale(a, 1.0 / norm(a))
 
 
 class View:
