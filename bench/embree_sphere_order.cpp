@@ -12,6 +12,15 @@
 
 namespace embree_baseline {
 
+uint32_t spreadBits(uint32_t v) {
+    v &= 0x3ff;
+    v = (v | (v << 16)) & 0x030000ff;
+    v = (v | (v << 8)) & 0x0300f00f;
+    v = (v | (v << 4)) & 0x030c30c3;
+    v = (v | (v << 2)) & 0x09249249;
+    return v;
+}
+
 namespace {
 
 struct Box {
@@ -33,16 +42,6 @@ struct Box {
         }
     }
 };
-
-// Spreads the low 10 bits of v so that there are two zero bits between any two.
-uint32_t spreadBits(uint32_t v) {
-    v &= 0x3ff;
-    v = (v | (v << 16)) & 0x030000ff;
-    v = (v | (v << 8)) & 0x0300f00f;
-    v = (v | (v << 4)) & 0x030c30c3;
-    v = (v | (v << 2)) & 0x09249249;
-    return v;
-}
 
 struct KeyIndex {
     uint32_t key, index;

@@ -8,9 +8,15 @@
 
 #pragma once
 
+#include <cstdint>
+
 #include "embree_scene.h"
 
 namespace embree_baseline {
+
+// Spreads the low 10 bits of v so that there are two zero bits between any two (a Morton
+// code's coordinate).
+uint32_t spreadBits(uint32_t v);
 
 // Reorders scene.spheres and scene.sphereMaterial together.
 void sortSpheresByMortonCode(SceneDescription& scene);

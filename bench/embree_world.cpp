@@ -43,6 +43,7 @@
 #include <sys/resource.h>
 
 #include "embree_tga_stream.h"
+#include "embree_sphere_order.h"
 #include "embree_world_scene.h"
 
 namespace embree_world {
@@ -253,15 +254,6 @@ void noOcclusion(const RTCOccludedFunctionNArguments*) {}
 
 // Morton order
 
-uint32_t spread(uint32_t v) {
-    v &= 0x3ff;
-    v = (v | (v << 16)) & 0x030000ff;
-    v = (v | (v << 8)) & 0x0300f00f;
-    v = (v | (v << 4)) & 0x030c30c3;
-    v = (v | (v << 2)) & 0x09249249;
-    return v;
-}
-
 // The permutation that puts the points in Morton order of their positions.
 std::vector<uint32_t> mortonOrder(const std::vector<V3<double>>& p) {
     V3<double> lo{kInf, kInf, kInf}, hi{-kInf, -kInf, -kInf};
@@ -273,7 +265,8 @@ std::vector<uint32_t> mortonOrder(const std::vector<V3<double>>& p) {
     std::vector<uint64_t> keyed(p.size());
     tbb::parallel_for(size_t(0), p.size(), [&](size_t i) {
         auto cell = [&](double v, double l) { return static_cast<uint32_t>(std::min(1023.0, (v - l) / ext * 1024)); };
-        const uint32_t code = spread(cell(p[i].x, lo.x)) | spread(cell(p[i].y, lo.y)) << 1 | spread(cell(p[i].z, lo.z)) << 2;
+        const uint32_t code = embree_baseline::spreadBits(cell(p[i].x, lo.x)) | embree_baseline::spreadBits(cell(p[i].y, lo.y)) << 1 |
+                              embree_baseline::spreadBits(cell(p[i].z, lo.z)) << 2;
         keyed[i] = uint64_t(code) << 32 | i;
     });
     tbb::parallel_sort(keyed.begin(), keyed.end());
