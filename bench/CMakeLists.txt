@@ -28,7 +28,7 @@ find_package(Threads REQUIRED)
 option(EMBREE_BASELINE_NATIVE "Compile embree_baseline with -march=native" ON)
 if(embree_FOUND AND TBB_FOUND)
   message(STATUS "Embree ${embree_VERSION} and TBB found: building embree_baseline")
-  add_executable(embree_baseline embree_baseline.cpp embree_scene.cpp
+  add_executable(embree_baseline embree_baseline.cpp embree_scene.cpp embree_scene_text.cpp
                  embree_sphere_order.cpp embree_world.cpp embree_world_scene.cpp)
   target_link_libraries(embree_baseline PRIVATE embree TBB::tbb Threads::Threads)
   target_compile_options(embree_baseline PRIVATE -Wall -Wextra -fno-math-errno)

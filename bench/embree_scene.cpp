@@ -11,20 +11,12 @@
 
 #include "embree_scene.h"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include "embree_scene_text.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <array>
-#include <charconv>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <string_view>
@@ -32,261 +24,6 @@
 namespace embree_baseline {
 
 namespace {
-
-[[noreturn]] void fail(const std::string& msg) {
-    std::fprintf(stderr, "embree_baseline: error: %s\n", msg.c_str());
-    std::exit(1);
-}
-
-// Memory-Mapped File
-
-class MappedFile {
-public:
-    explicit MappedFile(const std::string& path) {
-        int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-        if (fd < 0) fail("cannot open '" + path + "': " + std::strerror(errno));
-        struct stat st {};
-        if (::fstat(fd, &st) != 0) fail("cannot stat '" + path + "'");
-        m_size = static_cast<size_t>(st.st_size);
-        if (m_size > 0) {
-            void* p = ::mmap(nullptr, m_size, PROT_READ, MAP_PRIVATE, fd, 0);
-            if (p == MAP_FAILED) fail("cannot map '" + path + "': " + std::strerror(errno));
-            m_data = static_cast<const char*>(p);
-        }
-        ::close(fd);
-    }
-    MappedFile(const MappedFile&) = delete;
-    MappedFile& operator=(const MappedFile&) = delete;
-    ~MappedFile() {
-        if (m_data) ::munmap(const_cast<char*>(m_data), m_size);
-    }
-
-    const char* begin() const { return m_data; }
-    const char* end() const { return m_data + m_size; }
-    size_t size() const { return m_size; }
-
-    // Drops the whole pages inside [from, to) from this process's memory once they have
-    // been read, so that a large scene is not counted in the peak once it is parsed.
-    // A later read of them faults them in again from the page cache.
-    void release(const char* from, const char* to) const {
-        const uintptr_t page = static_cast<uintptr_t>(::sysconf(_SC_PAGESIZE));
-        uintptr_t lo = (reinterpret_cast<uintptr_t>(from) + page - 1) & ~(page - 1);
-        uintptr_t hi = reinterpret_cast<uintptr_t>(to) & ~(page - 1);
-        if (hi > lo) ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_DONTNEED);
-    }
-
-private:
-    const char* m_data = nullptr;
-    size_t m_size = 0;
-};
-
-// Tokens: words separated by white space; braces are tokens of their own
-
-enum : uint8_t { kWord = 0, kSpace = 1, kBrace = 2 };
-constexpr std::array<uint8_t, 256> makeClasses() {
-    std::array<uint8_t, 256> c{};
-    for (unsigned char s : {' ', '\t', '\r', '\n', '\f', '\v'}) c[s] = kSpace;
-    c[static_cast<unsigned char>('{')] = kBrace;
-    c[static_cast<unsigned char>('}')] = kBrace;
-    return c;
-}
-constexpr std::array<uint8_t, 256> kClasses = makeClasses();
-inline uint8_t classOf(char c) { return kClasses[static_cast<unsigned char>(c)]; }
-
-struct Cursor {
-    const char* p;
-    const char* end;
-
-    // The next token, or an empty view at the end of the text.
-    std::string_view next() {
-        while (p < end && classOf(*p) == kSpace) ++p;
-        const char* start = p;
-        if (p == end) return {p, 0};
-        if (classOf(*p) == kBrace) {
-            ++p;
-        } else {
-            while (p < end && classOf(*p) == kWord) ++p;
-        }
-        return {start, static_cast<size_t>(p - start)};
-    }
-};
-
-}  // namespace
-
-// Numbers (also used by embree_world_scene.cpp)
-
-// Correctly rounded for the common case (at most 15 significant digits and a power of
-// ten up to 22: one exact operation, Clinger's fast path), std::from_chars otherwise.
-double parseNumber(std::string_view t) {
-    static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-    const char* p = t.data();
-    const char* e = p + t.size();
-    bool negative = false;
-    if (p < e && (*p == '-' || *p == '+')) negative = *p++ == '-';
-    uint64_t mantissa = 0;
-    int digits = 0, exponent = 0;
-    bool any = false;
-    for (; p < e && unsigned(*p - '0') < 10; ++p) {
-        any = true;
-        if (mantissa || *p != '0') ++digits;
-        mantissa = mantissa * 10 + unsigned(*p - '0');
-    }
-    if (p < e && *p == '.') {
-        for (++p; p < e && unsigned(*p - '0') < 10; ++p) {
-            any = true;
-            if (mantissa || *p != '0') ++digits;
-            mantissa = mantissa * 10 + unsigned(*p - '0');
-            --exponent;
-        }
-    }
-    if (any && p < e && (*p == 'e' || *p == 'E')) {
-        const char* q = p + 1;
-        bool negExp = false;
-        if (q < e && (*q == '-' || *q == '+')) negExp = *q++ == '-';
-        int x = 0;
-        bool expDigits = false;
-        for (; q < e && unsigned(*q - '0') < 10; ++q) {
-            expDigits = true;
-            if (x < 100000) x = x * 10 + int(*q - '0');
-        }
-        if (expDigits) {
-            exponent += negExp ? -x : x;
-            p = q;
-        }
-    }
-    if (any && p == e && digits <= 15 && exponent >= -22 && exponent <= 22) {
-        double v = static_cast<double>(mantissa);
-        v = exponent < 0 ? v / kPow10[-exponent] : v * kPow10[exponent];
-        return negative ? -v : v;
-    }
-    double v = 0;
-    const char* b = t.data();
-    if (b < e && *b == '+') ++b;
-    auto [end, ec] = std::from_chars(b, e, v);
-    if (ec != std::errc() || end != e) fail("expected a number, found '" + std::string(t) + "'");
-    return v;
-}
-
-// int(255 c) clamped to 0..255, decided on the decimal's exact value (as our renderer
-// does: 0.2 gives 51 even though the double nearest 0.2 times 255 is a hair above 51).
-uint8_t colorByte(std::string_view t) {
-    const char* p = t.data();
-    const char* e = p + t.size();
-    bool negative = false;
-    if (p < e && (*p == '-' || *p == '+')) negative = *p++ == '-';
-    unsigned __int128 mantissa = 0;
-    int digits = 0, exponent = 0;
-    bool simple = true;
-    for (; p < e && unsigned(*p - '0') < 10; ++p) {
-        if (mantissa || *p != '0') ++digits;
-        mantissa = mantissa * 10 + unsigned(*p - '0');
-    }
-    if (p < e && *p == '.')
-        for (++p; p < e && unsigned(*p - '0') < 10; ++p) {
-            if (mantissa || *p != '0') ++digits;
-            mantissa = mantissa * 10 + unsigned(*p - '0');
-            --exponent;
-        }
-    if (p != e || digits > 30) simple = false;  // an exponent or too long: via double
-    if (!simple) {
-        double v = 255.0 * parseNumber(t);
-        if (!(v > 0)) return 0;
-        return v >= 255 ? 255 : static_cast<uint8_t>(v);
-    }
-    if (negative || mantissa == 0) return 0;
-    unsigned __int128 scale = 1;
-    for (int k = 0; k < -exponent && k < 38; ++k) scale *= 10;
-    if (-exponent >= 38) return 0;  // below 1e-8 once the 30 digits are counted
-    unsigned __int128 q = mantissa * 255 / scale;
-    return q >= 255 ? 255 : static_cast<uint8_t>(q);
-}
-
-namespace {
-
-Vec3d operator-(const Vec3d& a, const Vec3d& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3d scaled(const Vec3d& a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(const Vec3d& a, const Vec3d& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-Vec3d normalized(const Vec3d& a) { return scaled(a, 1.0 / std::sqrt(dot(a, a))); }
-
-// The Small Sections, read in order
-
-class SectionReader {
-public:
-    explicit SectionReader(Cursor& c) : m_c(c) {}
-
-    std::string_view word() {
-        std::string_view t = m_c.next();
-        if (t.empty()) fail("unexpected end of the scene file");
-        return t;
-    }
-    void expect(std::string_view w) {
-        std::string_view t = word();
-        if (t != w) fail("expected '" + std::string(w) + "', found '" + std::string(t) + "'");
-    }
-    double number() { return parseNumber(word()); }
-    Vec3d vec3() {
-        Vec3d v;
-        v.x = number();
-        v.y = number();
-        v.z = number();
-        return v;
-    }
-    BgrBytes colour() {
-        uint8_t r = colorByte(word()), g = colorByte(word()), b = colorByte(word());
-        return {b, g, r};
-    }
-
-    void camera(CameraFrame& frame) {
-        expect("{");
-        Vec3d direction{0, 0, 1}, up{0, 1, 0};
-        for (std::string_view t = word(); t != "}"; t = word()) {
-            if (t == "center") frame.center = vec3();
-            else if (t == "direction") direction = vec3();
-            else if (t == "up") up = vec3();
-            else if (t == "size") frame.size = number();
-            else fail("unknown camera key '" + std::string(t) + "'");
-        }
-        frame.direction = normalized(direction);
-        frame.up = normalized(up - scaled(frame.direction, dot(up, frame.direction)));
-        frame.horizontal = cross(frame.direction, frame.up);
-    }
-
-    void background(BgrBytes& colourOut) {
-        expect("{");
-        for (std::string_view t = word(); t != "}"; t = word()) {
-            if (t == "color") colourOut = colour();
-            else if (t == "ambientLight") vec3();  // no effect on a flat-shaded image
-            else fail("unknown Background key '" + std::string(t) + "'");
-        }
-    }
-
-    void materials(std::vector<BgrBytes>& out) {
-        expect("{");
-        for (std::string_view t = word(); t != "}"; t = word()) {
-            if (t == "numMaterials") {
-                number();
-            } else if (t == "PhongMaterial" || t == "Material") {
-                expect("{");
-                BgrBytes c{255, 255, 255};  // white unless given
-                for (std::string_view k = word(); k != "}"; k = word()) {
-                    if (k == "diffuseColor") c = colour();
-                    else fail("unknown material key '" + std::string(k) + "'");
-                }
-                out.push_back(c);
-            } else {
-                fail("unknown Materials entry '" + std::string(t) + "'");
-            }
-        }
-    }
-
-private:
-    Cursor& m_c;
-};
 
 // The Group Body, read in parallel
 
@@ -354,10 +91,8 @@ const char* readGroupBody(const MappedFile& file, const char* from, int threads,
     auto boundary = [&](size_t k) {
         if (k == 0) return from;
         if (k >= nChunks) return file.end();
-        const char* p = from + k * chunkBytes;
-        // Move to the start of a token: never split a word between two chunks.
-        while (p < file.end() && classOf(p[-1]) == kWord && classOf(*p) == kWord) ++p;
-        return p;
+        // The start of a token: never split a word between two chunks.
+        return tokenBoundaryFrom(from + k * chunkBytes, file.end());
     };
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nChunks, 1),
                       [&](const tbb::blocked_range<size_t>& r) {
@@ -414,15 +149,14 @@ SceneDescription readScene(const std::string& path, int threads) {
     bool haveCamera = false;
     uint32_t currentMaterial = 0;
     Cursor c{file.begin(), file.end()};
-    SectionReader reader(c);
     for (std::string_view t = c.next(); !t.empty(); t = c.next()) {
         if (t == "OrthographicCamera") {
-            reader.camera(scene.camera);
+            readCamera(c, scene.camera, nullptr);
             haveCamera = true;
         } else if (t == "Background") {
-            reader.background(scene.background);
+            readBackground(c, scene.background);
         } else if (t == "Materials") {
-            reader.materials(scene.materials);
+            readMaterials(c, scene.materials);
         } else if (t == "Group") {
             if (!haveCamera) {
                 // The spheres are moved into the camera's frame as they are read, so a
@@ -432,7 +166,7 @@ SceneDescription readScene(const std::string& path, int threads) {
                            "OrthographicCamera", 18));
                 if (!at) fail("the scene has no 'OrthographicCamera'");
                 Cursor ahead{at + 18, file.end()};
-                SectionReader(ahead).camera(scene.camera);
+                readCamera(ahead, scene.camera, nullptr);
                 haveCamera = true;
             }
             const char* next = readGroupBody(file, t.data(), threads, scene, currentMaterial);

@@ -11,7 +11,6 @@
 
 #include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace embree_baseline {
@@ -54,10 +53,5 @@ struct SceneDescription {
 // Reads the scene with `threads` workers; on failure prints a one-line error and
 // exits with status 1.
 SceneDescription readScene(const std::string& path, int threads);
-
-// A decimal number, correctly rounded to double; exits with an error if it is not one.
-double parseNumber(std::string_view token);
-// int(255 c) clamped to 0..255, decided on the decimal's exact value.
-uint8_t colorByte(std::string_view token);
 
 }  // namespace embree_baseline

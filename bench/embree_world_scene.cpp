@@ -10,9 +10,8 @@
 
 #include "embree_world_scene.h"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
+#include "embree_scene_text.h"
+
 #include <unistd.h>
 
 #include <tbb/blocked_range.h>
@@ -33,125 +32,21 @@ namespace embree_world {
 
 namespace {
 
-using embree_baseline::colorByte;
+using embree_baseline::Cursor;
+using embree_baseline::fail;
+using embree_baseline::MappedFile;
 using embree_baseline::parseNumber;
-
-[[noreturn]] void fail(const std::string& msg) {
-    std::fprintf(stderr, "embree_baseline: error: %s\n", msg.c_str());
-    std::exit(1);
-}
-
-class Mapped {
-public:
-    explicit Mapped(const std::string& path) {
-        const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-        if (fd < 0) fail("cannot open '" + path + "': " + std::strerror(errno));
-        struct stat st {};
-        if (::fstat(fd, &st) != 0) fail("cannot stat '" + path + "'");
-        m_size = static_cast<size_t>(st.st_size);
-        if (m_size > 0) {
-            void* p = ::mmap(nullptr, m_size, PROT_READ, MAP_PRIVATE, fd, 0);
-            if (p == MAP_FAILED) fail("cannot map '" + path + "'");
-            m_data = static_cast<const char*>(p);
-        }
-        ::close(fd);
-    }
-    ~Mapped() {
-        if (m_data) ::munmap(const_cast<char*>(m_data), m_size);
-    }
-    Mapped(const Mapped&) = delete;
-    Mapped& operator=(const Mapped&) = delete;
-    const char* begin() const { return m_data; }
-    const char* end() const { return m_data + m_size; }
-
-private:
-    const char* m_data = nullptr;
-    size_t m_size = 0;
-};
-
-inline bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; }
-inline bool isBrace(char c) { return c == '{' || c == '}'; }
-
-struct Cursor {
-    const char* p;
-    const char* end;
-    std::string_view next() {
-        while (p < end && isSpace(*p)) ++p;
-        const char* s = p;
-        if (p == end) return {p, 0};
-        if (isBrace(*p)) {
-            ++p;
-        } else {
-            while (p < end && !isSpace(*p) && !isBrace(*p)) ++p;
-        }
-        return {s, static_cast<size_t>(p - s)};
-    }
-    std::string_view word() {
-        std::string_view t = next();
-        if (t.empty()) fail("unexpected end of the scene file");
-        return t;
-    }
-    void expect(std::string_view w) {
-        std::string_view t = word();
-        if (t != w) fail("expected '" + std::string(w) + "', found '" + std::string(t) + "'");
-    }
-    double number() { return parseNumber(word()); }
-    Vec3 vec3() {
-        Vec3 v;
-        v.x = number();
-        v.y = number();
-        v.z = number();
-        return v;
-    }
-};
-
-Vec3 operator-(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 operator*(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-Vec3 normalized(Vec3 a) { return a * (1.0 / std::sqrt(dot(a, a))); }
+using embree_baseline::tokenBoundaryFrom;
 
 void readCamera(Cursor& c, WorldCamera& cam, CameraKind kind) {
+    embree_baseline::CameraFrame frame;
+    embree_baseline::readCamera(c, frame, kind == CameraKind::Perspective ? &cam.tanHalfAngle : nullptr);
     cam.kind = kind;
-    c.expect("{");
-    Vec3 direction{0, 0, 1}, up{0, 1, 0};
-    for (std::string_view t = c.word(); t != "}"; t = c.word()) {
-        if (t == "center") cam.center = c.vec3();
-        else if (t == "direction") direction = c.vec3();
-        else if (t == "up") up = c.vec3();
-        else if (t == "size") cam.size = c.number();
-        else if (t == "angle") cam.tanHalfAngle = std::tan(c.number() * M_PI / 360.0);
-        else fail("unknown camera key '" + std::string(t) + "'");
-    }
-    cam.direction = normalized(direction);
-    cam.up = normalized(up - cam.direction * dot(up, cam.direction));
-    cam.horizontal = cross(cam.direction, cam.up);
-}
-
-BgrBytes readColour(Cursor& c) {
-    const uint8_t r = colorByte(c.word()), g = colorByte(c.word()), b = colorByte(c.word());
-    return {b, g, r};
-}
-
-void readMaterials(Cursor& c, std::vector<BgrBytes>& out) {
-    c.expect("{");
-    for (std::string_view t = c.word(); t != "}"; t = c.word()) {
-        if (t == "numMaterials") {
-            c.number();
-        } else if (t == "PhongMaterial" || t == "Material") {
-            c.expect("{");
-            BgrBytes colour{255, 255, 255};
-            for (std::string_view k = c.word(); k != "}"; k = c.word()) {
-                if (k == "diffuseColor") colour = readColour(c);
-                else if (k == "specularColor") c.vec3();  // no effect without lights
-                else if (k == "exponent") c.number();
-                else fail("unknown material key '" + std::string(k) + "'");
-            }
-            out.push_back(colour);
-        } else {
-            fail("unknown Materials entry '" + std::string(t) + "'");
-        }
-    }
+    cam.center = frame.center;
+    cam.horizontal = frame.horizontal;
+    cam.up = frame.up;
+    cam.direction = frame.direction;
+    cam.size = frame.size;
 }
 
 // The objects, in camera-relative coordinates.
@@ -216,7 +111,7 @@ Mesh readObj(const std::string& scenePath, std::string_view name, Vec3 origin) {
         const std::string beside = scenePath.substr(0, slash + 1) + path;
         if (::access(beside.c_str(), R_OK) == 0) path = beside;
     }
-    Mapped file(path);
+    MappedFile file(path);
     const size_t bytes = static_cast<size_t>(file.end() - file.begin());
     const size_t chunk = std::max<size_t>(1 << 20, bytes / 128);
     const size_t n = std::max<size_t>(1, (bytes + chunk - 1) / chunk);
@@ -295,9 +190,7 @@ void readFlat(const std::string& path, const char* from, const char* end, WorldS
     auto boundary = [&](size_t k) -> const char* {
         if (k == 0) return from;
         if (k >= n) return end;
-        const char* p = from + k * chunk;
-        while (p < end && !isSpace(p[-1]) && !isBrace(p[-1]) && !isSpace(*p) && !isBrace(*p)) ++p;
-        return p;
+        return tokenBoundaryFrom(from + k * chunk, end);
     };
     std::vector<FlatChunk> chunks(n);
     const Vec3 origin = scene.camera.center;
@@ -472,7 +365,7 @@ private:
 }  // namespace
 
 bool needsWorldReader(const std::string& path) {
-    Mapped file(path);
+    MappedFile file(path);
     const size_t n = static_cast<size_t>(file.end() - file.begin());
     for (const char* w : {"PerspectiveCamera", "TriangleMesh", "Transform", "Cylinder", "Cone"})
         if (n && memmem(file.begin(), n, w, std::strlen(w))) return true;
@@ -480,7 +373,7 @@ bool needsWorldReader(const std::string& path) {
 }
 
 WorldScene readWorldScene(const std::string& path, int /*threads: TBB's pool*/) {
-    Mapped file(path);
+    MappedFile file(path);
     WorldScene scene;
     const size_t n = static_cast<size_t>(file.end() - file.begin());
     const bool nested = n && memmem(file.begin(), n, "Transform", 9);
@@ -500,14 +393,9 @@ WorldScene readWorldScene(const std::string& path, int /*threads: TBB's pool*/) 
             WorldCamera ignored;
             readCamera(c, ignored, scene.camera.kind);
         } else if (t == "Background") {
-            c.expect("{");
-            for (std::string_view k = c.word(); k != "}"; k = c.word()) {
-                if (k == "color") scene.background = readColour(c);
-                else if (k == "ambientLight") c.vec3();
-                else fail("unknown Background key '" + std::string(k) + "'");
-            }
+            embree_baseline::readBackground(c, scene.background);
         } else if (t == "Materials") {
-            readMaterials(c, scene.materials);
+            embree_baseline::readMaterials(c, scene.materials);
         } else if (t == "Lights" || t == "Fog") {
             fail("the Embree baseline renders flat-shaded scenes only (no '" + std::string(t) + "')");
         } else if (t == "Group") {

@@ -22,9 +22,7 @@ namespace embree_world {
 
 using embree_baseline::BgrBytes;
 
-struct Vec3 {
-    double x = 0, y = 0, z = 0;
-};
+using Vec3 = embree_baseline::Vec3d;
 
 enum class CameraKind { Orthographic, Perspective };
 
