@@ -173,7 +173,7 @@ int run(const std::vector<std::string>& args) {
                      "stats: parse_ms=%.3f build_ms=%.3f render_ms=%.3f write_ms=%.3f rays=%lld "
                      "spheres=%zu threads=%d method=%s\n",
                      parseMs, buildMs, renderMs, writeMs,
-                     static_cast<long long>(options.width) * options.height, scene.spheres.size(),
+                     static_cast<long long>(options.width) * options.height, scene.sphereCount(),
                      settings.threads, std::string(rt::intersectionMethodName(options.method)).c_str());
     if (diff) rt::finishStandardOutput(rt::describeDiff(*diff));
     return 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 
@@ -88,12 +89,118 @@ private:
     const char* m_last;
 };
 
+// A plain block is short: its '}' within this many bytes after the keyword, or the rules read it.
+constexpr size_t kLongestPlainBlock = 256;
+
+// Eight digits at a time (the SWAR technique of Lemire's fast_float,
+// parse_eight_digits_unrolled), on the bytes of a little-endian load: the first byte is the
+// lowest.
+static_assert(std::endian::native == std::endian::little, "the digit words are read little-endian");
+uint64_t load8(const char* p) {
+    uint64_t w;
+    std::memcpy(&w, p, 8);
+    return w;
+}
+// How many of the word's bytes, from the first, are digits: 0 to 8. A byte is a digit iff its
+// high nibble is 3 and adding 6 keeps it so (0x30..0x39). A carry out of a byte (0xfa and up,
+// no digit) changes only the bytes after the first that is no digit, which do not count.
+int leadingDigits(uint64_t w) {
+    constexpr uint64_t kHigh = 0xF0F0F0F0F0F0F0F0, kThrees = 0x3030303030303030, kSixes = 0x0606060606060606;
+    const uint64_t noDigit = ((w & kHigh) ^ kThrees) | (((w + kSixes) & kHigh) ^ kThrees);
+    return noDigit ? std::countr_zero(noDigit) >> 3 : 8;
+}
+// The value of the word's first n digits (1 to 8). Subtracting '0' from every byte borrows only
+// upwards, out of bytes after the digits, which the shift then drops; the digits move to the top
+// bytes, below them zeros: the n digits read as eight with leading zeros.
+uint64_t digitsValue(uint64_t w, int n) {
+    uint64_t v = (w - 0x3030303030303030) << (8 * (8 - n));
+    v = v * 10 + (v >> 8);  // pairs of digits
+    return (((v & 0x000000FF000000FF) * (100 + (1000000ULL << 32))) +
+            (((v >> 16) & 0x000000FF000000FF) * (1 + (10000ULL << 32)))) >> 32;
+}
+constexpr uint64_t kPowersOfTen[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
+
+// Cursor::number's numbers with at most 7 digits before the point and 7 after (every number of a
+// generated scene), to the same double: the significand below 10^14, so exact, divided by an
+// exact power of ten, one rounding (Clinger's fast path). At least 18 bytes from p are readable.
+[[gnu::always_inline]] inline bool fastNumber(const char*& p, double& out) {
+    const char sign = *p;
+    const bool negative = sign == '-';
+    p += (sign == '-') | (sign == '+');
+    uint64_t w = load8(p);
+    const int whole = leadingDigits(w);
+    if (whole == 8) return false;  // longer numbers: Cursor::number
+    uint64_t significand = whole ? digitsValue(w, whole) : 0;
+    p += whole;
+    int fraction = 0;
+    if (*p == '.') {
+        ++p;
+        w = load8(p);
+        fraction = leadingDigits(w);
+        if (fraction == 8) return false;
+        if (fraction) significand = significand * kPowersOfTen[fraction] + digitsValue(w, fraction);
+        p += fraction;
+    }
+    if (whole + fraction == 0 || !(kClasses[static_cast<unsigned char>(*p)] & (kSpace | kBrace))) return false;
+    const double value = static_cast<double>(significand) / kExactPowersOfTen[fraction];
+    // The sign by its bit, not a branch: half the numbers of a random scene are negative.
+    out = std::bit_cast<double>(std::bit_cast<uint64_t>(value) | static_cast<uint64_t>(negative) << 63);
+    return true;
+}
+
+// readPlainSphere where at least kLongestPlainBlock + 32 bytes follow the keyword (every block
+// but the last few of a file), so that no load passes the text's end: the grammar of
+// readPlainSphereBlock, read straight through, its '}' within the same window.
+bool readFast(const char* const keyword, PlainSphere& out) {
+    const char* p = keyword + 6;
+    const char* const limit = p + kLongestPlainBlock;  // where the window of the '}' ends
+    auto isSpace = [](char c) { return kClasses[static_cast<unsigned char>(c)] == kSpace; };
+    auto optionalSpaces = [&] {
+        while (p < limit && isSpace(*p)) ++p;
+    };
+    auto spaces = [&] {
+        if (!isSpace(*p)) return false;
+        optionalSpaces();
+        return p < limit;
+    };
+    auto word = [&](const char (&w)[7]) {
+        if (std::memcmp(p, w, 6) != 0) return false;
+        p += 6;
+        return true;
+    };
+    if (std::memcmp(keyword, "Sphere", 6) != 0) return false;
+    optionalSpaces();
+    if (*p != '{') return false;
+    ++p;
+    optionalSpaces();
+    if (p >= limit || !word("center")) return false;
+    for (int i = 0; i < 3; ++i)
+        if (!spaces() || !fastNumber(p, out.center[i])) return false;
+    if (!spaces() || !word("radius") || !spaces() || !fastNumber(p, out.radius) || !(out.radius > 0)) return false;
+    optionalSpaces();
+    if (p >= limit || *p != '}') return false;
+    out.end = static_cast<size_t>(p + 1 - keyword);
+    return true;
+}
+
 }  // namespace
+
+bool readPlainSphere(std::string_view text, size_t offset, PlainSphere& out) {
+    if (offset <= text.size() && text.size() - offset >= 6 + kLongestPlainBlock + 32 && readFast(text.data() + offset, out)) {
+        out.end += offset;
+        return true;
+    }
+    // Near the end of the text, or not plain: the general reader says which.
+    const auto block = readPlainSphereBlock(text, offset);
+    if (!block) return false;
+    out.center = block->centerValue();
+    out.radius = block->radius.value;
+    out.end = block->end;
+    return true;
+}
 
 std::optional<PlainSphereBlock> readPlainSphereBlock(std::string_view text, size_t offset) {
     constexpr std::string_view kKeyword = "Sphere";
-    // A plain block is short: its '}' within this many bytes, or the rules read it.
-    constexpr size_t kLongestPlainBlock = 256;
     if (text.substr(offset, kKeyword.size()) != kKeyword) return std::nullopt;
     const char* const from = text.data() + offset + kKeyword.size();
     const size_t window = std::min(kLongestPlainBlock, text.size() - offset - kKeyword.size());

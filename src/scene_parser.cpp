@@ -268,25 +268,23 @@ Object3D* SceneParser::parseObject(int depth) {
 
 void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
     const std::string_view text = m_tokens.text();
-    const SphereRunParts parts = readSphereRunInParts(text, m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
-    auto material = [&](int32_t index) {
-        return index < 0 ? m_currentMaterial : m_scene.materials[static_cast<size_t>(index)].get();
-    };
+    const RunMaterials materials{m_scene.materials, m_currentMaterial};
+    SphereRunParts parts = readSphereRunInParts(text, m_tokens.offsetOf(m_tokens.peek()), materials);
     // Part by part, as the rules would read them: a part counts only if the one before ended
-    // exactly where it starts. The first item the rules must see (a sphere with no material
-    // or one too many, or whatever stopped a part) is where they take over.
+    // exactly where it starts. The first item the rules must see (a sphere with no material,
+    // one too many, or whatever stopped a part) is where they take over.
     size_t resumeAt = parts.starts[0];
-    for (const SphereRun& run : parts.runs) {
-        for (const SphereRun::Item& item : run.spheres) {
-            const Material* m = material(item.material);
-            if (!m || filled == count) {
-                m_currentMaterial = m;
-                m_tokens.resumeAt(item.offset);
-                return;
-            }
-            group.addObject(filled++, &m_scene.spheres.emplace_back(item.center, item.radius, m, Sphere::ShortestDecimals{}));
+    for (size_t p = 0; p < parts.runs.size(); ++p) {
+        SphereRun& run = parts.runs[p];
+        const size_t room = static_cast<size_t>(count - filled);
+        if (run.spheres.size() > room) {
+            // More objects than numObjects (an error): the part again, up to the one too many.
+            run = readSphereRun(text, parts.starts[p], p + 1 < parts.runs.size() ? parts.starts[p + 1] : std::string_view::npos,
+                                {m_scene.materials, run.startMaterial}, room);
         }
-        m_currentMaterial = material(run.material);
+        for (Sphere& sphere : run.spheres) group.addObject(filled++, &sphere);
+        m_scene.sphereRuns.push_back(std::move(run.spheres));
+        m_currentMaterial = run.material;
         resumeAt = run.stop;
         if (!run.reachedUntil) break;
     }
@@ -394,6 +392,9 @@ Scene parseScene(std::string_view text, const std::string& fileName) {
     return SceneParser(text, fileName).parseScene();
 }
 
-Scene loadScene(const std::string& path) { return parseScene(readTextFile(path, "scene"), path); }
+Scene loadScene(const std::string& path) {
+    const MappedTextFile file(path, "scene");
+    return parseScene(file.text(), path);
+}
 
 }  // namespace rt

@@ -11,36 +11,64 @@ bool isSpace(char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r' ||
 bool endsToken(std::string_view text, size_t at) {
     return at == text.size() || isSpace(text[at]) || text[at] == '{' || text[at] == '}';
 }
-// Whether the token at `at` is exactly word.
-bool wordAt(std::string_view text, size_t at, std::string_view word) {
-    return text.substr(at, word.size()) == word && endsToken(text, at + word.size());
+// Whether the token at `at` is exactly word (a literal: compared inline, without a call).
+template <size_t N>
+bool wordAt(std::string_view text, size_t at, const char (&word)[N]) {
+    constexpr size_t n = N - 1;
+    return text.size() - at >= n && __builtin_memcmp(text.data() + at, word, n) == 0 && endsToken(text, at + n);
 }
 
-// Reads the run into run (whose vector may have room already).
-void readInto(SphereRun& run, std::string_view text, size_t from, size_t until, size_t materialCount) {
+constexpr char kMaterialIndex[] = "MaterialIndex";
+constexpr size_t kMaterialIndexSize = sizeof kMaterialIndex - 1;
+
+// The material of "MaterialIndex" digits at `at` (at most 9 digits: the rules take up to 2e9,
+// in range), and where its token ends; null if it is not one.
+const Material* materialIndexAt(std::string_view text, size_t at, const RunMaterials& materials, size_t& end) {
+    size_t p = at + kMaterialIndexSize;
+    if (p == text.size() || !isSpace(text[p])) return nullptr;
+    while (p < text.size() && isSpace(text[p])) ++p;
+    const size_t digits = p;
+    uint64_t index = 0;
+    while (p < text.size() && text[p] >= '0' && text[p] <= '9' && p - digits < 10)
+        index = index * 10 + static_cast<uint64_t>(text[p++] - '0');
+    if (p == digits || p - digits > 9 || !endsToken(text, p) || index >= materials.defined.size()) return nullptr;
+    end = p;
+    return materials.defined[static_cast<size_t>(index)].get();
+}
+
+// The material in effect at `start` of a run from `from`, if the run reads up to start: that of
+// the last "MaterialIndex" between them (within a run, no other token contains the word), or
+// the run's first.
+const Material* materialBefore(std::string_view text, size_t from, size_t start, const RunMaterials& materials) {
+    const size_t at = text.substr(0, start).rfind(kMaterialIndex);
+    if (at == std::string_view::npos || at < from) return materials.current;
+    size_t end = 0;
+    return materialIndexAt(text, at, materials, end);  // null if not one: the run stops before
+}
+
+// Reads the run into run, its material in effect at from already set.
+void readInto(SphereRun& run, std::string_view text, size_t from, size_t until, const RunMaterials& materials,
+              size_t maxSpheres) {
     size_t at = from;
+    run.material = run.startMaterial;
+    PlainSphere sphere;
     for (;;) {
-        while (at < text.size() && isSpace(text[at])) ++at;
+        while (at < text.size() && isSpace(text[at])) ++at;  // a line's end and indentation
         if (at == until) {
             run.reachedUntil = true;
             break;
         }
         if (wordAt(text, at, "Sphere")) {
-            const auto block = readPlainSphereBlock(text, at);
-            if (!block) break;
-            run.spheres.push_back({block->centerValue(), block->radius.value, run.material, at});
-            at = block->end;
-        } else if (wordAt(text, at, "MaterialIndex")) {
-            // "MaterialIndex" digits: at most 9 of them (the rules take up to 2e9), in range.
-            size_t p = at + 13;
-            if (p == text.size() || !isSpace(text[p])) break;
-            while (p < text.size() && isSpace(text[p])) ++p;
-            const size_t digits = p;
-            uint64_t index = 0;
-            while (p < text.size() && text[p] >= '0' && text[p] <= '9' && p - digits < 10) index = index * 10 + static_cast<uint64_t>(text[p++] - '0');
-            if (p == digits || p - digits > 9 || !endsToken(text, p) || index >= materialCount) break;
-            run.material = static_cast<int32_t>(index);
-            at = p;
+            // A sphere before any material, or one too many, is the rules' to report.
+            if (!run.material || run.spheres.size() == maxSpheres || !readPlainSphere(text, at, sphere)) break;
+            run.spheres.emplace_back(sphere.center, sphere.radius, run.material, Sphere::ShortestDecimals{});
+            at = sphere.end;
+        } else if (wordAt(text, at, kMaterialIndex)) {
+            size_t end = 0;
+            const Material* material = materialIndexAt(text, at, materials, end);
+            if (!material) break;
+            run.material = material;
+            at = end;
         } else {
             break;
         }
@@ -50,13 +78,14 @@ void readInto(SphereRun& run, std::string_view text, size_t from, size_t until, 
 
 }  // namespace
 
-SphereRun readSphereRun(std::string_view text, size_t from, size_t until, size_t materialCount) {
+SphereRun readSphereRun(std::string_view text, size_t from, size_t until, RunMaterials materials, size_t maxSpheres) {
     SphereRun run;
-    readInto(run, text, from, until, materialCount);
+    run.startMaterial = materials.current;
+    readInto(run, text, from, until, materials, maxSpheres);
     return run;
 }
 
-SphereRunParts readSphereRunInParts(std::string_view text, size_t from, size_t materialCount) {
+SphereRunParts readSphereRunInParts(std::string_view text, size_t from, RunMaterials materials) {
     SphereRunParts result;
     const size_t rest = text.size() - from;
     const int parts = preparationParts(rest, size_t{1} << 20);  // a megabyte each at least
@@ -75,15 +104,13 @@ SphereRunParts readSphereRunInParts(std::string_view text, size_t from, size_t m
         result.starts.push_back(at);
     }
     const size_t count = result.starts.size();
-    result.runs.resize(count);
-    // Room for a sphere every 64 bytes (a line of a large scene is about that), allocated on
-    // this thread: what a thread of its own allocates stays resident in its malloc arena.
-    for (size_t p = 0; p < count; ++p)
-        result.runs[p].spheres.reserve(((p + 1 < count ? result.starts[p + 1] : text.size()) - result.starts[p]) / 64 + 16);
+    result.runs = std::vector<SphereRun>(count);  // built in place: a deque of spheres does not move
     runParts(static_cast<int>(count), [&](int part) {
         const size_t p = static_cast<size_t>(part);
-        readInto(result.runs[p], text, result.starts[p], p + 1 < count ? result.starts[p + 1] : std::string_view::npos,
-                 materialCount);
+        SphereRun& run = result.runs[p];
+        run.startMaterial = p == 0 ? materials.current : materialBefore(text, from, result.starts[p], materials);
+        readInto(run, text, result.starts[p], p + 1 < count ? result.starts[p + 1] : std::string_view::npos, materials,
+                 SIZE_MAX);
     });
     return result;
 }

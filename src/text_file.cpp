@@ -14,7 +14,7 @@ namespace rt {
 
 namespace {
 
-// A scene of tens of megabytes is read into memory the system has not yet given us: asked for
+// A text of tens of megabytes is read into memory the system has not yet given us: asked for
 // in 2 MiB pages where it can (transparent huge pages in their "madvise" mode), it takes a few
 // dozen page faults instead of one for every 4 KiB (21,000 for a million spheres' 85 MB).
 void adviseHugePages(char* data, size_t size) {
@@ -24,10 +24,8 @@ void adviseHugePages(char* data, size_t size) {
     if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice only
 }
 
-}  // namespace
-
-std::string readTextFile(const std::string& path, const char* what) {
-    const std::string named = std::string(what) + " '" + path + "'";
+// The regular file at path, open, and its size; refused as readTextFile says.
+int openTextFile(const std::string& path, const char* what, const std::string& named, size_t& size) {
     // O_NONBLOCK: opening a FIFO must not wait for a writer (it is refused below).
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) throw InputError("cannot open " + named + ": " + std::strerror(errno));
@@ -45,10 +43,41 @@ std::string readTextFile(const std::string& path, const char* what) {
         throw InputError("cannot read " + named + ": it is " + std::to_string(st.st_size >> 20) + " MiB, and " +
                          what + "s are limited to " + std::to_string(kMaxBytes >> 20) + " MiB");
     }
+    size = static_cast<size_t>(st.st_size);
+    return fd;
+}
+
+}  // namespace
+
+MappedTextFile::MappedTextFile(const std::string& path, const char* what) {
+    const std::string named = std::string(what) + " '" + path + "'";
+    size_t size = 0;
+    const int fd = openTextFile(path, what, named, size);
+    if (size > 0) {
+        void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
+        if (data == MAP_FAILED) {
+            const int err = errno;
+            ::close(fd);
+            throw InputError("cannot read " + named + ": " + std::strerror(err));
+        }
+        m_data = static_cast<const char*>(data);
+        m_size = size;
+    }
+    ::close(fd);  // the mapping stays
+}
+
+MappedTextFile::~MappedTextFile() {
+    if (m_data) ::munmap(const_cast<char*>(m_data), m_size);
+}
+
+std::string readTextFile(const std::string& path, const char* what) {
+    const std::string named = std::string(what) + " '" + path + "'";
+    size_t size = 0;
+    const int fd = openTextFile(path, what, named, size);
     std::string text;
-    text.reserve(static_cast<size_t>(st.st_size));
+    text.reserve(size);
     adviseHugePages(text.data(), text.capacity());
-    text.resize(static_cast<size_t>(st.st_size));
+    text.resize(size);
     size_t got = 0;
     while (got < text.size()) {
         const ssize_t n = ::read(fd, text.data() + got, text.size() - got);

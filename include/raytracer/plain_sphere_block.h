@@ -29,4 +29,15 @@ struct PlainSphereBlock {
 // nothing, and the parser reads it by the rules (which also say what is wrong with it).
 std::optional<PlainSphereBlock> readPlainSphereBlock(std::string_view text, size_t offset);
 
+// The same block's numbers as doubles only (their exact values are the shortest decimals of
+// these doubles, so nothing else needs keeping), read faster: eight digits at a time, without
+// looking for the '}' first. Reads exactly the blocks readPlainSphereBlock reads, to the same
+// doubles; false for every other.
+struct PlainSphere {
+    glm::dvec3 center;
+    double radius = 0;
+    size_t end = 0;  // the offset just past the closing brace
+};
+bool readPlainSphere(std::string_view text, size_t offset, PlainSphere& out);
+
 }  // namespace rt

@@ -28,6 +28,9 @@ struct Scene {
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<DirectionalLight> lights;
     std::deque<Sphere> spheres;
+    // The spheres of long runs (sphere_run.h), one deque for each part of a run read on a thread
+    // of its own, where they were built.
+    std::deque<std::deque<Sphere>> sphereRuns;
     std::deque<Triangle> triangles;  // a mesh's are many: in blocks too
     std::deque<Group> groups;
     std::vector<std::unique_ptr<Object3D>> otherObjects;  // planes, transforms
@@ -35,6 +38,12 @@ struct Scene {
     // Whether any hit may be back-facing: not for spheres alone under an orthographic camera,
     // whose rays always meet the near, outward-facing side.
     bool backFacesPossible = false;
+
+    size_t sphereCount() const {
+        size_t n = spheres.size();
+        for (const auto& run : sphereRuns) n += run.size();
+        return n;
+    }
 };
 
 }  // namespace rt

@@ -83,5 +83,58 @@ TEST(PlainSphereBlock, LeavesEverythingElseToTheRules) {
     }
 }
 
+// readPlainSphere reads eight digits at a time where the text goes on far enough (padding), and
+// otherwise as readPlainSphereBlock does: either way, exactly the blocks readPlainSphereBlock
+// reads, to the same doubles.
+void expectSameAsBlock(const std::string& block) {
+    for (const std::string& text : {block, block + std::string(400, ' ') + "}"}) {
+        const auto expected = readPlainSphereBlock(text, 0);
+        PlainSphere sphere;
+        const bool read = readPlainSphere(text, 0, sphere);
+        ASSERT_EQ(read, expected.has_value()) << block;
+        if (!read) continue;
+        for (int i = 0; i < 3; ++i) {
+            EXPECT_EQ(std::signbit(sphere.center[i]), std::signbit(expected->center[i].value)) << block;
+            EXPECT_EQ(sphere.center[i], expected->center[i].value) << block;
+        }
+        EXPECT_EQ(sphere.radius, expected->radius.value) << block;
+        EXPECT_EQ(sphere.end, expected->end) << block;
+    }
+}
+
+TEST(PlainSphereBlock, ReadsEightDigitsAtATimeToTheSameDoubles) {
+    std::mt19937_64 rng(6837);
+    for (int i = 0; i < 20000; ++i) {
+        std::string block = "Sphere { center";
+        for (int k = 0; k < 4; ++k) {
+            if (k == 3) block += " radius";
+            char buf[64];
+            const int decimals = static_cast<int>(rng() % 10);
+            const double x = (static_cast<double>(rng() % 20000001) - 1e7) / static_cast<double>(1 + rng() % 100000);
+            std::snprintf(buf, sizeof buf, " %s%.*f", rng() % 8 == 0 ? "+" : "", decimals, k == 3 ? std::abs(x) : x);
+            block += buf;
+        }
+        block += " }";
+        expectSameAsBlock(block);
+        // And with one byte changed: a digit, a sign, a point, a space, a brace or a letter.
+        std::string changed = block;
+        changed[7 + rng() % (block.size() - 7)] = "0123456789-+. \t{}ex"[rng() % 20];
+        expectSameAsBlock(changed);
+    }
+}
+
+TEST(PlainSphereBlock, ReadsTheBlocksOfEveryOtherTestAlikeWhenPadded) {
+    for (const char* text : {
+             "Sphere { center 1 2 3 radius 0 }", "Sphere { center 1 2 3 radius -0 }", "Sphere { center 1e2 2 3 radius 1 }",
+             "Sphere { center 12345678 2 3 radius 1 }", "Sphere { center 1234567 2 3 radius 1.12345678 }",
+             "Sphere { center 1234567.1234567 2 3 radius 1.1234567 }", "Sphere { center 1 2 3 radius 1.0000000000000001 }",
+             "Sphere { center .5 5. -.5 radius +.5 }", "Sphere{center\t1\r\n2 3\fradius\v4}",
+             "Sphere { center 1 2 3radius 1 }", "Sphere { center 1 2 radius 1 }", "Sphere { center 1{2 3 radius 1 }",
+             "Sphere { center . 2 3 radius 1 }", "Sphere { center - 2 3 radius 1 }", "Sphere { center 1 2 3 radius 1x }"})
+        expectSameAsBlock(text);
+    // A block whose '}' is further than a plain block's window: neither reads it.
+    expectSameAsBlock("Sphere { center 1 2 3 radius 1" + std::string(300, ' ') + "}");
+}
+
 }  // namespace
 }  // namespace rt

@@ -47,7 +47,7 @@ std::string errorOf(const std::string& text) {
 
 TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
     const Scene s = parseScene(scene(kSpheres), "s.txt");
-    ASSERT_EQ(s.spheres.size(), static_cast<size_t>(kSpheres));
+    ASSERT_EQ(s.sphereCount(), static_cast<size_t>(kSpheres));
     ASSERT_EQ(s.root->getNumFilled(), kSpheres);
     for (const int k : {0, 1, 6, 7, 29999, 30000, 45678, kSpheres - 1}) {
         const auto* sphere = dynamic_cast<const Sphere*>(s.root->getObject(k));
@@ -65,7 +65,7 @@ TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
 TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
     for (const int k : {5, 31000, 55555}) {
         const std::string at = "s.txt:" + std::to_string(lineOf(k)) + ":";
-        EXPECT_EQ(parseScene(scene(kSpheres, k, "Sphere { center 1e1 2 3 radius 1 }"), "s.txt").spheres.size(),
+        EXPECT_EQ(parseScene(scene(kSpheres, k, "Sphere { center 1e1 2 3 radius 1 }"), "s.txt").sphereCount(),
                   static_cast<size_t>(kSpheres));
         EXPECT_EQ(parseScene(scene(kSpheres, k, "Transform { Translate 1 2 3 Sphere { center 1 2 3 radius 1 } }"),
                              "s.txt").root->getNumFilled(),
@@ -88,7 +88,9 @@ TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
 TEST(SphereRun, AGuessedStartInsideSomethingElseIsDropped) {
     const std::string t = "Sphere { center 1 2 3 radius 1 }\n" + std::string(3 << 20, ' ') +
                           "Plane { normal Sphere 1 0 offset 0 }\nSphere { center 1 2 3 radius 1 }\n";
-    const SphereRunParts parts = readSphereRunInParts(t, 0, 1);
+    const Material material(glm::vec3(1.0f));
+    const std::vector<std::unique_ptr<Material>> none;
+    const SphereRunParts parts = readSphereRunInParts(t, 0, {none, &material});
     ASSERT_FALSE(parts.runs.empty());
     EXPECT_EQ(parts.runs[0].spheres.size(), 1u);
     EXPECT_FALSE(parts.runs[0].reachedUntil);
