@@ -31,8 +31,15 @@ parent's current material.
       the yardstick it is timed against: bench/exactness_scenes.py. Manifest
       lines: `name path W H dmin dmax yardstick` (yardstick `-` for a yardstick).
 
+  scaling/random_1eK.txt, scaling_manifest.txt
+      The scaling curves' scenes: write_random's spheres for K = 3 up to
+      --scaling-max (default 7: 10^7 spheres, about 850 MB), one line each
+      (`name path N dmin dmax`); run.py picks the image sizes. Only with --scaling
+      or --scaling-only.
+
 Usage: generate_scenes.py [OUTDIR] [--seed N] [--skip-1e6] [--skip-adversarial] [--course-dir DIR]
                           [--exactness-only] [--new-only] [--skip-new] [--new-scale F] [--new-size S]
+                          [--scaling] [--scaling-only] [--scaling-max K]
 
   new/*.txt, new/torus_1e6.obj, new_manifest.txt
       The new paths' cases (perspective, meshes, transforms, cylinders and cones):
@@ -362,6 +369,27 @@ def write_adversarial(outdir, seed):
     return rows
 
 
+def write_scaling(outdir, seed, max_exponent):
+    """The scaling curves' scenes, 10^3 up to 10^max_exponent random spheres (write_random),
+    and scaling_manifest.txt (`name path N dmin dmax`)."""
+    os.makedirs(os.path.join(outdir, "scaling"), exist_ok=True)
+    rows = []
+    for k in range(3, max_exponent + 1):
+        name = "random_1e%d" % k
+        path = os.path.join(outdir, "scaling", name + ".txt")
+        t0 = time.perf_counter()
+        count, dmin, dmax = write_random(path, 10 ** k, seed + k)
+        rows.append((name, os.path.abspath(path), count, dmin, dmax))
+        print("wrote    scaling %-8s %s: %d spheres, %.1f MB, %.1f s" %
+              (name, path, count, os.path.getsize(path) / 1e6, time.perf_counter() - t0))
+    mpath = os.path.join(outdir, "scaling_manifest.txt")
+    with open(mpath, "w") as f:
+        f.write("# name path N dmin dmax (written by bench/generate_scenes.py)\n")
+        for row in rows:
+            f.write("%s %s %d %g %g\n" % row)
+    print("wrote    scaling        %s: %d scenes" % (mpath, len(rows)))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("outdir", nargs="?", default=DEFAULT_OUT)
@@ -380,9 +408,20 @@ def main(argv=None):
                     help="multiply the new paths' primitive counts (e.g. 0.01 while developing)")
     ap.add_argument("--new-size", type=int, default=new_path_scenes.BIG,
                     help="image size of the new paths' cases (default %d)" % new_path_scenes.BIG)
+    ap.add_argument("--scaling", action="store_true",
+                    help="also write the scaling curves' scenes (scaling_manifest.txt)")
+    ap.add_argument("--scaling-only", action="store_true",
+                    help="write only the scaling curves' scenes")
+    ap.add_argument("--scaling-max", type=int, default=7,
+                    help="the largest scaling scene has 10^K spheres (default 7)")
     args = ap.parse_args(argv)
 
     os.makedirs(args.outdir, exist_ok=True)
+    # --- The scaling curves (run.py --scaling) ---
+    if args.scaling or args.scaling_only:
+        write_scaling(args.outdir, args.seed * 100 + 80, args.scaling_max)
+    if args.scaling_only:
+        return 0
     # --- The new paths (bench/new_path_scenes.py) ---
     if not args.skip_new and not args.exactness_only:
         t0 = time.perf_counter()

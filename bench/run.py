@@ -282,7 +282,14 @@ def generate_scenes(args):
         cmd.append("--skip-adversarial")
     if args.skip_new:
         cmd.append("--skip-new")
-    cmd += ["--new-scale", str(args.new_scale), "--new-size", str(args.new_size)]
+    cmd += ["--new-scale", str(args.new_scale), "--new-size", str(args.new_size),
+            "--scaling-max", str(args.scaling_max)]
+    if args.scaling:
+        cmd.append("--scaling-only")
+        run_checked(cmd)
+        return []
+    if not args.skip_scaling and not args.new_only and not args.exactness:
+        cmd.append("--scaling")
     if args.new_only:
         cmd.append("--new-only")
         run_checked(cmd)
@@ -437,7 +444,7 @@ class Bench:
             spent += this_round
             last_round = this_round
         summary = {k: summarize(results[k], case, failed.get(k)) for k in keys}
-        log("  %-22s" % label + "  ".join(
+        log("  %-22s " % label + "  ".join(
             "%s %s" % (k, fmt_time(summary[k]["median"])) for k in keys))
         return summary, stems
 
@@ -460,25 +467,24 @@ class Bench:
             rows.append(row)
         return rows
 
+    def time_programs(self, case, label, runs, warmup, budget):
+        """Every program on one case, in one alternating loop: the case's row (its summary
+        per program, and where our images and Embree's differ). The images are removed
+        unless --keep-images."""
+        summary, stems = self.time_case(case, list(self.programs), runs, warmup, label,
+                                        budget=budget)
+        row = dict(case=case, summary=summary, agree=self.agreement(stems))
+        if not self.args.keep_images:
+            remove_images(stems)
+        return row
+
     def run_large(self, cases, runs, warmup, runs_1e6, warmup_1e6, budget):
-        rows = []
         log("\n== 4096x4096 cases (%d warm-up + up to %d runs; %d + %d for 10^6; "
             "%.0f s per case)" % (warmup, runs, warmup_1e6, runs_1e6, budget))
-        for case in cases:
-            big = case["name"] == "random_1e6"
-            summary, stems = self.time_case(case, list(self.programs),
-                                            runs_1e6 if big else runs,
-                                            warmup_1e6 if big else warmup,
-                                            "4096_" + case["name"], budget=budget)
-            rows.append(dict(case=case, summary=summary, agree=self.agreement(stems)))
-            if not self.args.keep_images:
-                for p in self.programs:
-                    for suffix in (".tga", "_depth.tga"):
-                        try:
-                            os.remove(stems[p] + suffix)
-                        except FileNotFoundError:
-                            pass
-        return rows
+        return [self.time_programs(case, "4096_" + case["name"],
+                                   runs_1e6 if case["name"] == "random_1e6" else runs,
+                                   warmup_1e6 if case["name"] == "random_1e6" else warmup, budget)
+                for case in cases]
 
     def agreement(self, stems):
         if "embree" not in stems:
@@ -1115,13 +1121,9 @@ def run_new_paths(bench, cases, runs, warmup, runs_1e6, warmup_1e6, budget, meth
         (warmup, runs, warmup_1e6, runs_1e6, budget))
     for case in cases:
         big = "1e6" in case["name"]
-        summary, stems = bench.time_case(case, list(bench.programs),
-                                         runs_1e6 if big else runs,
-                                         warmup_1e6 if big else warmup,
-                                         "new_" + case["name"], budget=budget)
-        out["cases"].append(dict(case=case, summary=summary, agree=bench.agreement(stems)))
-        if not bench.args.keep_images:
-            remove_images(stems)
+        out["cases"].append(bench.time_programs(case, "new_" + case["name"],
+                                                runs_1e6 if big else runs,
+                                                warmup_1e6 if big else warmup, budget))
     by_name = {c["name"]: c for c in cases}
     if "embree" in bench.programs and not skip_variants:
         log("\n== Embree's alternatives on the new paths")
@@ -1169,22 +1171,12 @@ def run_new_paths(bench, cases, runs, warmup, runs_1e6, warmup_1e6, budget, meth
     return out
 
 
-def new_paths_report(bench, res, note=None):
-    L = [NEW_BLOCK_BEGIN, "## The new paths: perspective, meshes, transforms, cylinders and cones",
-         ""]
-    if note:
-        L += [note, ""]
-    L += ["Cases from `bench/new_path_scenes.py` (generated in the benchmark step, never "
-          "committed), flat-shaded (no lights), `-output` and `-depth`, `-threads %s`; "
-          "whole-process wall time, ours and Embree alternating in one loop per case "
-          "(ABBA), medians; ratio = our median / Embree's. Embree is `embree_baseline`'s "
-          "world path in its fastest configuration (native triangles, transformed spheres "
-          "as one user geometry that moves each ray itself, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
-          "tiles, parallel readers; `bench/README.md`)." % bench.threads, ""]
-    L += ["| case | size | ours | Embree | **ours / Embree** | runs | ours peak MiB | "
-          "Embree peak MiB | ours phases (ms) | Embree phases (ms) | differing px "
-          "(colour, depth) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for row in res["cases"]:
+def comparison_table(rows):
+    """Ours against Embree, a row per case (time_programs' rows), then an empty line."""
+    L = ["| case | size | ours | Embree | **ours / Embree** | runs | ours peak MiB | "
+         "Embree peak MiB | ours phases (ms) | Embree phases (ms) | differing px "
+         "(colour, depth) |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for row in rows:
         c, s, ag = row["case"], row["summary"], row["agree"]
         o, e = s["ours"], s.get("embree")
 
@@ -1204,6 +1196,22 @@ def new_paths_report(bench, res, note=None):
             fmt_phases(o["phases"]), fmt_phases(e["phases"]) if e else "–",
             "%s, %s" % (fmt_cmp(ag["color"]), fmt_cmp(ag["depth"])) if ag else "n/a"))
     L.append("")
+    return L
+
+
+def new_paths_report(bench, res, note=None):
+    L = [NEW_BLOCK_BEGIN, "## The new paths: perspective, meshes, transforms, cylinders and cones",
+         ""]
+    if note:
+        L += [note, ""]
+    L += ["Cases from `bench/new_path_scenes.py` (generated in the benchmark step, never "
+          "committed), flat-shaded (no lights), `-output` and `-depth`, `-threads %s`; "
+          "whole-process wall time, ours and Embree alternating in one loop per case "
+          "(ABBA), medians; ratio = our median / Embree's. Embree is `embree_baseline`'s "
+          "world path in its fastest configuration (native triangles, transformed spheres "
+          "as one user geometry that moves each ray itself, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
+          "tiles, parallel readers; `bench/README.md`)." % bench.threads, ""]
+    L += comparison_table(res["cases"])
     L += ["Where ours loses (perf record on reduced cases, 2026-12-15):", "",
           "- Perspective rays (spheres, transforms, cylinders and cones): the render phase. "
           "Our binary BVH is traversed one ray at a time in double, with bounded arithmetic "
@@ -1283,8 +1291,8 @@ def merge_new_results(res):
     return merged
 
 
-def splice_new_block(lines):
-    """Puts the new paths' block into BENCHMARKS.md in place of the old one (or at the
+def splice_block(lines, begin, end, what):
+    """Puts a block (begin ... end) into BENCHMARKS.md in place of the old one (or at the
     end), keeping every other section as the last full run wrote it."""
     try:
         with open(REPORT_PATH) as f:
@@ -1292,15 +1300,146 @@ def splice_new_block(lines):
     except FileNotFoundError:
         text = ""
     block = "\n".join(lines)
-    if NEW_BLOCK_BEGIN in text and NEW_BLOCK_END in text:
-        a = text.index(NEW_BLOCK_BEGIN)
-        b = text.index(NEW_BLOCK_END) + len(NEW_BLOCK_END)
+    if begin in text and end in text:
+        a = text.index(begin)
+        b = text.index(end) + len(end)
         text = text[:a] + block.rstrip("\n") + text[b:]
     else:
         text = text.rstrip("\n") + "\n\n" + block
     with open(REPORT_PATH, "w") as f:
         f.write(text)
-    log("\nwrote the new paths' block into %s" % REPORT_PATH)
+    log("\nwrote %s into %s" % (what, REPORT_PATH))
+
+# ----------------------------------------------------------------------------
+# Scaling curves (--scaling): time and peak memory against the number of spheres
+# and against the image size, ours and Embree's
+# ----------------------------------------------------------------------------
+
+SCALING_MANIFEST = os.path.join(SCENE_DIR, "scaling_manifest.txt")
+SCALING_BLOCK_BEGIN = "<!-- scaling block: written by bench/run.py (--scaling rewrites only this) -->"
+SCALING_BLOCK_END = "<!-- end of the scaling block -->"
+SCALING_SIZE = 2048  # the image size of the curve against the number of spheres
+SCALING_RESOLUTION_SCENE = "random_1e5"  # the scene of the curve against the image size
+SCALING_RESOLUTIONS = [512, 1024, 2048, 4096, 8192, 16384]
+SCALING_ISSUE_CASE = ("random_1e7", 8192)  # the issue's "10^7 spheres at 8192x8192"
+SCALING_PLOTS = {"spheres": os.path.join(BENCH_DIR, "scaling_spheres.png"),
+                 "resolution": os.path.join(BENCH_DIR, "scaling_resolution.png")}
+
+
+def scaling_cases(max_size):
+    """The curves' cases from scaling_manifest.txt: {"spheres": [...], "resolution": [...],
+    "issue": [...]}, each case named for its scene and size (a case in two curves is the
+    same dict, timed once)."""
+    scenes = {}
+    if os.path.exists(SCALING_MANIFEST):
+        with open(SCALING_MANIFEST) as f:
+            for line in f:
+                if line.strip() and not line.startswith("#"):
+                    name, path, n, dmin, dmax = line.split()
+                    scenes[name] = dict(path=path, spheres=int(n), dmin=dmin, dmax=dmax)
+    made = {}
+
+    def case(name, size):
+        key = (name, size)
+        if key not in made:
+            sc = scenes[name]
+            made[key] = dict(name="%s_%d" % (name, size), scene=sc["path"], w=size, h=size,
+                             dmin=sc["dmin"], dmax=sc["dmax"], spheres=sc["spheres"])
+        return made[key]
+
+    issue_name, issue_size = SCALING_ISSUE_CASE
+    return {"spheres": [case(name, SCALING_SIZE) for name in scenes],
+            "resolution": [case(SCALING_RESOLUTION_SCENE, size) for size in SCALING_RESOLUTIONS
+                           if size <= max_size and SCALING_RESOLUTION_SCENE in scenes],
+            "issue": [case(issue_name, issue_size)]
+            if issue_name in scenes and issue_size <= max_size else []}
+
+
+def run_scaling(bench, curves, runs, warmup, budget):
+    """Every case of the curves once (time_programs), smallest first; the rows by curve."""
+    log("\n== scaling curves (%d warm-up + up to %d runs; %.0f s per case)" %
+        (warmup, runs, budget))
+    cases = {id(c): c for curve in curves.values() for c in curve}
+    order = sorted(cases.values(), key=lambda c: (c["spheres"] * c["w"] * c["h"], c["name"]))
+    rows = {id(c): bench.time_programs(c, "scaling_" + c["name"], runs, warmup, budget)
+            for c in order}
+    return {curve: [rows[id(c)] for c in cases_of] for curve, cases_of in curves.items()}
+
+
+def make_scaling_plots(bench, res):
+    """Time and peak memory, ours and Embree's, against the number of spheres and against
+    the number of pixels, log-log: one PNG per curve (SCALING_PLOTS); the paths written."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        log("note: matplotlib not found; no scaling plots")
+        return []
+    axes_of = {"spheres": ("spheres", lambda c: c["spheres"],
+                           "spheres (random_1e*, %dx%d)" % (SCALING_SIZE, SCALING_SIZE)),
+               "resolution": ("pixels", lambda c: c["w"] * c["h"],
+                              "pixels (W x H, %s)" % SCALING_RESOLUTION_SCENE)}
+    written = []
+    for curve, (_, x_of, xlabel) in axes_of.items():
+        rows = res.get(curve) or []
+        if not rows:
+            continue
+        fig, (ax_t, ax_m) = plt.subplots(1, 2, figsize=(11, 4.2))
+        for program in bench.programs:
+            pts = [(x_of(r["case"]), r["summary"][program]) for r in rows
+                   if r["summary"].get(program) and r["summary"][program]["median"]]
+            if not pts:
+                continue
+            xs = [x for x, _ in pts]
+            ax_t.plot(xs, [s["median"] for _, s in pts], "o-", label=PROGRAM_LABEL[program])
+            ax_m.plot(xs, [s["peak_mib"] for _, s in pts], "o-", label=PROGRAM_LABEL[program])
+            if curve == "spheres":  # the issue's case, as a point of its own
+                for r in res.get("issue") or []:
+                    s = r["summary"].get(program)
+                    if s and s["median"]:
+                        label = "%s, %dx%d" % (PROGRAM_LABEL[program], r["case"]["w"], r["case"]["h"])
+                        ax_t.plot([r["case"]["spheres"]], [s["median"]], "s", label=label)
+                        ax_m.plot([r["case"]["spheres"]], [s["peak_mib"]], "s", label=label)
+        for ax, ylabel in ((ax_t, "whole-process wall time, median (s)"),
+                           (ax_m, "peak memory, ru_maxrss (MiB)")):
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_xlabel(xlabel)
+            ax.set_ylabel(ylabel)
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=8)
+        fig.suptitle("Ours and Embree against the number of %s (-threads %s)" %
+                     (axes_of[curve][0], bench.threads))
+        fig.tight_layout()
+        fig.savefig(SCALING_PLOTS[curve], dpi=110)
+        plt.close(fig)
+        written.append(SCALING_PLOTS[curve])
+    return written
+
+
+def scaling_report(bench, res, note=None):
+    L = [SCALING_BLOCK_BEGIN, "## Scaling: the number of spheres and the image size", ""]
+    if note:
+        L += [note, ""]
+    L += ["Scenes from `bench/generate_scenes.py --scaling` (`write_random`'s spheres, the "
+          "radius shrinking with the count so that about 60%% of the box's silhouette stays "
+          "covered; generated in the benchmark step, never committed), `-output` and "
+          "`-depth`, `-threads %s`; whole-process wall time and peak memory, ours and Embree "
+          "alternating in one loop per case (ABBA), medians; ratio = our median / Embree's. "
+          "Plots: `bench/scaling_spheres.png`, `bench/scaling_resolution.png`." % bench.threads,
+          ""]
+    titles = {"spheres": "Against the number of spheres, at %dx%d:" % (SCALING_SIZE, SCALING_SIZE),
+              "resolution": "Against the image size, %s:" % SCALING_RESOLUTION_SCENE,
+              "issue": "The issue's case, %s spheres at %dx%d:" % (
+                  "10^7", SCALING_ISSUE_CASE[1], SCALING_ISSUE_CASE[1])}
+    for curve in ("spheres", "resolution", "issue"):
+        if res.get(curve):
+            L += [titles[curve], ""] + comparison_table(res[curve])
+    L.append(SCALING_BLOCK_END)
+    L.append("")
+    return L
+
 
 
 def main():
@@ -1357,7 +1496,21 @@ def main():
     ap.add_argument("--new-merge", action="store_true",
                     help="with --new-only: keep the rows of bench/out/new_results.json that "
                          "this run (--only) did not measure")
+    ap.add_argument("--scaling", action="store_true",
+                    help="run only the scaling curves (time and peak memory against the number "
+                         "of spheres and the image size) and rewrite only their block of "
+                         "BENCHMARKS.md and their plots")
+    ap.add_argument("--skip-scaling", action="store_true", help="no scaling curves")
+    ap.add_argument("--scaling-max", type=int, default=7,
+                    help="the scaling curves go up to 10^K spheres (default 7; quick 5)")
+    ap.add_argument("--scaling-max-size", type=int, default=16384,
+                    help="the largest image of the scaling curves (default 16384; quick 2048)")
+    ap.add_argument("--scaling-runs", type=int,
+                    help="timed runs per scaling case (default 3; quick 1)")
     args = ap.parse_args()
+    if args.quick:
+        args.scaling_max = min(args.scaling_max, 5)
+        args.scaling_max_size = min(args.scaling_max_size, 2048)
     runs = args.runs if args.runs is not None else (2 if args.quick else 5)
     warmup = args.warmup if args.warmup is not None else (0 if args.quick else 1)
     runs_1e6 = args.runs_1e6 if args.runs_1e6 is not None else min(runs, 3)
@@ -1367,6 +1520,8 @@ def main():
         60.0 if args.quick else 150.0)
     method_budget = args.method_budget if args.method_budget is not None else (
         120.0 if args.quick else 300.0)
+    scaling_runs = args.scaling_runs if args.scaling_runs is not None else (
+        1 if args.quick else 3)
 
     started = datetime.datetime.now().astimezone().isoformat(timespec="seconds")
     t_start = time.perf_counter()
@@ -1401,6 +1556,19 @@ def main():
     bench.probe()
     log("renderer: %s%s" % (raytracer, "" if bench.ours_stats else " (no -stats)"))
     log("methods: %s" % (", ".join(bench.methods) or "none"))
+    if args.scaling:
+        curves = scaling_cases(args.scaling_max_size)
+        scaling_res = run_scaling(bench, curves, scaling_runs, warmup, case_budget)
+        for path in make_scaling_plots(bench, scaling_res):
+            log("wrote %s" % path)
+        note = ("From a run of the scaling curves only (`bench/run.py --scaling`, %s, load "
+                "average %.1f at the start, %.1f min); the sections above are from the last "
+                "full run." % (started, load_start, (time.perf_counter() - t_start) / 60))
+        splice_block(scaling_report(bench, scaling_res, note), SCALING_BLOCK_BEGIN,
+                     SCALING_BLOCK_END, "the scaling block")
+        with open(os.path.join(OUT_DIR, "scaling_results.json"), "w") as f:
+            json.dump(scaling_res, f, indent=1, default=to_json)
+        return 0
     new_list = [] if args.skip_new else new_cases()
     if args.only:
         new_list = [c for c in new_list if re.search(args.only, c["name"])]
@@ -1417,8 +1585,8 @@ def main():
         note = ("From a run of the new cases only (`bench/run.py --new-only`, %s, load "
                 "average %.1f at the start, %.1f min); the sections above are from the last "
                 "full run." % (started, load_start, (time.perf_counter() - t_start) / 60))
-        splice_new_block(new_paths_report(bench, new_res,
-                                          (new_note + " " if new_note else "") + note))
+        splice_block(new_paths_report(bench, new_res, (new_note + " " if new_note else "") + note),
+                     NEW_BLOCK_BEGIN, NEW_BLOCK_END, "the new paths' block")
         with open(os.path.join(OUT_DIR, "new_results.json"), "w") as f:
             json.dump(new_res, f, indent=1, default=to_json)
         return 0
@@ -1431,6 +1599,12 @@ def main():
     new_res = run_new_paths(bench, new_list, runs, warmup, runs_1e6, args.warmup_1e6,
                             case_budget, method_runs, method_budget, args.skip_methods,
                             args.skip_variants) if new_list else None
+    scaling_res = None
+    if not args.skip_scaling:
+        scaling_res = run_scaling(bench, scaling_cases(args.scaling_max_size), scaling_runs,
+                                  warmup, case_budget)
+        for path in make_scaling_plots(bench, scaling_res):
+            log("wrote %s" % path)
     methods = None
     if not args.skip_methods and bench.methods:
         methods = bench.run_methods(
@@ -1446,10 +1620,11 @@ def main():
     write_report(args, bench, info, small, large, methods, elapsed, started,
                  (load_start, os.getloadavg()[0]),
                  (new_paths_report(bench, new_res, new_note) if new_res else []) +
+                 (scaling_report(bench, scaling_res) if scaling_res else []) +
                  exactness_report(exactness, baseline))
     with open(os.path.join(OUT_DIR, "results.json"), "w") as f:
         json.dump(dict(small=small, large=large, adversarial=bench.adversarial, methods=methods,
-                       info=info, exactness=exactness), f, indent=1,
+                       info=info, exactness=exactness, scaling=scaling_res), f, indent=1,
                   default=to_json)
     log("total %.1f min" % (elapsed / 60))
     return 0

@@ -394,7 +394,14 @@ Scene parseScene(std::string_view text, const std::string& fileName) {
 
 Scene loadScene(const std::string& path) {
     const MappedTextFile file(path, "scene");
-    return parseScene(file.text(), path);
+    try {
+        Scene scene = parseScene(file.text(), path);
+        file.checkUnchanged();
+        return scene;
+    } catch (...) {
+        file.checkUnchanged();  // an error in zeros where the file was cut: say that instead
+        throw;
+    }
 }
 
 }  // namespace rt

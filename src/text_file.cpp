@@ -1,9 +1,12 @@
 #include "raytracer/text_file.h"
 
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <cstdint>
+#include <mutex>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -47,10 +50,55 @@ int openTextFile(const std::string& path, const char* what, const std::string& n
     return fd;
 }
 
+// ---- A mapped file truncated under us -------------------------------------------------------
+// The one guarded mapping (null: none), for the SIGBUS handler, which reads only these and
+// calls only mmap (a system call) and the handler it replaced.
+std::atomic<const char*> g_guardedBegin{nullptr};
+std::atomic<size_t> g_guardedSize{0};
+std::atomic<bool> g_guardedLost{false};
+size_t g_pageSize = 4096;
+struct sigaction g_previousBusAction {};
+std::once_flag g_busHandlerInstalled;
+std::mutex g_guardMutex;  // taking and giving up the guard (not in the handler)
+
+extern "C" void onBusError(int signal, siginfo_t* info, void* context) {
+    const char* begin = g_guardedBegin.load();
+    const char* at = static_cast<const char*>(info->si_addr);
+    if (begin && at >= begin && at < begin + g_guardedSize.load()) {
+        // A page of the file that is no longer there: zeros in its place (a private anonymous
+        // page over it), and the loss noted; the read then goes on.
+        const uintptr_t page = reinterpret_cast<uintptr_t>(at) & ~(uintptr_t{g_pageSize} - 1);
+        if (::mmap(reinterpret_cast<void*>(page), g_pageSize, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_FIXED, -1,
+                   0) != MAP_FAILED) {
+            g_guardedLost.store(true);
+            return;
+        }
+    }
+    // Not ours: what was there before (a sanitizer's handler, or the default action, which
+    // the faulting instruction meets again on return).
+    if (g_previousBusAction.sa_flags & SA_SIGINFO) {
+        g_previousBusAction.sa_sigaction(signal, info, context);
+    } else if (g_previousBusAction.sa_handler != SIG_DFL && g_previousBusAction.sa_handler != SIG_IGN) {
+        g_previousBusAction.sa_handler(signal);
+    } else {
+        ::signal(SIGBUS, SIG_DFL);
+    }
+}
+
+void installBusHandler() {
+    g_pageSize = static_cast<size_t>(::sysconf(_SC_PAGESIZE));
+    struct sigaction action {};
+    action.sa_sigaction = onBusError;
+    action.sa_flags = SA_SIGINFO;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGBUS, &action, &g_previousBusAction);
+}
+
 }  // namespace
 
-MappedTextFile::MappedTextFile(const std::string& path, const char* what) {
-    const std::string named = std::string(what) + " '" + path + "'";
+MappedTextFile::MappedTextFile(const std::string& path, const char* what)
+    : m_named(std::string(what) + " '" + path + "'") {
+    const std::string& named = m_named;
     size_t size = 0;
     const int fd = openTextFile(path, what, named, size);
     if (size > 0) {
@@ -62,12 +110,28 @@ MappedTextFile::MappedTextFile(const std::string& path, const char* what) {
         }
         m_data = static_cast<const char*>(data);
         m_size = size;
+        std::call_once(g_busHandlerInstalled, installBusHandler);
+        std::lock_guard lock(g_guardMutex);
+        if (g_guardedBegin.load() == nullptr) {  // one mapping at a time is guarded (a scene's)
+            g_guardedSize.store(size);
+            g_guardedLost.store(false);
+            g_guardedBegin.store(m_data);
+            m_guarded = true;
+        }
     }
     ::close(fd);  // the mapping stays
 }
 
 MappedTextFile::~MappedTextFile() {
+    if (m_guarded) {
+        std::lock_guard lock(g_guardMutex);
+        g_guardedBegin.store(nullptr);
+    }
     if (m_data) ::munmap(const_cast<char*>(m_data), m_size);
+}
+
+void MappedTextFile::checkUnchanged() const {
+    if (m_guarded && g_guardedLost.load()) throw InputError("cannot read " + m_named + ": it was truncated while it was read");
 }
 
 std::string readTextFile(const std::string& path, const char* what) {

@@ -19,7 +19,12 @@ public:
     void addSphere(Object3D& object, const Sphere& sphere) { add(object, &sphere); }
     // Visits objects (null slots skipped) before whatever was pending; objects is referred to,
     // not copied, and must outlive the walk (a group's own list does).
-    void expand(const std::vector<Object3D*>& objects) { m_pending.emplace_back(&objects, 0); }
+    void expand(const std::vector<Object3D*>& objects) {
+        // The first list is the group's own: at least that many primitives, each 24 bytes (a
+        // million spheres' list grown by doubling would reach 25 MB, and 38 MB while it moves).
+        if (m_pending.empty() && m_primitives.empty()) m_primitives.reserve(objects.size());
+        m_pending.emplace_back(&objects, 0);
+    }
 
     // The next object to visit, or null when there is none.
     Object3D* next() {

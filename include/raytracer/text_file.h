@@ -12,10 +12,11 @@ namespace rt {
 std::string readTextFile(const std::string& path, const char* what);
 
 // The same file mapped into memory instead of copied (a scene of a million spheres is 85 MB:
-// copying it took longer than reading its spheres on two threads), with the same refusals and
-// errors. The mapping is private and read-only; the text is valid while the object lives. (A
-// file truncated by another process while it is mapped would fault: a scene is not written
-// while it is rendered.)
+// copying it cost a third of the parse), with the same refusals and errors. The mapping is
+// private and read-only; the text is valid while the object lives. A file truncated by another
+// process while it is mapped would make reading its lost pages fault (SIGBUS): while one
+// mapping is alive, such a fault in it gives the page zeros instead, and checkUnchanged then
+// throws InputError "cannot read <what> 'path': it was truncated while it was read".
 class MappedTextFile {
 public:
     MappedTextFile(const std::string& path, const char* what);
@@ -24,10 +25,14 @@ public:
     MappedTextFile& operator=(const MappedTextFile&) = delete;
 
     std::string_view text() const { return {m_data, m_size}; }
+    // Throws if a page of the text was lost to a truncation (then the text read had zeros).
+    void checkUnchanged() const;
 
 private:
+    std::string m_named;  // "<what> 'path'", for the error
     const char* m_data = nullptr;
     size_t m_size = 0;
+    bool m_guarded = false;  // this is the mapping whose faults the handler answers
 };
 
 }  // namespace rt
