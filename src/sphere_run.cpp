@@ -1,5 +1,7 @@
 #include "raytracer/sphere_run.h"
 
+#include <cstring>
+
 #include "raytracer/parallel_parts.h"
 
 namespace rt {
@@ -37,13 +39,25 @@ const Material* materialIndexAt(std::string_view text, size_t at, const RunMater
 }
 
 // The material in effect at `start` of a run from `from`, if the run reads up to start: that of
-// the last "MaterialIndex" between them (within a run, no other token contains the word), or
-// the run's first.
+// the last "MaterialIndex" between them, or the run's first. Found backwards by its last
+// letter, 'x', which no other token of a run has ("Sphere", "center", "radius", numbers,
+// braces): memrchr skips a million spheres' megabytes after a single MaterialIndex quickly.
 const Material* materialBefore(std::string_view text, size_t from, size_t start, const RunMaterials& materials) {
-    const size_t at = text.substr(0, start).rfind(kMaterialIndex);
-    if (at == std::string_view::npos || at < from) return materials.current;
-    size_t end = 0;
-    return materialIndexAt(text, at, materials, end);  // null if not one: the run stops before
+    size_t end = start;
+    while (end > from) {
+        const void* x = ::memrchr(text.data() + from, 'x', end - from);
+        if (!x) break;
+        const size_t last = static_cast<size_t>(static_cast<const char*>(x) - text.data());
+        if (last + 1 >= from + kMaterialIndexSize) {
+            const size_t at = last + 1 - kMaterialIndexSize;
+            if (text.compare(at, kMaterialIndexSize, kMaterialIndex) == 0) {
+                size_t indexEnd = 0;
+                return materialIndexAt(text, at, materials, indexEnd);  // null if not one: the run stops before
+            }
+        }
+        end = last;
+    }
+    return materials.current;
 }
 
 // Reads the run into run, its material in effect at from already set.

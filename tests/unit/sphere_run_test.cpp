@@ -60,6 +60,29 @@ TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
     }
 }
 
+// A part far from the run's only MaterialIndex, or from the one in effect before the group, has
+// that material.
+TEST(SphereRun, APartFarFromTheMaterialIndexHasItsMaterial) {
+    std::string spheres;
+    for (int k = 0; k < kSpheres; ++k) spheres += "Sphere { center " + std::to_string(k % 1000) + ".25 1 2 radius 0.5 }\n";
+    const std::string head =
+        "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }\n"
+        "Materials { numMaterials 3 Material { } Material { } Material { } }\n";
+    const std::string n = std::to_string(kSpheres);
+    for (const bool inGroup : {true, false}) {
+        // The MaterialIndex first in the run, or before the group (materials carry across groups).
+        const std::string s = inGroup ? head + "Group {\nnumObjects " + n + "\nMaterialIndex 2\n" + spheres + "}\n"
+                                      : head + "Group { numObjects 2 MaterialIndex 2 Sphere { center 0 0 0 radius 1 }\n"
+                                               "Group {\nnumObjects " + n + "\n" + spheres + "} }\n";
+        const Scene scene = parseScene(s, "s.txt");
+        const Group* group = inGroup ? scene.root : dynamic_cast<const Group*>(scene.root->getObject(1));
+        ASSERT_NE(group, nullptr);
+        ASSERT_EQ(group->getNumFilled(), kSpheres);
+        for (const int k : {0, kSpheres / 2, kSpheres - 1})
+            EXPECT_EQ(group->getObject(k)->getMaterial(), scene.materials[2].get()) << k << " " << inGroup;
+    }
+}
+
 // Whatever stops a part is read by the rules, in any part: other objects, spellings that are
 // not plain, errors (with the line and column of one pass).
 TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
