@@ -1392,15 +1392,17 @@ def make_scaling_plots(bench, res):
             if not pts:
                 continue
             xs = [x for x, _ in pts]
-            ax_t.plot(xs, [s["median"] for _, s in pts], "o-", label=PROGRAM_LABEL[program])
-            ax_m.plot(xs, [s["peak_mib"] for _, s in pts], "o-", label=PROGRAM_LABEL[program])
+            line, = ax_t.plot(xs, [s["median"] for _, s in pts], "o-", label=PROGRAM_LABEL[program])
+            ax_m.plot(xs, [s["peak_mib"] for _, s in pts], "o-", label=PROGRAM_LABEL[program],
+                      color=line.get_color())
             if curve == "spheres":  # the issue's case, as a point of its own
                 for r in res.get("issue") or []:
                     s = r["summary"].get(program)
                     if s and s["median"]:
                         label = "%s, %dx%d" % (PROGRAM_LABEL[program], r["case"]["w"], r["case"]["h"])
-                        ax_t.plot([r["case"]["spheres"]], [s["median"]], "s", label=label)
-                        ax_m.plot([r["case"]["spheres"]], [s["peak_mib"]], "s", label=label)
+                        for ax, y in ((ax_t, s["median"]), (ax_m, s["peak_mib"])):
+                            ax.plot([r["case"]["spheres"]], [y], "s", label=label,
+                                    color=line.get_color(), fillstyle="none", markersize=9)
         for ax, ylabel in ((ax_t, "whole-process wall time, median (s)"),
                            (ax_m, "peak memory, ru_maxrss (MiB)")):
             ax.set_xscale("log")
