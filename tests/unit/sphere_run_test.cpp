@@ -47,7 +47,7 @@ std::string errorOf(const std::string& text) {
 
 TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
     const Scene s = parseScene(scene(kSpheres), "s.txt");
-    ASSERT_EQ(s.spheres.size(), static_cast<size_t>(kSpheres));
+    ASSERT_EQ(s.sphereCount(), static_cast<size_t>(kSpheres));
     ASSERT_EQ(s.root->getNumFilled(), kSpheres);
     for (const int k : {0, 1, 6, 7, 29999, 30000, 45678, kSpheres - 1}) {
         const auto* sphere = dynamic_cast<const Sphere*>(s.root->getObject(k));
@@ -60,12 +60,35 @@ TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
     }
 }
 
+// A part far from the run's only MaterialIndex, or from the one in effect before the group, has
+// that material.
+TEST(SphereRun, APartFarFromTheMaterialIndexHasItsMaterial) {
+    std::string spheres;
+    for (int k = 0; k < kSpheres; ++k) spheres += "Sphere { center " + std::to_string(k % 1000) + ".25 1 2 radius 0.5 }\n";
+    const std::string head =
+        "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }\n"
+        "Materials { numMaterials 3 Material { } Material { } Material { } }\n";
+    const std::string n = std::to_string(kSpheres);
+    for (const bool inGroup : {true, false}) {
+        // The MaterialIndex first in the run, or before the group (materials carry across groups).
+        const std::string s = inGroup ? head + "Group {\nnumObjects " + n + "\nMaterialIndex 2\n" + spheres + "}\n"
+                                      : head + "Group { numObjects 2 MaterialIndex 2 Sphere { center 0 0 0 radius 1 }\n"
+                                               "Group {\nnumObjects " + n + "\n" + spheres + "} }\n";
+        const Scene scene = parseScene(s, "s.txt");
+        const Group* group = inGroup ? scene.root : dynamic_cast<const Group*>(scene.root->getObject(1));
+        ASSERT_NE(group, nullptr);
+        ASSERT_EQ(group->getNumFilled(), kSpheres);
+        for (const int k : {0, kSpheres / 2, kSpheres - 1})
+            EXPECT_EQ(group->getObject(k)->getMaterial(), scene.materials[2].get()) << k << " " << inGroup;
+    }
+}
+
 // Whatever stops a part is read by the rules, in any part: other objects, spellings that are
 // not plain, errors (with the line and column of one pass).
 TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
     for (const int k : {5, 31000, 55555}) {
         const std::string at = "s.txt:" + std::to_string(lineOf(k)) + ":";
-        EXPECT_EQ(parseScene(scene(kSpheres, k, "Sphere { center 1e1 2 3 radius 1 }"), "s.txt").spheres.size(),
+        EXPECT_EQ(parseScene(scene(kSpheres, k, "Sphere { center 1e1 2 3 radius 1 }"), "s.txt").sphereCount(),
                   static_cast<size_t>(kSpheres));
         EXPECT_EQ(parseScene(scene(kSpheres, k, "Transform { Translate 1 2 3 Sphere { center 1 2 3 radius 1 } }"),
                              "s.txt").root->getNumFilled(),
@@ -88,7 +111,9 @@ TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
 TEST(SphereRun, AGuessedStartInsideSomethingElseIsDropped) {
     const std::string t = "Sphere { center 1 2 3 radius 1 }\n" + std::string(3 << 20, ' ') +
                           "Plane { normal Sphere 1 0 offset 0 }\nSphere { center 1 2 3 radius 1 }\n";
-    const SphereRunParts parts = readSphereRunInParts(t, 0, 1);
+    const Material material(glm::vec3(1.0f));
+    const std::vector<std::unique_ptr<Material>> none;
+    const SphereRunParts parts = readSphereRunInParts(t, 0, {none, &material});
     ASSERT_FALSE(parts.runs.empty());
     EXPECT_EQ(parts.runs[0].spheres.size(), 1u);
     EXPECT_FALSE(parts.runs[0].reachedUntil);
