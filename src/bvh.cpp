@@ -1,12 +1,16 @@
 #include "raytracer/bvh.h"
 
 #include <algorithm>
-#include <array>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <optional>
 
+#include "raytracer/directed_float.h"
+#include "raytracer/morton_order.h"
 #include "raytracer/nearest_hit.h"
+#include "raytracer/parallel_parts.h"
 #include "raytracer/robust.h"
 
 namespace rt {
@@ -14,123 +18,206 @@ namespace rt {
 namespace {
 
 constexpr uint32_t kMaxLeafSize = 2;
-constexpr int kBins = 16;
 
-struct BuildItem {
-    BoundingBox box;
-    glm::dvec3 centroid;
-    uint32_t index;  // into the depth-first primitive list
+Bvh::Node emptyNode() {
+    Bvh::Node node;
+    for (int a = 0; a < 3; ++a) {
+        node.lo[a] = std::numeric_limits<float>::infinity();
+        node.hi[a] = -std::numeric_limits<float>::infinity();
+    }
+    return node;
+}
+
+// A primitive's double box rounded outward to float: what the tree's boxes are made of.
+struct FloatBox {
+    float lo[3];
+    float hi[3];
 };
 
-// Builds the subtree over items[begin, end) and returns its node index.
-uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
-                   uint32_t begin, uint32_t end, int depth);
-
-// The binary tree over the bounded primitives, their entries copied in leaf order into leaves.
-std::vector<Bvh::Node> buildBinaryTree(const FlatPrimitives& flat, std::vector<FlatPrimitive>& leaves) {
-    const std::vector<FlatPrimitive>& primitives = flat.list;
-    std::vector<BuildItem> items;
-    items.reserve(primitives.size());
-    for (size_t i = 0; i < primitives.size(); ++i) {
-        BuildItem item;
-        item.box = primitives[i].object->boundingBox();
-        if (item.box.unbounded()) continue;  // in the group's own list
-        item.centroid = item.box.center();
-        item.index = static_cast<uint32_t>(i);
-        items.push_back(item);
+void extend(Bvh::Node& node, const FloatBox& box) {
+    for (int a = 0; a < 3; ++a) {
+        node.lo[a] = std::min(node.lo[a], box.lo[a]);
+        node.hi[a] = std::max(node.hi[a], box.hi[a]);
     }
-    std::vector<Bvh::Node> nodes;
-    if (!items.empty()) {
-        nodes.reserve(2 * items.size() / kMaxLeafSize + 1);
-        buildNode(nodes, items, 0, static_cast<uint32_t>(items.size()), 0);
-    }
-    leaves.resize(items.size());
-    for (size_t i = 0; i < items.size(); ++i) leaves[i] = primitives[items[i].index];
-    return nodes;
 }
 
-uint32_t makeLeaf(std::vector<Bvh::Node>& nodes, const std::vector<BuildItem>& items,
-                  uint32_t begin, uint32_t end) {
-    Bvh::Node node;
-    for (uint32_t i = begin; i < end; ++i) node.box.extend(items[i].box);
-    node.first = begin;
-    node.count = end - begin;
-    nodes.push_back(node);
-    return static_cast<uint32_t>(nodes.size() - 1);
+void setToUnion(Bvh::Node& node, const Bvh::Node& l, const Bvh::Node& r) {
+    for (int a = 0; a < 3; ++a) {
+        node.lo[a] = std::min(l.lo[a], r.lo[a]);
+        node.hi[a] = std::max(l.hi[a], r.hi[a]);
+    }
 }
 
-// An inner node over [begin, mid) and [mid, end); the left child follows it directly.
-uint32_t makeInner(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
-                   uint32_t begin, uint32_t mid, uint32_t end, int depth) {
+// Where [begin, end) of the sorted keys splits: at the first key with the highest bit in
+// which the range's keys differ (they share every bit above it, so that is a binary search);
+// keys all equal, in the middle.
+uint32_t splitOf(const uint64_t* keys, uint32_t begin, uint32_t end) {
+    const uint64_t differ = keys[begin] ^ keys[end - 1];
+    if (differ == 0) return begin + (end - begin) / 2;
+    const uint64_t bit = uint64_t{1} << (63 - std::countl_zero(differ));
+    return static_cast<uint32_t>(
+        std::partition_point(keys + begin, keys + end, [bit](uint64_t k) { return (k & bit) == 0; }) - keys);
+}
+
+// The binary subtree over the primitives [begin, end) of leaf order (sorted by key, boxes[i] the i-th's), depth first (a node's left
+// child follows it), appended to nodes; returns its root's index.
+uint32_t buildSubtree(std::vector<Bvh::Node>& nodes, const uint64_t* keys, const FloatBox* boxes,
+                      uint32_t begin, uint32_t end) {
     const uint32_t self = static_cast<uint32_t>(nodes.size());
-    nodes.emplace_back();
-    buildNode(nodes, items, begin, mid, depth + 1);
-    const uint32_t right = buildNode(nodes, items, mid, end, depth + 1);
-    nodes[self].box = nodes[self + 1].box;
-    nodes[self].box.extend(nodes[right].box);
+    nodes.push_back(emptyNode());
+    if (end - begin <= kMaxLeafSize) {
+        for (uint32_t i = begin; i < end; ++i) extend(nodes[self], boxes[i]);
+        nodes[self].first = begin;
+        nodes[self].count = end - begin;
+        return self;
+    }
+    const uint32_t mid = splitOf(keys, begin, end);
+    buildSubtree(nodes, keys, boxes, begin, mid);
+    const uint32_t right = buildSubtree(nodes, keys, boxes, mid, end);
+    setToUnion(nodes[self], nodes[self + 1], nodes[right]);
     nodes[self].first = right;
     return self;
 }
 
-uint32_t buildNode(std::vector<Bvh::Node>& nodes, std::vector<BuildItem>& items,
-                   uint32_t begin, uint32_t end, int depth) {
-    const uint32_t n = end - begin;
-    if (n <= kMaxLeafSize || depth > 60) return makeLeaf(nodes, items, begin, end);
+// The four-wide tree over the bounded primitives, their entries copied in leaf order into
+// leaves: a linear bounding volume hierarchy (Lauterbach et al., "Fast BVH Construction on
+// GPUs", 2009): the primitives sorted by the Morton key of their box's centre
+// (morton_order.h), each binary node split where its keys' shared leading bits end, then
+// collapsed to four children a node (wide_bvh.h). Every step is linear in the primitives and
+// runs in parts, one to a thread: keys, the radix sort, and below the first few splits whole
+// subtrees, each built and collapsed on its own.
+std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<FlatPrimitive>& leaves) {
+    const std::vector<FlatPrimitive>& primitives = flat.list;
+    const size_t n = primitives.size();
+    if (n == 0) return {};
+    const int parts = preparationParts(n, 16384);
 
-    BoundingBox centroids;
-    for (uint32_t i = begin; i < end; ++i) centroids.extend({items[i].centroid, items[i].centroid});
-    const glm::dvec3 extent = centroids.max - centroids.min;
-    int axis = 0;
-    if (extent.y > extent[axis]) axis = 1;
-    if (extent.z > extent[axis]) axis = 2;
-    if (!(extent[axis] > 0)) {
-        // Every centroid coincides: split in the middle to keep the tree shallow.
-        return makeInner(nodes, items, begin, begin + n / 2, end, depth);
+    // Keys; an unbounded primitive gets one above every Morton key: it sorts last, and is left out.
+    std::vector<uint64_t> keys(n);
+    const glm::dvec3 lo = flat.bounds.min;
+    glm::dvec3 scale;
+    for (int a = 0; a < 3; ++a) {
+        const double extent = flat.bounds.max[a] - flat.bounds.min[a];
+        scale[a] = extent > 0 && std::isfinite(extent) ? double(1 << MortonKeys::kBitsPerAxis) / extent : 0.0;
     }
-
-    // Bin the centroids along the widest axis and sweep for the cheapest split.
-    struct Bin {
-        BoundingBox box;
-        uint32_t count = 0;
-    };
-    std::array<Bin, kBins> bins{};
-    const double scale = kBins / extent[axis];
-    auto binOf = [&](const BuildItem& item) {
-        const int b = static_cast<int>((item.centroid[axis] - centroids.min[axis]) * scale);
-        return std::clamp(b, 0, kBins - 1);
-    };
-    for (uint32_t i = begin; i < end; ++i) {
-        Bin& bin = bins[static_cast<size_t>(binOf(items[i]))];
-        bin.box.extend(items[i].box);
-        ++bin.count;
-    }
-    std::array<double, kBins> leftCost{};
-    BoundingBox acc;
-    uint32_t accCount = 0;
-    for (int b = 0; b < kBins - 1; ++b) {
-        acc.extend(bins[static_cast<size_t>(b)].box);
-        accCount += bins[static_cast<size_t>(b)].count;
-        leftCost[static_cast<size_t>(b)] = acc.surfaceArea() * accCount;
-    }
-    acc = BoundingBox{};
-    accCount = 0;
-    double bestCost = std::numeric_limits<double>::infinity();
-    int bestSplit = kBins / 2;
-    for (int b = kBins - 1; b > 0; --b) {
-        acc.extend(bins[static_cast<size_t>(b)].box);
-        accCount += bins[static_cast<size_t>(b)].count;
-        const double cost = leftCost[static_cast<size_t>(b - 1)] + acc.surfaceArea() * accCount;
-        if (cost < bestCost) {
-            bestCost = cost;
-            bestSplit = b;
+    runParts(parts, [&](int part) {
+        const size_t end = partBegin(n, parts, part + 1);
+        for (size_t i = partBegin(n, parts, part); i < end; ++i) {
+            const BoundingBox box = primitives[i].object->boundingBox();
+            keys[i] = box.unbounded() ? MortonKeys::kAfterAll : MortonKeys::keyOf(box.center(), lo, scale);
         }
-    }
-    auto middle = std::partition(items.begin() + begin, items.begin() + end,
-                                 [&](const BuildItem& item) { return binOf(item) < bestSplit; });
-    uint32_t mid = static_cast<uint32_t>(middle - items.begin());
-    if (mid == begin || mid == end) mid = begin + n / 2;  // degenerate binning: halve instead
+    });
+    const std::vector<uint32_t> order = mortonOrder(keys, parts);
+    const size_t bounded =
+        static_cast<size_t>(std::lower_bound(keys.begin(), keys.end(), MortonKeys::kAfterAll) - keys.begin());
+    if (bounded == 0) return {};
+    // The entries and boxes in leaf order, in one pass of independent loads (the objects are
+    // wherever the scene put them: the build's other steps then read memory in order).
+    leaves.resize(bounded);
+    std::vector<FloatBox> boxes(bounded);
+    runParts(parts, [&](int part) {
+        const size_t end = partBegin(bounded, parts, part + 1);
+        for (size_t i = partBegin(bounded, parts, part); i < end; ++i) {
+            leaves[i] = primitives[order[i]];
+            const BoundingBox box = leaves[i].object->boundingBox();
+            for (int a = 0; a < 3; ++a) {
+                boxes[i].lo[a] = roundDownToFloat(box.min[a]);
+                boxes[i].hi[a] = roundUpToFloat(box.max[a]);
+            }
+        }
+    });
 
-    return makeInner(nodes, items, begin, mid, end, depth);
+    // The first splits, until each range is a small share of the whole: the ranges (tasks)
+    // are built by the parts in turn, the tree above them here.
+    struct TopNode {
+        uint32_t begin, end;
+        int left = -1, right = -1;  // top nodes; none for a task
+        int task = -1;
+    };
+    std::vector<TopNode> top{{0, static_cast<uint32_t>(bounded)}};
+    std::vector<int> tasks;
+    const size_t taskSize = std::max<size_t>(bounded / (8 * static_cast<size_t>(parts)), 4096);
+    for (size_t t = 0; t < top.size(); ++t) {
+        const uint32_t begin = top[t].begin, end = top[t].end;
+        if (end - begin <= taskSize) {
+            top[t].task = static_cast<int>(tasks.size());
+            tasks.push_back(static_cast<int>(t));
+            continue;
+        }
+        const uint32_t mid = splitOf(keys.data(), begin, end);
+        top[t].left = static_cast<int>(top.size());
+        top.push_back({begin, mid});
+        top[t].right = static_cast<int>(top.size());
+        top.push_back({mid, end});
+    }
+    struct Task {
+        Bvh::Node root;                    // the subtree's binary root
+        std::vector<WideBvh::Node> nodes;  // collapsed, if its root is inner
+    };
+    std::vector<Task> built(tasks.size());
+    std::atomic<size_t> nextTask{0};
+    runParts(parts, [&](int) {
+        std::vector<Bvh::Node> binary;  // reused: its pages are touched once per thread
+        std::vector<WideBvh::SubtreeLink> none;
+        for (size_t t; (t = nextTask.fetch_add(1)) < tasks.size();) {
+            const TopNode& range = top[static_cast<size_t>(tasks[t])];
+            binary.clear();
+            buildSubtree(binary, keys.data(), boxes.data(), range.begin, range.end);
+            built[t].root = binary[0];
+            if (binary[0].count == 0) {
+                built[t].nodes.reserve(binary.size() / 2 + 1);
+                WideBvh::collapseInto(binary, built[t].nodes, none);
+            }
+        }
+    });
+
+    // The tree above the tasks, depth first; a task is its root's leaf, or a link to its
+    // collapsed nodes.
+    std::vector<Bvh::Node> upper;
+    auto emit = [&](auto& self, const TopNode& t) -> uint32_t {
+        const uint32_t at = static_cast<uint32_t>(upper.size());
+        if (t.task >= 0) {
+            upper.push_back(built[static_cast<size_t>(t.task)].root);
+            if (upper.back().count == 0) {
+                upper.back().count = WideBvh::kSubtree;
+                upper.back().first = static_cast<uint32_t>(t.task);
+            }
+            return at;
+        }
+        upper.push_back(emptyNode());
+        self(self, top[static_cast<size_t>(t.left)]);
+        const uint32_t right = self(self, top[static_cast<size_t>(t.right)]);
+        setToUnion(upper[at], upper[at + 1], upper[right]);
+        upper[at].first = right;
+        return at;
+    };
+    emit(emit, top[0]);
+    if (upper[0].count > 0 && upper[0].count != WideBvh::kSubtree) return {WideBvh::singleLeafRoot(upper[0])};
+    if (upper[0].count == WideBvh::kSubtree) return std::move(built[0].nodes);
+    std::vector<WideBvh::Node> nodes;
+    std::vector<WideBvh::SubtreeLink> links;
+    WideBvh::collapseInto(upper, nodes, links);
+
+    // Each task's nodes after the upper ones, their inner children moved by where they start.
+    std::vector<size_t> start(built.size() + 1, nodes.size());
+    for (size_t t = 0; t < built.size(); ++t) start[t + 1] = start[t] + built[t].nodes.size();
+    for (const WideBvh::SubtreeLink& link : links)
+        nodes[link.slot / 4].child[link.slot % 4] = static_cast<uint32_t>(start[link.subtree]);
+    nodes.resize(start.back());
+    std::atomic<size_t> nextCopy{0};
+    runParts(parts, [&](int) {
+        for (size_t t; (t = nextCopy.fetch_add(1)) < built.size();) {
+            const uint32_t offset = static_cast<uint32_t>(start[t]);
+            WideBvh::Node* to = nodes.data() + start[t];
+            for (WideBvh::Node& node : built[t].nodes) {
+                for (int k = 0; k < 4; ++k)
+                    if (node.count[k] == 0) node.child[k] += offset;
+                *to++ = node;
+            }
+            built[t].nodes = {};
+        }
+    });
+    return nodes;
 }
 
 }  // namespace
@@ -147,7 +234,7 @@ double Bvh::padFor(const Ray& r) const {
 }
 
 Bvh::Bvh(const FlatPrimitives& flat)
-    : m_primitives(flat), m_tree(buildBinaryTree(flat, m_leaves)) {}
+    : m_primitives(flat), m_tree(buildTree(flat, m_leaves)) {}
 
 // Every primitive whose box the ray may cross, nearer boxes first.
 bool Bvh::intersect(const Ray& r, Hit& h, float tmin) const {

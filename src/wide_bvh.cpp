@@ -7,43 +7,17 @@
 #include <cmath>
 #include <limits>
 
+#include "raytracer/directed_float.h"
 #include "raytracer/nearest_hit.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
+#include "raytracer/sphere_miss_filter.h"
 
 namespace rt {
 
 namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// x rounded to a float toward -infinity and +infinity (per ray these are hot: the rare
-// steps past zero or infinity go to nextafter).
-inline float roundDownToFloat(double x) {
-    float f = static_cast<float>(x);
-    if (static_cast<double>(f) > x) {
-        if (f > 0 && f <= std::numeric_limits<float>::max())
-            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) - 1);
-        else if (f < 0)
-            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) + 1);
-        else
-            f = std::nextafter(f, -kInf);
-    }
-    return f;
-}
-
-inline float roundUpToFloat(double x) {
-    float f = static_cast<float>(x);
-    if (static_cast<double>(f) < x) {
-        if (f > 0)
-            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) + 1);
-        else if (f < 0 && f >= -std::numeric_limits<float>::max())
-            f = std::bit_cast<float>(std::bit_cast<uint32_t>(f) - 1);
-        else
-            f = std::nextafter(f, kInf);
-    }
-    return f;
-}
 
 // A child on the walk's stack: a node or a leaf, where the ray may enter its box, and (a
 // packet's leaf) which node slot holds that box.
@@ -122,33 +96,43 @@ bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e) {
 
 }  // namespace
 
+WideBvh::Node WideBvh::singleLeafRoot(const BinaryNode& leaf) {
+    Node root;
+    for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 4; ++k) {
+            root.bounds[a][0][k] = kInf;
+            root.bounds[a][1][k] = -kInf;
+            root.child[k] = root.count[k] = 0;
+        }
+    for (int a = 0; a < 3; ++a) {
+        root.bounds[a][0][0] = leaf.lo[a];
+        root.bounds[a][1][0] = leaf.hi[a];
+    }
+    root.child[0] = leaf.first;
+    root.count[0] = leaf.count;
+    return root;
+}
+
 WideBvh::WideBvh(const std::vector<BinaryNode>& binary) {
     if (binary.empty()) return;
-    m_nodes.reserve(binary.size() / 2 + 1);
     if (binary[0].count > 0) {
-        // A single leaf: a root with one child.
-        m_nodes.emplace_back();
-        Node& root = m_nodes[0];
-        for (int a = 0; a < 3; ++a)
-            for (int k = 0; k < 4; ++k) {
-                root.bounds[a][0][k] = kInf;
-                root.bounds[a][1][k] = -kInf;
-                root.child[k] = root.count[k] = 0;
-            }
-        for (int a = 0; a < 3; ++a) {
-            root.bounds[a][0][0] = roundDownToFloat(binary[0].box.min[a]);
-            root.bounds[a][1][0] = roundUpToFloat(binary[0].box.max[a]);
-        }
-        root.child[0] = binary[0].first;
-        root.count[0] = binary[0].count;
+        m_nodes.push_back(singleLeafRoot(binary[0]));
         return;
     }
-    collapse(binary, 0);
+    m_nodes.reserve(binary.size() / 2 + 1);
+    std::vector<SubtreeLink> links;
+    collapse(binary, 0, m_nodes, links);
+}
+
+void WideBvh::collapseInto(const std::vector<BinaryNode>& binary, std::vector<Node>& out,
+                           std::vector<SubtreeLink>& links) {
+    collapse(binary, 0, out, links);
 }
 
 // One wide node for the binary inner node at index: its children are the binary node's,
 // with the largest inner ones replaced by their own children until there are four.
-uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index) {
+uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index, std::vector<Node>& out,
+                           std::vector<SubtreeLink>& links) {
     uint32_t kids[4] = {index + 1, binary[index].first, 0, 0};
     int n = 2;
     while (n < 4) {
@@ -156,9 +140,9 @@ uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index
         double widestArea = -1;
         for (int k = 0; k < n; ++k) {
             const BinaryNode& b = binary[kids[k]];
-            if (b.count == 0 && b.box.surfaceArea() > widestArea) {
+            if (b.count == 0 && b.surfaceArea() > widestArea) {
                 widest = k;
-                widestArea = b.box.surfaceArea();
+                widestArea = b.surfaceArea();
             }
         }
         if (widest < 0) break;
@@ -167,8 +151,8 @@ uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index
         kids[n++] = binary[split].first;
     }
 
-    const uint32_t self = static_cast<uint32_t>(m_nodes.size());
-    m_nodes.emplace_back();
+    const uint32_t self = static_cast<uint32_t>(out.size());
+    out.emplace_back();
     for (int k = 0; k < 4; ++k) {
         uint32_t child = 0;
         uint32_t count = 0;
@@ -177,17 +161,19 @@ uint32_t WideBvh::collapse(const std::vector<BinaryNode>& binary, uint32_t index
         if (k < n) {
             const BinaryNode& b = binary[kids[k]];
             for (int a = 0; a < 3; ++a) {
-                lo[a] = roundDownToFloat(b.box.min[a]);
-                hi[a] = roundUpToFloat(b.box.max[a]);
+                lo[a] = b.lo[a];
+                hi[a] = b.hi[a];
             }
-            if (b.count > 0) {
+            if (b.count == kSubtree) {
+                links.push_back({self * 4 + static_cast<uint32_t>(k), b.first});
+            } else if (b.count > 0) {
                 child = b.first;
                 count = b.count;
             } else {
-                child = collapse(binary, kids[k]);
+                child = collapse(binary, kids[k], out, links);
             }
         }
-        Node& node = m_nodes[self];  // collapse may have moved it
+        Node& node = out[self];  // collapse may have moved it
         for (int a = 0; a < 3; ++a) {
             node.bounds[a][0][k] = lo[a];
             node.bounds[a][1][k] = hi[a];
@@ -302,7 +288,8 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
     };
     if (n > kMaxPacket) return eachAlone();
 
-    // Per ray, four rays to a group (lanes past n never pass: their limit is -infinity).
+    // Per ray, four rays to a group (lanes past n never pass: their limit is -infinity), four
+    // groups to a part (16 consecutive rays: two rows of a tile).
     const glm::dvec3& o = rays[0]->getOrigin();
     const float tmin = nearest[0]->tmin();
     int nearSide[3];
@@ -310,12 +297,22 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
     alignas(16) float inv[3][kMaxPacket];
     alignas(16) float e[3][kMaxPacket];
     alignas(16) float limit[kMaxPacket];
+    alignas(16) float dir[3][kMaxPacket];  // the directions in float, for SphereMissFilter
+    // Per part (the lanes of one vector): the intervals of its rays' inverses, the largest
+    // shift, the largest limit.
+    alignas(16) float partInvLo[3][4], partInvHi[3][4], partE[3][4], partLimit[4];
+    for (int a = 0; a < 3; ++a)
+        for (int q = 0; q < 4; ++q) {
+            partInvLo[a][q] = partInvHi[a][q] = 1;
+            partE[a][q] = 0;
+        }
     float of[3] = {0, 0, 0};
     float invLo[3] = {kInf, kInf, kInf}, invHi[3] = {-kInf, -kInf, -kInf}, eMax[3] = {0, 0, 0};
     const int groups = (n + 3) / 4;
+    const int parts = (groups + 3) / 4;
     for (int k = 0; k < 4 * groups; ++k) {
         if (k >= n) {
-            for (int a = 0; a < 3; ++a) inv[a][k] = e[a][k] = 0;
+            for (int a = 0; a < 3; ++a) inv[a][k] = e[a][k] = dir[a][k] = 0;
             limit[k] = -kInf;
             continue;
         }
@@ -323,23 +320,35 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         float rayOrigin[3], rayInv[3], rayE[3];
         if (r.getOrigin() != o || nearest[k]->tmin() != tmin || !floatRay(r, pads[k], rayOrigin, rayInv, rayE))
             return eachAlone();
+        const int q = k / 16;
         for (int a = 0; a < 3; ++a) {
             const double da = r.getDirection()[a];
             if (da == 0 || (da < 0 ? 1 : 0) != nearSide[a]) return eachAlone();
             of[a] = rayOrigin[a];
+            dir[a][k] = static_cast<float>(da);
             inv[a][k] = rayInv[a];
             e[a][k] = rayE[a];
             invLo[a] = std::min(invLo[a], rayInv[a]);
             invHi[a] = std::max(invHi[a], rayInv[a]);
             eMax[a] = std::max(eMax[a], rayE[a]);
+            if (k % 16 == 0) {
+                partInvLo[a][q] = partInvHi[a][q] = rayInv[a];
+                partE[a][q] = rayE[a];
+            } else {
+                partInvLo[a][q] = std::min(partInvLo[a][q], rayInv[a]);
+                partInvHi[a][q] = std::max(partInvHi[a][q], rayInv[a]);
+                partE[a][q] = std::max(partE[a][q], rayE[a]);
+            }
         }
         limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
     }
-    auto packetLimit = [&]() {
+    auto limitOfPart = [&](int q) {
         float m = -kInf;
-        for (int k = 0; k < n; ++k) m = std::max(m, limit[k]);
+        for (int k = 16 * q; k < std::min(n, 16 * q + 16); ++k) m = std::max(m, limit[k]);
         return m;
     };
+    for (int q = 0; q < 4; ++q) partLimit[q] = q < parts ? limitOfPart(q) : -kInf;
+    auto packetLimit = [&]() { return std::max(std::max(partLimit[0], partLimit[1]), std::max(partLimit[2], partLimit[3])); };
     float tileLimit = packetLimit();
 
     const __m128 down = _mm_set1_ps(kDown);
@@ -363,7 +372,6 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                 __builtin_prefetch(leaves[i].object);
                 if (leaves[i].sphere) __builtin_prefetch(&leaves[i].sphere->getCenter());
             }
-            // The leaf's box, for each ray on its own.
             const Node& node = m_nodes[item.slot / 4];
             const uint32_t lane = item.slot % 4;
             __m128 bNear[3], bFar[3];
@@ -371,23 +379,75 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                 bNear[a] = _mm_set1_ps(node.bounds[a][nearSide[a]][lane]);
                 bFar[a] = _mm_set1_ps(node.bounds[a][1 - nearSide[a]][lane]);
             }
-            for (int g = 0; g < groups; ++g) {
+            // Its spheres, to be passed by the rays that certainly miss them.
+            constexpr uint32_t kMostFiltered = 4;
+            SphereMissFilter filters[kMostFiltered];
+            bool filtered[kMostFiltered] = {};
+            if (item.count <= kMostFiltered) {
+                const RayContext& ctx = rays[0]->context();
+                for (uint32_t i = 0; i < item.count; ++i)
+                    if (const Sphere* sphere = leaves[item.child + i].sphere) {
+                        filters[i] = SphereMissFilter(o, ctx.originError, ctx.directionError, sphere->getCenter(),
+                                                      sphere->getRadius());
+                        filtered[i] = true;
+                    }
+            }
+            // The leaf's box for each part at once (a lane a part, as a node's test for the
+            // whole packet), then for each ray of the parts that may cross it.
+            int partMask = 0;
+            {
                 __m128 lo = tMin;
-                __m128 hi = _mm_load_ps(&limit[4 * g]);
+                __m128 hi = _mm_load_ps(partLimit);
                 for (int a = 0; a < 3; ++a) {
                     const __m128 oa = _mm_set1_ps(of[a]);
-                    const __m128 ia = _mm_load_ps(&inv[a][4 * g]);
-                    const __m128 ea = _mm_load_ps(&e[a][4 * g]);
-                    lo = _mm_max_ps(lo, _mm_sub_ps(lower(_mm_mul_ps(_mm_sub_ps(bNear[a], oa), ia)), ea));
-                    hi = _mm_min_ps(hi, _mm_add_ps(upper(_mm_mul_ps(_mm_sub_ps(bFar[a], oa), ia)), ea));
+                    const __m128 iLo = _mm_load_ps(partInvLo[a]);
+                    const __m128 iHi = _mm_load_ps(partInvHi[a]);
+                    const __m128 ea = _mm_load_ps(partE[a]);
+                    const __m128 xn = _mm_sub_ps(bNear[a], oa);
+                    const __m128 xf = _mm_sub_ps(bFar[a], oa);
+                    const __m128 tn = _mm_min_ps(_mm_mul_ps(xn, iLo), _mm_mul_ps(xn, iHi));
+                    const __m128 tf = _mm_max_ps(_mm_mul_ps(xf, iLo), _mm_mul_ps(xf, iHi));
+                    lo = _mm_max_ps(lo, _mm_sub_ps(lower(tn), ea));
+                    hi = _mm_min_ps(hi, _mm_add_ps(upper(tf), ea));
                 }
-                // lo <= hi here means: the slabs overlap, reach tmin and start within the limit.
-                for (int mask = _mm_movemask_ps(_mm_cmple_ps(lo, hi)); mask; mask &= mask - 1) {
-                    const int k = 4 * g + __builtin_ctz(static_cast<unsigned>(mask));
-                    for (uint32_t i = item.child; i < item.child + item.count; ++i)
-                        nearest[k]->consider(leaves[i]);
-                    limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
+                partMask = _mm_movemask_ps(_mm_cmple_ps(lo, hi));
+            }
+            for (; partMask; partMask &= partMask - 1) {
+                const int q = __builtin_ctz(static_cast<unsigned>(partMask));
+                bool changed = false;
+                for (int g = 4 * q; g < std::min(groups, 4 * q + 4); ++g) {
+                    __m128 lo = tMin;
+                    __m128 hi = _mm_load_ps(&limit[4 * g]);
+                    for (int a = 0; a < 3; ++a) {
+                        const __m128 oa = _mm_set1_ps(of[a]);
+                        const __m128 ia = _mm_load_ps(&inv[a][4 * g]);
+                        const __m128 ea = _mm_load_ps(&e[a][4 * g]);
+                        lo = _mm_max_ps(lo, _mm_sub_ps(lower(_mm_mul_ps(_mm_sub_ps(bNear[a], oa), ia)), ea));
+                        hi = _mm_min_ps(hi, _mm_add_ps(upper(_mm_mul_ps(_mm_sub_ps(bFar[a], oa), ia)), ea));
+                    }
+                    // lo <= hi here means: the slabs overlap, reach tmin and start within the limit.
+                    const int crossing = _mm_movemask_ps(_mm_cmple_ps(lo, hi));
+                    if (!crossing) continue;
+                    const __m128 dx = _mm_load_ps(&dir[0][4 * g]);
+                    const __m128 dy = _mm_load_ps(&dir[1][4 * g]);
+                    const __m128 dz = _mm_load_ps(&dir[2][4 * g]);
+                    int tested = 0;
+                    for (uint32_t i = 0; i < item.count; ++i) {
+                        int mask = crossing;
+                        if (filtered[i]) mask &= _mm_movemask_ps(filters[i].mayMeet(dx, dy, dz));
+                        tested |= mask;
+                        for (; mask; mask &= mask - 1) {
+                            const int k = 4 * g + __builtin_ctz(static_cast<unsigned>(mask));
+                            nearest[k]->consider(leaves[item.child + i]);
+                        }
+                    }
+                    for (; tested; tested &= tested - 1) {
+                        const int k = 4 * g + __builtin_ctz(static_cast<unsigned>(tested));
+                        limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
+                        changed = true;
+                    }
                 }
+                if (changed) partLimit[q] = limitOfPart(q);
             }
             tileLimit = packetLimit();
             continue;

@@ -11,11 +11,12 @@ namespace rt {
 
 class NearestHit;
 
-// A bounding volume hierarchy over the bounded primitives of a flat list, built with the
-// binned surface area heuristic (Wald, "On fast Construction of SAH-based Bounding Volume
-// Hierarchies", 2007), for rays of any direction. Leaves keep copies of the primitives'
-// entries, with their depth-first order: ties go to the lowest. The binary tree is built,
-// then collapsed to the four-wide float tree that rays walk (wide_bvh.h).
+// A bounding volume hierarchy over the bounded primitives of a flat list, for rays of any
+// direction: a linear BVH (the primitives in the Morton order of their boxes' centres,
+// morton_order.h, each node split where its keys' shared leading bits end), built in linear
+// time and in parallel, collapsed to the four-wide float tree that rays walk (wide_bvh.h).
+// Leaves keep copies of the primitives' entries, with their depth-first order: ties go to the
+// lowest, whatever order the walk meets them in.
 class Bvh final : public Accelerator {
 public:
     using Node = WideBvh::BinaryNode;

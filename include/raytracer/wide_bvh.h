@@ -24,13 +24,35 @@ public:
     };
 
     // A binary tree as Bvh builds it: a node's left child follows it, first is its right
-    // child (inner) or its first primitive (leaf, count > 0).
+    // child (inner) or its first primitive (leaf, count > 0). Its box is in float, rounded
+    // outward from its primitives' double boxes (lo > hi: empty).
     struct BinaryNode {
-        BoundingBox box;
+        float lo[3];
+        float hi[3];
         uint32_t first = 0;
         uint32_t count = 0;
+        double surfaceArea() const {
+            if (lo[0] > hi[0]) return 0.0;
+            const double x = double(hi[0]) - lo[0], y = double(hi[1]) - lo[1], z = double(hi[2]) - lo[2];
+            return 2.0 * (x * y + y * z + z * x);
+        }
     };
     explicit WideBvh(const std::vector<BinaryNode>& binary);
+
+    // A binary child of count kSubtree stands for a subtree collapsed on its own (a part of a
+    // parallel build), first naming it: collapseInto leaves it to the caller, in links.
+    static constexpr uint32_t kSubtree = ~uint32_t{0};
+    struct SubtreeLink {
+        uint32_t slot;     // node * 4 + child, in out
+        uint32_t subtree;  // the binary child's first
+    };
+    // Appends the wide nodes of binary (its root an inner node) to out, the root first, with
+    // child indices counted from out's start; every kSubtree child is added to links.
+    static void collapseInto(const std::vector<BinaryNode>& binary, std::vector<Node>& out,
+                             std::vector<SubtreeLink>& links);
+    // The tree of these nodes (the root first), or of a single leaf.
+    explicit WideBvh(std::vector<Node> nodes) : m_nodes(std::move(nodes)) {}
+    static Node singleLeafRoot(const BinaryNode& leaf);
 
     // Offers nearest leaves[i] for every leaf whose box the ray may cross (with the
     // exact ray up to pad away from r, per component), nearer boxes first.
@@ -52,7 +74,8 @@ private:
     // component, a far origin): as conservative, only slower.
     void walkInDouble(const Ray& r, double pad, const FlatPrimitive* leaves, NearestHit& nearest) const;
 
-    uint32_t collapse(const std::vector<BinaryNode>& binary, uint32_t index);
+    static uint32_t collapse(const std::vector<BinaryNode>& binary, uint32_t index, std::vector<Node>& out,
+                             std::vector<SubtreeLink>& links);
 
     std::vector<Node> m_nodes;  // the root first
 };
