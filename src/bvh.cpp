@@ -12,6 +12,7 @@
 #include "raytracer/nearest_hit.h"
 #include "raytracer/parallel_parts.h"
 #include "raytracer/robust.h"
+#include "raytracer/sphere.h"
 
 namespace rt {
 
@@ -86,7 +87,8 @@ uint32_t buildSubtree(std::vector<Bvh::Node>& nodes, const uint64_t* keys, const
 // collapsed to four children a node (wide_bvh.h). Every step is linear in the primitives and
 // runs in parts, one to a thread: keys, the radix sort, and below the first few splits whole
 // subtrees, each built and collapsed on its own.
-std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<FlatPrimitive>& leaves) {
+std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<FlatPrimitive>& leaves,
+                                     std::vector<FloatSphere>& spheres) {
     const std::vector<FlatPrimitive>& primitives = flat.list;
     const size_t n = primitives.size();
     if (n == 0) return {};
@@ -114,11 +116,17 @@ std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<Fla
     // The entries and boxes in leaf order, in one pass of independent loads (the objects are
     // wherever the scene put them: the build's other steps then read memory in order).
     leaves.resize(bounded);
+    spheres.resize(bounded);
     std::vector<FloatBox> boxes(bounded);
     runParts(parts, [&](int part) {
         const size_t end = partBegin(bounded, parts, part + 1);
         for (size_t i = partBegin(bounded, parts, part); i < end; ++i) {
             leaves[i] = primitives[order[i]];
+            spheres[i] = FloatSphere{{0, 0, 0}, -1};
+            if (const Sphere* sphere = leaves[i].sphere) {
+                for (int a = 0; a < 3; ++a) spheres[i].center[a] = static_cast<float>(sphere->getCenter()[a]);
+                spheres[i].radius = roundUpToFloat(sphere->getRadius());
+            }
             const BoundingBox box = leaves[i].object->boundingBox();
             for (int a = 0; a < 3; ++a) {
                 boxes[i].lo[a] = roundDownToFloat(box.min[a]);
@@ -234,7 +242,7 @@ double Bvh::padFor(const Ray& r) const {
 }
 
 Bvh::Bvh(const FlatPrimitives& flat)
-    : m_primitives(flat), m_tree(buildTree(flat, m_leaves)) {}
+    : m_primitives(flat), m_tree(buildTree(flat, m_leaves, m_leafSpheres)) {}
 
 // Every primitive whose box the ray may cross, nearer boxes first.
 bool Bvh::intersect(const Ray& r, Hit& h, float tmin) const {
@@ -259,7 +267,7 @@ void Bvh::intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int 
         each[k] = &nearest[k].emplace(m_primitives.list, *rays[k], hits[k], tmin);
         pads[k] = padFor(*rays[k]);
     }
-    if (!m_leaves.empty()) m_tree.walkPacket(rays, n, pads, m_leaves.data(), each);
+    if (!m_leaves.empty()) m_tree.walkPacket(rays, n, pads, m_leaves.data(), m_leafSpheres.data(), each);
     for (int k = 0; k < n; ++k) {
         for (const uint32_t i : m_primitives.unbounded) each[k]->consider(i);
         changed[k] = each[k]->changed();

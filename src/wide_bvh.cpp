@@ -281,7 +281,7 @@ void WideBvh::walkInDouble(const Ray& r, double pad, const FlatPrimitive* leaves
 }
 
 void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, const FlatPrimitive* leaves,
-                         NearestHit* const* nearest) const {
+                         const FloatSphere* spheres, NearestHit* const* nearest) const {
     if (m_nodes.empty() || n <= 0) return;
     auto eachAlone = [&]() {
         for (int k = 0; k < n; ++k) walk(*rays[k], pads[k], leaves, *nearest[k]);
@@ -351,6 +351,8 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
     auto packetLimit = [&]() { return std::max(std::max(partLimit[0], partLimit[1]), std::max(partLimit[2], partLimit[3])); };
     float tileLimit = packetLimit();
 
+    const RayContext& ctx = rays[0]->context();
+    const double originOne = std::fabs(o.x) + std::fabs(o.y) + std::fabs(o.z);
     const __m128 down = _mm_set1_ps(kDown);
     const __m128 up = _mm_set1_ps(kUp);
     const __m128 tMin = _mm_set1_ps(tmin);
@@ -366,12 +368,6 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         const Pending item = stack[--top];
         if (item.tNear > tileLimit) continue;
         if (item.count > 0) {
-            // Its primitives are fetched while the rays test its box: the leaves' copies are in
-            // leaf order, but the objects they name are wherever the scene put them.
-            for (uint32_t i = item.child; i < item.child + item.count; ++i) {
-                __builtin_prefetch(leaves[i].object);
-                if (leaves[i].sphere) __builtin_prefetch(&leaves[i].sphere->getCenter());
-            }
             const Node& node = m_nodes[item.slot / 4];
             const uint32_t lane = item.slot % 4;
             __m128 bNear[3], bFar[3];
@@ -384,13 +380,13 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
             SphereMissFilter filters[kMostFiltered];
             bool filtered[kMostFiltered] = {};
             if (item.count <= kMostFiltered) {
-                const RayContext& ctx = rays[0]->context();
-                for (uint32_t i = 0; i < item.count; ++i)
-                    if (const Sphere* sphere = leaves[item.child + i].sphere) {
-                        filters[i] = SphereMissFilter(o, ctx.originError, ctx.directionError, sphere->getCenter(),
-                                                      sphere->getRadius());
+                for (uint32_t i = 0; i < item.count; ++i) {
+                    const FloatSphere& sphere = spheres[item.child + i];
+                    if (sphere.radius > 0) {
+                        filters[i] = SphereMissFilter(o, originOne, ctx.originError, ctx.directionError, sphere);
                         filtered[i] = true;
                     }
+                }
             }
             // The leaf's box for each part at once (a lane a part, as a node's test for the
             // whole packet), then for each ray of the parts that may cross it.
@@ -476,6 +472,8 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         for (; mask; mask &= mask - 1) {
             const int k = __builtin_ctz(static_cast<unsigned>(mask));
             hits[m++] = Pending{node.child[k], node.count[k], los[k], item.child * 4 + static_cast<uint32_t>(k)};
+            // A leaf's spheres are fetched while the nodes before it are walked.
+            if (node.count[k] > 0) __builtin_prefetch(&spheres[node.child[k]]);
         }
         pushNearestLast(stack, top, hits, m);
     }

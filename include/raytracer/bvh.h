@@ -5,6 +5,7 @@
 
 #include "raytracer/accelerator.h"
 #include "raytracer/flat_primitive.h"
+#include "raytracer/sphere_miss_filter.h"
 #include "raytracer/wide_bvh.h"
 
 namespace rt {
@@ -39,6 +40,7 @@ private:
     // Copies of the bounded primitives' entries, in leaf order (before m_tree: its build fills
     // them): a leaf's primitives are read from one place, not from across the whole list.
     std::vector<FlatPrimitive> m_leaves;
+    std::vector<FloatSphere> m_leafSpheres;  // m_leaves[i] in float, for the packet walk's filter
     WideBvh m_tree;
 };
 

@@ -10,6 +10,7 @@ namespace rt {
 
 class NearestHit;
 class Ray;
+struct FloatSphere;
 
 // The BVH's layout for walking: four children per node, their boxes in float, rounded
 // outward from the double boxes (so each contains its double box), laid out so that one SSE
@@ -66,8 +67,10 @@ public:
     // all, a node culled only if no ray of the packet can cross it (interval arithmetic over
     // the directions' inverses), each ray testing a leaf's box on its own before its
     // primitives; otherwise each ray walks alone. nearest[k] and pads[k] belong to rays[k].
+    // spheres[i] is leaves[i] in float (sphere_miss_filter.h), read instead of the object to
+    // pass the rays that certainly miss it.
     void walkPacket(const Ray* const* rays, int n, const double* pads, const FlatPrimitive* leaves,
-                    NearestHit* const* nearest) const;
+                    const FloatSphere* spheres, NearestHit* const* nearest) const;
 
 private:
     // The same in double, for a ray that float cannot take (a zero or tiny direction
