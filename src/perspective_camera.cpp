@@ -1,5 +1,7 @@
 #include "raytracer/perspective_camera.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -53,6 +55,41 @@ Ray PerspectiveCamera::generateRay(const ScreenSample& s) const {
     const double a = static_cast<double>(2 * s.xNumerator - s.denominator) * inv * m_tanHalf;
     const double c = static_cast<double>(2 * s.yNumerator - s.denominator) * inv * m_tanHalf;
     return Ray(m_basis->centerDouble, unitDirection(a, c), m_context, s);
+}
+
+void PerspectiveCamera::generateRays(const ScreenSample* samples, int n, std::vector<Ray>& out) const {
+    // One ray's arithmetic is a chain of a division, a root and a division: two rays to a
+    // vector, and a tile's rays in one loop, keep several chains in flight. generateRay's
+    // expressions, operation for operation: a = ((2x - den) inv) tanHalf, w = (d + a h) + c up,
+    // |w|^2 = (wx^2 + wy^2) + wz^2, w / |w|.
+    const CameraBasis& b = *m_basis;
+    const __m128d tanHalf = _mm_set1_pd(m_tanHalf);
+    const __m128d one = _mm_set1_pd(1.0);
+    int k = 0;
+    for (; k + 1 < n; k += 2) {
+        const ScreenSample& s0 = samples[k];
+        const ScreenSample& s1 = samples[k + 1];
+        const __m128d inv = _mm_div_pd(one, _mm_set_pd(static_cast<double>(s1.denominator),
+                                                         static_cast<double>(s0.denominator)));
+        const __m128d x = _mm_set_pd(static_cast<double>(2 * s1.xNumerator - s1.denominator),
+                                     static_cast<double>(2 * s0.xNumerator - s0.denominator));
+        const __m128d y = _mm_set_pd(static_cast<double>(2 * s1.yNumerator - s1.denominator),
+                                     static_cast<double>(2 * s0.yNumerator - s0.denominator));
+        const __m128d a = _mm_mul_pd(_mm_mul_pd(x, inv), tanHalf);
+        const __m128d c = _mm_mul_pd(_mm_mul_pd(y, inv), tanHalf);
+        __m128d w[3];
+        for (int i = 0; i < 3; ++i)
+            w[i] = _mm_add_pd(_mm_add_pd(_mm_set1_pd(b.direction[i]), _mm_mul_pd(a, _mm_set1_pd(b.horizontal[i]))),
+                              _mm_mul_pd(c, _mm_set1_pd(b.up[i])));
+        const __m128d length2 =
+            _mm_add_pd(_mm_add_pd(_mm_mul_pd(w[0], w[0]), _mm_mul_pd(w[1], w[1])), _mm_mul_pd(w[2], w[2]));
+        const __m128d length = _mm_sqrt_pd(length2);
+        alignas(16) double d[3][2];
+        for (int i = 0; i < 3; ++i) _mm_store_pd(d[i], _mm_div_pd(w[i], length));
+        out.emplace_back(b.centerDouble, glm::dvec3(d[0][0], d[1][0], d[2][0]), m_context, s0);
+        out.emplace_back(b.centerDouble, glm::dvec3(d[0][1], d[1][1], d[2][1]), m_context, s1);
+    }
+    for (; k < n; ++k) out.push_back(generateRay(samples[k]));
 }
 
 Ray PerspectiveCamera::generateRay(glm::vec2 point) {

@@ -203,9 +203,11 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
                     for (int x0 = 0; x0 < job.w; x0 += kTile) {
                         const int x1 = std::min(job.w, x0 + kTile);
                         tileRays.clear();
+                        ScreenSample samples[kTile * kBand];
+                        int count = 0;
                         for (int y = y0; y < y1; ++y)
-                            for (int i = x0; i < x1; ++i)
-                                tileRays.push_back(job.camera->generateRay(pixelSample(i, job.h - 1 - y, job.w, job.h)));
+                            for (int i = x0; i < x1; ++i) samples[count++] = pixelSample(i, job.h - 1 - y, job.w, job.h);
+                        job.camera->generateRays(samples, count, tileRays);
                         const int n = static_cast<int>(tileRays.size());
                         const Ray* rays[kTile * kBand];
                         Hit hits[kTile * kBand];

@@ -368,6 +368,8 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         const Pending item = stack[--top];
         if (item.tNear > tileLimit) continue;
         if (item.count > 0) {
+            // The objects, for the rays the filter lets through, while they are filtered.
+            for (uint32_t i = item.child; i < item.child + item.count; ++i) __builtin_prefetch(leaves[i].object);
             const Node& node = m_nodes[item.slot / 4];
             const uint32_t lane = item.slot % 4;
             __m128 bNear[3], bFar[3];
@@ -472,8 +474,15 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         for (; mask; mask &= mask - 1) {
             const int k = __builtin_ctz(static_cast<unsigned>(mask));
             hits[m++] = Pending{node.child[k], node.count[k], los[k], item.child * 4 + static_cast<uint32_t>(k)};
-            // A leaf's spheres are fetched while the nodes before it are walked.
-            if (node.count[k] > 0) __builtin_prefetch(&spheres[node.child[k]]);
+            // What a child needs is fetched while the nodes before it are walked: a node's
+            // boxes; a leaf's spheres in float, and its entries (which name the objects).
+            if (node.count[k] > 0) {
+                __builtin_prefetch(&spheres[node.child[k]]);
+                __builtin_prefetch(&leaves[node.child[k]]);
+            } else {
+                __builtin_prefetch(&m_nodes[node.child[k]]);
+                __builtin_prefetch(reinterpret_cast<const char*>(&m_nodes[node.child[k]]) + 64);
+            }
         }
         pushNearestLast(stack, top, hits, m);
     }

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -16,6 +18,11 @@ public:
     // The same for an exactly given screen point; the ray remembers it, so decisions floating
     // point cannot make can be made exactly.
     virtual Ray generateRay(const ScreenSample& sample) const = 0;
+    // generateRay for n samples, appended to out in order (a camera tile); a camera may make
+    // them together, the same rays to the bit.
+    virtual void generateRays(const ScreenSample* samples, int n, std::vector<Ray>& out) const {
+        for (int k = 0; k < n; ++k) out.push_back(generateRay(samples[k]));
+    }
     // Intersections before this ray parameter do not count.
     virtual float getTMin() const = 0;
     // The unit direction the camera looks along (d of its basis): distances from the image

@@ -25,6 +25,8 @@ public:
 
     Ray generateRay(glm::vec2 point) override;
     Ray generateRay(const ScreenSample& sample) const override;
+    // Two rays at a time in SSE2 (the same operations in the same order, each rounded alike).
+    void generateRays(const ScreenSample* samples, int n, std::vector<Ray>& out) const override;
     float getTMin() const override { return 0.0f; }
     glm::dvec3 viewDirection() const override { return m_basis->direction; }
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
