@@ -265,7 +265,10 @@ void Bvh::intersectPacket(const Ray* const* rays, Hit* hits, bool* changed, int 
     double pads[WideBvh::kMaxPacket];
     for (int k = 0; k < n; ++k) {
         each[k] = &nearest[k].emplace(m_primitives.list, *rays[k], hits[k], tmin);
-        pads[k] = padFor(*rays[k]);
+        // The pad depends on the origin and the context alone: a tile's rays share both.
+        const bool asBefore = k > 0 && rays[k]->getOrigin() == rays[k - 1]->getOrigin() &&
+                              &rays[k]->context() == &rays[k - 1]->context();
+        pads[k] = asBefore ? pads[k - 1] : padFor(*rays[k]);
     }
     if (!m_leaves.empty()) m_tree.walkPacket(rays, n, pads, m_leaves.data(), m_leafSpheres.data(), each);
     for (int k = 0; k < n; ++k) {

@@ -310,6 +310,16 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
     float invLo[3] = {kInf, kInf, kInf}, invHi[3] = {-kInf, -kInf, -kInf}, eMax[3] = {0, 0, 0};
     const int groups = (n + 3) / 4;
     const int parts = (groups + 3) / 4;
+    // The origin in float, and how far that is from the double one (floatRay's).
+    double originShift[3];
+    for (int a = 0; a < 3; ++a) {
+        of[a] = static_cast<float>(o[a]);
+        if (!std::isfinite(of[a])) return eachAlone();
+        originShift[a] = std::fabs(static_cast<double>(of[a]) - o[a]);
+    }
+    // Which rays can walk together (one origin, one tmin, each direction component of one
+    // sign and not zero); their directions, limits.
+    alignas(16) double direction[3][kMaxPacket];
     for (int k = 0; k < 4 * groups; ++k) {
         if (k >= n) {
             for (int a = 0; a < 3; ++a) inv[a][k] = e[a][k] = dir[a][k] = 0;
@@ -317,30 +327,63 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
             continue;
         }
         const Ray& r = *rays[k];
-        float rayOrigin[3], rayInv[3], rayE[3];
-        if (r.getOrigin() != o || nearest[k]->tmin() != tmin || !floatRay(r, pads[k], rayOrigin, rayInv, rayE))
-            return eachAlone();
-        const int q = k / 16;
+        if (r.getOrigin() != o || nearest[k]->tmin() != tmin) return eachAlone();
         for (int a = 0; a < 3; ++a) {
             const double da = r.getDirection()[a];
             if (da == 0 || (da < 0 ? 1 : 0) != nearSide[a]) return eachAlone();
-            of[a] = rayOrigin[a];
+            direction[a][k] = da;
             dir[a][k] = static_cast<float>(da);
-            inv[a][k] = rayInv[a];
-            e[a][k] = rayE[a];
-            invLo[a] = std::min(invLo[a], rayInv[a]);
-            invHi[a] = std::max(invHi[a], rayInv[a]);
-            eMax[a] = std::max(eMax[a], rayE[a]);
-            if (k % 16 == 0) {
-                partInvLo[a][q] = partInvHi[a][q] = rayInv[a];
-                partE[a][q] = rayE[a];
-            } else {
-                partInvLo[a][q] = std::min(partInvLo[a][q], rayInv[a]);
-                partInvHi[a][q] = std::max(partInvHi[a][q], rayInv[a]);
-                partE[a][q] = std::max(partE[a][q], rayE[a]);
-            }
         }
         limit[k] = roundUpToFloat(nearest[k]->best().getT() + nearest[k]->best().getTError());
+    }
+    // floatRay's inverses and shifts, two rays to a vector (the same operations: the same
+    // values): the three divisions of one ray overlap the next's.
+    {
+        const __m128d maxInverse = _mm_set1_pd(kMaxInverse);
+        const __m128d absMask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+        const __m128d one = _mm_set1_pd(1.0);
+        const __m128d widen = _mm_set1_pd(1 + 0x1p-18), tiny = _mm_set1_pd(0x1p-100);
+        const __m128 up20 = _mm_set1_ps(1.0f + 0x1p-20f);
+        int fits = 3;
+        for (int k = 0; k < n; k += 2) {
+            const __m128d pad = _mm_set_pd(pads[std::min(k + 1, n - 1)], pads[k]);
+            for (int a = 0; a < 3; ++a) {
+                const __m128d d = k + 1 < n ? _mm_load_pd(&direction[a][k]) : _mm_set1_pd(direction[a][k]);
+                const __m128d invD = _mm_div_pd(one, d);
+                const __m128d absInv = _mm_and_pd(invD, absMask);
+                fits &= _mm_movemask_pd(_mm_cmplt_pd(absInv, maxInverse));
+                const __m128d shift = _mm_mul_pd(_mm_add_pd(_mm_set1_pd(originShift[a]), pad), absInv);
+                const __m128 invF = _mm_cvtpd_ps(invD);
+                const __m128 eF = _mm_mul_ps(_mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(shift, widen), tiny)), up20);
+                alignas(16) float two[2][4];
+                _mm_store_ps(two[0], invF);
+                _mm_store_ps(two[1], eF);
+                inv[a][k] = two[0][0];
+                e[a][k] = two[1][0];
+                if (k + 1 < n) {
+                    inv[a][k + 1] = two[0][1];
+                    e[a][k + 1] = two[1][1];
+                }
+            }
+        }
+        if (fits != 3) return eachAlone();
+    }
+    for (int k = 0; k < n; ++k) {
+        const int q = k / 16;
+        for (int a = 0; a < 3; ++a) {
+            const float rayInv = inv[a][k], rayE = e[a][k];
+            invLo[a] = std::min(invLo[a], rayInv);
+            invHi[a] = std::max(invHi[a], rayInv);
+            eMax[a] = std::max(eMax[a], rayE);
+            if (k % 16 == 0) {
+                partInvLo[a][q] = partInvHi[a][q] = rayInv;
+                partE[a][q] = rayE;
+            } else {
+                partInvLo[a][q] = std::min(partInvLo[a][q], rayInv);
+                partInvHi[a][q] = std::max(partInvHi[a][q], rayInv);
+                partE[a][q] = std::max(partE[a][q], rayE);
+            }
+        }
     }
     auto limitOfPart = [&](int q) {
         float m = -kInf;
