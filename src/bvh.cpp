@@ -121,6 +121,14 @@ std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<Fla
     runParts(parts, [&](int part) {
         const size_t end = partBegin(bounded, parts, part + 1);
         for (size_t i = partBegin(bounded, parts, part); i < end; ++i) {
+            // Each load misses the cache (the order is random in the list): the entries are
+            // fetched 32 ahead, the objects they name 16 ahead, so that many misses overlap.
+            if (i + 32 < end) __builtin_prefetch(&primitives[order[i + 32]]);
+            if (i + 16 < end) {
+                const FlatPrimitive& ahead = primitives[order[i + 16]];
+                __builtin_prefetch(ahead.object);
+                if (ahead.sphere) __builtin_prefetch(reinterpret_cast<const char*>(ahead.sphere) + 40);
+            }
             leaves[i] = primitives[order[i]];
             spheres[i] = FloatSphere{{0, 0, 0}, -1};
             if (const Sphere* sphere = leaves[i].sphere) {
