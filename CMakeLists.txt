@@ -118,6 +118,8 @@ add_library(raytracer_core STATIC
     src/tga_writer.cpp
     src/tokenizer.cpp
     src/transform.cpp
+    src/transform_frame.cpp
+    src/transformed_primitive.cpp
     src/triangle.cpp
     src/triangle_mesh.cpp
     src/version.cpp

@@ -1,22 +1,25 @@
 #pragma once
 
-#include <glm/mat4x4.hpp>
+#include <deque>
+#include <mutex>
 
 #include "raytracer/matrix.h"
 #include "raytracer/object3d.h"
+#include "raytracer/transform_frame.h"
+#include "raytracer/transformed_primitive.h"
 
 namespace rt {
 
-// An object seen through the matrix M (object space to world space). A ray is taken into
-// object space with M^-1 (origin as a point, direction as a vector, not normalised), so the
-// object's t is the world's t (COURSE.md section 5); the normal comes back through the
-// inverse transpose, normalised. The ray in object space carries bounds on its rounding and
-// an exact counterpart (the world's exact ray through the exact M^-1), so the child decides
-// hit or miss, nearest hit and ties exactly, as it does outside a transform.
+// An object seen through the matrix M (object space to world space): transform_frame.h says
+// how rays, boxes and normals cross it, and how every decision stays exact. In a group, a
+// transform flattens into its primitives, each seen through the composed frames of every
+// transform above it (transformed_primitive.h), so that the group's one accelerator holds
+// them all; a transform intersected on its own intersects its child through M.
 class Transform final : public Object3D {
 public:
     // Throws std::invalid_argument for a singular matrix.
     Transform(const ExactMatrix& objectToWorld, Object3D* child);
+    ~Transform() override;
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
@@ -29,40 +32,33 @@ public:
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
                                                    float tmin) const override;
     double normalError(const Ray& ray, const Hit& hit, float tmin) const override;
+    // Adds every primitive below the child, in depth-first order, as a TransformedPrimitive
+    // seen through the composed frames of this transform and those below it (made once, kept
+    // here); the groups below are flattened with it.
+    void appendPrimitives(Flattening& into) override;
 
     Object3D* child() const { return m_child; }
+    const TransformFrame& frame() const { return m_frame; }
 
     // The exactly known world ray in object space: M^-1 o, M^-1 d (not normalised).
-    exact::ExactRay toObject(const exact::ExactRay& world) const;
+    exact::ExactRay toObject(const exact::ExactRay& world) const { return m_frame.toObject(world); }
 
 private:
-    // What a ray in object space carries beside its doubles: the bounds of their rounding and
-    // who rebuilds it exactly (from the world ray's own source). Lives on the caller's stack.
-    struct ObjectSpace final : exact::RaySource {
-        const Transform* transform = nullptr;
-        const exact::RaySource* world = nullptr;
-        RayContext context;
-        exact::ExactRay exactRay(const ScreenSample& sample) const override;
-    };
-    // The ray in object space; space receives its context (the ray points to it).
-    Ray objectRay(const Ray& r, ObjectSpace& space) const;
+    // The flattened primitives below this transform seen through frame (this one's, or it
+    // composed with those above), appended to m_flattened; composed frames go to m_frames.
+    void flattenBelow(const TransformFrame& frame, Transform& owner) const;
     // Which of the child's primitives the exact object-space ray meets first (exactDepth's
     // decision), or null.
     const Object3D* nearestPrimitive(const exact::ExactRay& objectRay, float tmin) const;
 
     Object3D* m_child;  // owned by the scene
-    glm::dmat4 m_toWorld;
-    glm::dmat4 m_toObject;
-    // For the bounds of the object-space ray: of the rounded M^-1, the largest sum of the
-    // absolute values of a row's upper three entries, and the largest translation entry.
-    double m_maxRowAbsSum = 0;
-    double m_maxTranslationAbs = 0;
-    glm::dmat3 m_normalToWorld;  // (M^-1)^T, upper 3x3
-    // For normalError: the largest sum of the absolute values of a row of m_normalToWorld, and
-    // a lower bound on |(M^-1)^T n| over unit vectors n (1 / the Frobenius norm of M's 3x3).
-    double m_normalRowAbsSum = 0;
-    double m_shortestNormal = 0;
-    ExactMatrix m_exactToObject;
+    TransformFrame m_frame;
+    // What appendPrimitives made, once (under m_flattenMutex): the frames composed with those
+    // of transforms below, and one TransformedPrimitive per primitive below.
+    std::mutex m_flattenMutex;
+    bool m_flattenedOnce = false;
+    std::deque<TransformFrame> m_frames;
+    std::deque<TransformedPrimitive> m_flattened;
 };
 
 }  // namespace rt
