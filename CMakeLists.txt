@@ -119,6 +119,7 @@ add_library(raytracer_core STATIC
     src/tokenizer.cpp
     src/transform.cpp
     src/triangle.cpp
+    src/triangle_in_plane.cpp
     src/triangle_mesh.cpp
     src/version.cpp
 )

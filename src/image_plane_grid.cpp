@@ -15,6 +15,21 @@ namespace {
     const double du = u - e.u, dv = v - e.v;
     const double q = du * du + dv * dv;
     if (q > e.reach2) return;
+    if (e.triangle != PlaneGrid::kNoTriangle) {
+        // The triangle kernel (triangle_in_plane.h) where it decides; the triangle's own code,
+        // exact where it must be, where it cannot or with a finite tmin.
+        Bounded t;
+        const PlaneTest test = planeFast ? testTriangleInPlane(grid.triangles[e.triangle], grid.corners.data(), u, v, t)
+                                         : PlaneTest::Undecided;
+        if (test == PlaneTest::Miss) return;
+        if (test == PlaneTest::Undecided) {
+            nearest.consider(e.primitive);
+            return;
+        }
+        const FlatPrimitive& prim = primitives[e.primitive];
+        nearest.keep(grid.origin ? t - grid.origin->approx() : t, prim, prim.object->getMaterial());
+        return;
+    }
     const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
     if (!planeFast || !ps.isSphere()) {
         nearest.consider(e.primitive);

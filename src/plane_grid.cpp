@@ -15,6 +15,8 @@
 #include "raytracer/parallel_parts.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
+#include "raytracer/triangle.h"
+#include "raytracer/triangle_in_plane.h"
 
 namespace rt {
 
@@ -92,6 +94,10 @@ private:
 //    the list then ends in a kContinueInTree entry whose tNear is that of the first disc left
 //    out, and a ray that gets that far goes on in the tree of every disc (buildTree).
 constexpr uint32_t kMaxPerCell = 64;
+// A mesh's cells are coarser (buildPlaneGrid): each lists some 35 discs, over a hundred where
+// its surface folds at a silhouette; a ray stops at its first hit's depth, so a longer list
+// costs little, and a tree over the discs of every list past 64 would take a third of them.
+constexpr uint32_t kMaxPerMeshCell = 256;
 
 // The farthest t at which any ray of cell (iu, iv) hits the sphere of e, each such ray
 // certainly hitting it; infinity if some ray of the cell might miss it. A ray is in the
@@ -115,16 +121,20 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
 }
 
 // Every disc (nearest first) in every cell it touches, counted, then placed: what the grid
-// holds when that fits the budget (the caller checked) and no cell holds more than
-// kMaxPerCell (false, and nothing placed, if one would).
+// holds when that fits the budget (the caller checked). A cell that would hold more than
+// kMaxPerCell keeps its nearest kMaxPerCell and ends in a kContinueInTree entry (whose tNear
+// is the next disc's) if mayTruncate; otherwise the result is false, and nothing placed. Then
+// every list is what fillCells, hiding nothing, would leave: the first kMaxPerCell of the
+// discs that touch the cell, in order.
 // A counting sort by cell, in parts of the discs on threads of their own: each part counts its
 // listings per cell, then places them from where the parts before it end in that cell, so each
 // list is in disc order, nearest first, as one pass would leave it.
-bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
+bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool mayTruncate, uint32_t maxPerCell) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
-    const int parts = preparationParts(entries.size());
-    // Listings per cell and part (at most kMaxPerCell each, checked below), then where the part
-    // places its next one.
+    const size_t discCount = entries.size();
+    const int parts = preparationParts(discCount);
+    // Listings per cell and part, then where the part places its next one (a rank in the
+    // cell's list from cellStart: past maxPerCell, left out).
     std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
     auto eachCellOf = [&](size_t j, auto&& f) {
         const CellRange r = cellRange(grid, entries[j]);
@@ -136,29 +146,51 @@ bool fillWholeLists(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entrie
     for (auto& count : next) count.assign(cells, 0);
     runParts(parts, [&](int part) {
         std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
-        for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
+        for (size_t j = partBegin(discCount, parts, part); j < partBegin(discCount, parts, part + 1); ++j)
             eachCellOf(j, [&](size_t c) { ++count[c]; });
     });
     grid.cellStart.assign(cells + 1, 0);
+    // The kContinueInTree entry of each truncated cell, in cell order after the discs.
+    std::vector<uint32_t> continuing;
     for (size_t c = 0; c < cells; ++c) {
         uint64_t inCell = 0;
         for (auto& count : next) {
             const uint32_t mine = count[c];
-            count[c] = static_cast<uint32_t>(grid.cellStart[c] + inCell);  // fits: see below
+            // Fits: at most the listings of the cells so far, which the budget keeps under 2^32.
+            count[c] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
             inCell += mine;
         }
-        if (inCell > kMaxPerCell) {
-            grid.cellStart = {};
-            return false;
+        if (inCell > maxPerCell) {
+            if (!mayTruncate) {
+                grid.cellStart = {};
+                return false;
+            }
+            continuing.push_back(static_cast<uint32_t>(c));
+            inCell = maxPerCell + 1;
         }
         grid.cellStart[c + 1] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
-        // At most kMaxPerCell per cell and at most 4097^2 cells: under 2^32 listings in all.
     }
     grid.cellDiscs.resize(grid.cellStart.back());
+    // The entries that end lists early go after the discs (finish builds the tree over those
+    // it needs); each one's tNear is that of the disc ranked maxPerCell, found below.
+    std::vector<uint32_t> continueOf(continuing.empty() ? 0 : cells, 0);
+    for (const uint32_t c : continuing) {
+        continueOf[c] = static_cast<uint32_t>(entries.size());
+        grid.cellDiscs[grid.cellStart[c] + maxPerCell] = static_cast<uint32_t>(entries.size());
+        entries.push_back({0, 0, -1, 0, PlaneGrid::kContinueInTree});
+    }
+    grid.truncated = grid.truncated || !continuing.empty();
     runParts(parts, [&](int part) {
         std::vector<uint32_t>& place = next[static_cast<size_t>(part)];
-        for (size_t j = partBegin(entries.size(), parts, part); j < partBegin(entries.size(), parts, part + 1); ++j)
-            eachCellOf(j, [&](size_t c) { grid.cellDiscs[place[c]++] = static_cast<uint32_t>(j); });
+        for (size_t j = partBegin(discCount, parts, part); j < partBegin(discCount, parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) {
+                const uint32_t slot = place[c]++;
+                const uint32_t rank = slot - grid.cellStart[c];
+                if (rank < maxPerCell)
+                    grid.cellDiscs[slot] = static_cast<uint32_t>(j);
+                else if (rank == maxPerCell)  // one disc per truncated cell: no other part writes it
+                    entries[continueOf[c]].tNear = entries[j].tNear;
+            });
     });
     return true;
 }
@@ -176,7 +208,10 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Sp
     // offsets are 32 bits): only a scene of some 500 million discs reaches that bound.
     const double budget = std::min(8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells),
                                    4e9 - static_cast<double>(cells));
-    if (spanned.cells <= budget && fillWholeLists(grid, entries)) return;
+    // Without hidden discs to leave out, fillCells would leave exactly what fillWholeLists does.
+    if (spanned.cells <= budget &&
+        fillWholeLists(grid, entries, !hideBehindCovers, grid.triangles.empty() ? kMaxPerCell : kMaxPerMeshCell))
+        return;
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
     const double inf = std::numeric_limits<double>::infinity();
@@ -201,8 +236,8 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Sp
     for (; k < entries.size() && static_cast<double>(placedCell.size()) < budget; ++k) {
         const PlaneGrid::Entry& e = entries[k];
         const CellRange r = cellRange(grid, e);
-        const PlaneGrid::SphereInPlane& ps = grid.spheres[e.primitive];
-        const bool mayCover = hideBehindCovers && ps.isSphere();
+        // (spheres is read only where every primitive is a sphere: it may be empty otherwise)
+        const bool mayCover = hideBehindCovers && grid.spheres[e.primitive].isSphere();
         for (uint32_t iv = openRows.find(static_cast<uint32_t>(r.iv0)); iv <= static_cast<uint32_t>(r.iv1);
              iv = openRows.find(iv + 1)) {
             const uint32_t last = slotOf(iv, static_cast<uint32_t>(r.iu1));
@@ -223,7 +258,7 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Sp
                 ++count[c];
                 placedCell.push_back(static_cast<uint32_t>(c));
                 if (mayCover)
-                    hiddenBeyond[c] = std::min(hiddenBeyond[c], coveredDepth(grid, e, ps, static_cast<int>(iu),
+                    hiddenBeyond[c] = std::min(hiddenBeyond[c], coveredDepth(grid, e, grid.spheres[e.primitive], static_cast<int>(iu),
                                                                              static_cast<int>(iv), margin));
             }
         }
@@ -344,11 +379,45 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discC
         });
     }
     grid.discs = std::move(entries);
+    // The triangles' kernel data in the same order as their discs, for the same reason.
+    if (!grid.triangles.empty()) {
+        std::vector<TriangleInPlane> ordered;
+        ordered.reserve(grid.triangles.size());
+        for (size_t j = 0; j < discCount; ++j) {
+            PlaneGrid::Entry& e = grid.discs[j];
+            if (e.triangle == PlaneGrid::kNoTriangle) continue;
+            ordered.push_back(grid.triangles[e.triangle]);
+            e.triangle = static_cast<uint32_t>(ordered.size() - 1);
+        }
+        grid.triangles = std::move(ordered);
+    }
     if (!grid.truncated || discCount == 0) return;
-    grid.treeDiscs.resize(discCount);
-    std::iota(grid.treeDiscs.begin(), grid.treeDiscs.end(), uint32_t{0});
-    grid.tree.reserve(discCount / 2 + 1);
-    buildTree(grid.tree, grid.discs, grid.treeDiscs, 0, discCount);
+    // The tree needs only the discs a ray of a truncated cell may meet: those that touch one
+    // (a ray goes on in the tree only from such a cell, and meets only discs that touch its
+    // cell). Counted over each disc's cells with a summed-area table of the truncated cells,
+    // in constant time a disc: all of them for a stack, a few for a mesh's silhouettes.
+    const size_t nu = static_cast<size_t>(grid.nu), nv = static_cast<size_t>(grid.nv);
+    std::vector<uint32_t> summed((nu + 1) * (nv + 1), 0);  // truncated cells below and left of (iu, iv)
+    for (size_t iv = 0; iv < nv; ++iv)
+        for (size_t iu = 0; iu < nu; ++iu) {
+            const size_t c = iv * nu + iu;
+            const bool truncatedCell = grid.cellStart[c + 1] > grid.cellStart[c] &&
+                                       grid.cellEntry(grid.cellStart[c + 1] - 1).primitive == PlaneGrid::kContinueInTree;
+            summed[(iv + 1) * (nu + 1) + iu + 1] = summed[iv * (nu + 1) + iu + 1] + summed[(iv + 1) * (nu + 1) + iu] -
+                                                   summed[iv * (nu + 1) + iu] + (truncatedCell ? 1 : 0);
+        }
+    for (uint32_t j = 0; j < discCount; ++j) {
+        const CellRange r = cellRange(grid, grid.discs[j]);
+        const size_t u0 = static_cast<size_t>(r.iu0), u1 = static_cast<size_t>(r.iu1) + 1;
+        const size_t v0 = static_cast<size_t>(r.iv0), v1 = static_cast<size_t>(r.iv1) + 1;
+        if (summed[v1 * (nu + 1) + u1] - summed[v0 * (nu + 1) + u1] - summed[v1 * (nu + 1) + u0] + summed[v0 * (nu + 1) + u0] > 0)
+            grid.treeDiscs.push_back(j);
+    }
+    summed = {};
+    if (grid.treeDiscs.empty()) return;  // (a truncated cell has discs: not reached)
+    grid.treeDiscs.shrink_to_fit();
+    grid.tree.reserve(grid.treeDiscs.size() / 2 + 1);
+    buildTree(grid.tree, grid.discs, grid.treeDiscs, 0, grid.treeDiscs.size());
 }
 
 // Spheres with exactly the same centre (however written: scene_number.h) never show but for
@@ -509,9 +578,9 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         }
         return p;
     };
-    std::optional<uint32_t> firstInExactFrame;
+    std::optional<uint32_t> firstInExactFrame;  // (only a sphere can be)
     for (uint32_t i = 0; i < primitives.size() && !firstInExactFrame; ++i)
-        if (placeInDouble(i).inExactFrame) firstInExactFrame = i;
+        if (primitives[i].sphere && placeInDouble(i).inExactFrame) firstInExactFrame = i;
 
     // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
     // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
@@ -545,12 +614,35 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
     const DepthOrigin* origin = grid->origin.get();
 
-    grid->spheres.resize(primitives.size());
+    // Triangles take the plane's triangle kernel where every decision is the exact one (the
+    // exact method, rays rebuilt exactly): their discs are then their corners' in the plane.
+    std::optional<TrianglePlacer> trianglePlacer;
+    if (grid->exactKernel && context.exactSource) trianglePlacer.emplace(primitives, rays, gamma(4) * grid->rayLimit);
+    if (!trianglePlacer || !trianglePlacer->allTriangles()) grid->spheres.resize(primitives.size());
+    // A triangle's entry from its placement; false if no ray of the grid can see it.
+    auto placeTriangle = [&](uint32_t i, const TrianglePlacer::Placement& p, std::vector<PlaneGrid::Entry>& entries,
+                             std::vector<TriangleInPlane>& triangles) {
+        if (std::fabs(p.u) - p.reach > view || std::fabs(p.v) - p.reach > view) return;
+        Bounded near = p.zNear;
+        if (origin) near = near - origin->approx();
+        // value - error, lowered past the rounding of that difference.
+        const double tNear = (near.value - near.error) - 4 * kUnitRoundoff * (std::fabs(near.value) + near.error) -
+                             kUnderflowSlack;
+        entries.push_back({p.u, p.v, p.reach * p.reach * (1 + 4 * kUnitRoundoff), tNear, i,
+                           static_cast<uint32_t>(triangles.size())});
+        triangles.push_back(p.plane);
+    };
     // Each primitive's entry, if it may be seen (and its SphereInPlane): in parts on threads of
     // their own when every sphere stays in double (exact placements share the frame's field),
     // each part's entries in primitive order, joined in part order.
-    auto placeEntry = [&](uint32_t i, std::vector<PlaneGrid::Entry>& entries) {
+    auto placeEntry = [&](uint32_t i, std::vector<PlaneGrid::Entry>& entries, std::vector<TriangleInPlane>& triangles,
+                          TrianglePlacer::Cache& cache) {
         const FlatPrimitive& prim = primitives[i];
+        if (trianglePlacer)
+            if (const Triangle* triangle = TrianglePlacer::triangleOf(prim)) {
+                if (const auto placed = trianglePlacer->place(*triangle, cache)) placeTriangle(i, *placed, entries, triangles);
+                return;
+            }
         Placed p = placeInDouble(i);
         if (p.skip) return;
         p.inExactFrame = p.inExactFrame && anyInExactFrame;
@@ -605,22 +697,39 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     };
     const int parts = anyInExactFrame ? 1 : preparationParts(primitives.size());
     std::vector<std::vector<PlaneGrid::Entry>> partEntries(static_cast<size_t>(parts));
+    std::vector<std::vector<TriangleInPlane>> partTriangles(static_cast<size_t>(parts));
     // Allocated here, not on the parts' threads (fillWholeLists says why); the first part's
     // vector gathers all: room for every primitive, as before.
     for (int part = 0; part < parts; ++part)
         partEntries[static_cast<size_t>(part)].reserve(
             part == 0 ? primitives.size()
                       : partBegin(primitives.size(), parts, part + 1) - partBegin(primitives.size(), parts, part));
+    if (trianglePlacer)
+        for (int part = 0; part < parts; ++part)
+            partTriangles[static_cast<size_t>(part)].reserve(partBegin(primitives.size(), parts, part + 1) -
+                                                             partBegin(primitives.size(), parts, part));
     runParts(parts, [&](int part) {
         const size_t end = partBegin(primitives.size(), parts, part + 1);
         std::vector<PlaneGrid::Entry>& out = partEntries[static_cast<size_t>(part)];
-        for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i) placeEntry(static_cast<uint32_t>(i), out);
+        TrianglePlacer::Cache cache;
+        for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i)
+            placeEntry(static_cast<uint32_t>(i), out, partTriangles[static_cast<size_t>(part)], cache);
     });
     std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);
+    grid->triangles = std::move(partTriangles[0]);
     for (int part = 1; part < parts; ++part) {
+        // A part's triangle indices count from its own first.
+        const uint32_t offset = static_cast<uint32_t>(grid->triangles.size());
+        for (PlaneGrid::Entry& e : partEntries[static_cast<size_t>(part)])
+            if (e.triangle != PlaneGrid::kNoTriangle) e.triangle += offset;
         entries.insert(entries.end(), partEntries[static_cast<size_t>(part)].begin(), partEntries[static_cast<size_t>(part)].end());
         partEntries[static_cast<size_t>(part)] = {};
+        grid->triangles.insert(grid->triangles.end(), partTriangles[static_cast<size_t>(part)].begin(),
+                               partTriangles[static_cast<size_t>(part)].end());
+        partTriangles[static_cast<size_t>(part)] = {};
     }
+    grid->triangles.shrink_to_fit();
+    if (trianglePlacer) grid->corners = trianglePlacer->takeCorners();
     // Nearest first; among equal depths, the depth-first order: the entries are in primitive
     // order, which is the depth-first order when the orders rise (a stable sort in linear
     // time), else they are sorted by comparison.
@@ -641,7 +750,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             return primitives[a.primitive].order < primitives[b.primitive].order;
         });
     }
-    if (grid->exactFrame) hideInnerConcentricSpheres(primitives, *grid, entries);
+    if (grid->exactFrame && !grid->spheres.empty()) hideInnerConcentricSpheres(primitives, *grid, entries);
 
     // About two cells per disc, over the part of the plane the rays cover.
     double uMin = view, uMax = -view, vMin = view, vMax = -view;
@@ -674,6 +783,17 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
     double cell = squareRoot(width * height / targetCells);
     cell = std::max({cell, width / 4096, height / 4096});
+    // A mesh's discs tile its surface, each overlapping its neighbours: with two cells a disc
+    // they would span some 36 cells each. Cells of about two thirds of the typical (median)
+    // disc's diameter list each in about six, and a ray's cell holds about three times the
+    // discs over its point. (Spheres, which cover a scene sparsely, keep the cells above.)
+    if (!grid->triangles.empty()) {
+        std::vector<double> sample;
+        const size_t step = std::max<size_t>(1, entries.size() / 4096);
+        for (size_t k = 0; k < entries.size(); k += step) sample.push_back(entries[k].reach2);
+        std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
+        cell = std::max(cell, (2.0 / 3.0) * 2 * squareRoot(sample[sample.size() / 2]));
+    }
     setLayout(*grid, width, height, cell);
     // Coarser cells where the discs are large against them: filling the cells walks each
     // disc's rows (fillCells), so the rows that all discs span together must stay within

@@ -35,6 +35,10 @@ Triangle::Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i,
     computeNormal();
 }
 
+Triangle::Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
+                   const Material* material, DeferredNormal)
+    : Object3D(material), m_vertices(std::move(vertices)), m_index{i, j, k} {}
+
 exact::Rational Triangle::exactCoordinate(int k, int i) const {
     return exact::toRational(m_vertices->exact[m_index[k]][static_cast<size_t>(i)]);
 }
@@ -51,42 +55,37 @@ void Triangle::exactNormal(exact::Rational out[3]) const {
     out[2] = e1[0] * e2[1] - e1[1] * e2[0];
 }
 
-// The rounded normal and whether the triangle is degenerate, both exact: from 128-bit
-// integers for plain decimal vertices (decimal_normal.h), from GMP rationals for any other
-// (long decimals, magnitudes too far apart).
+// The unit normal and whether the triangle is degenerate, both exact: from 128-bit integers
+// for plain decimal vertices (decimal_normal.h), from GMP rationals for any other (long
+// decimals, magnitudes too far apart), as exact::unitVector rounds.
 void Triangle::computeNormal() {
     const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
                                                     &m_vertices->exact[m_index[2]]};
-    std::optional<std::array<double, 3>> rounded;
+    m_unitNormal = glm::dvec3(0.0);
     if (const auto n = decimalNormal(v)) {
         m_degenerate = n->zero();
-        rounded = truncatedNormal(*n);
+        if (m_degenerate) return;
+        if (const auto unit = truncatedUnitNormal(*n)) {
+            m_unitNormal = glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
+            return;
+        }
     }
-    if (!rounded) {
-        exact::Rational n[3];
-        exactNormal(n);
-        m_degenerate = n[0] == 0 && n[1] == 0 && n[2] == 0;
-        rounded = std::array<double, 3>{n[0].get_d(), n[1].get_d(), n[2].get_d()};  // truncated
-    }
-    double error = 0.0;
-    for (int i = 0; i < 3; ++i) {
-        m_normal[i] = (*rounded)[static_cast<size_t>(i)];  // truncated: within 2u
-        error = std::max(error, 2 * kUnitRoundoff * std::fabs(m_normal[i]));
-    }
-    m_normalError = roundBoundUp(error) + kUnderflowSlack;
-}
-
-glm::dvec3 Triangle::unitNormal() const {
-    if (m_degenerate) return glm::dvec3(0.0);
-    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
-                                                    &m_vertices->exact[m_index[2]]};
-    if (const auto n = decimalNormal(v))
-        if (const auto unit = truncatedUnitNormal(*n)) return glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
     exact::Rational n[3];
     exactNormal(n);
+    m_degenerate = n[0] == 0 && n[1] == 0 && n[2] == 0;
+    if (m_degenerate) return;
     const auto unit = exact::unitVector(n);
-    return glm::dvec3(unit[0], unit[1], unit[2]);
+    m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
 }
+
+namespace {
+
+// Each coordinate of the unit normal (at most 1) is its exact value truncated, within 2u,
+// plus slack for the 512-bit value's own error: a bound known without measuring it (a mesh
+// has millions).
+constexpr double kUnitNormalError = roundBoundUp(2 * kUnitRoundoff) + 0x1p-200;
+
+}  // namespace
 
 std::optional<exact::NormalVector> Triangle::exactNormal(const exact::ExactRay&, const exact::ExactHit& hit,
                                                         float) const {
@@ -95,13 +94,7 @@ std::optional<exact::NormalVector> Triangle::exactNormal(const exact::ExactRay&,
     return exact::NormalVector{exact::constantVector(hit.field, n)};
 }
 
-double Triangle::normalError(const Ray&, const Hit&, float) const {
-    if (m_degenerate) return 0.0;
-    // Each coordinate of unitNormal (at most 1) is its exact value truncated, within 2u, plus
-    // slack for the 512-bit value's own error: a bound known without measuring it (a mesh has
-    // millions).
-    return roundBoundUp(2 * kUnitRoundoff) + 0x1p-200;
-}
+double Triangle::normalError(const Ray&, const Hit&, float) const { return m_degenerate ? 0.0 : kUnitNormalError; }
 
 BoundingBox Triangle::boundingBox() const {
     BoundingBox box;
@@ -179,7 +172,8 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
-    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_normal, m_normalError);
+    // d . N and (a - o) . N with the unit normal: t is their quotient whatever N's length.
+    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_unitNormal, kUnitNormalError);
     int sn = certainSign(dn);
     // Quick rejection before the edge functions: the plane's t must be reachable.
     const glm::dvec3& a = vertex(0);
@@ -215,7 +209,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
         toA[i] = a[i] - o[i];
         toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError;
     }
-    const Bounded num = dotWithNormal(toA, toAError, m_normal, m_normalError);
+    const Bounded num = dotWithNormal(toA, toAError, m_unitNormal, kUnitNormalError);
     Bounded t;
     if (dn.certainlyPositive() || dn.certainlyNegative()) {
         t = num / dn;

@@ -8,6 +8,7 @@
 #include "raytracer/depth_origin.h"
 #include "raytracer/flat_primitive.h"
 #include "raytracer/ray.h"
+#include "raytracer/triangle_in_plane.h"
 
 namespace rt {
 
@@ -23,12 +24,16 @@ struct PlaneGrid {
     // (its tNear is that of the first disc left out) goes on in the tree below. Its reach2
     // is negative, so no ray takes it for a disc.
     static constexpr uint32_t kContinueInTree = 0xFFFFFFFF;
+    static constexpr uint32_t kNoTriangle = 0xFFFFFFFF;
 
     struct Entry {
         double u, v;       // the disc's centre in the plane
         double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
         double tNear;      // no ray hits the primitive at a smaller t
         uint32_t primitive;
+        // A triangle's index in triangles (its disc then bounds its corners in the plane, not
+        // its box); kNoTriangle for every other primitive. In what was padding: 40 bytes still.
+        uint32_t triangle = kNoTriangle;
     };
     // A sphere as seen by the parallel rays: its depth along them; its centre's plane
     // coordinates (u, v) are in its Entry. Each of u, v and z is within coordinateError of
@@ -63,7 +68,12 @@ struct PlaneGrid {
     // plane of the ray origins).
     std::unique_ptr<DepthOrigin> origin;
     double rayLimit = 0;  // rays with |u|, |v| <= rayLimit are decided here
-    std::vector<SphereInPlane> spheres;  // by primitive index
+    // By primitive index; empty when every entry is a triangle (nothing reads it then).
+    std::vector<SphereInPlane> spheres;
+    // Triangles, where the rays are exact (exactKernel, and rebuilt exactly): the corners of
+    // their vertex arrays in the plane, and each triangle's kernel data (triangle_in_plane.h).
+    std::vector<VertexInPlane> corners;
+    std::vector<TriangleInPlane> triangles;
     double view = 0;         // |u|, |v| <= view for every ray of that context
     double u0 = 0, v0 = 0, invCell = 0;
     int nu = 0, nv = 0;

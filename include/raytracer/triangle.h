@@ -26,18 +26,26 @@ namespace rt {
 //
 // Its corners are indices into shared vertices (triangle_vertices.h): a mesh's triangles share
 // one array. Nothing GMP is kept: the exact normal and vertices are rebuilt from the vertices'
-// exact decimals when a decision needs them, and the rounded normal is worked out at
-// construction without GMP when the vertices are plain decimals (decimal_normal.h).
+// exact decimals when a decision needs them, and the unit normal, truncated, is worked out once
+// at construction, without GMP when the vertices are plain decimals (decimal_normal.h): every
+// shaded pixel asks for it.
 class Triangle final : public Object3D {
 public:
     Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material);
     // The triangle of vertices i, j, k (counter-clockwise) of a shared array.
     Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
              const Material* material);
+    // The same, its normal left for computeNormal(), which must run (on any one thread) before
+    // the triangle is used: a mesh's triangles are made one after another, their normals in
+    // parallel (triangle_mesh.cpp).
+    struct DeferredNormal {};
+    Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
+             const Material* material, DeferredNormal);
+    void computeNormal();
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
-    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return unitNormal(); }
+    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return m_unitNormal; }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
                                                    float tmin) const override;
@@ -45,22 +53,23 @@ public:
     bool hasConstantNormal() const override { return true; }
 
     bool degenerate() const { return m_degenerate; }
+    // The shared array its corners are in, and their indices there (counter-clockwise).
+    const TriangleVertices& vertices() const { return *m_vertices; }
+    uint32_t vertexIndex(int k) const { return m_index[k]; }
 
 private:
-    void computeNormal();
     std::optional<Bounded> parameter(const Ray& r, float tmin) const;
     const glm::dvec3& vertex(int k) const { return m_vertices->positions[m_index[k]]; }
     // (b - a) x (c - a), exactly, and the corners' exact coordinates.
     void exactNormal(exact::Rational out[3]) const;
     exact::Rational exactCoordinate(int k, int i) const;
-    // The unit normal, each component truncated (zero for a degenerate triangle).
-    glm::dvec3 unitNormal() const;
 
     std::shared_ptr<const TriangleVertices> m_vertices;
     uint32_t m_index[3];
     bool m_degenerate = false;
-    glm::dvec3 m_normal;  // (b - a) x (c - a), each component truncated
-    double m_normalError;  // per component
+    // The unit normal, each component truncated (zero for a degenerate triangle): within
+    // kUnitNormalError of the exact one per component (triangle.cpp).
+    glm::dvec3 m_unitNormal{0.0};
 };
 
 }  // namespace rt
