@@ -1,13 +1,16 @@
 #include "raytracer/obj_reader.h"
 
 #include <cerrno>
+#include <algorithm>
 #include <charconv>
+#include <optional>
 #include <cstring>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/parallel_parts.h"
 #include "raytracer/text_file.h"
 
 namespace rt {
@@ -137,6 +140,142 @@ ObjMesh parseObj(std::string_view text, const std::string& fileName) {
     return mesh;
 }
 
-ObjMesh loadObj(const std::string& path) { return parseObj(readTextFile(path, "mesh"), path); }
+namespace {
+
+// The fast path of parseObj for a file of plain lines, in parallel parts: each part counts its
+// vertex and face lines first, so that all parse straight into their place in one mesh. It
+// reports nothing: at anything else (a line parseObj would refuse or that is not the plain
+// form, an index out of range, a number of more than 18 characters, whose exact value might
+// need the process-wide store of long decimals) it gives up, and parseObj, in one pass, finds
+// and reports the first error with its line and column, exactly as ever.
+class ParallelObjParser {
+public:
+    explicit ParallelObjParser(std::string_view text) : m_text(text) {}
+
+    std::optional<ObjMesh> parse() {
+        const size_t n = m_text.size();
+        const int parts = preparationParts(n, size_t{1} << 20);
+        // Part p covers the lines that start in [cut[p], cut[p + 1]).
+        std::vector<size_t> cut(static_cast<size_t>(parts) + 1, n);
+        cut[0] = 0;
+        for (int p = 1; p < parts; ++p) {
+            const size_t at = std::max(partBegin(n, parts, p), cut[static_cast<size_t>(p) - 1]);
+            const void* newline = at < n ? std::memchr(m_text.data() + at, '\n', n - at) : nullptr;
+            cut[static_cast<size_t>(p)] = newline ? static_cast<size_t>(static_cast<const char*>(newline) - m_text.data()) + 1 : n;
+        }
+        std::vector<Counts> counts(static_cast<size_t>(parts));
+        std::vector<char> ok(static_cast<size_t>(parts), 1);
+        runParts(parts, [&](int p) {
+            ok[static_cast<size_t>(p)] = count(cut[static_cast<size_t>(p)], cut[static_cast<size_t>(p) + 1], counts[static_cast<size_t>(p)]);
+        });
+        if (std::find(ok.begin(), ok.end(), 0) != ok.end()) return std::nullopt;
+        Counts total;
+        std::vector<Counts> first(static_cast<size_t>(parts));
+        for (int p = 0; p < parts; ++p) {
+            first[static_cast<size_t>(p)] = total;
+            total.vertices += counts[static_cast<size_t>(p)].vertices;
+            total.faces += counts[static_cast<size_t>(p)].faces;
+        }
+        if (total.vertices > UINT32_MAX) return std::nullopt;
+        ObjMesh mesh;
+        mesh.vertices.positions.resize(total.vertices);
+        mesh.vertices.exact.resize(total.vertices);
+        mesh.faces.resize(total.faces);
+        runParts(parts, [&](int p) {
+            ok[static_cast<size_t>(p)] = fill(cut[static_cast<size_t>(p)], cut[static_cast<size_t>(p) + 1],
+                                              first[static_cast<size_t>(p)], total.vertices, mesh);
+        });
+        if (std::find(ok.begin(), ok.end(), 0) != ok.end()) return std::nullopt;
+        return mesh;
+    }
+
+private:
+    struct Counts {
+        size_t vertices = 0, faces = 0;
+    };
+
+    static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+    // The next word of the line [at, end), or an empty one at its end.
+    std::string_view word(size_t& at, size_t end) const {
+        while (at < end && isSpace(m_text[at])) ++at;
+        const size_t start = at;
+        while (at < end && !isSpace(m_text[at])) ++at;
+        return m_text.substr(start, at - start);
+    }
+
+    size_t lineEnd(size_t at, size_t end) const {
+        const void* newline = std::memchr(m_text.data() + at, '\n', end - at);
+        return newline ? static_cast<size_t>(static_cast<const char*>(newline) - m_text.data()) : end;
+    }
+
+    // The kind of the line: 'v', 'f', or 0 for a comment or an empty line; false for any other.
+    bool kindOf(size_t& at, size_t end, char& kind) const {
+        const std::string_view first = word(at, end);
+        kind = 0;
+        if (first.empty() || first[0] == '#') return true;
+        if (first.size() != 1 || (first[0] != 'v' && first[0] != 'f')) return false;
+        kind = first[0];
+        return true;
+    }
+
+    bool count(size_t begin, size_t end, Counts& counts) const {
+        for (size_t at = begin; at < end;) {
+            const size_t stop = lineEnd(at, end);
+            char kind;
+            if (!kindOf(at, stop, kind)) return false;
+            counts.vertices += kind == 'v';
+            counts.faces += kind == 'f';
+            at = stop + 1;
+        }
+        return true;
+    }
+
+    bool fill(size_t begin, size_t end, Counts next, size_t vertexCount, ObjMesh& mesh) const {
+        for (size_t at = begin; at < end;) {
+            const size_t stop = lineEnd(at, end);
+            char kind;
+            kindOf(at, stop, kind);  // (counted: it is one of the three)
+            if (kind == 'v') {
+                SceneNumber c[3];
+                for (SceneNumber& x : c) {
+                    const std::string_view w = word(at, stop);
+                    if (w.empty() || w.size() > 18 || parseSceneNumber(w, x) != NumberStatus::Ok ||
+                        !isGeometryMagnitude(x.value))
+                        return false;
+                }
+                mesh.vertices.positions[next.vertices] = glm::dvec3(c[0].value, c[1].value, c[2].value);
+                mesh.vertices.exact[next.vertices] = {c[0].exact, c[1].exact, c[2].exact};
+                ++next.vertices;
+            } else if (kind == 'f') {
+                std::array<uint32_t, 3>& face = mesh.faces[next.faces++];
+                for (uint32_t& index : face) {
+                    const std::string_view w = word(at, stop);
+                    const std::string_view first = w.substr(0, w.find('/'));
+                    unsigned long long i = 0;
+                    const auto [p, ec] = std::from_chars(first.data(), first.data() + first.size(), i);
+                    if (first.empty() || first[0] < '0' || first[0] > '9' || ec != std::errc() ||
+                        p != first.data() + first.size() || i < 1 || i > vertexCount)
+                        return false;
+                    index = static_cast<uint32_t>(i - 1);
+                }
+            }
+            if (kind != 0 && !word(at, stop).empty()) return false;  // a word too many
+            at = stop + 1;
+        }
+        return true;
+    }
+
+    std::string_view m_text;
+};
+
+}  // namespace
+
+ObjMesh parseObjInParallel(std::string_view text, const std::string& fileName) {
+    if (auto mesh = ParallelObjParser(text).parse()) return std::move(*mesh);
+    return parseObj(text, fileName);
+}
+
+ObjMesh loadObj(const std::string& path) { return parseObjInParallel(readTextFile(path, "mesh"), path); }
 
 }  // namespace rt

@@ -23,7 +23,11 @@ struct ObjMesh {
 // the text, nothing allocated per line.
 ObjMesh parseObj(std::string_view text, const std::string& fileName);
 
-// Reads and parses a file; throws InputError if it cannot be read.
+// The same mesh, and the same error, as parseObj, from parts of the text parsed in parallel
+// (parseObj itself runs only to report an error).
+ObjMesh parseObjInParallel(std::string_view text, const std::string& fileName);
+
+// Reads and parses a file (parseObjInParallel); throws InputError if it cannot be read.
 ObjMesh loadObj(const std::string& path);
 
 }  // namespace rt
