@@ -129,9 +129,12 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
 // A counting sort by cell, in parts of the discs on threads of their own: each part counts its
 // listings per cell, then places them from where the parts before it end in that cell, so each
 // list is in disc order, nearest first, as one pass would leave it.
-bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool mayTruncate, uint32_t maxPerCell) {
+bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const std::vector<uint32_t>& nearestOrder,
+                    bool mayTruncate, uint32_t maxPerCell) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
     const size_t discCount = entries.size();
+    // The k-th disc nearest first.
+    auto nth = [&](size_t k) { return nearestOrder.empty() ? k : static_cast<size_t>(nearestOrder[k]); };
     const int parts = preparationParts(discCount);
     // Listings per cell and part, then where the part places its next one (a rank in the
     // cell's list from cellStart: past maxPerCell, left out).
@@ -146,8 +149,8 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
     for (auto& count : next) count.assign(cells, 0);
     runParts(parts, [&](int part) {
         std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
-        for (size_t j = partBegin(discCount, parts, part); j < partBegin(discCount, parts, part + 1); ++j)
-            eachCellOf(j, [&](size_t c) { ++count[c]; });
+        for (size_t k = partBegin(discCount, parts, part); k < partBegin(discCount, parts, part + 1); ++k)
+            eachCellOf(nth(k), [&](size_t c) { ++count[c]; });
     });
     grid.cellStart.assign(cells + 1, 0);
     // The kContinueInTree entry of each truncated cell, in cell order after the discs.
@@ -182,7 +185,8 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
     grid.truncated = grid.truncated || !continuing.empty();
     runParts(parts, [&](int part) {
         std::vector<uint32_t>& place = next[static_cast<size_t>(part)];
-        for (size_t j = partBegin(discCount, parts, part); j < partBegin(discCount, parts, part + 1); ++j)
+        for (size_t k = partBegin(discCount, parts, part); k < partBegin(discCount, parts, part + 1); ++k) {
+            const size_t j = nth(k);
             eachCellOf(j, [&](size_t c) {
                 const uint32_t slot = place[c]++;
                 const uint32_t rank = slot - grid.cellStart[c];
@@ -191,6 +195,7 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
                 else if (rank == maxPerCell)  // one disc per truncated cell: no other part writes it
                     entries[continueOf[c]].tNear = entries[j].tNear;
             });
+        }
     });
     return true;
 }
@@ -200,8 +205,10 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
 // the cells: each disc visits only the cells still open among those it touches. Where every
 // list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
 // have always been.
-void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Spans& spanned,
-               bool hideBehindCovers) {
+// nearestOrder: the discs nearest first, when entries are not (empty: they are); emptied if
+// the serial path below needed them sorted, and sorted them.
+void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, std::vector<uint32_t>& nearestOrder,
+               const Spans& spanned, bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
     // The listings, with one kContinueInTree entry a cell at most, stay under 2^32 (cellStart's
@@ -210,8 +217,14 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const Sp
                                    4e9 - static_cast<double>(cells));
     // Without hidden discs to leave out, fillCells would leave exactly what fillWholeLists does.
     if (spanned.cells <= budget &&
-        fillWholeLists(grid, entries, !hideBehindCovers, grid.triangles.empty() ? kMaxPerCell : kMaxPerMeshCell))
+        fillWholeLists(grid, entries, nearestOrder, !hideBehindCovers, grid.triangles.empty() ? kMaxPerCell : kMaxPerMeshCell))
         return;
+    if (!nearestOrder.empty()) {
+        std::vector<PlaneGrid::Entry> sorted(entries.size());
+        for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[nearestOrder[k]];
+        entries.swap(sorted);
+        nearestOrder = {};
+    }
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
     const double inf = std::numeric_limits<double>::infinity();
@@ -348,13 +361,15 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<Pl
 
 // The grid keeps the discs (the first discCount of entries; fillCells added the rest), and
 // builds the tree over them if some list ends early.
-void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount) {
+// inSpatialOrder: the entries are in primitive order, which for a mesh is already an order of
+// neighbours (and the triangles' kernel data in theirs): kept as it is.
+void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount, bool inSpatialOrder) {
     // The discs stored in the order of the cells their centres lie in (a stable counting sort)
     // rather than nearest first: a cell's discs overlap it, so they then lie near each other
     // in memory, and a ray reads a few cache lines for them instead of one each. The lists
     // keep their order (nearest first); only the indices in them change.
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
-    if (discCount >= 4096 && cells > 1) {
+    if (discCount >= 4096 && cells > 1 && !inSpatialOrder) {
         auto cellOfCentre = [&](const PlaneGrid::Entry& e) {
             return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
                    static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
@@ -380,7 +395,7 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discC
     }
     grid.discs = std::move(entries);
     // The triangles' kernel data in the same order as their discs, for the same reason.
-    if (!grid.triangles.empty()) {
+    if (!grid.triangles.empty() && !inSpatialOrder) {
         std::vector<TriangleInPlane> ordered;
         ordered.reserve(grid.triangles.size());
         for (size_t j = 0; j < discCount; ++j) {
@@ -736,14 +751,20 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     const bool depthFirst = std::is_sorted(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
         return primitives[a.primitive].order < primitives[b.primitive].order;
     });
+    // A grid of triangles alone keeps them in primitive order (a mesh's is already one of
+    // neighbours, which finish would otherwise restore) and fills its lists from the order.
+    std::vector<uint32_t> nearestOrder;
     if (depthFirst) {
         std::vector<double> depths(entries.size());
         for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
-        const std::vector<uint32_t> order = nearestFirstOrder(depths);
+        nearestOrder = nearestFirstOrder(depths);
         depths = {};
-        std::vector<PlaneGrid::Entry> sorted(entries.size());
-        for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[order[k]];
-        entries.swap(sorted);
+        if (!grid->spheres.empty()) {
+            std::vector<PlaneGrid::Entry> sorted(entries.size());
+            for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[nearestOrder[k]];
+            entries.swap(sorted);
+            nearestOrder = {};
+        }
     } else {
         std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
             if (a.tNear != b.tNear) return a.tNear < b.tNear;
@@ -773,8 +794,8 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         grid->nuLimit = grid->nvLimit = 1;
         grid->invCell = 0;
         const size_t discCount = entries.size();
-        fillCells(*grid, entries, spans(*grid, entries), false);
-        finish(*grid, std::move(entries), discCount);
+        fillCells(*grid, entries, nearestOrder, spans(*grid, entries), false);
+        finish(*grid, std::move(entries), discCount, !nearestOrder.empty());
         return grid;
     }
     const double width = uMax - uMin, height = vMax - vMin;
@@ -813,8 +834,8 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         grid->exactKernel && context.exactSource &&
         std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
     const size_t discCount = entries.size();
-    fillCells(*grid, entries, spanned, exactDecisions);
-    finish(*grid, std::move(entries), discCount);
+    fillCells(*grid, entries, nearestOrder, spanned, exactDecisions);
+    finish(*grid, std::move(entries), discCount, !nearestOrder.empty());
     return grid;
 }
 

@@ -175,20 +175,20 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     // d . N and (a - o) . N with the unit normal: t is their quotient whatever N's length.
     const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_unitNormal, kUnitNormalError);
     int sn = certainSign(dn);
-    // Quick rejection before the edge functions: the plane's t must be reachable.
     const glm::dvec3& a = vertex(0);
     const glm::dvec3& b = vertex(1);
     const glm::dvec3& c = vertex(2);
-    const Bounded e[3] = {edgeFunction(b, c, o, ctx.originError, d, ctx.directionError),
-                          edgeFunction(c, a, o, ctx.originError, d, ctx.directionError),
-                          edgeFunction(a, b, o, ctx.originError, d, ctx.directionError)};
+    // Each edge in turn: most rays a structure offers a triangle miss it, and the first edge
+    // that certainly has the wrong sign settles that.
+    const glm::dvec3* const corners[3] = {&a, &b, &c};
+    Bounded e[3];
     bool unsure = sn == 2;
-    if (!unsure) {
-        for (const Bounded& ek : e) {
-            const int s = certainSign(ek);
-            if (s == -sn) return std::nullopt;  // certainly outside
-            if (s == 2) unsure = true;
-        }
+    for (int k = 0; k < 3; ++k) {
+        e[k] = edgeFunction(*corners[(k + 1) % 3], *corners[(k + 2) % 3], o, ctx.originError, d, ctx.directionError);
+        if (sn == 2) continue;
+        const int s = certainSign(e[k]);
+        if (s == -sn) return std::nullopt;  // certainly outside
+        if (s == 2) unsure = true;
     }
     const bool exactAvailable = ctx.exactSource && ctx.arithmetic.exact;
     if (unsure) {
