@@ -122,6 +122,7 @@ add_library(raytracer_core STATIC
     src/transform_frame.cpp
     src/transformed_primitive.cpp
     src/triangle.cpp
+    src/triangle_in_plane.cpp
     src/triangle_mesh.cpp
     src/version.cpp
 )
