@@ -102,7 +102,9 @@ add_library(raytracer_core STATIC
     src/orthographic_camera.cpp
     src/output_file.cpp
     src/perspective_camera.cpp
+    src/plain_run.cpp
     src/plain_sphere_block.cpp
+    src/quadric_run.cpp
     src/plane.cpp
     src/plane_grid.cpp
     src/ray_parameter.cpp

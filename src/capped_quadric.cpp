@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/decimal_normal.h"
 #include "raytracer/depth_order.h"
 #include "raytracer/exact_normal.h"
 #include "raytracer/scene_grammar.h"
@@ -34,23 +35,115 @@ int signOf(const Bounded& b) {
 
 }  // namespace
 
-CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
-                             const SceneNumber& radius, const Material* material)
-    : Object3D(material) {
-    for (int i = 0; i < 3; ++i) {
-        m_exactBase[i] = exact::toRational(base[i]);
-        m_exactAxis[i] = exact::toRational(end[i]) - m_exactBase[i];
-        m_base[i] = base[i].value;
-        m_axis[i] = exact::nearestDouble(m_exactAxis[i]);
+namespace {
+
+// Whether every number of the solid is the shortest decimal of its double.
+bool allShortestDecimals(const WrittenQuadric& w) {
+    for (int i = 0; i < 3; ++i)
+        if (!isShortestDecimal(w.base[i]) || !isShortestDecimal(w.end[i])) return false;
+    return isShortestDecimal(w.radius);
+}
+
+// The double nearest n 10^e when Clinger's fast path gives it: n and 10^e exact doubles
+// (|n| < 2^53, |e| <= 22), so one correctly rounded operation is the nearest double.
+std::optional<double> nearestDoubleOf(Int128 n, int e) {
+    constexpr Int128 kExactIntegers = Int128{1} << 53;
+    if (n >= kExactIntegers || n <= -kExactIntegers || e < -22 || e > 22) return std::nullopt;
+    const double v = static_cast<double>(static_cast<int64_t>(n));
+    return e >= 0 ? v * kExactPowersOfTen[e] : v / kExactPowersOfTen[-e];
+}
+
+// geometryOf in integers, for decimals of few digits: base and end scaled to their least
+// exponent, whose differences (the axis) and their squares are exact in 128 bits; nothing if
+// the numbers are not such decimals or a result is not a fast-path case.
+std::optional<QuadricGeometry> decimalGeometry(const WrittenQuadric& w) {
+    const ExactValue* coordinates[6] = {&w.base.x.exact, &w.base.y.exact, &w.base.z.exact,
+                                        &w.end.x.exact,  &w.end.y.exact,  &w.end.z.exact};
+    int least = 0;
+    for (int i = 0; i < 6; ++i) {
+        if (coordinates[i]->kind() != ExactValue::Kind::Decimal) return std::nullopt;
+        least = i == 0 ? coordinates[i]->exponent() : std::min(least, coordinates[i]->exponent());
     }
-    m_exactAxis2 = m_exactAxis[0] * m_exactAxis[0] + m_exactAxis[1] * m_exactAxis[1] + m_exactAxis[2] * m_exactAxis[2];
-    m_axis2 = exact::nearestDouble(m_exactAxis2);
-    if (m_exactAxis2 == 0) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
-    const exact::Rational r = exact::toRational(radius);
-    if (r <= 0) throw std::invalid_argument(std::string(what) + " radius must be positive");
-    m_radius2 = r * r;
-    m_radius2Double = exact::nearestDouble(m_radius2);
-    m_boundRadius = std::fabs(radius.value) * (1 + 1e-15);
+    // A canonical significand has at most 18 digits: scaled by at most 10^18 it stays below 2^127.
+    auto scaled = [least](const ExactValue& v) -> std::optional<Int128> {
+        const int shift = v.exponent() - least;
+        if (shift > 18) return std::nullopt;
+        Int128 n = v.significand();
+        for (int k = 0; k < shift; ++k) n *= 10;
+        return n;
+    };
+    QuadricGeometry g;
+    Int128 axis2 = 0;
+    g.degenerate = true;
+    for (int i = 0; i < 3; ++i) {
+        const auto b = scaled(*coordinates[i]), e = scaled(*coordinates[3 + i]);
+        if (!b || !e) return std::nullopt;
+        const Int128 difference = *e - *b;
+        const auto rounded = nearestDoubleOf(difference, least);
+        if (!rounded) return std::nullopt;  // then |difference| < 2^53, and its square is exact
+        g.axis[i] = *rounded;
+        axis2 += difference * difference;
+        if (difference != 0) g.degenerate = false;
+        g.base[i] = w.base[i].value;
+        g.end[i] = w.end[i].value;
+    }
+    const ExactValue& r = w.radius.exact;
+    if (r.kind() != ExactValue::Kind::Decimal) return std::nullopt;
+    const auto aa = nearestDoubleOf(axis2, 2 * least);
+    const auto rr = nearestDoubleOf(Int128{r.significand()} * r.significand(), 2 * r.exponent());
+    if (!aa || !rr) return std::nullopt;
+    g.axis2 = *aa;
+    g.radius2 = *rr;
+    g.radius = w.radius.value;
+    return g;
+}
+
+}  // namespace
+
+QuadricGeometry geometryOf(const WrittenQuadric& w) {
+    if (auto g = decimalGeometry(w)) return *g;
+    QuadricGeometry g;
+    exact::Rational axis2;
+    for (int i = 0; i < 3; ++i) {
+        const exact::Rational axis = exact::toRational(w.end[i]) - exact::toRational(w.base[i]);
+        g.base[i] = w.base[i].value;
+        g.end[i] = w.end[i].value;
+        g.axis[i] = exact::nearestDouble(axis);
+        axis2 += axis * axis;
+    }
+    g.axis2 = exact::nearestDouble(axis2);
+    g.degenerate = axis2 == 0;
+    const exact::Rational r = exact::toRational(w.radius);
+    g.radius = w.radius.value;
+    g.radius2 = exact::nearestDouble(r * r);
+    return g;
+}
+
+CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
+                             const SceneNumber& radius, bool endCap, const Material* material)
+    : CappedQuadric(what, endName, geometryOf(WrittenQuadric{base, end, radius}),
+                    allShortestDecimals(WrittenQuadric{base, end, radius})
+                        ? nullptr
+                        : std::make_unique<const WrittenQuadric>(WrittenQuadric{base, end, radius}),
+                    endCap, material) {}
+
+CappedQuadric::CappedQuadric(const char* what, const char* endName, const QuadricGeometry& g,
+                             std::unique_ptr<const WrittenQuadric> written, bool endCap, const Material* material)
+    : Object3D(material),
+      m_base(g.base),
+      m_end(g.end),
+      m_axis(g.axis),
+      m_radius(g.radius),
+      m_radius2Double(g.radius2),
+      m_axis2(g.axis2),
+      m_written(std::move(written)) {
+    if (g.degenerate) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
+    // A positive double is the rounding of a positive number only; 0 or less is decided exactly.
+    if (!(g.radius > 0) && exact::toRational(this->written().radius) <= 0)
+        throw std::invalid_argument(std::string(what) + " radius must be positive");
+    m_cap2Double[0] = m_radius2Double;
+    m_cap2Double[1] = endCap ? m_radius2Double : -1.0;
+    m_boundRadius = std::fabs(m_radius) * (1 + 1e-15);
     // A sphere about the axis's midpoint holding the whole solid, widened by the rounding of
     // the midpoint and of the half length (both far below the widening).
     double slack = 1e-300;
@@ -62,10 +155,32 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneV
     m_boundSphere2 = boundRadius * boundRadius * (1 + 1e-12);
 }
 
-void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2) {
-    m_cap2[0] = baseCap2;
-    m_cap2[1] = endCap2;
-    for (int k = 0; k < 2; ++k) m_cap2Double[k] = m_cap2[k] < 0 ? -1.0 : exact::nearestDouble(m_cap2[k]);
+CappedQuadric::~CappedQuadric() { delete m_exactData.load(std::memory_order_acquire); }
+
+WrittenQuadric CappedQuadric::written() const {
+    if (m_written) return *m_written;
+    auto number = [](double v) { return SceneNumber(v, ExactValue::shortestDecimalOf(v)); };
+    return {SceneVec3(number(m_base.x), number(m_base.y), number(m_base.z)),
+            SceneVec3(number(m_end.x), number(m_end.y), number(m_end.z)), number(m_radius)};
+}
+
+const CappedQuadric::ExactData& CappedQuadric::exactData() const {
+    if (const ExactData* data = m_exactData.load(std::memory_order_acquire)) return *data;
+    const WrittenQuadric w = written();
+    auto data = std::make_unique<ExactData>();
+    for (int i = 0; i < 3; ++i) {
+        data->base[i] = exact::toRational(w.base[i]);
+        data->axis[i] = exact::toRational(w.end[i]) - data->base[i];
+    }
+    data->axis2 = data->axis[0] * data->axis[0] + data->axis[1] * data->axis[1] + data->axis[2] * data->axis[2];
+    const exact::Rational r = exact::toRational(w.radius);
+    data->radius2 = r * r;
+    data->cap2[0] = data->radius2;
+    data->cap2[1] = m_cap2Double[1] < 0 ? exact::Rational(-1) : data->radius2;
+    // Another thread may have got there first: then its data stays, and this is dropped.
+    const ExactData* expected = nullptr;
+    if (m_exactData.compare_exchange_strong(expected, data.get(), std::memory_order_acq_rel)) return *data.release();
+    return *expected;
 }
 
 BoundingBox CappedQuadric::boundingBox() const {
@@ -200,15 +315,16 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
 std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const exact::ExactRay& ray, float tmin,
                                                                         std::vector<int>* tied) const {
     const exact::Tower& K = ray.field;
+    const ExactData& e = exactData();
     auto constant = [&K](const exact::Rational& q) { return FieldScalar{&K, K.constant(q)}; };
     FieldScalar w[3], d[3], a[3];
     for (int i = 0; i < 3; ++i) {
-        w[i] = FieldScalar{&K, ray.origin()[i]} - constant(m_exactBase[i]);
+        w[i] = FieldScalar{&K, ray.origin()[i]} - constant(e.base[i]);
         d[i] = FieldScalar{&K, ray.direction()[i]};
-        a[i] = constant(m_exactAxis[i]);
+        a[i] = constant(e.axis[i]);
     }
     auto dot3 = [](const FieldScalar* x, const FieldScalar* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-    const FieldScalar aa = constant(m_exactAxis2);
+    const FieldScalar aa = constant(e.axis2);
     const FieldScalar dd = dot3(d, d), da = dot3(d, a), wd = dot3(w, d), wa = dot3(w, a), ww = dot3(w, w);
     const ExactCoefficients q = side(dd, da, wd, wa, ww);
     auto rational = [&K](const FieldScalar& x) {
@@ -254,12 +370,12 @@ std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const ex
     if (sda != 0) {
         const exact::Number inverse = K.inverse(da.value);
         for (int k = 0; k < 2; ++k) {
-            if (m_cap2[k] < 0) continue;
+            if (e.cap2[k] < 0) continue;
             const FieldScalar sk = k == 0 ? constant(0) : aa;
             const FieldScalar tk{&K, K.mul((sk - wa).value, inverse)};
             FieldScalar p[3];
             for (int i = 0; i < 3; ++i) p[i] = w[i] + tk * d[i];
-            const FieldScalar radial = dot3(p, p) * aa - sk * sk - constant(m_cap2[k]) * aa;
+            const FieldScalar radial = dot3(p, p) * aa - sk * sk - constant(e.cap2[k]) * aa;
             if (K.sign(radial.value) <= 0) t[2 + k] = rational(tk);
         }
     }
@@ -338,10 +454,11 @@ std::optional<exact::NormalVector> CappedQuadric::exactNormal(const exact::Exact
     std::vector<int> tied;
     if (!exactNearest(ray, tmin, &tied) || tied.empty()) return std::nullopt;
     const exact::Tower& K = hit.field;
+    const ExactData& e = exactData();
     const exact::Vec3 p = hit.point();
     exact::Vec3 w;
-    for (size_t i = 0; i < 3; ++i) w[i] = K.sub(p[i], K.constant(m_exactBase[i]));
-    const exact::Vec3 axis = exact::constantVector(K, m_exactAxis);
+    for (size_t i = 0; i < 3; ++i) w[i] = K.sub(p[i], K.constant(e.base[i]));
+    const exact::Vec3 axis = exact::constantVector(K, e.axis);
     auto normalOf = [&](int k) {
         if (k == 3) return axis;
         if (k == 2) {

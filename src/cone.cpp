@@ -9,9 +9,7 @@
 namespace rt {
 
 Cone::Cone(const SceneVec3& base, const SceneVec3& apex, const SceneNumber& radius, const Material* material)
-    : CappedQuadricOf<Cone>("cone", "apex", base, apex, radius, material) {
-    setCaps(m_radius2, exact::Rational(-1));
-}
+    : CappedQuadricOf<Cone>("cone", "apex", base, apex, radius, false, material) {}
 
 // The scene grammar's rule (scene_grammar.h): a closed cone from its base disc to the apex.
 namespace {

@@ -9,9 +9,7 @@
 namespace rt {
 
 Cylinder::Cylinder(const SceneVec3& base, const SceneVec3& top, const SceneNumber& radius, const Material* material)
-    : CappedQuadricOf<Cylinder>("cylinder", "top", base, top, radius, material) {
-    setCaps(m_radius2, m_radius2);
-}
+    : CappedQuadricOf<Cylinder>("cylinder", "top", base, top, radius, true, material) {}
 
 // The scene grammar's rule (scene_grammar.h): a closed cylinder from base to top.
 namespace {

@@ -8,7 +8,10 @@
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/cone.h"
+#include "raytracer/cylinder.h"
 #include "raytracer/exact.h"
+#include "raytracer/quadric_run.h"
 #include "raytracer/scene_grammar.h"
 #include "raytracer/sphere.h"
 #include "raytracer/sphere_run.h"
@@ -234,13 +237,18 @@ Group& SceneParser::parseGroup(int depth) {
     const int count = parseCount(countKw);
     Group& group = m_scene.groups.emplace_back(count);
     int filled = 0;
-    bool readRun = false;
+    bool readRun = false, readQuadricRun = false;
     for (;;) {
         const Token& t = m_tokens.peek();
         if (t.kind != Token::Kind::Word) break;
         if (!readRun && count - filled >= kLongRun && (t.text == "Sphere" || t.text == "MaterialIndex")) {
             readRun = true;  // once a group: if the run stops early, the rules read the rest
             parseSphereRun(group, filled, count);
+            continue;
+        }
+        if (!readQuadricRun && count - filled >= kLongRun && (t.text == "Cylinder" || t.text == "Cone")) {
+            readQuadricRun = true;  // the same for cylinders and cones
+            parseQuadricRun(group, filled, count);
             continue;
         }
         if (t.text == "MaterialIndex") {
@@ -266,31 +274,56 @@ Object3D* SceneParser::parseObject(int depth) {
     return rule ? &rule->parse(*this, depth) : nullptr;
 }
 
-void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
-    const std::string_view text = m_tokens.text();
-    const SphereRunParts parts = readSphereRunInParts(text, m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+// Part by part, as the rules would read them: a part counts only if the one before ended
+// exactly where it starts. The first item the rules must see (one with no material or one too
+// many, or whatever stopped a part) is where they take over: returns its offset, with current
+// the material in effect there. itemsOf(run) lists a part's items; add(item, material) adds one.
+template <typename Parts, typename ItemsOf, typename Add>
+size_t SceneParser::takeRunParts(const Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add) {
     auto material = [&](int32_t index) {
         return index < 0 ? m_currentMaterial : m_scene.materials[static_cast<size_t>(index)].get();
     };
-    // Part by part, as the rules would read them: a part counts only if the one before ended
-    // exactly where it starts. The first item the rules must see (a sphere with no material
-    // or one too many, or whatever stopped a part) is where they take over.
     size_t resumeAt = parts.starts[0];
-    for (const SphereRun& run : parts.runs) {
-        for (const SphereRun::Item& item : run.spheres) {
+    for (const auto& run : parts.runs) {
+        for (const auto& item : itemsOf(run)) {
             const Material* m = material(item.material);
             if (!m || filled == count) {
                 m_currentMaterial = m;
-                m_tokens.resumeAt(item.offset);
-                return;
+                return item.offset;
             }
-            group.addObject(filled++, &m_scene.spheres.emplace_back(item.center, item.radius, m, Sphere::ShortestDecimals{}));
+            ++filled;
+            add(item, m);
         }
         m_currentMaterial = material(run.material);
         resumeAt = run.stop;
         if (!run.reachedUntil) break;
     }
-    m_tokens.resumeAt(resumeAt);
+    return resumeAt;
+}
+
+void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
+    const SphereRunParts parts = readSphereRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    m_tokens.resumeAt(takeRunParts(
+        parts, [](const SphereRun& run) -> const auto& { return run.spheres; }, filled, count,
+        [&](const SphereRun::Item& item, const Material* m) {
+            group.addObject(filled - 1, &m_scene.spheres.emplace_back(item.center, item.radius, m, Sphere::ShortestDecimals{}));
+        }));
+}
+
+void SceneParser::parseQuadricRun(Group& group, int& filled, int count) {
+    const QuadricRunParts parts = readQuadricRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    m_tokens.resumeAt(takeRunParts(
+        parts, [](const QuadricRun& run) -> const auto& { return run.solids; }, filled, count,
+        [&](const QuadricRun::Item& item, const Material* m) {
+            constexpr CappedQuadric::ShortestDecimals plain;
+            std::unique_ptr<Object3D> solid;
+            if (item.cone)
+                solid = std::make_unique<Cone>(item.geometry, m, plain);
+            else
+                solid = std::make_unique<Cylinder>(item.geometry, m, plain);
+            group.addObject(filled - 1, m_scene.otherObjects.emplace_back(std::move(solid)).get());
+        }));
+    m_scene.backFacesPossible = true;
 }
 
 const Material* SceneParser::currentMaterial(const Token& keyword) const {

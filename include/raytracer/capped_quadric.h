@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -20,6 +21,23 @@ class SceneParser;
 using CappedQuadricFactory = std::unique_ptr<Object3D> (*)(const SceneVec3& base, const SceneVec3& end,
                                                            const SceneNumber& radius, const Material* material);
 Object3D& parseCappedQuadric(SceneParser& in, const char* endKeyword, const char* noun, CappedQuadricFactory make);
+
+// A capped quadric's numbers as written: base, end (a cylinder's top, a cone's apex), radius.
+struct WrittenQuadric {
+    SceneVec3 base, end;
+    SceneNumber radius;
+};
+
+// The doubles a capped quadric computes with: base, end and radius as written, and the exact
+// axis end - base, a.a and r^2 each rounded once to the nearest double; degenerate if base
+// equals end exactly. geometryOf works them out with integers where the numbers are decimals
+// of few digits (scene files), and with rationals otherwise: the same doubles either way.
+struct QuadricGeometry {
+    glm::dvec3 base{0.0}, end{0.0}, axis{0.0};
+    double radius = 0, axis2 = 0, radius2 = 0;
+    bool degenerate = false;
+};
+QuadricGeometry geometryOf(const WrittenQuadric& written);
 
 // A number of the ray's field, for writing one formula for both the exact path and (with
 // Bounded) the filtered one.
@@ -44,6 +62,9 @@ inline FieldScalar operator*(const FieldScalar& a, const FieldScalar& b) { retur
 // scene's decimals and the ray's coordinates, and t is a root of a quadratic: an exact::Depth).
 class CappedQuadric : public Object3D {
 public:
+    // For solids read plainly (quadric_run.h): every number the shortest decimal of its double.
+    struct ShortestDecimals {};
+
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
@@ -59,14 +80,28 @@ public:
     double normalError(const Ray& ray, const Hit& hit, float tmin) const override;
 
 protected:
-    // base and end as written; capSquaredRadii[k] for the cap at s = 0 (k = 0) and s = a.a
-    // (k = 1), negative for no cap there. boundRadius bounds the distance of any point of the
-    // solid from its axis.
-    // Throws std::invalid_argument (naming what) if base equals end or radius is not positive.
+    // From its geometry (capped_quadric.cpp: what the rounded doubles are) and the numbers as
+    // written: null if each is the shortest decimal of its double (isShortestDecimal), as every
+    // plainly written number is; then no exact value is kept until an exact decision needs one.
+    // endCap: whether the end (s = a.a) is closed by a disc of the solid's radius too (the base
+    // always is). Throws std::invalid_argument (naming what and endName) if base equals end or
+    // the radius is not positive.
+    CappedQuadric(const char* what, const char* endName, const QuadricGeometry& geometry,
+                  std::unique_ptr<const WrittenQuadric> written, bool endCap, const Material* material);
+    // From the numbers as written (the C++ API's and the grammar rule's way).
     CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
-                  const SceneNumber& radius, const Material* material);
-    // Squared cap radii at s = 0 and at s = a.a, negative for no cap there.
-    void setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2);
+                  const SceneNumber& radius, bool endCap, const Material* material);
+    ~CappedQuadric() override;
+
+    // The exact values the exact path decides with, worked out from the written numbers at the
+    // first exact decision about this solid (a handful of a large scene's solids need one), then
+    // kept: a million solids need not carry ten rationals each.
+    struct ExactData {
+        exact::Rational base[3], axis[3], axis2;
+        exact::Rational radius2;  // the solid's radius squared (at its base)
+        exact::Rational cap2[2];  // squared cap radii at s = 0 and s = a.a, < 0: no cap
+    };
+    const ExactData& exactData() const;
 
     struct Coefficients {
         Bounded a, b, c;
@@ -86,13 +121,11 @@ protected:
     virtual void sideNormal(const Bounded w[3], Bounded n[3]) const = 0;
     virtual exact::Vec3 sideNormal(const exact::Tower& field, const exact::Vec3& w) const = 0;
 
-    glm::dvec3 m_base, m_axis;  // rounded; axis = end - base
-    exact::Rational m_radius2;  // the solid's radius squared (at its base)
-    double m_radius2Double = 0;
-    double m_axis2 = 0;         // a.a rounded
-    exact::Rational m_exactBase[3], m_exactAxis[3], m_exactAxis2;
-    exact::Rational m_cap2[2];  // squared cap radii, < 0: no cap
-    double m_cap2Double[2] = {-1, -1};
+    glm::dvec3 m_base, m_end, m_axis;  // base and end as written, axis = end - base rounded once
+    double m_radius = 0;                  // as written
+    double m_radius2Double = 0;           // the exact r^2 rounded once
+    double m_axis2 = 0;                   // the exact a.a rounded once
+    double m_cap2Double[2] = {-1, -1};    // squared cap radii rounded once, < 0: no cap
     double m_boundRadius = 0;
     glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
     double m_boundSphere2 = 0;
@@ -107,6 +140,11 @@ private:
     // tied, if given, receives every candidate at exactly the nearest t.
     std::optional<std::pair<int, exact::Depth>> exactNearest(const exact::ExactRay& ray, float tmin,
                                                              std::vector<int>* tied = nullptr) const;
+    // The numbers as written, each the shortest decimal of its double when null.
+    WrittenQuadric written() const;
+
+    std::unique_ptr<const WrittenQuadric> m_written;
+    mutable std::atomic<const ExactData*> m_exactData{nullptr};  // set once, then read by any thread; owned
 };
 
 // A solid whose side's quadratic Derived::coefficients(dd, da, wd, wa, ww, aa, r2, a, b, c)
@@ -129,8 +167,9 @@ private:
                            const FieldScalar& wa, const FieldScalar& ww) const override {
         const exact::Tower& K = *dd.field;
         ExactCoefficients q{dd, dd, dd};
-        Derived::coefficients(dd, da, wd, wa, ww, FieldScalar{&K, K.constant(m_exactAxis2)},
-                              FieldScalar{&K, K.constant(m_radius2)}, q.a, q.b, q.c);
+        const ExactData& e = exactData();
+        Derived::coefficients(dd, da, wd, wa, ww, FieldScalar{&K, K.constant(e.axis2)},
+                              FieldScalar{&K, K.constant(e.radius2)}, q.a, q.b, q.c);
         return q;
     }
     glm::dvec3 sideNormal(const glm::dvec3& w) const override {
@@ -147,12 +186,13 @@ private:
         Derived::gradient(w, a, aa, r2, n);
     }
     exact::Vec3 sideNormal(const exact::Tower& K, const exact::Vec3& w) const override {
+        const ExactData& e = exactData();
         FieldScalar ws[3], a[3], n[3];
         for (int i = 0; i < 3; ++i) {
             ws[i] = FieldScalar{&K, w[static_cast<size_t>(i)]};
-            a[i] = FieldScalar{&K, K.constant(m_exactAxis[i])};
+            a[i] = FieldScalar{&K, K.constant(e.axis[i])};
         }
-        Derived::gradient(ws, a, FieldScalar{&K, K.constant(m_exactAxis2)}, FieldScalar{&K, K.constant(m_radius2)}, n);
+        Derived::gradient(ws, a, FieldScalar{&K, K.constant(e.axis2)}, FieldScalar{&K, K.constant(e.radius2)}, n);
         return {std::move(n[0].value), std::move(n[1].value), std::move(n[2].value)};
     }
 };

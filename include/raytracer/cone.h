@@ -11,6 +11,10 @@ namespace rt {
 class Cone final : public CappedQuadricOf<Cone> {
 public:
     Cone(const SceneVec3& base, const SceneVec3& apex, const SceneNumber& radius, const Material* material);
+    // geometry's numbers each the shortest decimal of its double (geometryOf's, or a plain
+    // block's): no exact value is kept.
+    Cone(const QuadricGeometry& geometry, const Material* material, ShortestDecimals)
+        : CappedQuadricOf<Cone>("cone", "apex", geometry, nullptr, false, material) {}
 
     // The side's quadratic A t^2 + 2 B t + C, for CappedQuadricOf: the equation above with
     // w + t d for w, A = aa^2 dd - aa da^2 - r^2 da^2, B = aa^2 wd - aa wa da + r^2 (aa - wa) da,

@@ -11,6 +11,10 @@ namespace rt {
 class Cylinder final : public CappedQuadricOf<Cylinder> {
 public:
     Cylinder(const SceneVec3& base, const SceneVec3& top, const SceneNumber& radius, const Material* material);
+    // geometry's numbers each the shortest decimal of its double (geometryOf's, or a plain
+    // block's): no exact value is kept.
+    Cylinder(const QuadricGeometry& geometry, const Material* material, ShortestDecimals)
+        : CappedQuadricOf<Cylinder>("cylinder", "top", geometry, nullptr, true, material) {}
 
     // The side's quadratic A t^2 + 2 B t + C, for CappedQuadricOf, times a.a:
     // A = dd aa - da^2, B = wd aa - wa da, C = ww aa - wa^2 - r^2 aa.

@@ -90,6 +90,11 @@ private:
     // A long run of plain Sphere blocks and MaterialIndex lines at the current token, read in
     // parts on threads of their own (sphere_run.h); stops before anything else.
     void parseSphereRun(Group& group, int& filled, int count);
+    // The same for plain Cylinder and Cone blocks (quadric_run.h).
+    void parseQuadricRun(Group& group, int& filled, int count);
+    // What both do with the parts they read (scene_parser.cpp).
+    template <typename Parts, typename ItemsOf, typename Add>
+    size_t takeRunParts(const Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add);
 
     Tokenizer m_tokens;
     Scene m_scene;
