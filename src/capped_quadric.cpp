@@ -152,7 +152,7 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const Quadri
         slack += 4 * kUnitRoundoff * (std::fabs(m_base[i]) + std::fabs(m_axis[i]));
     }
     const double boundRadius = std::sqrt(0.25 * m_axis2 + m_boundRadius * m_boundRadius) * (1 + 1e-12) + slack;
-    m_boundSphere2 = boundRadius * boundRadius * (1 + 1e-12);
+    m_boundSphereRadius = boundRadius;
 }
 
 CappedQuadric::~CappedQuadric() { delete m_exactData.load(std::memory_order_acquire); }
@@ -217,10 +217,33 @@ bool CappedQuadric::sideOfOneSignWithin(const Coefficients& q, const Bounded& wa
     return (fA + bend).certainlyNegative() && (fB + bend).certainlyNegative();
 }
 
+// Whether the exact ray's line certainly misses the bounding sphere (centre c, radius R): most
+// rays that reach a solid through the accelerator pass it by, and this decides them in plain
+// doubles with one bound derived here (a static filter), before any Bounded arithmetic. The
+// line o* + t d* is at distance |f* x d*| / |d*| from c, f* = c - o*, with |o* - o| <= eo and
+// |d* - d| <= ed per coordinate (sqrt(3) eo, sqrt(3) ed in norm). With f = fl(c - o) (within 2u
+// |f| of c - o) and X, F, D the computed |f x d|, |f|, |d| (each cross coordinate errs by at
+// most gamma(2) |f| |d|, and the norms and roots by a few u relative, all within 1e-14 F D),
+//   |f* x d*| >= X - 1e-14 F D - sqrt(3) eo (D + sqrt(3) ed) - sqrt(3) ed F (1 + 2u),
+//   |d*| <= D + sqrt(3) ed,
+// so the line misses if X exceeds R (D + 2 ed) + 1e-14 F D + 2 eo (D + 2 ed) + 2 ed F, which,
+// all of its terms positive, is computed within a few u and is widened by 1e-14 relative.
+bool CappedQuadric::missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& d, double eo, double ed) const {
+    const double f0 = m_boundCentre.x - o.x, f1 = m_boundCentre.y - o.y, f2 = m_boundCentre.z - o.z;
+    const double x0 = f1 * d.z - f2 * d.y, x1 = f2 * d.x - f0 * d.z, x2 = f0 * d.y - f1 * d.x;
+    const double X = squareRoot(x0 * x0 + x1 * x1 + x2 * x2);
+    const double F = squareRoot(f0 * f0 + f1 * f1 + f2 * f2);
+    const double D = squareRoot(d.x * d.x + d.y * d.y + d.z * d.z);
+    const double reach = D + 2 * ed;
+    const double bound = (m_boundSphereRadius * reach + 1e-14 * F * D + 2 * eo * reach + 2 * ed * F) * (1 + 1e-14) + 1e-300;
+    return X > bound;
+}
+
 CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& dir = r.getDirection();
+    if (missesBoundingSphere(o, dir, ctx.originError, ctx.directionError)) return Verdict::Miss;
     Bounded w[3], d[3], a[3];
     for (int i = 0; i < 3; ++i) {
         w[i] = Bounded{o[i], ctx.originError} - Bounded{m_base[i], kUnitRoundoff * std::fabs(m_base[i])};
@@ -229,15 +252,6 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     }
     const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
     const Bounded dd = dot(d, d);
-    {
-        // A certain miss of the bounding sphere first: most rays that reach a solid through the
-        // accelerator's boxes pass it by. (|c - o|^2 |d|^2 - ((c - o) . d)^2 is |d|^2 times the
-        // squared distance of the ray's line from the sphere's centre c.)
-        Bounded c[3];
-        for (int i = 0; i < 3; ++i) c[i] = Bounded{o[i], ctx.originError} - exactly(m_boundCentre[i]);
-        const Bounded cd = dot(c, d);
-        if ((dot(c, c) * dd - cd * cd - exactly(m_boundSphere2) * dd).certainlyPositive()) return Verdict::Miss;
-    }
     const Bounded da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
     const Coefficients q = side(dd, da, wd, wa, ww);
 
@@ -262,6 +276,20 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
         const int sb = signOf(q.b);
         if (sb == 2) return Verdict::Unsure;
         if (sb != 0) roots[0] = -q.c / (q.b + q.b);
+    }
+    if (sa > 0 && roots[0]) {
+        // The ray enters the side's region at its smaller root when A > 0 (the quadratic is
+        // negative, inside, between the roots); where that point is certainly between the cap
+        // planes, not on them, the ray enters the solid there, and the solid being convex,
+        // every other candidate is strictly farther: the nearest hit at t >= tmin if the root
+        // certainly is at or after tmin. (Most hits are this one; the caps need not be tried.)
+        const Bounded s = wa + *roots[0] * da;
+        if (signOf(s) == 1 && signOf(aa - s) == 1 &&
+            (tmin == kNoTMin || certainSignOfDifference(*roots[0], exactly(static_cast<double>(tmin))) > 0)) {
+            candidate = 0;
+            tBest = *roots[0];
+            return Verdict::Hit;
+        }
     }
     for (int k = 0; k < 2; ++k) {
         if (!roots[k]) continue;

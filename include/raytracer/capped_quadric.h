@@ -121,20 +121,23 @@ protected:
     virtual void sideNormal(const Bounded w[3], Bounded n[3]) const = 0;
     virtual exact::Vec3 sideNormal(const exact::Tower& field, const exact::Vec3& w) const = 0;
 
+    // First, in the object's first cache line with its vtable and material: what most rays
+    // that reach the solid need (missesBoundingSphere).
+    glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
+    double m_boundSphereRadius = 0;
     glm::dvec3 m_base, m_end, m_axis;  // base and end as written, axis = end - base rounded once
     double m_radius = 0;                  // as written
     double m_radius2Double = 0;           // the exact r^2 rounded once
     double m_axis2 = 0;                   // the exact a.a rounded once
     double m_cap2Double[2] = {-1, -1};    // squared cap radii rounded once, < 0: no cap
-    double m_boundRadius = 0;
-    glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
-    double m_boundSphere2 = 0;
+    double m_boundRadius = 0;  // bounds the distance of any point of the solid from its axis
 
 private:
     // Which candidate (0, 1: the side's smaller and larger root; 2, 3: the caps) is the nearest
     // at t >= tmin; nullopt for a miss. The filtered path may also answer "unsure".
     enum class Verdict { Hit, Miss, Unsure };
     Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const;
+    bool missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& d, double originError, double directionError) const;
     // The side's polynomial certainly has no zero between the cap planes (capped_quadric.cpp).
     static bool sideOfOneSignWithin(const Coefficients& q, const Bounded& wa, const Bounded& da, const Bounded& aa);
     // tied, if given, receives every candidate at exactly the nearest t.

@@ -128,12 +128,19 @@ TEST(QuadricGeometry, IsTheExactGeometryRoundedOnce) {
     std::mt19937_64 rng(6837);
     for (int iteration = 0; iteration < 20000; ++iteration) {
         auto number = [&] {
-            const int digits = 1 + static_cast<int>(rng() % 17);
-            std::string text = rng() % 2 ? "-" : "";
-            for (int d = 0; d < digits; ++d) text += static_cast<char>('0' + rng() % 10);
-            const int point = static_cast<int>(rng() % (digits + 1));
-            text.insert(text.size() - static_cast<size_t>(point), ".");
-            if (rng() % 4 == 0) text += "e" + std::to_string(static_cast<int>(rng() % 41) - 20);
+            // [-] digits with a point somewhere among them, sometimes an exponent.
+            const size_t digits = 1 + rng() % 17;
+            const size_t point = rng() % (digits + 1);
+            std::string text;
+            if (rng() % 2) text.push_back('-');
+            for (size_t d = 0; d < digits; ++d) {
+                if (d == point) text.push_back('.');
+                text.push_back(static_cast<char>('0' + rng() % 10));
+            }
+            if (rng() % 4 == 0) {
+                text.push_back('e');
+                text.append(std::to_string(static_cast<int>(rng() % 41) - 20));
+            }
             SceneNumber n;
             EXPECT_EQ(parseSceneNumber(text, n), NumberStatus::Ok) << text;
             return n;
