@@ -1,5 +1,7 @@
 #include "raytracer/quadric_run.h"
 
+#include "raytracer/cone.h"
+#include "raytracer/cylinder.h"
 #include "raytracer/plain_block_cursor.h"
 #include "raytracer/plain_run.h"
 
@@ -32,7 +34,14 @@ size_t readQuadricItem(QuadricRun& run, std::string_view text, size_t at) {
     if (!plain_run::wordAt(text, at, "Cylinder") && !plain_run::wordAt(text, at, "Cone")) return std::string_view::npos;
     const auto block = readPlainQuadricBlock(text, at);
     if (!block) return std::string_view::npos;
-    run.solids.push_back({geometryOf(block->numbers), run.material, block->cone, at});
+    constexpr CappedQuadric::ShortestDecimals plain;
+    const QuadricGeometry geometry = geometryOf(block->numbers);
+    std::unique_ptr<CappedQuadric> solid;
+    if (block->cone)
+        solid = std::make_unique<Cone>(geometry, nullptr, plain);
+    else
+        solid = std::make_unique<Cylinder>(geometry, nullptr, plain);
+    run.solids.push_back({std::move(solid), run.material, at});
     return block->end;
 }
 
@@ -42,7 +51,8 @@ QuadricRunParts readQuadricRunInParts(std::string_view text, size_t from, size_t
     QuadricRunParts result;
     plain_run::readRunInParts(
         result.starts, result.runs, text, from, materialCount, {"Cylinder", "Cone"},
-        // Room for a solid every 100 bytes (a line of a large scene is about that).
+        // Room for a solid every 100 bytes (a line of a large scene is about that). The solids
+        // themselves are made on the parts' threads: they stay for the scene's life.
         [](QuadricRun& run, size_t bytes) { run.solids.reserve(bytes / 100 + 16); },
         [&](QuadricRun& run, size_t at) { return readQuadricItem(run, text, at); });
     return result;

@@ -8,8 +8,6 @@
 #include <unistd.h>
 
 #include "raytracer/diagnostics.h"
-#include "raytracer/cone.h"
-#include "raytracer/cylinder.h"
 #include "raytracer/exact.h"
 #include "raytracer/quadric_run.h"
 #include "raytracer/scene_grammar.h"
@@ -279,13 +277,13 @@ Object3D* SceneParser::parseObject(int depth) {
 // many, or whatever stopped a part) is where they take over: returns its offset, with current
 // the material in effect there. itemsOf(run) lists a part's items; add(item, material) adds one.
 template <typename Parts, typename ItemsOf, typename Add>
-size_t SceneParser::takeRunParts(const Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add) {
+size_t SceneParser::takeRunParts(Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add) {
     auto material = [&](int32_t index) {
         return index < 0 ? m_currentMaterial : m_scene.materials[static_cast<size_t>(index)].get();
     };
     size_t resumeAt = parts.starts[0];
-    for (const auto& run : parts.runs) {
-        for (const auto& item : itemsOf(run)) {
+    for (auto& run : parts.runs) {
+        for (auto& item : itemsOf(run)) {
             const Material* m = material(item.material);
             if (!m || filled == count) {
                 m_currentMaterial = m;
@@ -302,26 +300,21 @@ size_t SceneParser::takeRunParts(const Parts& parts, const ItemsOf& itemsOf, int
 }
 
 void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
-    const SphereRunParts parts = readSphereRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    SphereRunParts parts = readSphereRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
     m_tokens.resumeAt(takeRunParts(
-        parts, [](const SphereRun& run) -> const auto& { return run.spheres; }, filled, count,
+        parts, [](SphereRun& run) -> auto& { return run.spheres; }, filled, count,
         [&](const SphereRun::Item& item, const Material* m) {
             group.addObject(filled - 1, &m_scene.spheres.emplace_back(item.center, item.radius, m, Sphere::ShortestDecimals{}));
         }));
 }
 
 void SceneParser::parseQuadricRun(Group& group, int& filled, int count) {
-    const QuadricRunParts parts = readQuadricRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    QuadricRunParts parts = readQuadricRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
     m_tokens.resumeAt(takeRunParts(
-        parts, [](const QuadricRun& run) -> const auto& { return run.solids; }, filled, count,
-        [&](const QuadricRun::Item& item, const Material* m) {
-            constexpr CappedQuadric::ShortestDecimals plain;
-            std::unique_ptr<Object3D> solid;
-            if (item.cone)
-                solid = std::make_unique<Cone>(item.geometry, m, plain);
-            else
-                solid = std::make_unique<Cylinder>(item.geometry, m, plain);
-            group.addObject(filled - 1, m_scene.otherObjects.emplace_back(std::move(solid)).get());
+        parts, [](QuadricRun& run) -> auto& { return run.solids; }, filled, count,
+        [&](QuadricRun::Item& item, const Material* m) {
+            item.solid->setMaterial(m);
+            group.addObject(filled - 1, m_scene.otherObjects.emplace_back(std::move(item.solid)).get());
         }));
     m_scene.backFacesPossible = true;
 }

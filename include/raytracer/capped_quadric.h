@@ -64,6 +64,9 @@ class CappedQuadric : public Object3D {
 public:
     // For solids read plainly (quadric_run.h): every number the shortest decimal of its double.
     struct ShortestDecimals {};
+    // A solid read plainly is made before its material is known (quadric_run.h).
+    void setMaterial(const Material* material) { m_material = material; }
+    ~CappedQuadric() override;
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
@@ -91,7 +94,6 @@ protected:
     // From the numbers as written (the C++ API's and the grammar rule's way).
     CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
                   const SceneNumber& radius, bool endCap, const Material* material);
-    ~CappedQuadric() override;
 
     // The exact values the exact path decides with, worked out from the written numbers at the
     // first exact decision about this solid (a handful of a large scene's solids need one), then

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -29,10 +30,11 @@ std::optional<PlainQuadricBlock> readPlainQuadricBlock(std::string_view text, si
 // "Cylinder" or "Cone" keyword, which the caller checks meet.
 struct QuadricRun {
     struct Item {
-        QuadricGeometry geometry;
+        // Made by the part's thread, its material not yet set (setMaterial): a part's index -1
+        // is the material in effect where the part before it ends.
+        std::unique_ptr<CappedQuadric> solid;
         int32_t material;  // the material index in effect: -1 before the run's first MaterialIndex
-        bool cone;
-        size_t offset;  // of its keyword
+        size_t offset;     // of its keyword
     };
     std::vector<Item> solids;
     int32_t material = -1;  // in effect where the run stops

@@ -94,7 +94,7 @@ private:
     void parseQuadricRun(Group& group, int& filled, int count);
     // What both do with the parts they read (scene_parser.cpp).
     template <typename Parts, typename ItemsOf, typename Add>
-    size_t takeRunParts(const Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add);
+    size_t takeRunParts(Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add);
 
     Tokenizer m_tokens;
     Scene m_scene;
