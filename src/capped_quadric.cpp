@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/decimal_normal.h"
 #include "raytracer/depth_order.h"
 #include "raytracer/exact_normal.h"
 #include "raytracer/scene_grammar.h"
@@ -34,23 +35,115 @@ int signOf(const Bounded& b) {
 
 }  // namespace
 
-CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
-                             const SceneNumber& radius, const Material* material)
-    : Object3D(material) {
-    for (int i = 0; i < 3; ++i) {
-        m_exactBase[i] = exact::toRational(base[i]);
-        m_exactAxis[i] = exact::toRational(end[i]) - m_exactBase[i];
-        m_base[i] = base[i].value;
-        m_axis[i] = exact::nearestDouble(m_exactAxis[i]);
+namespace {
+
+// Whether every number of the solid is the shortest decimal of its double.
+bool allShortestDecimals(const WrittenQuadric& w) {
+    for (int i = 0; i < 3; ++i)
+        if (!isShortestDecimal(w.base[i]) || !isShortestDecimal(w.end[i])) return false;
+    return isShortestDecimal(w.radius);
+}
+
+// The double nearest n 10^e when Clinger's fast path gives it: n and 10^e exact doubles
+// (|n| < 2^53, |e| <= 22), so one correctly rounded operation is the nearest double.
+std::optional<double> nearestDoubleOf(Int128 n, int e) {
+    constexpr Int128 kExactIntegers = Int128{1} << 53;
+    if (n >= kExactIntegers || n <= -kExactIntegers || e < -22 || e > 22) return std::nullopt;
+    const double v = static_cast<double>(static_cast<int64_t>(n));
+    return e >= 0 ? v * kExactPowersOfTen[e] : v / kExactPowersOfTen[-e];
+}
+
+// geometryOf in integers, for decimals of few digits: base and end scaled to their least
+// exponent, whose differences (the axis) and their squares are exact in 128 bits; nothing if
+// the numbers are not such decimals or a result is not a fast-path case.
+std::optional<QuadricGeometry> decimalGeometry(const WrittenQuadric& w) {
+    const ExactValue* coordinates[6] = {&w.base.x.exact, &w.base.y.exact, &w.base.z.exact,
+                                        &w.end.x.exact,  &w.end.y.exact,  &w.end.z.exact};
+    int least = 0;
+    for (int i = 0; i < 6; ++i) {
+        if (coordinates[i]->kind() != ExactValue::Kind::Decimal) return std::nullopt;
+        least = i == 0 ? coordinates[i]->exponent() : std::min(least, coordinates[i]->exponent());
     }
-    m_exactAxis2 = m_exactAxis[0] * m_exactAxis[0] + m_exactAxis[1] * m_exactAxis[1] + m_exactAxis[2] * m_exactAxis[2];
-    m_axis2 = exact::nearestDouble(m_exactAxis2);
-    if (m_exactAxis2 == 0) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
-    const exact::Rational r = exact::toRational(radius);
-    if (r <= 0) throw std::invalid_argument(std::string(what) + " radius must be positive");
-    m_radius2 = r * r;
-    m_radius2Double = exact::nearestDouble(m_radius2);
-    m_boundRadius = std::fabs(radius.value) * (1 + 1e-15);
+    // A canonical significand has at most 18 digits: scaled by at most 10^18 it stays below 2^127.
+    auto scaled = [least](const ExactValue& v) -> std::optional<Int128> {
+        const int shift = v.exponent() - least;
+        if (shift > 18) return std::nullopt;
+        Int128 n = v.significand();
+        for (int k = 0; k < shift; ++k) n *= 10;
+        return n;
+    };
+    QuadricGeometry g;
+    Int128 axis2 = 0;
+    g.degenerate = true;
+    for (int i = 0; i < 3; ++i) {
+        const auto b = scaled(*coordinates[i]), e = scaled(*coordinates[3 + i]);
+        if (!b || !e) return std::nullopt;
+        const Int128 difference = *e - *b;
+        const auto rounded = nearestDoubleOf(difference, least);
+        if (!rounded) return std::nullopt;  // then |difference| < 2^53, and its square is exact
+        g.axis[i] = *rounded;
+        axis2 += difference * difference;
+        if (difference != 0) g.degenerate = false;
+        g.base[i] = w.base[i].value;
+        g.end[i] = w.end[i].value;
+    }
+    const ExactValue& r = w.radius.exact;
+    if (r.kind() != ExactValue::Kind::Decimal) return std::nullopt;
+    const auto aa = nearestDoubleOf(axis2, 2 * least);
+    const auto rr = nearestDoubleOf(Int128{r.significand()} * r.significand(), 2 * r.exponent());
+    if (!aa || !rr) return std::nullopt;
+    g.axis2 = *aa;
+    g.radius2 = *rr;
+    g.radius = w.radius.value;
+    return g;
+}
+
+}  // namespace
+
+QuadricGeometry geometryOf(const WrittenQuadric& w) {
+    if (auto g = decimalGeometry(w)) return *g;
+    QuadricGeometry g;
+    exact::Rational axis2;
+    for (int i = 0; i < 3; ++i) {
+        const exact::Rational axis = exact::toRational(w.end[i]) - exact::toRational(w.base[i]);
+        g.base[i] = w.base[i].value;
+        g.end[i] = w.end[i].value;
+        g.axis[i] = exact::nearestDouble(axis);
+        axis2 += axis * axis;
+    }
+    g.axis2 = exact::nearestDouble(axis2);
+    g.degenerate = axis2 == 0;
+    const exact::Rational r = exact::toRational(w.radius);
+    g.radius = w.radius.value;
+    g.radius2 = exact::nearestDouble(r * r);
+    return g;
+}
+
+CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneVec3& base, const SceneVec3& end,
+                             const SceneNumber& radius, bool endCap, const Material* material)
+    : CappedQuadric(what, endName, geometryOf(WrittenQuadric{base, end, radius}),
+                    allShortestDecimals(WrittenQuadric{base, end, radius})
+                        ? nullptr
+                        : std::make_unique<const WrittenQuadric>(WrittenQuadric{base, end, radius}),
+                    endCap, material) {}
+
+CappedQuadric::CappedQuadric(const char* what, const char* endName, const QuadricGeometry& g,
+                             std::unique_ptr<const WrittenQuadric> written, bool endCap, const Material* material)
+    : Object3D(material),
+      m_base(g.base),
+      m_end(g.end),
+      m_axis(g.axis),
+      m_radius(g.radius),
+      m_radius2Double(g.radius2),
+      m_axis2(g.axis2),
+      m_written(std::move(written)) {
+    if (g.degenerate) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
+    // A positive double is the rounding of a positive number only; 0 or less is decided exactly.
+    if (!(g.radius > 0) && exact::toRational(this->written().radius) <= 0)
+        throw std::invalid_argument(std::string(what) + " radius must be positive");
+    m_cap2Double[0] = m_radius2Double;
+    m_cap2Double[1] = endCap ? m_radius2Double : -1.0;
+    m_boundRadius = std::fabs(m_radius) * (1 + 1e-15);
     // A sphere about the axis's midpoint holding the whole solid, widened by the rounding of
     // the midpoint and of the half length (both far below the widening).
     double slack = 1e-300;
@@ -59,13 +152,35 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const SceneV
         slack += 4 * kUnitRoundoff * (std::fabs(m_base[i]) + std::fabs(m_axis[i]));
     }
     const double boundRadius = std::sqrt(0.25 * m_axis2 + m_boundRadius * m_boundRadius) * (1 + 1e-12) + slack;
-    m_boundSphere2 = boundRadius * boundRadius * (1 + 1e-12);
+    m_boundSphereRadius = boundRadius;
 }
 
-void CappedQuadric::setCaps(const exact::Rational& baseCap2, const exact::Rational& endCap2) {
-    m_cap2[0] = baseCap2;
-    m_cap2[1] = endCap2;
-    for (int k = 0; k < 2; ++k) m_cap2Double[k] = m_cap2[k] < 0 ? -1.0 : exact::nearestDouble(m_cap2[k]);
+CappedQuadric::~CappedQuadric() { delete m_exactData.load(std::memory_order_acquire); }
+
+WrittenQuadric CappedQuadric::written() const {
+    if (m_written) return *m_written;
+    auto number = [](double v) { return SceneNumber(v, ExactValue::shortestDecimalOf(v)); };
+    return {SceneVec3(number(m_base.x), number(m_base.y), number(m_base.z)),
+            SceneVec3(number(m_end.x), number(m_end.y), number(m_end.z)), number(m_radius)};
+}
+
+const CappedQuadric::ExactData& CappedQuadric::exactData() const {
+    if (const ExactData* data = m_exactData.load(std::memory_order_acquire)) return *data;
+    const WrittenQuadric w = written();
+    auto data = std::make_unique<ExactData>();
+    for (int i = 0; i < 3; ++i) {
+        data->base[i] = exact::toRational(w.base[i]);
+        data->axis[i] = exact::toRational(w.end[i]) - data->base[i];
+    }
+    data->axis2 = data->axis[0] * data->axis[0] + data->axis[1] * data->axis[1] + data->axis[2] * data->axis[2];
+    const exact::Rational r = exact::toRational(w.radius);
+    data->radius2 = r * r;
+    data->cap2[0] = data->radius2;
+    data->cap2[1] = m_cap2Double[1] < 0 ? exact::Rational(-1) : data->radius2;
+    // Another thread may have got there first: then its data stays, and this is dropped.
+    const ExactData* expected = nullptr;
+    if (m_exactData.compare_exchange_strong(expected, data.get(), std::memory_order_acq_rel)) return *data.release();
+    return *expected;
 }
 
 BoundingBox CappedQuadric::boundingBox() const {
@@ -102,10 +217,33 @@ bool CappedQuadric::sideOfOneSignWithin(const Coefficients& q, const Bounded& wa
     return (fA + bend).certainlyNegative() && (fB + bend).certainlyNegative();
 }
 
+// Whether the exact ray's line certainly misses the bounding sphere (centre c, radius R): most
+// rays that reach a solid through the accelerator pass it by, and this decides them in plain
+// doubles with one bound derived here (a static filter), before any Bounded arithmetic. The
+// line o* + t d* is at distance |f* x d*| / |d*| from c, f* = c - o*, with |o* - o| <= eo and
+// |d* - d| <= ed per coordinate (sqrt(3) eo, sqrt(3) ed in norm). With f = fl(c - o) (within 2u
+// |f| of c - o) and X, F, D the computed |f x d|, |f|, |d| (each cross coordinate errs by at
+// most gamma(2) |f| |d|, and the norms and roots by a few u relative, all within 1e-14 F D),
+//   |f* x d*| >= X - 1e-14 F D - sqrt(3) eo (D + sqrt(3) ed) - sqrt(3) ed F (1 + 2u),
+//   |d*| <= D + sqrt(3) ed,
+// so the line misses if X exceeds R (D + 2 ed) + 1e-14 F D + 2 eo (D + 2 ed) + 2 ed F, which,
+// all of its terms positive, is computed within a few u and is widened by 1e-14 relative.
+bool CappedQuadric::missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& d, double eo, double ed) const {
+    const double f0 = m_boundCentre.x - o.x, f1 = m_boundCentre.y - o.y, f2 = m_boundCentre.z - o.z;
+    const double x0 = f1 * d.z - f2 * d.y, x1 = f2 * d.x - f0 * d.z, x2 = f0 * d.y - f1 * d.x;
+    const double X = squareRoot(x0 * x0 + x1 * x1 + x2 * x2);
+    const double F = squareRoot(f0 * f0 + f1 * f1 + f2 * f2);
+    const double D = squareRoot(d.x * d.x + d.y * d.y + d.z * d.z);
+    const double reach = D + 2 * ed;
+    const double bound = (m_boundSphereRadius * reach + 1e-14 * F * D + 2 * eo * reach + 2 * ed * F) * (1 + 1e-14) + 1e-300;
+    return X > bound;
+}
+
 CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& dir = r.getDirection();
+    if (missesBoundingSphere(o, dir, ctx.originError, ctx.directionError)) return Verdict::Miss;
     Bounded w[3], d[3], a[3];
     for (int i = 0; i < 3; ++i) {
         w[i] = Bounded{o[i], ctx.originError} - Bounded{m_base[i], kUnitRoundoff * std::fabs(m_base[i])};
@@ -114,15 +252,6 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     }
     const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
     const Bounded dd = dot(d, d);
-    {
-        // A certain miss of the bounding sphere first: most rays that reach a solid through the
-        // accelerator's boxes pass it by. (|c - o|^2 |d|^2 - ((c - o) . d)^2 is |d|^2 times the
-        // squared distance of the ray's line from the sphere's centre c.)
-        Bounded c[3];
-        for (int i = 0; i < 3; ++i) c[i] = Bounded{o[i], ctx.originError} - exactly(m_boundCentre[i]);
-        const Bounded cd = dot(c, d);
-        if ((dot(c, c) * dd - cd * cd - exactly(m_boundSphere2) * dd).certainlyPositive()) return Verdict::Miss;
-    }
     const Bounded da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
     const Coefficients q = side(dd, da, wd, wa, ww);
 
@@ -147,6 +276,20 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
         const int sb = signOf(q.b);
         if (sb == 2) return Verdict::Unsure;
         if (sb != 0) roots[0] = -q.c / (q.b + q.b);
+    }
+    if (sa > 0 && roots[0]) {
+        // The ray enters the side's region at its smaller root when A > 0 (the quadratic is
+        // negative, inside, between the roots); where that point is certainly between the cap
+        // planes, not on them, the ray enters the solid there, and the solid being convex,
+        // every other candidate is strictly farther: the nearest hit at t >= tmin if the root
+        // certainly is at or after tmin. (Most hits are this one; the caps need not be tried.)
+        const Bounded s = wa + *roots[0] * da;
+        if (signOf(s) == 1 && signOf(aa - s) == 1 &&
+            (tmin == kNoTMin || certainSignOfDifference(*roots[0], exactly(static_cast<double>(tmin))) > 0)) {
+            candidate = 0;
+            tBest = *roots[0];
+            return Verdict::Hit;
+        }
     }
     for (int k = 0; k < 2; ++k) {
         if (!roots[k]) continue;
@@ -200,15 +343,16 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
 std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const exact::ExactRay& ray, float tmin,
                                                                         std::vector<int>* tied) const {
     const exact::Tower& K = ray.field;
+    const ExactData& e = exactData();
     auto constant = [&K](const exact::Rational& q) { return FieldScalar{&K, K.constant(q)}; };
     FieldScalar w[3], d[3], a[3];
     for (int i = 0; i < 3; ++i) {
-        w[i] = FieldScalar{&K, ray.origin()[i]} - constant(m_exactBase[i]);
+        w[i] = FieldScalar{&K, ray.origin()[i]} - constant(e.base[i]);
         d[i] = FieldScalar{&K, ray.direction()[i]};
-        a[i] = constant(m_exactAxis[i]);
+        a[i] = constant(e.axis[i]);
     }
     auto dot3 = [](const FieldScalar* x, const FieldScalar* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-    const FieldScalar aa = constant(m_exactAxis2);
+    const FieldScalar aa = constant(e.axis2);
     const FieldScalar dd = dot3(d, d), da = dot3(d, a), wd = dot3(w, d), wa = dot3(w, a), ww = dot3(w, w);
     const ExactCoefficients q = side(dd, da, wd, wa, ww);
     auto rational = [&K](const FieldScalar& x) {
@@ -254,12 +398,12 @@ std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const ex
     if (sda != 0) {
         const exact::Number inverse = K.inverse(da.value);
         for (int k = 0; k < 2; ++k) {
-            if (m_cap2[k] < 0) continue;
+            if (e.cap2[k] < 0) continue;
             const FieldScalar sk = k == 0 ? constant(0) : aa;
             const FieldScalar tk{&K, K.mul((sk - wa).value, inverse)};
             FieldScalar p[3];
             for (int i = 0; i < 3; ++i) p[i] = w[i] + tk * d[i];
-            const FieldScalar radial = dot3(p, p) * aa - sk * sk - constant(m_cap2[k]) * aa;
+            const FieldScalar radial = dot3(p, p) * aa - sk * sk - constant(e.cap2[k]) * aa;
             if (K.sign(radial.value) <= 0) t[2 + k] = rational(tk);
         }
     }
@@ -338,10 +482,11 @@ std::optional<exact::NormalVector> CappedQuadric::exactNormal(const exact::Exact
     std::vector<int> tied;
     if (!exactNearest(ray, tmin, &tied) || tied.empty()) return std::nullopt;
     const exact::Tower& K = hit.field;
+    const ExactData& e = exactData();
     const exact::Vec3 p = hit.point();
     exact::Vec3 w;
-    for (size_t i = 0; i < 3; ++i) w[i] = K.sub(p[i], K.constant(m_exactBase[i]));
-    const exact::Vec3 axis = exact::constantVector(K, m_exactAxis);
+    for (size_t i = 0; i < 3; ++i) w[i] = K.sub(p[i], K.constant(e.base[i]));
+    const exact::Vec3 axis = exact::constantVector(K, e.axis);
     auto normalOf = [&](int k) {
         if (k == 3) return axis;
         if (k == 2) {

@@ -9,6 +9,7 @@
 
 #include "raytracer/diagnostics.h"
 #include "raytracer/exact.h"
+#include "raytracer/quadric_run.h"
 #include "raytracer/scene_grammar.h"
 #include "raytracer/sphere.h"
 #include "raytracer/sphere_run.h"
@@ -234,13 +235,18 @@ Group& SceneParser::parseGroup(int depth) {
     const int count = parseCount(countKw);
     Group& group = m_scene.groups.emplace_back(count);
     int filled = 0;
-    bool readRun = false;
+    bool readRun = false, readQuadricRun = false;
     for (;;) {
         const Token& t = m_tokens.peek();
         if (t.kind != Token::Kind::Word) break;
         if (!readRun && count - filled >= kLongRun && (t.text == "Sphere" || t.text == "MaterialIndex")) {
             readRun = true;  // once a group: if the run stops early, the rules read the rest
             parseSphereRun(group, filled, count);
+            continue;
+        }
+        if (!readQuadricRun && count - filled >= kLongRun && (t.text == "Cylinder" || t.text == "Cone")) {
+            readQuadricRun = true;  // the same for cylinders and cones
+            parseQuadricRun(group, filled, count);
             continue;
         }
         if (t.text == "MaterialIndex") {
@@ -289,6 +295,46 @@ void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
         if (!run.reachedUntil) break;
     }
     m_tokens.resumeAt(resumeAt);
+}
+
+// A run of cylinders and cones (parseQuadricRun), part by part, as the rules would read them: a
+// part counts only if the one before ended exactly where it starts. The first item the rules
+// must see (one with no material or one too many, or whatever stopped a part) is where they
+// take over: returns its offset, with current the material in effect there. itemsOf(run) lists
+// a part's items; add(item, material) adds one. (Sphere runs carry their materials themselves,
+// parseSphereRun.)
+template <typename Parts, typename ItemsOf, typename Add>
+size_t SceneParser::takeRunParts(Parts& parts, const ItemsOf& itemsOf, int& filled, int count, const Add& add) {
+    auto material = [&](int32_t index) {
+        return index < 0 ? m_currentMaterial : m_scene.materials[static_cast<size_t>(index)].get();
+    };
+    size_t resumeAt = parts.starts[0];
+    for (auto& run : parts.runs) {
+        for (auto& item : itemsOf(run)) {
+            const Material* m = material(item.material);
+            if (!m || filled == count) {
+                m_currentMaterial = m;
+                return item.offset;
+            }
+            ++filled;
+            add(item, m);
+        }
+        m_currentMaterial = material(run.material);
+        resumeAt = run.stop;
+        if (!run.reachedUntil) break;
+    }
+    return resumeAt;
+}
+
+void SceneParser::parseQuadricRun(Group& group, int& filled, int count) {
+    QuadricRunParts parts = readQuadricRunInParts(m_tokens.text(), m_tokens.offsetOf(m_tokens.peek()), m_scene.materials.size());
+    m_tokens.resumeAt(takeRunParts(
+        parts, [](QuadricRun& run) -> auto& { return run.solids; }, filled, count,
+        [&](QuadricRun::Item& item, const Material* m) {
+            item.solid->setMaterial(m);
+            group.addObject(filled - 1, m_scene.otherObjects.emplace_back(std::move(item.solid)).get());
+        }));
+    m_scene.backFacesPossible = true;
 }
 
 const Material* SceneParser::currentMaterial(const Token& keyword) const {

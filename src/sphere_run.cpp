@@ -3,16 +3,15 @@
 #include <cstring>
 
 #include "raytracer/parallel_parts.h"
+#include "raytracer/plain_run.h"
 
 namespace rt {
 
 namespace {
 
-// The tokenizer's spaces (tokenizer.cpp).
-bool isSpace(char c) { return c == ' ' || c == '\n' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-bool endsToken(std::string_view text, size_t at) {
-    return at == text.size() || isSpace(text[at]) || text[at] == '{' || text[at] == '}';
-}
+using plain_run::endsToken;
+using plain_run::isSpace;
+
 // Whether the token at `at` is exactly word (a literal: compared inline, without a call).
 template <size_t N>
 bool wordAt(std::string_view text, size_t at, const char (&word)[N]) {
@@ -23,18 +22,13 @@ bool wordAt(std::string_view text, size_t at, const char (&word)[N]) {
 constexpr char kMaterialIndex[] = "MaterialIndex";
 constexpr size_t kMaterialIndexSize = sizeof kMaterialIndex - 1;
 
-// The material of "MaterialIndex" digits at `at` (at most 9 digits: the rules take up to 2e9,
-// in range), and where its token ends; null if it is not one.
+// The material of the line "MaterialIndex n" at `at` (plain_run::materialIndexEnd), and where
+// its token ends; null if it is not one.
 const Material* materialIndexAt(std::string_view text, size_t at, const RunMaterials& materials, size_t& end) {
-    size_t p = at + kMaterialIndexSize;
-    if (p == text.size() || !isSpace(text[p])) return nullptr;
-    while (p < text.size() && isSpace(text[p])) ++p;
-    const size_t digits = p;
-    uint64_t index = 0;
-    while (p < text.size() && text[p] >= '0' && text[p] <= '9' && p - digits < 10)
-        index = index * 10 + static_cast<uint64_t>(text[p++] - '0');
-    if (p == digits || p - digits > 9 || !endsToken(text, p) || index >= materials.defined.size()) return nullptr;
-    end = p;
+    int32_t index = -1;
+    const size_t indexEnd = plain_run::materialIndexEnd(text, at, materials.defined.size(), index);
+    if (indexEnd == std::string_view::npos) return nullptr;
+    end = indexEnd;
     return materials.defined[static_cast<size_t>(index)].get();
 }
 
@@ -101,22 +95,7 @@ SphereRun readSphereRun(std::string_view text, size_t from, size_t until, RunMat
 
 SphereRunParts readSphereRunInParts(std::string_view text, size_t from, RunMaterials materials) {
     SphereRunParts result;
-    const size_t rest = text.size() - from;
-    const int parts = preparationParts(rest, size_t{1} << 20);  // a megabyte each at least
-    result.starts.push_back(from);
-    for (int part = 1; part < parts; ++part) {
-        // The first "Sphere" token after this part's share begins (a guess the caller checks).
-        size_t at = partBegin(rest, parts, part) + from;
-        if (at <= result.starts.back()) continue;
-        for (;;) {
-            at = text.find("Sphere", at);
-            if (at == std::string_view::npos) break;
-            if (isSpace(text[at - 1]) && endsToken(text, at + 6)) break;
-            at += 6;
-        }
-        if (at == std::string_view::npos) break;
-        result.starts.push_back(at);
-    }
+    result.starts = plain_run::partStarts(text, from, {"Sphere"});  // guesses the caller checks
     const size_t count = result.starts.size();
     result.runs = std::vector<SphereRun>(count);  // built in place: a deque of spheres does not move
     runParts(static_cast<int>(count), [&](int part) {
