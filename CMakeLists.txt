@@ -89,6 +89,7 @@ add_library(raytracer_core STATIC
     src/wide_bvh.cpp
     src/group.cpp
     src/image_plane_grid.cpp
+    src/image_bands.cpp
     src/image_diff.cpp
     src/image_format_limits.cpp
     src/image_output.cpp

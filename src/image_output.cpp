@@ -4,6 +4,7 @@
 #include <cctype>
 #include <dlfcn.h>
 #include <limits.h>
+#include <stdexcept>
 #include <unistd.h>
 #include <vector>
 
@@ -118,8 +119,16 @@ ImageDestination::ImageDestination(const std::string& path) {
 
 ImageDestination::~ImageDestination() = default;
 
+RowSink* ImageDestination::rowSink(int width, int height) {
+    if (!m_isTga) return nullptr;
+    m_rows = std::make_unique<TgaRowWriter>(*m_file, width, height);
+    return m_rows.get();
+}
+
 void ImageDestination::write(const Image& image) {
-    if (m_isTga) {
+    if (m_rows) {
+        if (!m_rows->complete()) throw std::logic_error("'" + m_file->path() + "': not every row was rendered");
+    } else if (m_isTga) {
         writeTga(image, *m_file);
     } else {
         const Module& module = oiioModule();

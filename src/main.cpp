@@ -148,11 +148,18 @@ int run(const std::vector<std::string>& args) {
     const long long pixels = static_cast<long long>(options.width) * options.height;
     settings.threads = options.threads > 0 ? options.threads : defaultThreadCount(pixels);
     settings.progress = ::isatty(STDERR_FILENO) && pixels >= (1LL << 22);
+    // TGA images go to their files as their rows are done, never held whole; other formats,
+    // and a colour image -diff compares, are encoded whole at the end.
+    rt::ImageSinks sinks;
+    if (colorOut && !options.diff) sinks.color = colorOut->rowSink(options.width, options.height);
+    if (depthOut) sinks.depth = depthOut->rowSink(options.width, options.height);
+    if (normalsOut) sinks.normals = normalsOut->rowSink(options.width, options.height);
     start = Clock::now();
-    const rt::RenderedImages images = rt::render(scene, settings);
+    const rt::RenderedImages images = rt::render(scene, settings, sinks);
     const double renderMs = millisecondsSince(start);
 
-    // Write them all, then put them all in place: a failure leaves every old file as it was.
+    // Write them all (what was not written as it was rendered), then put them all in place: a
+    // failure leaves every old file as it was.
     start = Clock::now();
     if (colorOut) colorOut->write(images.color);
     if (depthOut) depthOut->write(images.depth);

@@ -232,6 +232,19 @@ void OutputFile::write(const void* data, size_t size) {
     }
 }
 
+void OutputFile::writeAt(const void* data, size_t size, uint64_t offset) {
+    const char* p = static_cast<const char*>(data);
+    while (size > 0) {
+        const ssize_t n = ::pwrite(m_fd, p, size, static_cast<off_t>(offset));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) throw cannotWrite(m_path, std::strerror(n < 0 ? errno : ENOSPC));
+        p += n;
+        size -= static_cast<size_t>(n);
+        offset += static_cast<uint64_t>(n);
+        m_written += static_cast<uint64_t>(n);
+    }
+}
+
 void OutputFile::closeForExternalWriter() {
     m_external = true;
     if (m_unnamed) return;  // the descriptor is what keeps an unnamed file alive
@@ -246,9 +259,9 @@ void OutputFile::finishWriting() {
     if (!m_external) {
         struct stat st {};
         if (::fstat(m_fd, &st) != 0) throw cannotWrite(m_path, std::strerror(errno));
-        if (static_cast<uint64_t>(st.st_size) != m_written)
+        if (static_cast<uint64_t>(st.st_size) != m_written.load())
             throw cannotWrite(m_path, "the file holds " + std::to_string(st.st_size) + " of the " +
-                                          std::to_string(m_written) + " bytes written");
+                                          std::to_string(m_written.load()) + " bytes written");
     }
     if (!m_unnamed) {
         const int fd = m_fd;

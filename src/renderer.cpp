@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -16,6 +17,7 @@
 
 #include "raytracer/depth_origin.h"
 #include "raytracer/exact.h"
+#include "raytracer/image_bands.h"
 #include "raytracer/ray_parameter.h"
 #include "raytracer/robust.h"
 #include "raytracer/shading.h"
@@ -84,14 +86,238 @@ uint8_t depthByte(const Ray& ray, const Hit& hit, const DepthRange& range, float
     return DepthMapping(range).byteOf(ray, hit, tmin);
 }
 
-RenderedImages render(Scene& scene, const RenderSettings& settings) {
+namespace {
+
+// Rows are handed out in bands of kBand; a camera whose rays are not parallel has its tiles of
+// kTile x kBand pixels walk the BVH together (Group::intersectPacket): the same hits, a
+// fraction of the walk.
+constexpr int kBand = 8;
+constexpr int kTile = 8;
+
+struct Shared {
+    alignas(64) std::atomic<int> nextBand{0};
+    alignas(64) std::atomic<int> rowsDone{0};  // rendered, or abandoned after a failure
+    // A worker that throws (out of memory in an exact fallback, a full disk) stops the others;
+    // render rethrows its exception once every band is accounted for.
+    std::mutex failureMutex;
+    std::exception_ptr failure;
+};
+
+// What every worker reads, copied into its own frame.
+struct Job {
+    int w, h;
+    float tmin;
+    std::array<uint8_t, 3> background;
+    Camera* camera;
+    const RayContext* parallel;  // the camera's, if its rays are parallel: no virtual call
+    Group* root;
+    ImageBands* color;
+    ImageBands* depth;
+    ImageBands* normals;
+    const DepthMapping* depthMapping;
+    FloatImage* rayParameter;
+    const Shader* shader;
+    bool needNormal;
+    const Fog* fog;
+    glm::dvec3 viewDirection;
+    Shared* shared;
+};
+
+// Where one row's pixels go in each image (null: not rendered).
+struct RowTargets {
+    uint8_t* color;
+    uint8_t* depth;
+    uint8_t* normals;
+    float* rayParameter;
+};
+
+// The same for the rows of one band: row y0's, the others each rowBytes (floats: w) further.
+struct BandTargets {
+    uint8_t* color;
+    uint8_t* depth;
+    uint8_t* normals;
+    float* rayParameter;
+    size_t rowBytes;
+    int w;
+    int y0;
+
+    RowTargets row(int y) const {
+        const size_t k = static_cast<size_t>(y - y0);
+        return RowTargets{color ? color + k * rowBytes : nullptr, depth ? depth + k * rowBytes : nullptr,
+                          normals ? normals + k * rowBytes : nullptr,
+                          rayParameter ? rayParameter + k * static_cast<size_t>(w) : nullptr};
+    }
+};
+
+// Everything a pixel gets from its ray and nearest hit: colour, normal, depth, t. kFlat: the
+// colour is the material's own (no lights, no back faces, no fog) and there is neither a
+// normals image nor -t, so no normal and no exact hit is ever asked for; that is the flat
+// orthographic course scenes at every pixel, and it is kept apart so that their loop carries
+// nothing else. Inlined into both loops: as a call it cost about 4% of a flat orthographic
+// render at 4096x4096 (scene1_05, measured side by side).
+template <bool kFlat>
+__attribute__((always_inline)) inline void writePixel(const Job& job, const RowTargets& rows, int i, const Ray& ray,
+                                                      const Hit& hit, bool any) {
+    if constexpr (kFlat) {
+        if (rows.color) {
+            const std::array<uint8_t, 3>& c = any ? Shader::flatBytes(*hit.getMaterial()) : job.background;
+            rows.color[3 * i] = c[0];
+            rows.color[3 * i + 1] = c[1];
+            rows.color[3 * i + 2] = c[2];
+        }
+    } else {
+        glm::dvec3 normal(0.0);
+        if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
+        LazyExactHit exactHit(ray, hit, job.tmin);  // worked out only if a byte needs it
+        if (rows.color) {
+            const std::array<uint8_t, 3> c =
+                !any      ? job.background
+                : job.fog ? job.fog->bytes(*job.shader, job.needNormal, ray, hit, normal, exactHit, job.viewDirection)
+                : job.needNormal ? job.shader->colorBytes(ray, hit, normal, exactHit)
+                                 : Shader::flatBytes(*hit.getMaterial());
+            rows.color[3 * i] = c[0];
+            rows.color[3 * i + 1] = c[1];
+            rows.color[3 * i + 2] = c[2];
+        }
+        if (rows.normals) {
+            const std::array<uint8_t, 3> n =
+                any ? job.shader->normalBytes(ray, hit, normal, exactHit) : std::array<uint8_t, 3>{0, 0, 0};
+            rows.normals[3 * i] = n[0];
+            rows.normals[3 * i + 1] = n[1];
+            rows.normals[3 * i + 2] = n[2];
+        }
+        if (rows.rayParameter)
+            rows.rayParameter[i] = any ? rayParameterOf(ray, hit, job.tmin) : std::numeric_limits<float>::infinity();
+    }
+    if (rows.depth) {
+        const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
+        rows.depth[3 * i] = rows.depth[3 * i + 1] = rows.depth[3 * i + 2] = d;
+    }
+}
+
+// One band of rays of a camera whose rays are parallel (or of a scene without objects), a
+// pixel at a time.
+template <bool kFlat>
+void renderRows(const Job& job, const BandTargets& band, int y1) {
+    for (int y = band.y0; y < y1; ++y) {
+        const RowTargets rows = band.row(y);
+        const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
+        for (int i = 0; i < job.w; ++i) {
+            const ScreenSample sample = pixelSample(i, j, job.w, job.h);
+            const Ray ray = job.parallel ? parallelRay(*job.parallel, sample) : job.camera->generateRay(sample);
+            Hit hit;
+            const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
+            writePixel<kFlat>(job, rows, i, ray, hit, any);
+        }
+    }
+}
+
+// One band of a camera whose rays are not parallel, in tiles of kTile x kBand rays.
+template <bool kFlat>
+void renderTiles(const Job& job, const BandTargets& band, int y1, std::vector<Ray>& tileRays) {
+    for (int x0 = 0; x0 < job.w; x0 += kTile) {
+        const int x1 = std::min(job.w, x0 + kTile);
+        tileRays.clear();
+        for (int y = band.y0; y < y1; ++y)
+            for (int i = x0; i < x1; ++i)
+                tileRays.push_back(job.camera->generateRay(pixelSample(i, job.h - 1 - y, job.w, job.h)));
+        const int n = static_cast<int>(tileRays.size());
+        const Ray* rays[kTile * kBand];
+        Hit hits[kTile * kBand];
+        bool any[kTile * kBand];
+        for (int k = 0; k < n; ++k) rays[k] = &tileRays[static_cast<size_t>(k)];
+        job.root->intersectPacket(rays, hits, any, n, job.tmin);
+        int k = 0;
+        for (int y = band.y0; y < y1; ++y) {
+            const RowTargets rows = band.row(y);
+            for (int i = x0; i < x1; ++i, ++k) writePixel<kFlat>(job, rows, i, tileRays[static_cast<size_t>(k)], hits[k], any[k]);
+        }
+    }
+}
+
+template <bool kFlat>
+void renderBand(const Job& job, const BandTargets& band, int y1, std::vector<Ray>& tileRays) {
+    if (!job.parallel && job.root)
+        renderTiles<kFlat>(job, band, y1, tileRays);
+    else
+        renderRows<kFlat>(job, band, y1);
+}
+
+// Each worker copies what it reads per pixel into its own frame: a worker's hot stack
+// variables must not share a cache line with what the others read (measured: such false
+// sharing, when the workers read the caller's job, made two threads slower than one in runs
+// where the stack happened to align).
+void work(const Job sharedJob, bool reportProgress) noexcept {
+    const Job job = sharedJob;  // a copy in this thread's own frame
+    Shared& counters = *job.shared;
+    const bool flat = !job.needNormal && !job.fog && !job.normals && !job.rayParameter;
+    int lastReported = -1;
+    int y0 = 0, y1 = 0;  // the band held
+    std::vector<Ray> tileRays;
+    try {
+        tileRays.reserve(kTile * kBand);
+        for (;;) {
+            y0 = counters.nextBand.fetch_add(kBand);
+            if (y0 >= job.h) break;
+            y1 = std::min(job.h, y0 + kBand);
+            const BandTargets band{job.color ? job.color->band(y0, y1) : nullptr,
+                                   job.depth ? job.depth->band(y0, y1) : nullptr,
+                                   job.normals ? job.normals->band(y0, y1) : nullptr,
+                                   job.rayParameter ? job.rayParameter->row(y0) : nullptr,
+                                   3 * static_cast<size_t>(job.w), job.w, y0};
+            if (flat)
+                renderBand<true>(job, band, y1, tileRays);
+            else
+                renderBand<false>(job, band, y1, tileRays);
+            // A chunk of rows this band completes goes to its file now, from this thread.
+            if (job.color) job.color->bandDone(y0, y1);
+            if (job.depth) job.depth->bandDone(y0, y1);
+            if (job.normals) job.normals->bandDone(y0, y1);
+            const int done = counters.rowsDone.fetch_add(y1 - y0) + (y1 - y0);
+            y0 = y1 = 0;
+            if (done == job.h) counters.rowsDone.notify_all();
+            if (reportProgress) {
+                const int percent = static_cast<int>(100LL * done / job.h);
+                if (percent != lastReported) {
+                    std::fprintf(stderr, "\rrendering: %3d%%", percent);
+                    lastReported = percent;
+                }
+            }
+        }
+    } catch (...) {
+        {
+            const std::lock_guard lock(counters.failureMutex);
+            if (!counters.failure) counters.failure = std::current_exception();
+        }
+        // No band is handed out from here on. What was not yet handed out, and this
+        // worker's own band, count as done; the others finish the bands they hold.
+        const int untaken = std::max(0, job.h - counters.nextBand.exchange(job.h));
+        const int done = counters.rowsDone.fetch_add(untaken + (y1 - y0)) + untaken + (y1 - y0);
+        if (done == job.h) counters.rowsDone.notify_all();
+    }
+}
+
+}  // namespace
+
+RenderedImages render(Scene& scene, const RenderSettings& settings, const ImageSinks& sinks) {
     const int w = settings.width;
     const int h = settings.height;
     RenderedImages images;
-    if (settings.color) images.color = Image(w, h);
-    if (settings.depth) images.depth = Image(w, h);
+    // Each 8-bit image whole in images, or streamed to its sink as its rows are done.
+    std::optional<ImageBands> color, depth, normals;
+    auto bandsOf = [&](bool wanted, RowSink* sink, Image& whole, std::optional<ImageBands>& bands) {
+        if (!wanted) return;
+        if (sink) {
+            bands.emplace(w, h, kBand, *sink);
+        } else {
+            whole = Image(w, h);
+            bands.emplace(whole);
+        }
+    };
+    bandsOf(settings.color, sinks.color, images.color, color);
+    bandsOf(settings.depth.has_value(), sinks.depth, images.depth, depth);
+    bandsOf(settings.normals, sinks.normals, images.normals, normals);
     if (settings.rayParameter) images.rayParameter = FloatImage(w, h);
-    if (settings.normals) images.normals = Image(w, h);
     // Built once, before the threads share the group.
     if (scene.root) scene.root->prepare(scene.camera->generateRay(pixelSample(0, 0, w, h)).context());
 
@@ -99,172 +325,35 @@ RenderedImages render(Scene& scene, const RenderSettings& settings) {
     const float tmin = camera.getTMin();
     const std::array<uint8_t, 3> background = scene.background.bytes;
 
-    // Rows are handed out in small bands from a shared counter: the load balances itself
-    // and every pixel is still a pure function of (i, j). Each worker copies what it reads
-    // per pixel into its own frame: a worker's hot stack variables must not share a cache
-    // line with what the others read (measured: such false sharing, when the workers read
-    // the caller's job, made two threads slower than one in runs where the stack happened
-    // to align). The calling thread is one of the workers, and it waits for the rows, not for
-    // the threads: on a virtual machine an idle CPU may take 0.3 to 4 ms to start a new
-    // thread, longer than a course scene takes to render. A helper that starts after all bands
-    // are taken finds none and leaves; it touches nothing but the shared counters, which it
-    // keeps alive itself.
-    constexpr int kBand = 8;
-    struct Shared {
-        alignas(64) std::atomic<int> nextBand{0};
-        alignas(64) std::atomic<int> rowsDone{0};  // rendered, or abandoned after a failure
-        // A worker that throws (out of memory in an exact fallback) stops the others; render
-        // rethrows its exception once every band is accounted for.
-        std::mutex failureMutex;
-        std::exception_ptr failure;
-    };
+    // Rows are handed out in bands from a shared counter: the load balances itself and every
+    // pixel is still a pure function of (i, j). The calling thread is one of the workers, and
+    // it waits for the rows, not for the threads: on a virtual machine an idle CPU may take 0.3
+    // to 4 ms to start a new thread, longer than a course scene takes to render. A helper that
+    // starts after all bands are taken finds none and leaves; it touches nothing but the shared
+    // counters, which it keeps alive itself.
     const auto shared = std::make_shared<Shared>();
-    struct Job {
-        int w, h;
-        float tmin;
-        std::array<uint8_t, 3> background;
-        Camera* camera;
-        const RayContext* parallel;  // the camera's, if its rays are parallel: no virtual call
-        Group* root;
-        Image* color;
-        Image* depth;
-        Image* normals;
-        const DepthMapping* depthMapping;
-        FloatImage* rayParameter;
-        const Shader* shader;
-        bool needNormal;
-        const Fog* fog;
-        glm::dvec3 viewDirection;
-        Shared* shared;
-    };
     std::optional<DepthMapping> depthMapping;
     if (settings.depth)
         depthMapping.emplace(*settings.depth, scene.root ? scene.root->depthOrigin(camera.generateRay(pixelSample(0, 0, w, h)).context()) : nullptr);
     const Shader shader(scene.lights, scene.ambientLight, settings.shadeBack, settings.specularFix);
     const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
     const Job job{w, h, tmin, background, &camera, camera.parallelRayContext(),
-                  scene.root, settings.color ? &images.color : nullptr,
-                  settings.depth ? &images.depth : nullptr, settings.normals ? &images.normals : nullptr,
+                  scene.root, color ? &*color : nullptr, depth ? &*depth : nullptr, normals ? &*normals : nullptr,
                   depthMapping ? &*depthMapping : nullptr, settings.rayParameter ? &images.rayParameter : nullptr,
                   &shader, needNormal, scene.fog ? &*scene.fog : nullptr, camera.viewDirection(), shared.get()};
-    auto worker = [](const Job sharedJob, bool reportProgress) noexcept {
-        const Job job = sharedJob;  // a copy in this thread's own frame
-        Shared& counters = *job.shared;
-        int lastReported = -1;
-        int y0 = 0, y1 = 0;  // the band held
-        // Everything a pixel gets from its ray and nearest hit: colour, normal, depth, t.
-        // Inlined into both loops below: as a call it cost about 4% of a flat orthographic render
-        // at 4096x4096 (scene1_05, measured side by side).
-        auto writePixel = [&job](int i, int y, const Ray& ray, const Hit& hit, bool any) __attribute__((always_inline)) {
-            uint8_t* colorRow = job.color ? job.color->row(y) : nullptr;
-            uint8_t* depthRow = job.depth ? job.depth->row(y) : nullptr;
-            float* tRow = job.rayParameter ? job.rayParameter->row(y) : nullptr;
-            uint8_t* normalRow = job.normals ? job.normals->row(y) : nullptr;
-            glm::dvec3 normal(0.0);
-            if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
-            LazyExactHit exactHit(ray, hit, job.tmin);  // worked out only if a byte needs it
-            if (colorRow) {
-                const std::array<uint8_t, 3> c =
-                    !any      ? job.background
-                    : job.fog ? job.fog->bytes(*job.shader, job.needNormal, ray, hit, normal, exactHit,
-                                             job.viewDirection)
-                    : job.needNormal ? job.shader->colorBytes(ray, hit, normal, exactHit)
-                                     : Shader::flatBytes(*hit.getMaterial());
-                colorRow[3 * i] = c[0];
-                colorRow[3 * i + 1] = c[1];
-                colorRow[3 * i + 2] = c[2];
-            }
-            if (normalRow) {
-                const std::array<uint8_t, 3> n =
-                    any ? job.shader->normalBytes(ray, hit, normal, exactHit) : std::array<uint8_t, 3>{0, 0, 0};
-                normalRow[3 * i] = n[0];
-                normalRow[3 * i + 1] = n[1];
-                normalRow[3 * i + 2] = n[2];
-            }
-            if (depthRow) {
-                const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
-                depthRow[3 * i] = depthRow[3 * i + 1] = depthRow[3 * i + 2] = d;
-            }
-            if (tRow)
-                tRow[i] = any ? rayParameterOf(ray, hit, job.tmin)
-                              : std::numeric_limits<float>::infinity();
-        };
-        // A camera whose rays are not parallel has its tiles of kTile x kBand pixels walk the
-        // BVH together (Group::intersectPacket): the same hits, a fraction of the walk.
-        constexpr int kTile = 8;
-        std::vector<Ray> tileRays;
-        try {
-            tileRays.reserve(kTile * kBand);
-            for (;;) {
-                y0 = counters.nextBand.fetch_add(kBand);
-                if (y0 >= job.h) break;
-                y1 = std::min(job.h, y0 + kBand);
-                if (!job.parallel && job.root) {
-                    for (int x0 = 0; x0 < job.w; x0 += kTile) {
-                        const int x1 = std::min(job.w, x0 + kTile);
-                        tileRays.clear();
-                        for (int y = y0; y < y1; ++y)
-                            for (int i = x0; i < x1; ++i)
-                                tileRays.push_back(job.camera->generateRay(pixelSample(i, job.h - 1 - y, job.w, job.h)));
-                        const int n = static_cast<int>(tileRays.size());
-                        const Ray* rays[kTile * kBand];
-                        Hit hits[kTile * kBand];
-                        bool any[kTile * kBand];
-                        for (int k = 0; k < n; ++k) rays[k] = &tileRays[static_cast<size_t>(k)];
-                        job.root->intersectPacket(rays, hits, any, n, job.tmin);
-                        int k = 0;
-                        for (int y = y0; y < y1; ++y)
-                            for (int i = x0; i < x1; ++i, ++k) writePixel(i, y, tileRays[static_cast<size_t>(k)], hits[k], any[k]);
-                    }
-                } else {
-                    for (int y = y0; y < y1; ++y) {
-                        const int j = job.h - 1 - y;  // rows from the top; j counts from the bottom
-                        for (int i = 0; i < job.w; ++i) {
-                            const ScreenSample sample = pixelSample(i, j, job.w, job.h);
-                            const Ray ray = job.parallel ? parallelRay(*job.parallel, sample)
-                                                             : job.camera->generateRay(sample);
-                            Hit hit;
-                            const bool any = job.root && job.root->intersect(ray, hit, job.tmin);
-                            writePixel(i, y, ray, hit, any);
-                        }
-                    }
-                }
-                const int done = counters.rowsDone.fetch_add(y1 - y0) + (y1 - y0);
-                y0 = y1 = 0;
-                if (done == job.h) counters.rowsDone.notify_all();
-                if (reportProgress) {
-                    const int percent = static_cast<int>(100LL * done / job.h);
-                    if (percent != lastReported) {
-                        std::fprintf(stderr, "\rrendering: %3d%%", percent);
-                        lastReported = percent;
-                    }
-                }
-            }
-        } catch (...) {
-            {
-                const std::lock_guard lock(counters.failureMutex);
-                if (!counters.failure) counters.failure = std::current_exception();
-            }
-            // No band is handed out from here on. What was not yet handed out, and this
-            // worker's own band, count as done; the others finish the bands they hold.
-            const int untaken = std::max(0, job.h - counters.nextBand.exchange(job.h));
-            const int done = counters.rowsDone.fetch_add(untaken + (y1 - y0)) + untaken + (y1 - y0);
-            if (done == job.h) counters.rowsDone.notify_all();
-        }
-    };
     const int threads = std::max(1, std::min(settings.threads, h));
     std::vector<std::thread> pool;
     try {
         pool.reserve(static_cast<size_t>(threads - 1));
         for (int t = 1; t < threads; ++t) {
             // Each helper holds the counters until it is done with them.
-            pool.emplace_back([worker, job, shared] { worker(job, false); });
+            pool.emplace_back([job, shared] { work(job, false); });
         }
     } catch (const std::exception&) {
         // No more threads to be had: the ones running (and this one) finish the image.
     }
     for (auto& t : pool) t.detach();
-    worker(job, settings.progress);
+    work(job, settings.progress);
     for (int done = shared->rowsDone.load(); done < h; done = shared->rowsDone.load())
         shared->rowsDone.wait(done);
     if (shared->failure) std::rethrow_exception(shared->failure);

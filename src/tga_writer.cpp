@@ -9,17 +9,19 @@ namespace rt {
 
 namespace {
 
+// src and dst may be the same (TgaRowWriter swaps in place).
 void swapRedAndBlueBytewise(const uint8_t* src, uint8_t* dst, size_t n) {
     for (size_t x = 0; x < n; x += 3) {
-        dst[x] = src[x + 2];
-        dst[x + 1] = src[x + 1];
-        dst[x + 2] = src[x];
+        const uint8_t r = src[x], g = src[x + 1], b = src[x + 2];
+        dst[x] = b;
+        dst[x + 1] = g;
+        dst[x + 2] = r;
     }
 }
 
 #if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
 // Sixteen bytes at a time with one byte shuffle (SSSE3's pshufb): five pixels and one byte of
-// the next, which the next step (or the tail) writes again. Byte by byte, the swap was about
+// the next, which the next step (or the tail) writes again (unchanged, so src may be dst). Byte by byte, the swap was about
 // a tenth of a 200x200 render; without SSSE3 the compiler cannot do the shuffle in one
 // instruction, so the machine is asked first.
 __attribute__((target("ssse3"))) void swapRedAndBlueShuffled(const uint8_t* src, uint8_t* dst, size_t n) {
@@ -49,14 +51,13 @@ void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) {
 void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) { swapRedAndBlueBytewise(src, dst, n); }
 #endif
 
-}  // namespace
-
-void writeTga(const Image& image, OutputFile& file) {
-    const int w = image.width();
-    const int h = image.height();
+void checkTgaSize(int w, int h) {
     if (w < 1 || h < 1 || w > kMaxTgaDimension || h > kMaxTgaDimension)
         throw std::invalid_argument("a TGA image is 1 to 65535 pixels wide and high");
-    std::array<uint8_t, 18> header{};
+}
+
+void fillTgaHeader(int w, int h, uint8_t* header) {
+    std::memset(header, 0, kTgaHeaderBytes);
     header[2] = 2;  // uncompressed true-colour
     header[12] = static_cast<uint8_t>(w & 0xff);
     header[13] = static_cast<uint8_t>(w >> 8);
@@ -64,6 +65,16 @@ void writeTga(const Image& image, OutputFile& file) {
     header[15] = static_cast<uint8_t>(h >> 8);
     header[16] = 24;
     header[17] = 0x20;  // top-left origin
+}
+
+}  // namespace
+
+void writeTga(const Image& image, OutputFile& file) {
+    const int w = image.width();
+    const int h = image.height();
+    checkTgaSize(w, h);
+    std::array<uint8_t, kTgaHeaderBytes> header;
+    fillTgaHeader(w, h, header.data());
     file.write(header.data(), header.size());
 
     // Swizzle to BGR through a buffer of at most 32 KiB, sized to the image: few system calls,
@@ -80,6 +91,24 @@ void writeTga(const Image& image, OutputFile& file) {
         }
         file.write(chunk.data(), rowBytes * static_cast<size_t>(rows));
     }
+}
+
+TgaRowWriter::TgaRowWriter(OutputFile& file, int width, int height)
+    : m_file(file), m_width(width), m_height(height) {
+    checkTgaSize(width, height);
+}
+
+void TgaRowWriter::takeRows(int y0, int rows, uint8_t* pixels) {
+    const size_t rowBytes = static_cast<size_t>(m_width) * 3;
+    const size_t bytes = rowBytes * static_cast<size_t>(rows);
+    swapRedAndBlue(pixels, pixels, bytes);
+    if (y0 == 0) {
+        fillTgaHeader(m_width, m_height, pixels - kTgaHeaderBytes);
+        m_file.writeAt(pixels - kTgaHeaderBytes, kTgaHeaderBytes + bytes, 0);
+    } else {
+        m_file.writeAt(pixels, bytes, kTgaHeaderBytes + static_cast<uint64_t>(y0) * rowBytes);
+    }
+    m_rowsTaken.fetch_add(rows);
 }
 
 }  // namespace rt

@@ -4,8 +4,10 @@
 #include <string>
 
 #include "raytracer/image.h"
+#include "raytracer/image_bands.h"
 #include "raytracer/oiio_module.h"
 #include "raytracer/output_file.h"
+#include "raytracer/tga_writer.h"
 
 namespace rt {
 
@@ -28,7 +30,13 @@ public:
     explicit ImageDestination(const std::string& path);
     ~ImageDestination();
 
-    // Writes the image to the temporary. Throws InputError.
+    // For a TGA name: a sink that writes the rows of a width x height image into the temporary
+    // as the renderer finishes them (ImageBands), so that the image is never held whole; null
+    // for other formats, which OpenImageIO encodes (and checks) whole. Throws
+    // std::invalid_argument for a size a TGA cannot hold.
+    RowSink* rowSink(int width, int height);
+    // Writes the image to the temporary; after rowSink, checks instead that every row came
+    // (image unused). Throws InputError.
     void write(const Image& image);
     // Puts the written image in place (alone: see file()). Throws InputError.
     void commit() { m_file->commit(); }
@@ -37,6 +45,7 @@ public:
 
 private:
     std::unique_ptr<OutputFile> m_file;
+    std::unique_ptr<TgaRowWriter> m_rows;  // after rowSink
     bool m_isTga;
 };
 

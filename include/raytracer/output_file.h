@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,6 +37,10 @@ public:
 
     // Appends bytes; throws InputError on failure (a full disk, say).
     void write(const void* data, size_t size);
+    // Writes bytes at offset, from any thread (pwrite), for a file written in pieces in any
+    // order; not mixed with write(). The pieces must not overlap: the final size is checked
+    // against the sum of all bytes written. Throws InputError on failure.
+    void writeAt(const void* data, size_t size, uint64_t offset);
     // For a writer that writes temporaryPath() itself: its size is then not checked.
     void closeForExternalWriter();
 
@@ -67,7 +72,7 @@ private:
     bool m_committed = false;
     bool m_targetWasFile = false;
     Placed m_placed = Placed::Nothing;
-    uint64_t m_written = 0;
+    std::atomic<uint64_t> m_written{0};
     int m_slot = -1;  // in the signal handler's table
 };
 

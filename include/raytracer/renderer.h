@@ -6,6 +6,7 @@
 #include "raytracer/float_image.h"
 #include "raytracer/hit.h"
 #include "raytracer/image.h"
+#include "raytracer/image_bands.h"
 #include "raytracer/ray.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene.h"
@@ -90,8 +91,18 @@ private:
     Bounded m_dmaxFromOrigin;  // dmax - origin    // 255 / (dmax - dmin) of their doubles, for the rounded methods
 };
 
+// Where render() puts each 8-bit image: by default whole in RenderedImages; an image given a
+// sink here goes to it instead, band by band as its rows are done (ImageBands), and is left
+// empty in RenderedImages. The sinks outlive the call.
+struct ImageSinks {
+    RowSink* color = nullptr;
+    RowSink* depth = nullptr;
+    RowSink* normals = nullptr;
+};
+
 // Casts one ray per pixel through the scene's camera. Each pixel depends on nothing but its
-// coordinates, so the images are the same whatever the number of threads.
-RenderedImages render(Scene& scene, const RenderSettings& settings);
+// coordinates, so the images are the same whatever the number of threads. Throws what a
+// worker threw (std::bad_alloc, a sink's InputError) once every band is accounted for.
+RenderedImages render(Scene& scene, const RenderSettings& settings, const ImageSinks& sinks = {});
 
 }  // namespace rt

@@ -1476,7 +1476,8 @@ CASES = [
                r"of this machine's \d+ MiB of memory",
          scene=GOOD, memory_limit_mb=1024, runner=image_too_large(1), timeout=5),
     Case("memory.image_over_address_space_limit", "memory",
-         "`-size 20000 20000` (1.1 GiB per image) under `ulimit -v` 1 GiB", render(size=("20000", "20000")), 1,
+         "`-size 20000 20000 -output out.png` (1.1 GiB: a format OpenImageIO encodes is held whole; a TGA is "
+         "written as its rows are done) under `ulimit -v` 1 GiB", render_as("out.png", size=("20000", "20000")), 1,
          P + "out of memory", scene=GOOD, memory_limit_mb=1024, timeout=5,
          sanitized_skip="ASan's operator new reports and aborts on a failed allocation instead of "
                         "throwing std::bad_alloc, so the program's own message cannot be seen"),
