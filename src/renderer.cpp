@@ -114,6 +114,7 @@ struct Job {
     ImageBands* color;
     ImageBands* depth;
     ImageBands* normals;
+    int colorRed, normalsRed;  // the byte of a pixel red goes to, 0 or 2 (ImageBands::redByte)
     const DepthMapping* depthMapping;
     FloatImage* rayParameter;
     const Shader* shader;
@@ -161,9 +162,10 @@ __attribute__((always_inline)) inline void writePixel(const Job& job, const RowT
     if constexpr (kFlat) {
         if (rows.color) {
             const std::array<uint8_t, 3>& c = any ? Shader::flatBytes(*hit.getMaterial()) : job.background;
-            rows.color[3 * i] = c[0];
-            rows.color[3 * i + 1] = c[1];
-            rows.color[3 * i + 2] = c[2];
+            uint8_t* p = rows.color + 3 * i;
+            p[job.colorRed] = c[0];
+            p[1] = c[1];
+            p[2 - job.colorRed] = c[2];
         }
     } else {
         glm::dvec3 normal(0.0);
@@ -175,16 +177,18 @@ __attribute__((always_inline)) inline void writePixel(const Job& job, const RowT
                 : job.fog ? job.fog->bytes(*job.shader, job.needNormal, ray, hit, normal, exactHit, job.viewDirection)
                 : job.needNormal ? job.shader->colorBytes(ray, hit, normal, exactHit)
                                  : Shader::flatBytes(*hit.getMaterial());
-            rows.color[3 * i] = c[0];
-            rows.color[3 * i + 1] = c[1];
-            rows.color[3 * i + 2] = c[2];
+            uint8_t* p = rows.color + 3 * i;
+            p[job.colorRed] = c[0];
+            p[1] = c[1];
+            p[2 - job.colorRed] = c[2];
         }
         if (rows.normals) {
             const std::array<uint8_t, 3> n =
                 any ? job.shader->normalBytes(ray, hit, normal, exactHit) : std::array<uint8_t, 3>{0, 0, 0};
-            rows.normals[3 * i] = n[0];
-            rows.normals[3 * i + 1] = n[1];
-            rows.normals[3 * i + 2] = n[2];
+            uint8_t* p = rows.normals + 3 * i;
+            p[job.normalsRed] = n[0];
+            p[1] = n[1];
+            p[2 - job.normalsRed] = n[2];
         }
         if (rows.rayParameter)
             rows.rayParameter[i] = any ? rayParameterOf(ray, hit, job.tmin) : std::numeric_limits<float>::infinity();
@@ -339,6 +343,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings, const ImageS
     const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
     const Job job{w, h, tmin, background, &camera, camera.parallelRayContext(),
                   scene.root, color ? &*color : nullptr, depth ? &*depth : nullptr, normals ? &*normals : nullptr,
+                  color ? color->redByte() : 0, normals ? normals->redByte() : 0,
                   depthMapping ? &*depthMapping : nullptr, settings.rayParameter ? &images.rayParameter : nullptr,
                   &shader, needNormal, scene.fog ? &*scene.fog : nullptr, camera.viewDirection(), shared.get()};
     const int threads = std::max(1, std::min(settings.threads, h));

@@ -9,47 +9,17 @@ namespace rt {
 
 namespace {
 
-// src and dst may be the same (TgaRowWriter swaps in place).
-void swapRedAndBlueBytewise(const uint8_t* src, uint8_t* dst, size_t n) {
-    for (size_t x = 0; x < n; x += 3) {
-        const uint8_t r = src[x], g = src[x + 1], b = src[x + 2];
-        dst[x] = b;
-        dst[x + 1] = g;
-        dst[x + 2] = r;
-    }
-}
-
-#if (defined(__x86_64__) || defined(__i386__)) && (defined(__GNUC__) || defined(__clang__))
-// Sixteen bytes at a time with one byte shuffle (SSSE3's pshufb): five pixels and one byte of
-// the next, which the next step (or the tail) writes again (unchanged, so src may be dst). Byte by byte, the swap was about
-// a tenth of a 200x200 render; without SSSE3 the compiler cannot do the shuffle in one
-// instruction, so the machine is asked first.
-__attribute__((target("ssse3"))) void swapRedAndBlueShuffled(const uint8_t* src, uint8_t* dst, size_t n) {
-    typedef uint8_t Bytes16 __attribute__((vector_size(16)));
-    size_t x = 0;
-    for (; x + 16 <= n; x += 15) {
-        Bytes16 v;
-        std::memcpy(&v, src + x, sizeof v);
-#if defined(__clang__)
-        v = __builtin_shufflevector(v, v, 2, 1, 0, 5, 4, 3, 8, 7, 6, 11, 10, 9, 14, 13, 12, 15);
-#else
-        v = __builtin_shuffle(v, Bytes16{2, 1, 0, 5, 4, 3, 8, 7, 6, 11, 10, 9, 14, 13, 12, 15});
-#endif
-        std::memcpy(dst + x, &v, sizeof v);
-    }
-    swapRedAndBlueBytewise(src + x, dst + x, n - x);
-}
-
+// Byte by byte: only a whole image is swapped (writeTga); the renderer writes the rows a
+// TgaRowWriter takes in B, G, R order already. (A 16-byte SSSE3 shuffle is faster, but asking
+// the processor whether it has one, __builtin_cpu_supports, costs every run several cpuid
+// instructions at start-up, each a trap to the hypervisor on a virtual machine.)
 void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) {
-    static const bool hasShuffle = __builtin_cpu_supports("ssse3");
-    if (hasShuffle)
-        swapRedAndBlueShuffled(src, dst, n);
-    else
-        swapRedAndBlueBytewise(src, dst, n);
+    for (size_t x = 0; x < n; x += 3) {
+        dst[x] = src[x + 2];
+        dst[x + 1] = src[x + 1];
+        dst[x + 2] = src[x];
+    }
 }
-#else
-void swapRedAndBlue(const uint8_t* src, uint8_t* dst, size_t n) { swapRedAndBlueBytewise(src, dst, n); }
-#endif
 
 void checkTgaSize(int w, int h) {
     if (w < 1 || h < 1 || w > kMaxTgaDimension || h > kMaxTgaDimension)
@@ -101,7 +71,6 @@ TgaRowWriter::TgaRowWriter(OutputFile& file, int width, int height)
 void TgaRowWriter::takeRows(int y0, int rows, uint8_t* pixels) {
     const size_t rowBytes = static_cast<size_t>(m_width) * 3;
     const size_t bytes = rowBytes * static_cast<size_t>(rows);
-    swapRedAndBlue(pixels, pixels, bytes);
     if (y0 == 0) {
         fillTgaHeader(m_width, m_height, pixels - kTgaHeaderBytes);
         m_file.writeAt(pixels - kTgaHeaderBytes, kTgaHeaderBytes + bytes, 0);

@@ -19,10 +19,13 @@ public:
     // Bytes the sink may fill just before the first row (a file's header), so that the first
     // rows and the header go out together.
     virtual size_t headerRoom() const { return 0; }
-    // Rows y0 .. y0 + rows - 1 (counted from the top), complete, RGB, one after another at
-    // pixels; when y0 is 0, the headerRoom() bytes before pixels are the sink's too. The sink may
-    // overwrite all of them (swap channels in place). Called once for every row, from any
-    // thread, in any order. Throws on failure (InputError for a full disk).
+    // Whether its pixels come as B, G, R (a TGA's order: then no pass swaps them) instead of
+    // R, G, B.
+    virtual bool takesBgr() const { return false; }
+    // Rows y0 .. y0 + rows - 1 (counted from the top), complete, one after another at pixels;
+    // when y0 is 0, the headerRoom() bytes before pixels are the sink's to fill. Called once
+    // for every row, from any thread, in any order. Throws on failure (InputError for a full
+    // disk).
     virtual void takeRows(int y0, int rows, uint8_t* pixels) = 0;
 };
 
@@ -43,6 +46,9 @@ public:
     ImageBands(const ImageBands&) = delete;
     ImageBands& operator=(const ImageBands&) = delete;
 
+    // The byte of a pixel its red goes to, 0 or 2 (the sink's order: RowSink::takesBgr); green
+    // is always byte 1.
+    int redByte() const { return m_sink && m_sink->takesBgr() ? 2 : 0; }
     // Where rows y0 .. y1 - 1 go: row y0's first byte; each next row 3 width bytes further.
     // y0 is a multiple of bandRows, y1 at most y0 + bandRows. Throws std::bad_alloc.
     uint8_t* band(int y0, int y1);

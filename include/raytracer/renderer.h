@@ -92,8 +92,8 @@ private:
 };
 
 // Where render() puts each 8-bit image: by default whole in RenderedImages; an image given a
-// sink here goes to it instead, band by band as its rows are done (ImageBands), and is left
-// empty in RenderedImages. The sinks outlive the call.
+// sink here goes to it instead, band by band as its rows are done (ImageBands), in the
+// sink's channel order, and is left empty in RenderedImages. The sinks outlive the call.
 struct ImageSinks {
     RowSink* color = nullptr;
     RowSink* depth = nullptr;

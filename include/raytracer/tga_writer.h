@@ -20,13 +20,15 @@ inline constexpr size_t kTgaHeaderBytes = 18;
 void writeTga(const Image& image, OutputFile& file);
 
 // The same file, written as the renderer finishes its rows (ImageBands), so that the image
-// is never held whole: each piece of rows at its place in the file (OutputFile::writeAt), the
-// header with the first rows. The file is complete once every row has been taken.
+// is never held whole: each piece of rows, already B, G, R, at its place in the file
+// (OutputFile::writeAt), the header with the first rows. The file is complete once every row
+// has been taken.
 class TgaRowWriter : public RowSink {
 public:
     // Throws std::invalid_argument for a size a TGA header cannot state.
     TgaRowWriter(OutputFile& file, int width, int height);
     size_t headerRoom() const override { return kTgaHeaderBytes; }
+    bool takesBgr() const override { return true; }
     void takeRows(int y0, int rows, uint8_t* pixels) override;
     bool complete() const { return m_rowsTaken.load() == m_height; }
 

@@ -33,8 +33,10 @@ using testing::TempDir;
 // Keeps every row it is given, and how they came.
 class RecordingSink : public RowSink {
 public:
-    RecordingSink(int width, int height, size_t room = 0) : m_width(width), m_room(room), m_rows(static_cast<size_t>(height)) {}
+    RecordingSink(int width, int height, size_t room = 0, bool bgr = false)
+        : m_width(width), m_room(room), m_bgr(bgr), m_rows(static_cast<size_t>(height)) {}
     size_t headerRoom() const override { return m_room; }
+    bool takesBgr() const override { return m_bgr; }
     void takeRows(int y0, int rows, uint8_t* pixels) override {
         const std::lock_guard lock(m_mutex);
         calls.emplace_back(y0, rows);
@@ -52,14 +54,18 @@ public:
 private:
     int m_width;
     size_t m_room;
+    bool m_bgr;
     std::mutex m_mutex;
     std::vector<std::vector<uint8_t>> m_rows;
 };
 
 uint8_t pattern(int x, int y, int c) { return static_cast<uint8_t>(x * 7 + y * 13 + c * 101); }
 
-// Fills bands of the image in the given order, as the renderer does, from several threads.
+// Fills bands of the image in the given order, as the renderer does, from several threads,
+// each pixel's channels in the sink's order.
 void fillBands(ImageBands& bands, int width, int height, int bandRows, const std::vector<int>& order, int threads) {
+    const int red = bands.redByte();
+    const int byteOf[3] = {red, 1, 2 - red};
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t) {
         pool.emplace_back([&, t] {
@@ -68,7 +74,8 @@ void fillBands(ImageBands& bands, int width, int height, int bandRows, const std
                 uint8_t* p = bands.band(y0, y1);
                 for (int y = y0; y < y1; ++y)
                     for (int x = 0; x < width; ++x)
-                        for (int c = 0; c < 3; ++c) p[(static_cast<size_t>(y - y0) * width + x) * 3 + c] = pattern(x, y, c);
+                        for (int c = 0; c < 3; ++c)
+                            p[(static_cast<size_t>(y - y0) * width + x) * 3 + byteOf[c]] = pattern(x, y, c);
                 bands.bandDone(y0, y1);
             }
         });
@@ -150,9 +157,9 @@ std::string tgaOfWholeImage(const Image& image, const TempDir& dir) {
     return readFile(path);
 }
 
-// Streamed through TgaRowWriter, in any order of bands from any threads, a TGA is byte for
-// byte the one writeTga writes of the whole image; every narrow width too (the in-place swap's
-// tail), and a picture of one chunk as of many.
+// Streamed through TgaRowWriter (which takes B, G, R), in any order of bands from any threads,
+// a TGA is byte for byte the one writeTga writes of the whole image, for narrow and wide
+// images, of one chunk and of many.
 TEST(TgaRowWriter, StreamedFileIsTheWholeImagesFile) {
     TempDir dir;
     std::mt19937 random(11);
@@ -214,8 +221,8 @@ TEST(OutputFile, PiecesWrittenAtTheirOffsets) {
     EXPECT_EQ(dir.list(), std::vector<std::string>{"out.bin"});
 }
 
-// render() with sinks: the streamed images are the ones it returns without them, and are
-// left empty in what it returns.
+// render() with sinks: the streamed images are the ones it returns without them, in the
+// sink's channel order, and are left empty in what it returns.
 TEST(Render, StreamedImagesAreTheWholeOnes) {
     std::string text = "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 7 }\n"
                        "Materials { numMaterials 2 PhongMaterial { diffuseColor 1 0.5 0 }"
@@ -227,7 +234,8 @@ TEST(Render, StreamedImagesAreTheWholeOnes) {
     text += "}\n";
     const int width = 300, height = 190;  // 8-row bands, 80-row chunks: the last ones partial
     for (int threads : {1, 3}) {
-        for (bool normals : {false, true}) {
+        for (bool bgr : {false, true}) {
+            const bool normals = bgr;
             RenderSettings settings;
             settings.width = width;
             settings.height = height;
@@ -236,19 +244,25 @@ TEST(Render, StreamedImagesAreTheWholeOnes) {
             settings.threads = threads;
             Scene whole = parseScene(text, "scene.txt");
             const RenderedImages expected = render(whole, settings);
-            RecordingSink color(width, height, 18), depth(width, height), normal(width, height);
+            RecordingSink color(width, height, 18, bgr), depth(width, height), normal(width, height, 0, bgr);
             Scene streamed = parseScene(text, "scene.txt");
             const RenderedImages images =
                 render(streamed, settings, ImageSinks{&color, &depth, normals ? &normal : nullptr});
             EXPECT_EQ(images.color.width(), 0);
             EXPECT_EQ(images.depth.width(), 0);
             EXPECT_EQ(images.normals.width(), 0);
+            // The whole image's row y, its pixels' red and blue swapped for a B, G, R sink.
+            auto rowOf = [&](const Image& image, int y) {
+                std::vector<uint8_t> row(image.row(y), image.row(y) + 3 * width);
+                if (bgr)
+                    for (size_t x = 0; x < row.size(); x += 3) std::swap(row[x], row[x + 2]);
+                return row;
+            };
             for (int y = 0; y < height; ++y) {
-                const size_t rowBytes = 3 * width;
-                ASSERT_EQ(color.row(y), std::vector<uint8_t>(expected.color.row(y), expected.color.row(y) + rowBytes)) << y;
-                ASSERT_EQ(depth.row(y), std::vector<uint8_t>(expected.depth.row(y), expected.depth.row(y) + rowBytes)) << y;
+                ASSERT_EQ(color.row(y), rowOf(expected.color, y)) << y;
+                ASSERT_EQ(depth.row(y), std::vector<uint8_t>(expected.depth.row(y), expected.depth.row(y) + 3 * width)) << y;
                 if (normals) {
-                    ASSERT_EQ(normal.row(y), std::vector<uint8_t>(expected.normals.row(y), expected.normals.row(y) + rowBytes));
+                    ASSERT_EQ(normal.row(y), rowOf(expected.normals, y)) << y;
                 }
             }
         }
