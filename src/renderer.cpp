@@ -51,6 +51,24 @@ DepthMapping::DepthMapping(const DepthRange& range, const DepthOrigin* origin)
         m_origin = origin;
         m_dmaxFromOrigin = origin->offsetOf(m_exactDmax);
     }
+    // scaled()'s bound. With S = m_scale, D = dmax's Bounded (or its offset from the origin)
+    // and x the hit's, s = fl(D - x) is within u|s| + D.e + x.e of the exact D - x, and
+    // q = fl(s S.v) within u|q| <= u (1 + u) |S.v| |s| of s S.v, so
+    //   |q - exact| <= u|q| + |s| S.e + (|S.v| + S.e)(u|s| + D.e + x.e)
+    //             <= (u(1 + u)|S.v| + S.e + u(|S.v| + S.e)) |s| + (|S.v| + S.e)(D.e + x.e)  =: E.
+    // floor(fl(q - e)) <= floor(q - E) and floor(fl(q + e)) >= floor(q + E) hold once
+    // e (1 - u) >= E + u|q|, that is for e >= (E + u(1 + u)|S.v||s|) / (1 - u); and the bound as
+    // computed per pixel, (K1 + K2 x.e) + K3 |s|, has three roundings of non-negative terms on
+    // any path, so it is at least (1 - u)^3 of its exact value. Hence each K is the exact
+    // coefficient times (1 + 4u) / (1 - u)^4: with 3u >= 2u(1 + u) in K3, and two roundBoundUp
+    // (each (1 + 8u), then 2^-1000 for underflow: the per-pixel products' included) over the few
+    // roundings made here. Then lo == hi decides the byte; otherwise exactByte searches
+    // [floor(q - e), floor(q + e)].
+    const double sv = std::fabs(m_scale.value), se = m_scale.error;
+    m_k2 = roundBoundUp(roundBoundUp(sv + se));
+    m_k3 = roundBoundUp(roundBoundUp((3 * kUnitRoundoff * sv + se) + kUnitRoundoff * (sv + se)));
+    m_k1 = roundBoundUp(roundBoundUp(m_k2 * m_dmax.error));
+    m_k1FromOrigin = roundBoundUp(roundBoundUp(m_k2 * m_dmaxFromOrigin.error));
 }
 
 uint8_t DepthMapping::roundedByte(bool singlePrecision, const Hit& hit) const {

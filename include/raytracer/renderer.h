@@ -72,10 +72,17 @@ private:
         if (v >= 255) return 255;
         return static_cast<uint8_t>(v);
     }
-    // q = 255 (dmax - t) / (dmax - dmin), with its error bound.
+    // q = 255 (dmax - t) / (dmax - dmin) as q = (D - x) scale, with D - x = dmax - t or, for a
+    // hit measured from the depth origin, (dmax - origin) - (t - origin); and a bound e on its
+    // error large enough that floor(q - e) and floor(q + e), each rounded, bracket the exact
+    // byte. e = (K1 + K2 x.error) + K3 |D - x|, three constants (the constructor derives them):
+    // a third of the operations of carrying the bound through the subtraction and the product.
     Bounded scaled(const Hit& hit) const {
-        if (m_origin && hit.getDepthOrigin() == m_origin) return (m_dmaxFromOrigin - hit.getDepthOffset()) * m_scale;
-        return (m_dmax - Bounded{hit.getT(), hit.getTError()}) * m_scale;
+        const bool fromOrigin = m_origin && hit.getDepthOrigin() == m_origin;
+        const Bounded x = hit.getDepthOffset();  // t itself when the hit has no origin
+        const double s = (fromOrigin ? m_dmaxFromOrigin.value : m_dmax.value) - x.value;
+        const double error = ((fromOrigin ? m_k1FromOrigin : m_k1) + m_k2 * x.error) + m_k3 * std::fabs(s);
+        return Bounded{s * m_scale.value, error};
     }
     // The byte as arithmetic that is not exact rounds it.
     uint8_t roundedByte(bool singlePrecision, const Hit& hit) const;
@@ -86,9 +93,10 @@ private:
     float m_singleDmax, m_singleDmin;  // for the single-precision methods
     exact::Rational m_exactDmax, m_exactDmin;
     Bounded m_scale;          // 255 / (dmax - dmin) of the exact decimals, rounded
-    double m_roundedScale;
+    double m_roundedScale;    // 255 / (dmax - dmin) of their doubles, for the rounded methods
     const DepthOrigin* m_origin = nullptr;
-    Bounded m_dmaxFromOrigin;  // dmax - origin    // 255 / (dmax - dmin) of their doubles, for the rounded methods
+    Bounded m_dmaxFromOrigin;  // dmax - origin
+    double m_k1 = 0.0, m_k1FromOrigin = 0.0, m_k2 = 0.0, m_k3 = 0.0;  // scaled()'s error bound
 };
 
 // Where render() puts each 8-bit image: by default whole in RenderedImages; an image given a
