@@ -733,7 +733,9 @@ def machine_info():
         info["commit"] = rev.stdout.strip() if rev.returncode == 0 else "(no commit yet)"
         # The run's own outputs do not count: the plot is rewritten before this is asked.
         dirty = subprocess.run(["git", "status", "--porcelain", "--", ".",
-                                ":(exclude)BENCHMARKS.md", ":(exclude)bench/time_vs_error.png"],
+                                ":(exclude)BENCHMARKS.md", ":(exclude)bench/time_vs_error.png",
+                                ":(exclude)bench/scaling_spheres.png",
+                                ":(exclude)bench/scaling_resolution.png"],
                                cwd=REPO_DIR, capture_output=True, text=True).stdout.strip()
         if dirty:
             info["commit"] += " (working tree has uncommitted changes)"
@@ -1212,18 +1214,25 @@ def new_paths_report(bench, res, note=None):
           "as one user geometry that moves each ray itself, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
           "tiles, parallel readers; `bench/README.md`)." % bench.threads, ""]
     L += comparison_table(res["cases"])
-    L += ["Where ours loses (perf record on reduced cases, 2026-12-15):", "",
-          "- Perspective rays (spheres, transforms, cylinders and cones): the render phase. "
-          "Our binary BVH is traversed one ray at a time in double, with bounded arithmetic "
-          "(`Group::intersectOther` about two thirds of the profile on `persp_random`); "
-          "Embree traverses its 8-wide BVH with 16-ray packets in float.",
-          "- Meshes: the parse phase. Each `Triangle` is built with its exact normal in GMP "
-          "rationals and that normal's correctly rounded unit vector (`exact::unitVector`), "
-          "which is most of the parse and of the peak memory; the BVH build comes next.",
-          "- Orthographic cylinders and cones: fixed in this round (the same solid met twice "
-          "along a ray compared its exact depth with itself; a ray parallel to a cylinder's "
-          "axis went to exact arithmetic), but the grid still does less for them than for "
-          "spheres.", ""]
+    L += ["Where ours loses (perf record -g at 1024x1024 to 2048x2048, 2026-12-22):", "",
+          "- Perspective spheres: the packet walk of the four-wide BVH (about a third of the "
+          "profile, mostly cache misses on nodes and on the objects of rays the float miss "
+          "filter passes), the per-pixel output (about 10%) and `Sphere::normalError` (about "
+          "8%: shading bounds a normal at every pixel, since a perspective camera can show back "
+          "faces). Embree walks an 8-wide BVH with 16-ray packets.",
+          "- Meshes: the render, cache misses on the grid's entries, the triangles' kernel data "
+          "and the hit's `Triangle` (material, normal); in parse and build the exact normals "
+          "(about 14%), the serial construction of the triangles and the flattening (a virtual "
+          "`boundingBox()` per primitive). Memory: a `Triangle` 72 B, exact vertex decimals "
+          "48 B a vertex, grid entry and kernel data 64 B a triangle.",
+          "- Transforms: each primitive below a Transform is now in the group's BVH through its "
+          "exactly composed matrix; what is left is the sphere test in object space (about 20%) "
+          "and moving the ray there (about 12%); the rest is the perspective path's.",
+          "- Cylinders and cones: under the orthographic camera the grid walk (about a third, "
+          "mostly the cache miss on each solid's material in `NearestHit::consider`) and the "
+          "double filter (`CappedQuadric::filtered`, 29%); under the perspective camera the "
+          "filter (27%) and the packet walk (20%). The solids (184 B each) lie in file order, "
+          "not in the accelerators' order.", ""]
     if res["variants"]:
         L += ["Embree's alternatives, each in one loop with Embree's default and ours on the "
               "case it concerns (ratio = alternative / default; differing pixels against "
