@@ -9,15 +9,8 @@ namespace rt {
 
 namespace {
 
-using plain_run::endsToken;
 using plain_run::isSpace;
-
-// Whether the token at `at` is exactly word (a literal: compared inline, without a call).
-template <size_t N>
-bool wordAt(std::string_view text, size_t at, const char (&word)[N]) {
-    constexpr size_t n = N - 1;
-    return text.size() - at >= n && __builtin_memcmp(text.data() + at, word, n) == 0 && endsToken(text, at + n);
-}
+using plain_run::wordAt;
 
 constexpr char kMaterialIndex[] = "MaterialIndex";
 constexpr size_t kMaterialIndexSize = sizeof kMaterialIndex - 1;

@@ -22,9 +22,12 @@ inline bool isSpace(char c) { return c == ' ' || c == '\n' || c == '\t' || c == 
 inline bool endsToken(std::string_view text, size_t at) {
     return at == text.size() || isSpace(text[at]) || text[at] == '{' || text[at] == '}';
 }
-// Whether the token at `at` is exactly word.
-inline bool wordAt(std::string_view text, size_t at, std::string_view word) {
-    return text.substr(at, word.size()) == word && endsToken(text, at + word.size());
+// Whether the token at `at` (at most text.size()) is exactly word, a literal: compared inline,
+// without a call, since a run looks at every token of a large scene.
+template <size_t N>
+bool wordAt(std::string_view text, size_t at, const char (&word)[N]) {
+    constexpr size_t n = N - 1;
+    return text.size() - at >= n && __builtin_memcmp(text.data() + at, word, n) == 0 && endsToken(text, at + n);
 }
 
 // Where the line "MaterialIndex n" at `at` ends, with index set to n, if it is plain (at most
