@@ -13,6 +13,7 @@
 #include "raytracer/exact.h"
 #include "raytracer/quadric_run.h"
 #include "raytracer/scene_parser.h"
+#include "test_run_scenes.h"
 
 namespace rt {
 namespace {
@@ -27,32 +28,13 @@ std::string solidText(int k) {
                       : "Cone { base " + base + " apex " + end + " radius " + radius + " }";
 }
 
-// A scene of `solids` solids from line 6 (solid k on line 6 + k + k / 7, a MaterialIndex before
-// every seventh), with the text of solid `odd` replaced by oddText.
+// `solids` solids (test::runScene), the text of solid `odd` replaced by oddText.
 std::string scene(int numObjects, int solids = kSolids, int odd = -1, const std::string& oddText = "") {
-    std::string s =
-        "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }\n"
-        "Materials { numMaterials 3 Material { } Material { } Material { } }\n"
-        "Background { color 0 0 0 }\n"
-        "Group {\n"
-        "numObjects " + std::to_string(numObjects) + "\n";
-    for (int k = 0; k < solids; ++k) {
-        if (k % 7 == 0) s += "MaterialIndex " + std::to_string(k / 7 % 3) + "\n";
-        s += (k == odd ? oddText : solidText(k)) + "\n";
-    }
-    return s + "}\n";
+    return test::runScene(numObjects, solids, solidText, odd, oddText);
 }
 
-int lineOf(int k) { return 6 + k + k / 7 + 1; }
-
-std::string errorOf(const std::string& text) {
-    try {
-        parseScene(text, "s.txt");
-    } catch (const ParseError& e) {
-        return e.what();
-    }
-    return "(parsed)";
-}
+using test::parseErrorOf;
+using test::runLineOf;
 
 void expectSameBox(const BoundingBox& a, const BoundingBox& b, int k) {
     for (int i = 0; i < 3; ++i) {
@@ -85,25 +67,25 @@ TEST(QuadricRun, ReadsTheSolidsAndMaterialsOfTheRules) {
 // not plain, errors (with the line and column of one pass).
 TEST(QuadricRun, LeavesWhatItCannotReadToTheRules) {
     for (const int k : {5, 21000, 39000}) {
-        const std::string at = "s.txt:" + std::to_string(lineOf(k)) + ":";
+        const std::string at = "s.txt:" + std::to_string(runLineOf(k)) + ":";
         EXPECT_EQ(parseScene(scene(kSolids, kSolids, k, "Cylinder { base 1e1 2 3 top 1 2 3 radius 1 }"), "s.txt")
                       .root->getNumFilled(),
                   kSolids);
         EXPECT_EQ(parseScene(scene(kSolids, kSolids, k, "Sphere { center 1 2 3 radius 1 }"), "s.txt").spheres.size(), 1u);
-        EXPECT_EQ(errorOf(scene(kSolids, kSolids, k, "Cylinder { base 1 2 3 top 1 2 3 radius 1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSolids, kSolids, k, "Cylinder { base 1 2 3 top 1 2 3 radius 1 }")),
                   at + "23: error: cylinder base and top must differ");
-        EXPECT_EQ(errorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 apex 1 2 3.0 radius 1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 apex 1 2 3.0 radius 1 }")),
                   at + "19: error: cone base and apex must differ");
-        EXPECT_EQ(errorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 apex 1 2 4 radius -1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 apex 1 2 4 radius -1 }")),
                   at + "37: error: cone radius must be positive, found '-1'");
-        EXPECT_EQ(errorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 top 1 2 4 radius 1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 top 1 2 4 radius 1 }")),
                   at + "19: error: expected 'apex', found 'top'");
-        EXPECT_EQ(errorOf(scene(kSolids, kSolids, k, "MaterialIndex 3 Cone { base 1 2 3 apex 1 2 4 radius 1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSolids, kSolids, k, "MaterialIndex 3 Cone { base 1 2 3 apex 1 2 4 radius 1 }")),
                   at + "15: error: material index 3 is out of range: there are 3 materials (0 to 2)");
-        EXPECT_EQ(errorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 apex 1 2 4 radius 1 } }")),
+        EXPECT_EQ(parseErrorOf(scene(kSolids, kSolids, k, "Cone { base 1 2 3 apex 1 2 4 radius 1 } }")),
                   at + "41: error: numObjects is " + std::to_string(kSolids) + " but " + std::to_string(k + 1) +
                       " objects are given");
-        EXPECT_EQ(errorOf(scene(k)), "s.txt:" + std::to_string(lineOf(k)) + ":1: error: more objects than numObjects " +
+        EXPECT_EQ(parseErrorOf(scene(k)), "s.txt:" + std::to_string(runLineOf(k)) + ":1: error: more objects than numObjects " +
                                          std::to_string(k));
     }
 }

@@ -7,43 +7,25 @@
 #include "raytracer/diagnostics.h"
 #include "raytracer/scene_parser.h"
 #include "raytracer/sphere_run.h"
+#include "test_run_scenes.h"
 
 namespace rt {
 namespace {
 
 constexpr int kSpheres = 60000;  // about 3.5 MB: more than one part on a machine of two processors
 
-// A scene of kSpheres spheres, one per line from line 6 (sphere k on line 6 + k + k / 7, a
-// MaterialIndex before every seventh), with the text of sphere `odd` replaced by oddText.
+std::string sphereText(int k) {
+    return "Sphere { center " + std::to_string(k % 1000) + ".25 -" + std::to_string(k / 1000) + ".5 0.125 radius 0.0" +
+           std::to_string(1 + k % 9) + " }";
+}
+
+// kSpheres spheres (test::runScene), the text of sphere `odd` replaced by oddText.
 std::string scene(int numObjects, int odd = -1, const std::string& oddText = "") {
-    std::string s =
-        "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 5 }\n"
-        "Materials { numMaterials 3 Material { } Material { } Material { } }\n"
-        "Background { color 0 0 0 }\n"
-        "Group {\n"
-        "numObjects " + std::to_string(numObjects) + "\n";
-    for (int k = 0; k < kSpheres; ++k) {
-        if (k % 7 == 0) s += "MaterialIndex " + std::to_string(k / 7 % 3) + "\n";
-        if (k == odd) {
-            s += oddText + "\n";
-            continue;
-        }
-        s += "Sphere { center " + std::to_string(k % 1000) + ".25 -" + std::to_string(k / 1000) +
-             ".5 0.125 radius 0.0" + std::to_string(1 + k % 9) + " }\n";
-    }
-    return s + "}\n";
+    return test::runScene(numObjects, kSpheres, sphereText, odd, oddText);
 }
 
-int lineOf(int k) { return 6 + k + k / 7 + 1; }
-
-std::string errorOf(const std::string& text) {
-    try {
-        parseScene(text, "s.txt");
-    } catch (const ParseError& e) {
-        return e.what();
-    }
-    return "(parsed)";
-}
+using test::parseErrorOf;
+using test::runLineOf;
 
 TEST(SphereRun, ReadsTheSpheresAndMaterialsOfTheRules) {
     const Scene s = parseScene(scene(kSpheres), "s.txt");
@@ -87,21 +69,21 @@ TEST(SphereRun, APartFarFromTheMaterialIndexHasItsMaterial) {
 // not plain, errors (with the line and column of one pass).
 TEST(SphereRun, LeavesWhatItCannotReadToTheRules) {
     for (const int k : {5, 31000, 55555}) {
-        const std::string at = "s.txt:" + std::to_string(lineOf(k)) + ":";
+        const std::string at = "s.txt:" + std::to_string(runLineOf(k)) + ":";
         EXPECT_EQ(parseScene(scene(kSpheres, k, "Sphere { center 1e1 2 3 radius 1 }"), "s.txt").sphereCount(),
                   static_cast<size_t>(kSpheres));
         EXPECT_EQ(parseScene(scene(kSpheres, k, "Transform { Translate 1 2 3 Sphere { center 1 2 3 radius 1 } }"),
                              "s.txt").root->getNumFilled(),
                   kSpheres);
-        EXPECT_EQ(errorOf(scene(kSpheres, k, "Sphere { center 1 2 3 radius -1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSpheres, k, "Sphere { center 1 2 3 radius -1 }")),
                   at + "30: error: sphere radius must be positive, found '-1'");
-        EXPECT_EQ(errorOf(scene(kSpheres, k, "MaterialIndex 3 Sphere { center 1 2 3 radius 1 }")),
+        EXPECT_EQ(parseErrorOf(scene(kSpheres, k, "MaterialIndex 3 Sphere { center 1 2 3 radius 1 }")),
                   at + "15: error: material index 3 is out of range: there are 3 materials (0 to 2)");
-        EXPECT_EQ(errorOf(scene(kSpheres, k, "Sphere { center 1 2 3 radius 1 } }")),
+        EXPECT_EQ(parseErrorOf(scene(kSpheres, k, "Sphere { center 1 2 3 radius 1 } }")),
                   at + "34: error: numObjects is " + std::to_string(kSpheres) + " but " + std::to_string(k + 1) +
                       " objects are given");
         // One object too many: reported at the first sphere past numObjects.
-        EXPECT_EQ(errorOf(scene(k)), "s.txt:" + std::to_string(lineOf(k)) + ":1: error: more objects than numObjects " +
+        EXPECT_EQ(parseErrorOf(scene(k)), "s.txt:" + std::to_string(runLineOf(k)) + ":1: error: more objects than numObjects " +
                                          std::to_string(k));
     }
 }
