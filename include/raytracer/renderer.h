@@ -79,7 +79,8 @@ private:
     // a third of the operations of carrying the bound through the subtraction and the product.
     Bounded scaled(const Hit& hit) const {
         const bool fromOrigin = m_origin && hit.getDepthOrigin() == m_origin;
-        const Bounded x = hit.getDepthOffset();  // t itself when the hit has no origin
+        // An offset only from the origin the constants were derived for; from any other (or none) t.
+        const Bounded x = fromOrigin ? hit.getDepthOffset() : Bounded{hit.getT(), hit.getTError()};
         const double s = (fromOrigin ? m_dmaxFromOrigin.value : m_dmax.value) - x.value;
         const double error = ((fromOrigin ? m_k1FromOrigin : m_k1) + m_k2 * x.error) + m_k3 * std::fabs(s);
         return Bounded{s * m_scale.value, error};

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "raytracer/depth_origin.h"
+#include "raytracer/exact.h"
 #include "raytracer/orthographic_camera.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
@@ -51,6 +53,18 @@ TEST(DepthByte, ExactWhereTheScaledDepthIsAnInteger) {
     EXPECT_EQ(AxisHit("0.1").depth("9", "10"), 25);  // 25.5
     EXPECT_EQ(AxisHit("1").depth("8", "12"), 191);   // 255 * 3 / 4 = 191.25
     EXPECT_EQ(AxisHit("0.5").depth("-2", "14.5"), 77);  // 255 * 5 / 16.5 = 77.27...
+}
+
+// A hit measured from a depth origin (a plane grid's) that the mapping was not built for: its
+// byte is that of its t, not of its offset (t = 9.5 = 9 + 0.5: 127, where the offset gave 255).
+TEST(DepthByte, OfAHitFromAnotherOriginIsThatOfItsT) {
+    AxisHit axis("0.5");
+    ASSERT_EQ(axis.hit.getT(), 9.5);
+    EXPECT_EQ(axis.depth("9", "10"), 127);
+    const DepthOrigin origin(exact::Rational(9), exact::Rational(1));
+    axis.hit.setFromOrigin(&origin, Bounded{0.5, 0.0}, Bounded{9.5, 0.0}, &axis.material, &axis.sphere,
+                           axis.hit.getIntersectionPoint());
+    EXPECT_EQ(axis.depth("9", "10"), 127);
 }
 
 // A window narrower than the spacing of the doubles near it: the decimals decide, not their
