@@ -25,8 +25,6 @@ bool Transform::intersect(const Ray& r, Hit& h, float tmin) { return m_frame.int
 
 namespace {
 
-bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 // An exactly known ray handed out as it is (for the child's decisions in exactDepth).
 class FixedSource final : public exact::RaySource {
 public:

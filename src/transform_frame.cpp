@@ -111,8 +111,6 @@ Ray TransformFrame::objectRay(const Ray& r, ObjectSpace& space) const {
 
 namespace {
 
-bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 // The box's widening for the rounded matrix and products: generous, relative to its extent.
 BoundingBox widened(BoundingBox box) {
     const glm::dvec3 extent = box.max - box.min;

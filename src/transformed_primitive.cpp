@@ -20,11 +20,7 @@ bool TransformedPrimitive::intersect(const Ray& r, Hit& h, float tmin) {
     // Sphere::intersect without its Hit: its nearestT, recorded here as the world's hit.
     TransformFrame::ObjectSpace space;
     const Ray ray = m_frame->objectRay(r, space);
-    const glm::dvec3& o = ray.getOrigin();
-    const glm::dvec3& d = ray.getDirection();
-    if (!std::isfinite(o.x) || !std::isfinite(o.y) || !std::isfinite(o.z) || !std::isfinite(d.x) ||
-        !std::isfinite(d.y) || !std::isfinite(d.z))
-        return false;
+    if (!isFinite(ray.getOrigin()) || !isFinite(ray.getDirection())) return false;
     const auto t = m_sphere->nearestT(ray, tmin);
     if (!t) return false;
     return recordIfNearer(r, h, t, *this, m_sphere->getMaterial(), tmin);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <optional>
 
 #include <glm/mat3x3.hpp>
@@ -11,6 +12,10 @@
 #include "raytracer/object3d.h"
 
 namespace rt {
+
+// Whether every coordinate is finite: a ray whose origin or direction is not, once moved into
+// an object space, misses (and a box that is not falls back to a coarser one).
+inline bool isFinite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 // The map between an object space and the world, M (object to world), as rays, boxes and
 // normals cross it: what a Transform sees its child through, and what each primitive it
