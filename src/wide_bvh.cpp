@@ -113,17 +113,6 @@ WideBvh::Node WideBvh::singleLeafRoot(const BinaryNode& leaf) {
     return root;
 }
 
-WideBvh::WideBvh(const std::vector<BinaryNode>& binary) {
-    if (binary.empty()) return;
-    if (binary[0].count > 0) {
-        m_nodes.push_back(singleLeafRoot(binary[0]));
-        return;
-    }
-    m_nodes.reserve(binary.size() / 2 + 1);
-    std::vector<SubtreeLink> links;
-    collapse(binary, 0, m_nodes, links);
-}
-
 void WideBvh::collapseInto(const std::vector<BinaryNode>& binary, std::vector<Node>& out,
                            std::vector<SubtreeLink>& links) {
     collapse(binary, 0, out, links);

@@ -38,7 +38,6 @@ public:
             return 2.0 * (x * y + y * z + z * x);
         }
     };
-    explicit WideBvh(const std::vector<BinaryNode>& binary);
 
     // A binary child of count kSubtree stands for a subtree collapsed on its own (a part of a
     // parallel build), first naming it: collapseInto leaves it to the caller, in links.
