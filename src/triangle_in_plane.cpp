@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/directed_float.h"
 #include "raytracer/parallel_parts.h"
 #include "raytracer/triangle.h"
 
@@ -15,13 +16,6 @@ namespace rt {
 namespace {
 
 double norm1(const glm::dvec3& x) { return std::fabs(x.x) + std::fabs(x.y) + std::fabs(x.z); }
-
-// x rounded up to a float.
-float floatAbove(double x) {
-    float f = static_cast<float>(x);
-    if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-    return f;
-}
 
 }  // namespace
 
@@ -137,7 +131,7 @@ std::optional<TrianglePlacer::Placement> TrianglePlacer::place(const Triangle& t
         roundBoundUp((4 * m * delta + 2 * delta * delta + 4 * kUnitRoundoff * m * m) * (1 + 32 * kUnitRoundoff)) +
         4 * kUnderflowSlack;
     p.plane = {{index[0], index[1], index[2]},
-               floatAbove(err),
+               roundUpToFloat(err),
                decided ? edgeError : std::numeric_limits<double>::infinity()};
     return p;
 }
