@@ -194,8 +194,6 @@ private:
         size_t vertices = 0, faces = 0;
     };
 
-    static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
     // The next word of the line [at, end), or an empty one at its end.
     std::string_view word(size_t& at, size_t end) const {
         while (at < end && isSpace(m_text[at])) ++at;
