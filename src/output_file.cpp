@@ -220,29 +220,29 @@ OutputFile::~OutputFile() {
     if (m_slot >= 0) g_tempInUse[m_slot].store(false);
 }
 
-void OutputFile::write(const void* data, size_t size) {
+// All of [data, data + size) through writeSome(p, n, done), which writes up to n bytes at p,
+// done bytes into this call's data: again after a signal, a write of nothing a full disk.
+template <typename WriteSome>
+void OutputFile::writeAll(const void* data, size_t size, const WriteSome& writeSome) {
     const char* p = static_cast<const char*>(data);
-    while (size > 0) {
-        const ssize_t n = ::write(m_fd, p, size);
+    size_t done = 0;
+    while (done < size) {
+        const ssize_t n = writeSome(p + done, size - done, done);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) throw cannotWrite(m_path, std::strerror(n < 0 ? errno : ENOSPC));
-        p += n;
-        size -= static_cast<size_t>(n);
+        done += static_cast<size_t>(n);
         m_written += static_cast<uint64_t>(n);
     }
 }
 
+void OutputFile::write(const void* data, size_t size) {
+    writeAll(data, size, [this](const char* p, size_t n, size_t) { return ::write(m_fd, p, n); });
+}
+
 void OutputFile::writeAt(const void* data, size_t size, uint64_t offset) {
-    const char* p = static_cast<const char*>(data);
-    while (size > 0) {
-        const ssize_t n = ::pwrite(m_fd, p, size, static_cast<off_t>(offset));
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) throw cannotWrite(m_path, std::strerror(n < 0 ? errno : ENOSPC));
-        p += n;
-        size -= static_cast<size_t>(n);
-        offset += static_cast<uint64_t>(n);
-        m_written += static_cast<uint64_t>(n);
-    }
+    writeAll(data, size, [this, offset](const char* p, size_t n, size_t done) {
+        return ::pwrite(m_fd, p, n, static_cast<off_t>(offset + done));
+    });
 }
 
 void OutputFile::closeForExternalWriter() {

@@ -59,6 +59,9 @@ private:
     void removeLeftovers();
     // A fresh hidden name beside the target, for a temporary or an old file.
     std::string hiddenName(const std::string& suffix) const;
+    // write and writeAt: the loop both share (output_file.cpp).
+    template <typename WriteSome>
+    void writeAll(const void* data, size_t size, const WriteSome& writeSome);
 
     std::string m_path;
     OutputTarget m_target;
