@@ -259,10 +259,61 @@ void renderTiles(const Job& job, const BandTargets& band, int y1, std::vector<Ra
     }
 }
 
+// renderRows<true> for parallel rays and a scene with objects: the flat orthographic course
+// scenes, where a 200x200 render is a few hundred thousand rays' worth of this loop and the
+// process around it. The same rays, hits and bytes; what does not change along a row (the
+// screen scale, v, the context's fields, the byte order) is worked out once, in locals the
+// byte stores cannot alias, instead of at every pixel (measured: about a quarter of the
+// loop's instructions, a division among them).
+void renderParallelFlatRows(const Job& job, const BandTargets& band, int y1) {
+    const RayContext& context = *job.parallel;
+    const ParallelRays& p = *context.parallel;
+    const glm::dvec3 direction = p.direction;
+    Group& root = *job.root;
+    const float tmin = job.tmin;
+    const int w = job.w, h = job.h;
+    const std::array<uint8_t, 3> background = job.background;
+    const int red = job.colorRed, blue = 2 - job.colorRed;
+    const DepthMapping* const depthMapping = job.depthMapping;
+    // pixelSample's and parallelRay's arithmetic (camera.h), term by term: the same doubles.
+    const int64_t s = std::max(w, h);
+    const int64_t denominator = 2 * s;
+    const double scale = p.size / static_cast<double>(2 * denominator);
+    for (int y = band.y0; y < y1; ++y) {
+        const RowTargets rows = band.row(y);
+        uint8_t* const color = rows.color;
+        uint8_t* const depth = rows.depth;
+        const int j = h - 1 - y;  // rows from the top; j counts from the bottom
+        const int64_t yNumerator = 2 * int64_t{j} + 1 + s - h;
+        const double v = static_cast<double>(2 * yNumerator - denominator) * scale;
+        for (int i = 0; i < w; ++i) {
+            const int64_t xNumerator = 2 * int64_t{i} + 1 + s - w;
+            const double u = static_cast<double>(2 * xNumerator - denominator) * scale;
+            const Ray ray(direction, context, ScreenSample{xNumerator, yNumerator, denominator}, u, v);
+            Hit hit;
+            const bool any = root.intersect(ray, hit, tmin);
+            if (color) {
+                const std::array<uint8_t, 3>& c = any ? Shader::flatBytes(*hit.getMaterial()) : background;
+                uint8_t* const q = color + 3 * i;
+                q[red] = c[0];
+                q[1] = c[1];
+                q[blue] = c[2];
+            }
+            if (depth) {
+                const uint8_t d = any ? depthMapping->byteOf(ray, hit, tmin) : 0;
+                uint8_t* const q = depth + 3 * i;
+                q[0] = q[1] = q[2] = d;
+            }
+        }
+    }
+}
+
 template <bool kFlat>
 void renderBand(const Job& job, const BandTargets& band, int y1, std::vector<Ray>& tileRays) {
     if (!job.parallel && job.root)
         renderTiles<kFlat>(job, band, y1, tileRays);
+    else if (kFlat && job.parallel && job.root)
+        renderParallelFlatRows(job, band, y1);
     else
         renderRows<kFlat>(job, band, y1);
 }
