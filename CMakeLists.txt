@@ -144,24 +144,48 @@ target_compile_definitions(raytracer_core PRIVATE
     RAYTRACER_OIIO_MODULE_INSTALL_DIR="${module_from_bin}")
 
 add_executable(raytracer src/main.cpp)
-target_link_libraries(raytracer PRIVATE raytracer_core)
 target_compile_options(raytracer PRIVATE -Wall -Wextra -Wpedantic)
-# A course scene renders in well under a millisecond, so starting the process is most of a
-# run: loading and relocating libstdc++ and GMP as shared libraries took ~0.9 ms of the
-# ~2.3 ms a 1x1 render took (bench/README.md). Linked in statically they cost nothing at start.
-# Not under the sanitizers, whose runtimes need the shared C++ library. The OpenImageIO module
-# brings its own shared libstdc++; nothing of C++ crosses its C interface (oiio_module.h).
-option(RAYTRACER_STATIC_RUNTIME "Link libstdc++, libgcc, MPFR and GMP into the renderer statically" ON)
+# A course scene renders in about a millisecond, so starting the process is much of a run:
+# loading and relocating libstdc++ and GMP as shared libraries took ~0.9 ms of the ~2.3 ms a
+# 1x1 render took (bench/README.md). Linked in statically they cost nothing at start. Then the
+# dynamic loader itself, mapping and relocating libc and libm, was the largest part left: a 1x1
+# render took 1.11 ms of CPU dynamically linked, 0.78 ms linked statically (-static, 2026-12-22,
+# bench/README.md). A static executable cannot load the OpenImageIO module (dlopen there would
+# bring a second C library into the process), so the renderer is built twice from the same
+# code: raytracer, static, which writes TGA images; and raytracer-dynamic, linked as before
+# (only libc and libm shared), which raytracer runs in its own place (execv, the same
+# arguments) whenever a run needs the module (main.cpp). It lies beside the module: in the
+# build tree, and in <prefix>/lib/raytracer/ when installed. Not under the sanitizers, whose
+# runtimes need the shared C++ library. The module brings its own shared libstdc++; nothing of
+# C++ crosses its C interface (oiio_module.h).
+option(RAYTRACER_STATIC_RUNTIME "Link the renderer statically (TGA runs), with a dynamic twin for the OpenImageIO module" ON)
 find_library(GMP_STATIC_LIBRARY NAMES libgmp.a)
 find_library(GMPXX_STATIC_LIBRARY NAMES libgmpxx.a)
 find_library(MPFR_STATIC_LIBRARY NAMES libmpfr.a)
-set(RAYTRACER_LINKS_RUNTIME_STATICALLY OFF)  # what the package test expects of Depends
+set(RAYTRACER_LINKS_RUNTIME_STATICALLY OFF)  # what the install tests expect
 if(RAYTRACER_STATIC_RUNTIME AND NOT RAYTRACER_SANITIZE AND GMP_STATIC_LIBRARY AND GMPXX_STATIC_LIBRARY
    AND MPFR_STATIC_LIBRARY)
     set(RAYTRACER_LINKS_RUNTIME_STATICALLY ON)
-    # Listed before the shared ones that raytracer_core brings, so the linker takes these.
-    target_link_libraries(raytracer PRIVATE ${MPFR_STATIC_LIBRARY} ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
-    target_link_options(raytracer PRIVATE -static-libstdc++ -static-libgcc)
+    set(RAYTRACER_MODULE_RENDERER raytracer-dynamic)
+    add_executable(${RAYTRACER_MODULE_RENDERER} src/main.cpp)
+    target_compile_options(${RAYTRACER_MODULE_RENDERER} PRIVATE -Wall -Wextra -Wpedantic)
+    # The archives right after raytracer_core's own and before the shared GMP and MPFR that
+    # its interface brings, so that the linker takes these.
+    target_link_libraries(${RAYTRACER_MODULE_RENDERER} PRIVATE raytracer_core ${MPFR_STATIC_LIBRARY}
+                          ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY})
+    target_link_options(${RAYTRACER_MODULE_RENDERER} PRIVATE -static-libstdc++ -static-libgcc)
+    # The static one takes the library's archive itself: raytracer_core's own interface names
+    # the shared GMP and MPFR, which -static refuses.
+    target_include_directories(raytracer PRIVATE include)
+    target_link_libraries(raytracer PRIVATE $<TARGET_FILE:raytracer_core> ${MPFR_STATIC_LIBRARY}
+                          ${GMPXX_STATIC_LIBRARY} ${GMP_STATIC_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
+    target_link_options(raytracer PRIVATE -static)
+    add_dependencies(raytracer raytracer_core ${RAYTRACER_MODULE_RENDERER})
+    target_compile_definitions(raytracer PRIVATE
+        RAYTRACER_MODULE_RENDERER_NAME="${RAYTRACER_MODULE_RENDERER}"
+        RAYTRACER_MODULE_RENDERER_INSTALL_DIR="${module_from_bin}")
+else()
+    target_link_libraries(raytracer PRIVATE raytracer_core)
 endif()
 
 # OpenImageIO costs ~200 ms and >100 MiB just to load, so the renderer never links it: this
@@ -190,6 +214,9 @@ target_link_libraries(imgdump PRIVATE PkgConfig::OIIO)
 add_subdirectory(man)
 install(TARGETS raytracer RUNTIME DESTINATION bin)
 install(TARGETS raytracer_oiio LIBRARY DESTINATION ${RAYTRACER_INSTALL_MODULE_DIR})
+if(RAYTRACER_MODULE_RENDERER)
+    install(TARGETS ${RAYTRACER_MODULE_RENDERER} RUNTIME DESTINATION ${RAYTRACER_INSTALL_MODULE_DIR})
+endif()
 
 set(CPACK_GENERATOR "DEB")
 set(CPACK_PACKAGE_NAME "raytracer")

@@ -4,7 +4,26 @@
 #include <cstdlib>
 #include <new>
 
+#include <sys/mman.h>
+
 namespace rt {
+
+namespace {
+
+// A chunk's buffer, its pages mapped in by the one system call that allocates it: every byte
+// of it is written, and a 200x200 image's two buffers otherwise take ~60 page faults, one per
+// 4 KiB first touched (measured in a loop: 59 pages in 31 us populated against 47 us faulted).
+uint8_t* allocateBuffer(size_t bytes) {
+    void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    return static_cast<uint8_t*>(p);
+}
+
+void releaseBuffer(uint8_t* buffer, size_t bytes) {
+    if (buffer) ::munmap(buffer, bytes);
+}
+
+}  // namespace
 
 int ImageBands::chunkRowsFor(int width, int height, int bandRows) {
     // About 256 KiB: few system calls (at 4096x4096, 256 writes of 192 KiB an image), and
@@ -31,8 +50,8 @@ ImageBands::ImageBands(int width, int height, int bandRows, RowSink& sink)
 }
 
 ImageBands::~ImageBands() {
-    for (int c = 0; c < m_chunkCount; ++c) std::free(m_chunks[static_cast<size_t>(c)].buffer);
-    for (uint8_t* spare : m_spareBuffers) std::free(spare);
+    for (int c = 0; c < m_chunkCount; ++c) releaseBuffer(m_chunks[static_cast<size_t>(c)].buffer, m_bufferBytes);
+    for (uint8_t* spare : m_spareBuffers) releaseBuffer(spare, m_bufferBytes);
 }
 
 uint8_t* ImageBands::takeBuffer() {
@@ -43,8 +62,7 @@ uint8_t* ImageBands::takeBuffer() {
     }
     // Room among the spares for every buffer there is, so that bandDone can always keep one.
     m_spareBuffers.reserve(static_cast<size_t>(m_buffersMade) + 1);
-    auto* buffer = static_cast<uint8_t*>(std::malloc(m_bufferBytes));
-    if (!buffer) throw std::bad_alloc();
+    uint8_t* buffer = allocateBuffer(m_bufferBytes);
     ++m_buffersMade;
     return buffer;
 }

@@ -60,9 +60,17 @@ struct Module {
     std::string error;
 };
 
+// The dynamic section of a dynamically linked executable; absent (null) from a static one,
+// which cannot load the module (main.cpp hands such runs to the dynamic build first).
+extern "C" [[gnu::weak]] const char _DYNAMIC[];
+
 const Module& oiioModule() {
     static const Module module = [] {
         Module m;
+        if (_DYNAMIC == nullptr) {
+            m.error = "formats other than TGA need the OpenImageIO module, which a statically linked renderer cannot load";
+            return m;
+        }
         const std::string path = modulePath();
         void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
         if (!handle) {

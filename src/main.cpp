@@ -1,8 +1,11 @@
 // raytracer: parse the command line, render, write; map every failure to one line on stderr
 // and an exit code (2: bad usage, 1: bad input or file system, 3: a bug of ours).
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cstdio>
+#include <cstring>
 #include <new>
 #include <string_view>
 #include <utility>
@@ -87,12 +90,48 @@ int defaultThreadCount(long long pixels) {
     return static_cast<int>(std::min<long long>(forPixels, std::max(1u, std::thread::hardware_concurrency())));
 }
 
-int run(const std::vector<std::string>& args) {
+#ifdef RAYTRACER_MODULE_RENDERER_NAME
+// Whether a run reads or writes an image through the OpenImageIO module: an image named other
+// than .tga, -t's floats, -diff's reference.
+bool needsImageModule(const rt::Options& options) {
+    if (options.rayParameter || options.diff) return true;
+    for (const rt::NamedOutput& out : rt::outputsOf(options))
+        if (rt::lowerExtensionOf(out.path) != ".tga") return true;
+    return false;
+}
+
+// This renderer is linked statically (CMakeLists.txt), and a static executable cannot load the
+// module: the same program linked dynamically takes the run over, with the same arguments,
+// from beside the module (the build tree) or from <prefix>/lib/raytracer/ (installed). Nothing
+// has been read or written yet.
+[[noreturn]] void runModuleRenderer(char** argv) {
+    char exe[PATH_MAX];
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    std::string folder;
+    if (n > 0) {
+        exe[n] = '\0';
+        folder = exe;
+        folder = folder.substr(0, folder.rfind('/') + 1);
+    }
+    const std::string beside = folder + RAYTRACER_MODULE_RENDERER_NAME;
+    const std::string installed =
+        folder + RAYTRACER_MODULE_RENDERER_INSTALL_DIR "/" RAYTRACER_MODULE_RENDERER_NAME;
+    const std::string& path = ::access(beside.c_str(), X_OK) == 0 ? beside : installed;
+    ::execv(path.c_str(), argv);
+    throw rt::InputError("formats other than TGA need '" + path + "', which could not be run: " +
+                         std::strerror(errno));
+}
+#endif
+
+int run(const std::vector<std::string>& args, [[maybe_unused]] char** argv) {
     const rt::Options options = rt::parseCommandLine(args);
     if (options.help || options.version) {
         rt::finishStandardOutput(options.help ? rt::usageText() : rt::versionText());
         return 0;
     }
+#ifdef RAYTRACER_MODULE_RENDERER_NAME
+    if (needsImageModule(options)) runModuleRenderer(argv);
+#endif
     if (options.previewFlags)
         std::fprintf(stderr, "raytracer: note: -gui, -tessellation and -gouraud drive the course's OpenGL "
                              "preview, which is not part of this program; rendering as usual\n");
@@ -202,7 +241,7 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 1 << 20);
     std::vector<std::string> args(argv + 1, argv + argc);
     try {
-        return run(args);
+        return run(args, argv);
     } catch (const rt::UsageError& e) {
         printError("raytracer: error: ", e.what(), " (see 'raytracer -help')");
         return 2;

@@ -101,6 +101,29 @@ MappedTextFile::MappedTextFile(const std::string& path, const char* what)
     const std::string& named = m_named;
     size_t size = 0;
     const int fd = openTextFile(path, what, named, size);
+    if (size > 0 && size < kCopiedBelow) {
+        // A course scene is under a kilobyte: one read() into memory of our own costs less
+        // than the mapping, its page fault, the SIGBUS handler and the munmap. A copy cannot
+        // lose pages; a file cut short between fstat and read is reported all the same.
+        m_copy = std::make_unique<char[]>(size);
+        size_t got = 0;
+        while (got < size) {
+            const ssize_t n = ::read(fd, m_copy.get() + got, size - got);
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) {
+                const int err = errno;
+                ::close(fd);
+                throw InputError("cannot read " + named + ": " + std::strerror(err));
+            }
+            if (n == 0) break;
+            got += static_cast<size_t>(n);
+        }
+        ::close(fd);
+        if (got < size) throw InputError("cannot read " + named + ": it was truncated while it was read");
+        m_data = m_copy.get();
+        m_size = size;
+        return;
+    }
     if (size > 0) {
         void* data = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE, fd, 0);
         if (data == MAP_FAILED) {
@@ -127,7 +150,7 @@ MappedTextFile::~MappedTextFile() {
         std::lock_guard lock(g_guardMutex);
         g_guardedBegin.store(nullptr);
     }
-    if (m_data) ::munmap(const_cast<char*>(m_data), m_size);
+    if (m_data && !m_copy) ::munmap(const_cast<char*>(m_data), m_size);
 }
 
 void MappedTextFile::checkUnchanged() const {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -17,8 +18,12 @@ std::string readTextFile(const std::string& path, const char* what);
 // process while it is mapped would make reading its lost pages fault (SIGBUS): while one
 // mapping is alive, such a fault in it gives the page zeros instead, and checkUnchanged then
 // throws InputError "cannot read <what> 'path': it was truncated while it was read".
+// A file under kCopiedBelow bytes is read into memory instead (a course scene): nothing is
+// mapped, and a truncation after the read leaves its text whole.
 class MappedTextFile {
 public:
+    static constexpr size_t kCopiedBelow = size_t{64} << 10;
+
     MappedTextFile(const std::string& path, const char* what);
     ~MappedTextFile();
     MappedTextFile(const MappedTextFile&) = delete;
@@ -30,6 +35,7 @@ public:
 
 private:
     std::string m_named;  // "<what> 'path'", for the error
+    std::unique_ptr<char[]> m_copy;  // a small file's text (then nothing is mapped)
     const char* m_data = nullptr;
     size_t m_size = 0;
     bool m_guarded = false;  // this is the mapping whose faults the handler answers

@@ -5,6 +5,7 @@ set(install_scene ${PROJECT_SOURCE_DIR}/scenes/nested_groups.txt)
 add_test(NAME install.prefix
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_install.py
                  --cmake ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR}
+                 --static-runtime $<BOOL:${RAYTRACER_LINKS_RUNTIME_STATICALLY}>
                  --imgcompare $<TARGET_FILE:imgcompare> --scene ${install_scene})
 add_test(NAME install.debian_package
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_package.py

@@ -1,10 +1,11 @@
 #!/usr/bin/env python3
 """`cmake --install` into a temporary prefix, then use the installed copy as a user would.
 
-    check_install.py --cmake CMAKE --build BUILD_DIR --imgcompare IMGCOMPARE --scene SCENE
+    check_install.py --cmake CMAKE --build BUILD_DIR --imgcompare IMGCOMPARE --scene SCENE [--static-runtime 0|1]
 
-Checks that the prefix holds bin/raytracer, the OpenImageIO module in lib/raytracer/ and the
-manual page in share/man/man1/; that the installed raytracer, run from elsewhere with no
+Checks that the prefix holds bin/raytracer, the OpenImageIO module in lib/raytracer/ (with
+--static-runtime 1 also raytracer-dynamic, which the static raytracer runs for the module's
+formats) and the manual page in share/man/man1/; that the installed raytracer, run from elsewhere with no
 RAYTRACER_OIIO_MODULE and nothing on any search path, finds its module and writes a PNG
 equal to its TGA; and that the manual page formats without warnings and documents every
 flag -help lists.
@@ -29,6 +30,8 @@ def main():
     parser.add_argument("--build", type=Path, required=True)
     parser.add_argument("--imgcompare", type=Path, required=True)
     parser.add_argument("--scene", type=Path, required=True)
+    parser.add_argument("--static-runtime", choices=("0", "1"), default="0",
+                        help="1: raytracer is static, and raytracer-dynamic lies beside the module")
     args = parser.parse_args()
 
     with tempfile.TemporaryDirectory(prefix="raytracer-install-") as tmp:
@@ -38,7 +41,10 @@ def main():
         if done.returncode != 0:
             fail(f"cmake --install failed:\n{done.stdout}{done.stderr}")
         installed = sorted(str(p.relative_to(prefix)) for p in prefix.rglob("*") if not p.is_dir())
-        expected = ["bin/raytracer", "lib/raytracer/libraytracer_oiio.so", "share/man/man1/raytracer.1.gz"]
+        expected = ["bin/raytracer", "lib/raytracer/libraytracer_oiio.so"]
+        if args.static_runtime == "1":
+            expected.append("lib/raytracer/raytracer-dynamic")
+        expected.append("share/man/man1/raytracer.1.gz")
         if installed != expected:
             fail(f"installed {installed}, expected {expected}")
         print("installed: " + ", ".join(installed))

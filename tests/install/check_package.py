@@ -64,8 +64,10 @@ def main():
 
         listing = dpkg_deb("-c", str(deb))
         files = sorted(line.split()[-1] for line in listing.splitlines() if not line.startswith("d"))
-        expected = ["./usr/bin/raytracer", "./usr/lib/raytracer/libraytracer_oiio.so",
-                    "./usr/share/man/man1/raytracer.1.gz"]
+        expected = ["./usr/bin/raytracer", "./usr/lib/raytracer/libraytracer_oiio.so"]
+        if args.static_runtime == "1":  # the static renderer's dynamic twin, for the module's formats
+            expected.append("./usr/lib/raytracer/raytracer-dynamic")
+        expected.append("./usr/share/man/man1/raytracer.1.gz")
         if files != expected:
             fail(f"the package holds {files}, expected {expected}")
         modes = {line.split()[-1]: line.split()[0] for line in listing.splitlines()}
