@@ -230,8 +230,9 @@ arithmetic would. Formats other than TGA are written through OpenImageIO.")
 set(CPACK_DEBIAN_PACKAGE_SECTION "graphics")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # raytracer_1.0_amd64.deb
 set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
-# Depends from the ELF files themselves (dpkg-shlibdeps): libc6 for the renderer, which has
-# libstdc++ and GMP linked in; OpenImageIO's runtime package and the C++ runtime for the module.
+# Depends from the ELF files themselves (dpkg-shlibdeps): nothing for the static renderer, libc6
+# for raytracer-dynamic (libstdc++ and GMP linked in); OpenImageIO's runtime package and the
+# C++ runtime for the module.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_STRIP_FILES ON)
 include(CPack)

@@ -48,6 +48,9 @@ DEFAULT_METHOD = "exact"
 METHOD_TIMING_CASES = ["random_1e5", "nested_8x4", "random_1e6"]
 METHOD_TIMING_CASES_QUICK = ["random_1e3", "nested_8x4"]
 
+# The course scenes at 200x200 (issue 13): our whole process at most this many times the
+# two-TGA floor's.
+SMALL_TARGET_RATIO = 1.5
 PROGRAM_LABEL = {"ours": "ours", "embree": "Embree", "floor": "two-TGA floor"}
 
 # "Embree" is embree_baseline in its fastest configuration (bench/README.md, "The Embree
@@ -817,8 +820,8 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
     # 200x200
     w("## Course scenes at 200x200 with `-depth`")
     w("")
-    w("Target: under 2x the time of a process that only writes two 200x200 TGAs "
-      "(`bench/write_two_tgas.c`).")
+    w("Target: at most %.1fx the time of a process that only writes two 200x200 TGAs "
+      "(`bench/write_two_tgas.c`)." % SMALL_TARGET_RATIO)
     w("")
     w("| scene | ours median (min–max) | two-TGA floor | ours / floor | target met | "
       "Embree median | ours / Embree | ours peak MiB | ours phases (ms) |")
@@ -831,7 +834,7 @@ def write_report(args, bench, info, small, large, methods, elapsed, started, loa
             row["case"]["name"], fmt_time(o["median"]), fmt_range(o),
             fmt_time(fl["median"]) if fl else "n/a",
             "%.2f" % ratio if ratio else "n/a",
-            ("yes" if ratio < 2 else "**no**") if ratio else "n/a",
+            ("yes" if ratio <= SMALL_TARGET_RATIO else "**no**") if ratio else "n/a",
             fmt_time(e["median"]) if e else "n/a",
             fmt_ratio(o["median"], e["median"]) if e else "n/a",
             "%.1f" % o["peak_mib"] if o["peak_mib"] else "n/a", fmt_phases(o["phases"])))
