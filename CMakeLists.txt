@@ -117,6 +117,7 @@ add_library(raytracer_core STATIC
     src/shading.cpp
     src/sphere.cpp
     src/sphere_run.cpp
+    src/sphere_store.cpp
     src/standard_output.cpp
     src/text_file.cpp
     src/tga_writer.cpp

@@ -136,18 +136,40 @@ namespace {
 
 }  // namespace
 
+// The layout the comment on m_exact promises: a million spheres are 56 MB.
+static_assert(sizeof(void*) != 8 || sizeof(Sphere) == 56, "a sphere is its vtable, material, centre, radius and one word");
+
 Sphere::~Sphere() {
-    delete m_exactInFrame.load();
-    if (m_exact > kExactIsShortestDecimal) delete reinterpret_cast<ExactGeometry*>(m_exact);
+    delete keptInFrame();
+    if (exactKind() == kExactIsOwned) delete ownedGeometry();
 }
 
 SceneNumber Sphere::exactNumber(int i) const {
     const double value = valueOf(i);
-    switch (m_exact) {
+    switch (exactKind()) {
         case kExactIsDouble: return SceneNumber(value);
         case kExactIsShortestDecimal: return SceneNumber(value, ExactValue::shortestDecimalOf(value));
-        default: return reinterpret_cast<const ExactGeometry*>(m_exact)->numbers[i];
+        default: return ownedGeometry()->numbers[i];
     }
+}
+
+const Sphere::ExactInFrame* Sphere::keptInFrame() const {
+    const uintptr_t word = m_exact.load(std::memory_order_acquire);
+    if ((word & kKindBits) == kExactIsOwned)
+        return reinterpret_cast<const ExactGeometry*>(word & ~kKindBits)->inFrame.load(std::memory_order_acquire);
+    return reinterpret_cast<const ExactInFrame*>(word & ~kKindBits);
+}
+
+bool Sphere::keepInFrame(const ExactInFrame* frame) const {
+    uintptr_t word = m_exact.load(std::memory_order_acquire);
+    if ((word & kKindBits) == kExactIsOwned) {
+        const ExactInFrame* empty = nullptr;
+        return reinterpret_cast<const ExactGeometry*>(word & ~kKindBits)
+            ->inFrame.compare_exchange_strong(empty, frame, std::memory_order_acq_rel);
+    }
+    const auto address = reinterpret_cast<uintptr_t>(frame);
+    if ((word & ~kKindBits) != 0 || (address & kKindBits) != 0) return false;  // (new aligns to 16: never the second)
+    return m_exact.compare_exchange_strong(word, word | address, std::memory_order_acq_rel);
 }
 
 std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay& ray) const {
@@ -164,12 +186,10 @@ std::unique_ptr<Sphere::ExactInFrame> Sphere::exactInFrame(const exact::ExactRay
 
 const Sphere::ExactInFrame& Sphere::inFrame(const exact::ExactRay& ray,
                                             std::unique_ptr<ExactInFrame>& holder) const {
-    const ExactInFrame* known = m_exactInFrame.load(std::memory_order_acquire);
+    const ExactInFrame* known = keptInFrame();
     if (known && known->frameId == ray.plane->id) return *known;
     holder = exactInFrame(ray);
-    const ExactInFrame* empty = nullptr;  // the first frame stays; others are not kept
-    if (m_exactInFrame.compare_exchange_strong(empty, holder.get(), std::memory_order_acq_rel))
-        return *holder.release();
+    if (keepInFrame(holder.get())) return *holder.release();  // the first frame stays; others are not kept
     return *holder;
 }
 
@@ -184,10 +204,11 @@ Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Materia
             throw std::invalid_argument("sphere center coordinates must be 0 or of magnitude 1e-100 to 1e100");
     const SceneNumber numbers[4] = {center.x, center.y, center.z, radius};
     if (std::all_of(std::begin(numbers), std::end(numbers), [](const SceneNumber& n) { return isShortestDecimal(n); })) {
-        m_exact = kExactIsShortestDecimal;
+        m_exact.store(kExactIsShortestDecimal, std::memory_order_relaxed);
     } else if (!std::all_of(std::begin(numbers), std::end(numbers),
                             [](const SceneNumber& n) { return n.exact == ExactValue::fromDouble(n.value); })) {
-        m_exact = reinterpret_cast<uintptr_t>(new ExactGeometry{{numbers[0], numbers[1], numbers[2], numbers[3]}});
+        const auto* owned = new ExactGeometry{{numbers[0], numbers[1], numbers[2], numbers[3]}};
+        m_exact.store(reinterpret_cast<uintptr_t>(owned) | kExactIsOwned, std::memory_order_relaxed);
     }
 }
 

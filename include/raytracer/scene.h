@@ -11,6 +11,7 @@
 #include "raytracer/light.h"
 #include "raytracer/material.h"
 #include "raytracer/sphere.h"
+#include "raytracer/sphere_store.h"
 #include "raytracer/triangle.h"
 
 namespace rt {
@@ -28,9 +29,9 @@ struct Scene {
     std::vector<std::unique_ptr<Material>> materials;
     std::vector<DirectionalLight> lights;
     std::deque<Sphere> spheres;
-    // The spheres of long runs (sphere_run.h), one deque for each part of a run read on a thread
+    // The spheres of long runs (sphere_run.h), one store for each part of a run read on a thread
     // of its own, where they were built.
-    std::deque<std::deque<Sphere>> sphereRuns;
+    std::deque<SphereStore> sphereRuns;
     std::deque<Triangle> triangles;  // a mesh's are many: in blocks too
     std::deque<Group> groups;
     std::vector<std::unique_ptr<Object3D>> otherObjects;  // planes, transforms

@@ -100,7 +100,8 @@ private:
     double valueOf(int i) const { return i < 3 ? m_center[i] : m_radius; }
     // Whether number i has the same exact value in both (their doubles being equal).
     bool sameExact(const Sphere& o, int i) const {
-        if (m_exact == o.m_exact && m_exact <= kExactIsShortestDecimal) return true;
+        const uintptr_t kind = exactKind();
+        if (kind == o.exactKind() && kind != kExactIsOwned) return true;
         return exactNumber(i).exact == o.exactNumber(i).exact;
     }
 
@@ -110,14 +111,24 @@ private:
     // every sphere (a million spheres are read from files of short decimals): each is the
     // exact value of its double (spheres made from doubles), or each is the shortest decimal
     // that rounds to its double (every number of at most 15 significant digits: scene files),
-    // or else this points to an owned ExactGeometry.
+    // or else they are kept in an owned ExactGeometry. With them, the ExactInFrame of the first
+    // frame asked about (owned; set once, then read by any thread).
     struct ExactGeometry {
         SceneNumber numbers[4];
+        mutable std::atomic<const ExactInFrame*> inFrame{nullptr};
     };
-    static constexpr uintptr_t kExactIsDouble = 0, kExactIsShortestDecimal = 1;
-    uintptr_t m_exact = kExactIsDouble;
-    // For the first frame asked about (set once, then read by any thread; owned).
-    mutable std::atomic<const ExactInFrame*> m_exactInFrame{nullptr};
+    // Both in one word, a sphere's last (it is 56 bytes, not 64): the kind of exact values in
+    // its two lowest bits, which are zero in any pointer from new (aligned to 16); above them the
+    // ExactInFrame for the first two kinds (zero: none yet), the ExactGeometry for the third.
+    static constexpr uintptr_t kExactIsDouble = 0, kExactIsShortestDecimal = 1, kExactIsOwned = 2, kKindBits = 3;
+    uintptr_t exactKind() const { return m_exact.load(std::memory_order_relaxed) & kKindBits; }
+    const ExactGeometry* ownedGeometry() const {
+        return reinterpret_cast<const ExactGeometry*>(m_exact.load(std::memory_order_relaxed) & ~kKindBits);
+    }
+    const ExactInFrame* keptInFrame() const;
+    // Keeps frame as the first frame's, unless one already is: false then (frame is not kept).
+    bool keepInFrame(const ExactInFrame* frame) const;
+    mutable std::atomic<uintptr_t> m_exact{kExactIsDouble};
 };
 
 }  // namespace rt

@@ -2,7 +2,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -10,6 +9,7 @@
 #include "raytracer/material.h"
 #include "raytracer/plain_sphere_block.h"
 #include "raytracer/sphere.h"
+#include "raytracer/sphere_store.h"
 
 namespace rt {
 
@@ -21,10 +21,10 @@ namespace rt {
 // split into parts read on threads of their own (readSphereRunInParts), each part starting at a
 // "Sphere" keyword found after its share of the text: the parse stays that of the rules as long
 // as each part ends exactly where the next begins, which the caller checks part by part. Each
-// part builds its spheres where they stay (in a deque the scene then keeps), so that nothing of
+// part builds its spheres where they stay (in a store the scene then keeps), so that nothing of
 // a million spheres is built twice or built on one thread.
 struct SphereRun {
-    std::deque<Sphere> spheres;          // in file order
+    SphereStore spheres;                 // in file order
     const Material* startMaterial = nullptr;  // in effect where it starts (null: none yet)
     const Material* material = nullptr;  // in effect where it stops
     size_t stop = 0;                     // the offset of the token it stopped at (or the text's end)
