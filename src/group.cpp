@@ -51,6 +51,17 @@ void Group::addObject(int index, Object3D* object) {
     m_objects[static_cast<size_t>(index)] = object;
 }
 
+Object3D** Group::slotsFrom(int first, size_t count) {
+    if (m_accel || m_frozen.load())
+        throw std::logic_error("cannot add objects to a group after it was intersected");
+    if (first < 0 || count > static_cast<size_t>(getNumObjects() - first))
+        throw std::out_of_range(std::to_string(count) + " objects from group index " + std::to_string(first) +
+                                " out of range");
+    const size_t end = static_cast<size_t>(first) + count;
+    if (end > m_objects.size()) m_objects.resize(end, nullptr);
+    return m_objects.data() + first;
+}
+
 void Group::addObject(int index, std::unique_ptr<Object3D> object) {
     addObject(index, object.get());
     m_owned.push_back(std::move(object));

@@ -45,27 +45,41 @@ uint64_t digitsValue(uint64_t w, int n) {
 }
 constexpr uint64_t kPowersOfTen[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000};
 
-// Cursor::number's numbers with at most 7 digits before the point and 7 after (every number of a
-// generated scene), to the same double: the significand below 10^14, so exact, divided by an
-// exact power of ten, one rounding (Clinger's fast path). At least 18 bytes from p are readable.
+// Cursor::number's numbers with at most 7 digits before the point and 15 in all (every number of
+// a generated scene), to the same double: the significand below 10^15, so exact, divided by an
+// exact power of ten, one rounding (Clinger's fast path). The digits are read as one word
+// without the point: its bytes up to the point, then those one further on (a second word only
+// past eight digits). At least 18 bytes from p are readable.
 [[gnu::always_inline]] inline bool fastNumber(const char*& p, double& out) {
     const char sign = *p;
     const bool negative = sign == '-';
     p += (sign == '-') | (sign == '+');
-    uint64_t w = load8(p);
+    const uint64_t w = load8(p);
     const int whole = leadingDigits(w);
     if (whole == 8) return false;  // longer numbers: Cursor::number
-    uint64_t significand = whole ? digitsValue(w, whole) : 0;
-    p += whole;
+    uint64_t significand = 0;
     int fraction = 0;
-    if (*p == '.') {
-        ++p;
-        w = load8(p);
-        fraction = leadingDigits(w);
-        if (fraction == 8) return false;
-        if (fraction) significand = significand * kPowersOfTen[fraction] + digitsValue(w, fraction);
-        p += fraction;
+    const char* end = p + whole;
+    if (*end == '.') {
+        const uint64_t before = (uint64_t{1} << (8 * whole)) - 1;  // the bytes before the point
+        const uint64_t digits = (w & before) | (load8(p + 1) & ~before);
+        int count = leadingDigits(digits);
+        if (count < 8) {
+            if (count) significand = digitsValue(digits, count);
+        } else {
+            const uint64_t more = load8(p + 9);  // digits 8 on (the point is before the eighth)
+            const int extra = leadingDigits(more);
+            if (extra == 8) return false;
+            significand = digitsValue(digits, 8);
+            if (extra) significand = significand * kPowersOfTen[extra] + digitsValue(more, extra);
+            count += extra;
+        }
+        fraction = count - whole;
+        end = p + count + 1;
+    } else if (whole) {
+        significand = digitsValue(w, whole);
     }
+    p = end;
     if (whole + fraction == 0 || !(kClasses[static_cast<unsigned char>(*p)] & (kSpace | kBrace))) return false;
     const double value = static_cast<double>(significand) / kExactPowersOfTen[fraction];
     // The sign by its bit, not a branch: half the numbers of a random scene are negative.
@@ -73,9 +87,16 @@ constexpr uint64_t kPowersOfTen[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 1
     return true;
 }
 
+// The spelling of a generator's every block up to its first number, read at once.
+constexpr char kUsualOpening[] = "Sphere { center ";
+static_assert(sizeof kUsualOpening - 1 == 16);
+constexpr char kUsualRadius[] = " radius ";
+static_assert(sizeof kUsualRadius - 1 == 8);
+
 // readPlainSphere where at least kLongestPlainBlock + 32 bytes follow the keyword (every block
 // but the last few of a file), so that no load passes the text's end: the grammar of
-// readPlainSphereBlock, read straight through, its '}' within the same window.
+// readPlainSphereBlock, read straight through, its '}' within the same window. The usual
+// spellings (single spaces, kUsualOpening, kUsualRadius) take a shortcut to the same place.
 bool readFast(const char* const keyword, PlainSphere& out) {
     const char* p = keyword + 6;
     const char* const limit = p + kLongestPlainBlock;  // where the window of the '}' ends
@@ -88,20 +109,39 @@ bool readFast(const char* const keyword, PlainSphere& out) {
         optionalSpaces();
         return p < limit;
     };
+    // spaces(), a single one at once. (Each step from a place before limit reads at most 26
+    // bytes past it, within the 32 readable.)
+    auto gap = [&] {
+        if (p < limit && *p == ' ' && !isSpace(p[1])) {
+            ++p;
+            return true;
+        }
+        return spaces();
+    };
     auto word = [&](const char (&w)[7]) {
         if (std::memcmp(p, w, 6) != 0) return false;
         p += 6;
         return true;
     };
-    if (std::memcmp(keyword, "Sphere", 6) != 0) return false;
-    optionalSpaces();
-    if (*p != '{') return false;
-    ++p;
-    optionalSpaces();
-    if (p >= limit || !word("center")) return false;
-    for (int i = 0; i < 3; ++i)
-        if (!spaces() || !fastNumber(p, out.center[i])) return false;
-    if (!spaces() || !word("radius") || !spaces() || !fastNumber(p, out.radius) || !(out.radius > 0)) return false;
+    if (std::memcmp(keyword, kUsualOpening, 16) == 0 && !isSpace(keyword[16])) {
+        p = keyword + 16;
+    } else {
+        if (std::memcmp(keyword, "Sphere", 6) != 0) return false;
+        optionalSpaces();
+        if (*p != '{') return false;
+        ++p;
+        optionalSpaces();
+        if (p >= limit || !word("center") || !spaces()) return false;
+    }
+    if (!fastNumber(p, out.center[0])) return false;
+    for (int i = 1; i < 3; ++i)
+        if (!gap() || !fastNumber(p, out.center[i])) return false;
+    if (p < limit && std::memcmp(p, kUsualRadius, 8) == 0 && !isSpace(p[8])) {
+        p += 8;
+    } else if (!spaces() || !word("radius") || !spaces()) {
+        return false;
+    }
+    if (!fastNumber(p, out.radius) || !(out.radius > 0)) return false;
     optionalSpaces();
     if (p >= limit || *p != '}') return false;
     out.end = static_cast<size_t>(p + 1 - keyword);

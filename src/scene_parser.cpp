@@ -288,7 +288,8 @@ void SceneParser::parseSphereRun(Group& group, int& filled, int count) {
             run = readSphereRun(text, parts.starts[p], p + 1 < parts.runs.size() ? parts.starts[p + 1] : std::string_view::npos,
                                 {m_scene.materials, run.startMaterial}, room);
         }
-        for (Sphere& sphere : run.spheres) group.addObject(filled++, &sphere);
+        group.addObjects(filled, run.spheres);
+        filled += static_cast<int>(run.spheres.size());
         m_scene.sphereRuns.push_back(std::move(run.spheres));
         m_currentMaterial = run.material;
         resumeAt = run.stop;

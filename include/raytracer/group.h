@@ -24,6 +24,16 @@ public:
     void addObject(int index, Object3D* object);
     // Same, the group owns the object.
     void addObject(int index, std::unique_ptr<Object3D> object);
+    // Puts each of objects (a range of objects, not pointers) in slots first, first + 1, ...:
+    // addObject for each, checked and grown once for all (a run's million spheres).
+    template <typename Objects>
+    void addObjects(int first, Objects& objects) {
+        Object3D** slot = slotsFrom(first, objects.size());
+        for (auto& object : objects) {
+            if (!*slot) ++m_filled;
+            *slot++ = &object;
+        }
+    }
 
     int getNumObjects() const { return m_numObjects; }
     int getNumFilled() const { return m_filled; }
@@ -53,6 +63,8 @@ public:
     struct Accel;
 
 private:
+    // Slots first to first + count - 1, checked as addObject checks one, the first of them.
+    Object3D** slotsFrom(int first, size_t count);
     void buildOnce();
     // Everything but a ray of the plane grid's context: builds what that needs first.
     bool intersectOther(const Ray& r, Hit& h, float tmin);

@@ -674,6 +674,28 @@ TEST(Group, AddObjectOutOfRangeThrows) {
     EXPECT_THROW(none.addObject(0, &a), std::out_of_range);
 }
 
+TEST(Group, AddObjectsFillsConsecutiveSlotsOnce) {
+    std::deque<Sphere> spheres;
+    for (int k = 0; k < 3; ++k) spheres.emplace_back(glm::dvec3(k, 0, 0), 1.0, &red);
+    Group group(5);
+    group.addObject(1, &spheres[0]);
+    group.addObjects(1, spheres);  // slot 1 again: counted once
+    EXPECT_EQ(group.getNumFilled(), 3);
+    EXPECT_EQ(group.getObject(0), nullptr);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(group.getObject(1 + k), &spheres[static_cast<size_t>(k)]) << k;
+    EXPECT_EQ(group.getObject(4), nullptr);
+    // Past the last slot, or before the first: nothing is added.
+    try {
+        group.addObjects(3, spheres);
+        ADD_FAILURE() << "slots 3 to 5 of 5 accepted";
+    } catch (const std::out_of_range& e) {
+        EXPECT_EQ(std::string(e.what()), "3 objects from group index 3 out of range");
+    }
+    EXPECT_THROW(group.addObjects(-1, spheres), std::out_of_range);
+    EXPECT_EQ(group.getNumFilled(), 3);
+    EXPECT_EQ(group.getObject(4), nullptr);
+}
+
 TEST(Group, RefusesNullObjectsAndNegativeSizes) {
     Group group(1);
     try {

@@ -105,16 +105,19 @@ void expectSameAsBlock(const std::string& block) {
 TEST(PlainSphereBlock, ReadsEightDigitsAtATimeToTheSameDoubles) {
     std::mt19937_64 rng(6837);
     for (int i = 0; i < 20000; ++i) {
-        std::string block = "Sphere { center";
+        // Mostly single spaces (the usual spelling, which has a shortcut), sometimes others.
+        const char* const gaps[] = {" ", " ", " ", " ", " ", "  ", "\t", " \n  "};
+        auto gap = [&] { return std::string(gaps[rng() % 8]); };
+        std::string block = rng() % 4 ? "Sphere { center" : "Sphere" + gap() + "{" + gap() + "center";
         for (int k = 0; k < 4; ++k) {
-            if (k == 3) block += " radius";
+            if (k == 3) block += gap() + "radius";
             char buf[64];
-            const int decimals = static_cast<int>(rng() % 10);
+            const int decimals = static_cast<int>(rng() % 17);  // past 15 digits in all: the rules'
             const double x = (static_cast<double>(rng() % 20000001) - 1e7) / static_cast<double>(1 + rng() % 100000);
-            std::snprintf(buf, sizeof buf, " %s%.*f", rng() % 8 == 0 ? "+" : "", decimals, k == 3 ? std::abs(x) : x);
-            block += buf;
+            std::snprintf(buf, sizeof buf, "%s%.*f", rng() % 8 == 0 ? "+" : "", decimals, k == 3 ? std::abs(x) : x);
+            block += gap() + buf;
         }
-        block += " }";
+        block += gap() + "}";
         expectSameAsBlock(block);
         // And with one byte changed: a digit, a sign, a point, a space, a brace or a letter.
         std::string changed = block;
@@ -129,11 +132,24 @@ TEST(PlainSphereBlock, ReadsTheBlocksOfEveryOtherTestAlikeWhenPadded) {
              "Sphere { center 12345678 2 3 radius 1 }", "Sphere { center 1234567 2 3 radius 1.12345678 }",
              "Sphere { center 1234567.1234567 2 3 radius 1.1234567 }", "Sphere { center 1 2 3 radius 1.0000000000000001 }",
              "Sphere { center .5 5. -.5 radius +.5 }", "Sphere{center\t1\r\n2 3\fradius\v4}",
+             "Sphere { center 9.739035 -0.911849 9.508334 radius 0.0106238 }",
+             "Sphere { center 1234567.12345678 0.12345678901234 -0.123456789012345 radius 1 }",
+             "Sphere { center 0.00000000000001 12345678.5 3 radius 0.000000000000001 }",
+             "Sphere { center 1 2 3 radius  1 }", "Sphere {  center 1 2 3 radius 1 }", "Sphere { center  1 2 3 radius 1 }",
+             "Sphere { center 1 2 3 radius 1 }", "Sphere { center 1 2 3 radius 1}", "Sphere { center 1 2 3 radius\t1 }",
              "Sphere { center 1 2 3radius 1 }", "Sphere { center 1 2 radius 1 }", "Sphere { center 1{2 3 radius 1 }",
              "Sphere { center . 2 3 radius 1 }", "Sphere { center - 2 3 radius 1 }", "Sphere { center 1 2 3 radius 1x }"})
         expectSameAsBlock(text);
     // A block whose '}' is further than a plain block's window: neither reads it.
     expectSameAsBlock("Sphere { center 1 2 3 radius 1" + std::string(300, ' ') + "}");
+    // Blocks whose '}' is at the window's edge, or just past it, after spaces anywhere.
+    for (size_t spaces = 180; spaces < 260; ++spaces)
+        for (const int where : {0, 1, 2, 3, 4, 5}) {
+            std::string gaps[6] = {" ", " ", " ", " ", " ", " "};
+            gaps[where] = std::string(spaces, ' ');
+            expectSameAsBlock("Sphere {" + gaps[0] + "center 1.2345678 -2.25" + gaps[1] + "3.5" + gaps[2] + "radius" +
+                              gaps[3] + "0.0106238" + gaps[4] + "}" + gaps[5]);
+        }
 }
 
 }  // namespace
