@@ -6,6 +6,10 @@
 
 #include "raytracer/plain_block_cursor.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace rt {
 
 using plain_block::Cursor;
@@ -93,11 +97,86 @@ static_assert(sizeof kUsualOpening - 1 == 16);
 constexpr char kUsualRadius[] = " radius ";
 static_assert(sizeof kUsualRadius - 1 == 8);
 
+#if defined(__SSE2__)
+// The usual block, "Sphere { center x y z radius r }" with single spaces, its numbers within 64
+// bytes,
+// read without following it byte by byte: where its spaces, digits and points are, as bits of
+// 64-bit masks, say where every number starts and ends at once, so the four are read side by side
+// rather than each after the one before (a chain of loads and counts that otherwise sets the
+// pace). Each number must be a whole token of Cursor::number's (a sign, digits and at most one
+// point, at most 15 digits, at most 7 before the point), read to the same double as fastNumber
+// does; anything else is left to readFast. At least 16 + 64 + 18 bytes from keyword are readable.
+struct ByteMasks {
+    uint64_t spaces = 0, digits = 0, points = 0;  // bit i: byte i is ' ', '0'-'9', '.'
+};
+ByteMasks masksOf(const char* p) {
+    ByteMasks m;
+    for (int i = 0; i < 4; ++i) {
+        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * i));
+        const __m128i fromZero = _mm_sub_epi8(bytes, _mm_set1_epi8('0'));
+        const __m128i digit = _mm_cmpeq_epi8(_mm_min_epu8(fromZero, _mm_set1_epi8(9)), fromZero);
+        const int shift = 16 * i;
+        m.spaces |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_set1_epi8(' '))))) << shift;
+        m.digits |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(digit))) << shift;
+        m.points |= static_cast<uint64_t>(static_cast<uint32_t>(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, _mm_set1_epi8('.'))))) << shift;
+    }
+    return m;
+}
+
+// The number that is exactly bytes [start, end) of the window at k (end < 64).
+[[gnu::always_inline]] inline bool tokenNumber(const char* k, const ByteMasks& m, int start, int end, double& out) {
+    const char sign = k[start];
+    const bool negative = sign == '-';
+    start += (sign == '-') | (sign == '+');
+    const int length = end - start;
+    if (length < 1 || length > 16) return false;
+    const uint64_t token = ((uint64_t{1} << length) - 1) << start;
+    const uint64_t point = m.points & token;
+    if (((m.digits | point) & token) != token || (point & (point - 1)) != 0) return false;  // digits, one point at most
+    const char* const p = k + start;
+    const int whole = point ? std::countr_zero(point) - start : length;
+    const int count = point ? length - 1 : length;
+    if (count == 0 || count > 15 || (point && whole > 7)) return false;
+    // The digits without the point, eight to a word (the point, if any, is before the eighth).
+    const uint64_t before = point ? (uint64_t{1} << (8 * whole)) - 1 : ~uint64_t{0};
+    const uint64_t first = (load8(p) & before) | (load8(p + 1) & ~before);
+    uint64_t significand = digitsValue(first, count < 8 ? count : 8);
+    if (count > 8) significand = significand * kPowersOfTen[count - 8] + digitsValue(load8(p + 8 + (point != 0)), count - 8);
+    const double value = static_cast<double>(significand) / kExactPowersOfTen[point ? count - whole : 0];
+    out = std::bit_cast<double>(std::bit_cast<uint64_t>(value) | static_cast<uint64_t>(negative) << 63);
+    return true;
+}
+
+bool readUsual(const char* const keyword, PlainSphere& out) {
+    if (std::memcmp(keyword, kUsualOpening, 16) != 0) return false;
+    const char* const k = keyword + 16;  // the window: x y z " radius " r " }"
+    const ByteMasks m = masksOf(k);
+    uint64_t spaces = m.spaces;
+    int ends[5];  // of x, y, z, "radius", r: each at a space
+    for (int& e : ends) {
+        e = std::countr_zero(spaces);  // 64 if there is none
+        spaces &= spaces - 1;
+    }
+    if (ends[4] > 62 || ends[3] != ends[2] + 7 || std::memcmp(k + ends[2], kUsualRadius, 8) != 0 || k[ends[4] + 1] != '}')
+        return false;
+    const bool numbers = tokenNumber(k, m, 0, ends[0], out.center[0]) &
+                         tokenNumber(k, m, ends[0] + 1, ends[1], out.center[1]) &
+                         tokenNumber(k, m, ends[1] + 1, ends[2], out.center[2]) &
+                         tokenNumber(k, m, ends[3] + 1, ends[4], out.radius);
+    if (!numbers || !(out.radius > 0)) return false;
+    out.end = static_cast<size_t>(16 + ends[4] + 2);
+    return true;
+}
+#endif
+
 // readPlainSphere where at least kLongestPlainBlock + 32 bytes follow the keyword (every block
 // but the last few of a file), so that no load passes the text's end: the grammar of
 // readPlainSphereBlock, read straight through, its '}' within the same window. The usual
 // spellings (single spaces, kUsualOpening, kUsualRadius) take a shortcut to the same place.
 bool readFast(const char* const keyword, PlainSphere& out) {
+#if defined(__SSE2__)
+    if (readUsual(keyword, out)) return true;
+#endif
     const char* p = keyword + 6;
     const char* const limit = p + kLongestPlainBlock;  // where the window of the '}' ends
     auto isSpace = [](char c) { return kClasses[static_cast<unsigned char>(c)] == kSpace; };

@@ -133,6 +133,8 @@ TEST(PlainSphereBlock, ReadsTheBlocksOfEveryOtherTestAlikeWhenPadded) {
              "Sphere { center 1234567.1234567 2 3 radius 1.1234567 }", "Sphere { center 1 2 3 radius 1.0000000000000001 }",
              "Sphere { center .5 5. -.5 radius +.5 }", "Sphere{center\t1\r\n2 3\fradius\v4}",
              "Sphere { center 9.739035 -0.911849 9.508334 radius 0.0106238 }",
+             "Sphere { center 9007199254740993 2 3 radius 1 }", "Sphere { center 1 2 3 radius 123456789012345 }",
+             "Sphere { center 1 2 3 radius 0.000000000000001 }", "Sphere { center 1 2 3 radius .1234567890123456 }",
              "Sphere { center 1234567.12345678 0.12345678901234 -0.123456789012345 radius 1 }",
              "Sphere { center 0.00000000000001 12345678.5 3 radius 0.000000000000001 }",
              "Sphere { center 1 2 3 radius  1 }", "Sphere {  center 1 2 3 radius 1 }", "Sphere { center  1 2 3 radius 1 }",
