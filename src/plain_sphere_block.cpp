@@ -85,7 +85,8 @@ constexpr uint64_t kPowersOfTen[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 1
     }
     p = end;
     if (whole + fraction == 0 || !(kClasses[static_cast<unsigned char>(*p)] & (kSpace | kBrace))) return false;
-    const double value = static_cast<double>(significand) / kExactPowersOfTen[fraction];
+    // (Converted as signed, one instruction: it is below 10^15.)
+    const double value = static_cast<double>(static_cast<int64_t>(significand)) / kExactPowersOfTen[fraction];
     // The sign by its bit, not a branch: half the numbers of a random scene are negative.
     out = std::bit_cast<double>(std::bit_cast<uint64_t>(value) | static_cast<uint64_t>(negative) << 63);
     return true;
@@ -142,7 +143,7 @@ ByteMasks masksOf(const char* p) {
     const uint64_t first = (load8(p) & before) | (load8(p + 1) & ~before);
     uint64_t significand = digitsValue(first, count < 8 ? count : 8);
     if (count > 8) significand = significand * kPowersOfTen[count - 8] + digitsValue(load8(p + 8 + (point != 0)), count - 8);
-    const double value = static_cast<double>(significand) / kExactPowersOfTen[point ? count - whole : 0];
+    const double value = static_cast<double>(static_cast<int64_t>(significand)) / kExactPowersOfTen[point ? count - whole : 0];
     out = std::bit_cast<double>(std::bit_cast<uint64_t>(value) | static_cast<uint64_t>(negative) << 63);
     return true;
 }
