@@ -212,9 +212,6 @@ Sphere::Sphere(const SceneVec3& center, const SceneNumber& radius, const Materia
     }
 }
 
-Sphere::Sphere(const glm::dvec3& center, double radius, const Material* material, ShortestDecimals)
-    : Object3D(material), m_center(center), m_radius(radius), m_exact(kExactIsShortestDecimal) {}
-
 int Sphere::compareExactRadius(const Sphere& o) const {
     // Rounding to nearest keeps order: different doubles order their exact values alike.
     if (m_radius != o.m_radius) return m_radius < o.m_radius ? -1 : 1;

@@ -37,7 +37,9 @@ public:
     // Numbers read plainly (plain_sphere_block.h): each exact value is the shortest decimal of
     // its double, and within the geometry's range, so there is nothing to check about them.
     struct ShortestDecimals {};
-    Sphere(const glm::dvec3& center, double radius, const Material* material, ShortestDecimals);
+    // (Inline: a run makes a million of them.)
+    Sphere(const glm::dvec3& center, double radius, const Material* material, ShortestDecimals)
+        : Object3D(material), m_center(center), m_radius(radius), m_exact(kExactIsShortestDecimal) {}
     Sphere(const glm::dvec3& center, double radius, const Material* material)
         : Sphere(SceneVec3(center.x, center.y, center.z), SceneNumber(radius), material) {}
     ~Sphere() override;
