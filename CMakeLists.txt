@@ -68,6 +68,7 @@ std::span<const CameraRule* const> cameraRules() { return kCameraRules; }
 
 # The renderer's library: everything but main(), so tests and fuzzers link the same code.
 add_library(raytracer_core STATIC
+    src/back_faces.cpp
     ${CMAKE_CURRENT_BINARY_DIR}/generated/scene_rules_table.cpp
     src/camera_basis.cpp
     src/capped_quadric.cpp

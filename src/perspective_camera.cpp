@@ -152,8 +152,9 @@ void parsePerspectiveCamera(SceneParser& in) {
     const Token angleToken = in.tokens().peek();
     const SceneNumber angle = in.parseNumber(angleKw);
     try {
+        // tmin 0: from inside, a sphere's far side shows; backFacesPossible (back_faces.h)
+        // tells from where the centre is, once the spheres are known.
         in.scene().camera = std::make_unique<PerspectiveCamera>(frame.center, frame.direction, frame.up, angle);
-        in.scene().backFacesPossible = true;  // tmin 0: from inside, a sphere's far side
     } catch (const InvalidCamera& e) {
         failCamera(in, e, frame, angleKw, angleToken);
     }

@@ -15,6 +15,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/back_faces.h"
 #include "raytracer/depth_origin.h"
 #include "raytracer/exact.h"
 #include "raytracer/image_bands.h"
@@ -360,7 +361,7 @@ RenderedImages render(Scene& scene, const RenderSettings& settings, const ImageS
     if (settings.depth)
         depthMapping.emplace(*settings.depth, scene.root ? scene.root->depthOrigin(camera.generateRay(pixelSample(0, 0, w, h)).context()) : nullptr);
     const Shader shader(scene.lights, scene.ambientLight, settings.shadeBack, settings.specularFix);
-    const bool needNormal = settings.normals || (settings.color && shader.needsNormal(scene.backFacesPossible));
+    const bool needNormal = settings.normals || (settings.color && shader.needsNormal(backFacesPossible(scene)));
     const Job job{w, h, tmin, background, &camera, camera.parallelRayContext(),
                   scene.root, color ? &*color : nullptr, depth ? &*depth : nullptr, normals ? &*normals : nullptr,
                   color ? color->redByte() : 0, normals ? normals->redByte() : 0,

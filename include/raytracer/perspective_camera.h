@@ -35,6 +35,8 @@ public:
 
     double tanHalfAngle() const { return m_tanHalf; }
     const RayContext& context() const { return m_context; }
+    // Every ray's origin: the centre rounded to doubles, within context().originError.
+    const glm::dvec3& centerDouble() const { return m_basis->centerDouble; }
 
 private:
     // normalize(d + a horizontal + c up'), in double.

@@ -35,8 +35,8 @@ struct Scene {
     std::deque<Group> groups;
     std::vector<std::unique_ptr<Object3D>> otherObjects;  // planes, transforms
     Group* root = nullptr;
-    // Whether any hit may be back-facing: not for spheres alone under an orthographic camera,
-    // whose rays always meet the near, outward-facing side.
+    // Whether any object may show a back face: all but spheres. Whether the camera can see a
+    // sphere's back (a perspective one inside it) is backFacesPossible's (back_faces.h).
     bool backFacesPossible = false;
 
     size_t sphereCount() const {

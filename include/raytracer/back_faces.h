@@ -1,0 +1,24 @@
+#pragma once
+
+namespace rt {
+
+struct Scene;
+
+// Whether any hit of a render of the scene may be back-facing, as the camera's rays are
+// intersected now (Camera::setArithmetic): where none can be, and there are no lights, a
+// colour is the material's own and no normal is worked out (renderer.cpp).
+//
+// Scene::backFacesPossible covers the objects: everything but a sphere may show a back face
+// to some ray. A sphere shows only its near, outward-facing side to a ray of an orthographic
+// camera (tmin is minus infinity: the nearer root counts). A perspective camera (tmin 0) sees
+// a sphere's far side only from inside it or on it: if its centre is strictly outside, the
+// roots t0 < t1 of |O + t D - C|^2 = R^2 have one sign (their product |O - C|^2 - R^2 > 0 for
+// a unit D), so a hit at t >= 0 is the nearer root t0 = -b - sqrt(g) (b = D.(O - C)), where
+// D.(P - C) = b + t0 = -sqrt(g) <= 0: never back-facing (the test is D.N > 0, strictly).
+// That holds for the exact ray and the exact hit, which the exact method decides; it is
+// claimed for the exact method only, and only where every sphere is certainly outside and
+// small enough in magnitude that Sphere::normalError is finite at every hit (else shading
+// falls back to the doubles' own back-face test, which this must not pre-empt).
+bool backFacesPossible(const Scene& scene);
+
+}  // namespace rt

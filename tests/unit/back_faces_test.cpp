@@ -1,0 +1,98 @@
+// backFacesPossible: a perspective camera sees a sphere's back only from inside it (or on it),
+// and only the exact method's hits are known to be the near root.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "raytracer/back_faces.h"
+#include "raytracer/intersection_method.h"
+#include "raytracer/renderer.h"
+#include "raytracer/scene_parser.h"
+
+namespace rt {
+namespace {
+
+const std::string kMaterial = "Materials { numMaterials 1 Material { diffuseColor 1 0.5 0.25 } }\n"
+                              "Background { color 0 0 0 }\n";
+
+std::string perspectiveAt(const std::string& center) {
+    return "PerspectiveCamera { center " + center + " direction 0 0 -1 up 0 1 0 angle 60 }\n" + kMaterial;
+}
+
+std::string sphereGroup(const std::string& spheres, int count) {
+    return "Group { numObjects " + std::to_string(count) + " MaterialIndex 0 " + spheres + " }\n";
+}
+
+bool possible(const std::string& text, IntersectionMethod method = IntersectionMethod::Exact) {
+    Scene scene = parseScene(text, "scene.txt");
+    scene.camera->setArithmetic(arithmeticOf(method));
+    return backFacesPossible(scene);
+}
+
+TEST(BackFaces, PerspectiveCameraOutsideEverySphereSeesNone) {
+    const std::string spheres = sphereGroup(
+        "Sphere { center 0 0 0 radius 1 } Sphere { center 3 0 -2 radius 0.5 } Sphere { center 0 0 9 radius 0.999 }", 3);
+    EXPECT_FALSE(possible(perspectiveAt("0 0 10") + spheres));
+}
+
+TEST(BackFacesAreSeenFrom, InsideASphere) {
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") +
+                         sphereGroup("Sphere { center 0 0 0 radius 1 } Sphere { center 0 0 9.5 radius 1 }", 2)));
+}
+
+TEST(BackFacesAreSeenFrom, ASphereThroughTheCentre) {
+    // On the sphere: not strictly outside.
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") + sphereGroup("Sphere { center 0 0 0 radius 10 }", 1)));
+    // Outside by 10^-18: the doubles cannot tell (10.000000000000000001 rounds to 10), so the
+    // camera may as well be inside.
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10.000000000000000001") + sphereGroup("Sphere { center 0 0 0 radius 10 }", 1)));
+    EXPECT_FALSE(possible(perspectiveAt("0 0 10.0001") + sphereGroup("Sphere { center 0 0 0 radius 10 }", 1)));
+}
+
+TEST(BackFacesAreSeenFrom, InsideASphereOfALongRun) {
+    std::string spheres;
+    const int count = 20000;
+    for (int k = 0; k < count; ++k) {
+        const bool around = k == count - 3;  // one sphere around the camera, late in the run
+        spheres += around ? "Sphere { center 0 0 10 radius 2 }\n"
+                          : "Sphere { center " + std::to_string(k % 100) + " " + std::to_string(k / 100) + " -5 radius 0.25 }\n";
+    }
+    const std::string text = perspectiveAt("0 0 10") + sphereGroup(spheres, count);
+    ASSERT_FALSE(parseScene(text, "scene.txt").sphereRuns.empty());  // the run's own storage is read
+    EXPECT_TRUE(possible(text));
+}
+
+TEST(BackFacesArePossible, UnderAMethodOtherThanExact) {
+    // Its hits are not decided exactly: one taken for the far root is shaded as a back face.
+    const std::string text = perspectiveAt("0 0 10") + sphereGroup("Sphere { center 0 0 0 radius 1 }", 1);
+    EXPECT_FALSE(possible(text));
+    EXPECT_TRUE(possible(text, IntersectionMethod::Robust));
+    EXPECT_TRUE(possible(text, IntersectionMethod::FloatAlgebraic));
+}
+
+TEST(BackFacesArePossible, WithAnObjectOtherThanASphere) {
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") + sphereGroup("Plane { normal 0 0 1 offset -5 }", 1)));
+}
+
+TEST(BackFaces, OrthographicCameraSeesNoSpheresBack) {
+    // tmin is minus infinity: the near root counts, even with the camera inside.
+    EXPECT_FALSE(possible("OrthographicCamera { center 0 0 0 direction 0 0 -1 up 0 1 0 size 2 }\n" + kMaterial +
+                          sphereGroup("Sphere { center 0 0 0 radius 5 }", 1)));
+}
+
+TEST(BackFaces, RenderFromInsideASphereIsBlackFromOutsideItsColour) {
+    auto centrePixel = [](const std::string& text) {
+        Scene scene = parseScene(text, "scene.txt");
+        RenderSettings settings;
+        settings.width = settings.height = 3;
+        const RenderedImages images = render(scene, settings);
+        const uint8_t* p = images.color.row(1) + 3;
+        return std::array<int, 3>{p[0], p[1], p[2]};
+    };
+    const std::string sphere = sphereGroup("Sphere { center 0 0 0 radius 2 }", 1);
+    EXPECT_EQ(centrePixel(perspectiveAt("0 0 1") + sphere), (std::array<int, 3>{0, 0, 0}));
+    EXPECT_EQ(centrePixel(perspectiveAt("0 0 10") + sphere), (std::array<int, 3>{255, 127, 63}));
+}
+
+}  // namespace
+}  // namespace rt
