@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <typeinfo>
 
 #include "raytracer/directed_float.h"
 #include "raytracer/morton_order.h"
@@ -13,6 +14,7 @@
 #include "raytracer/parallel_parts.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
+#include "raytracer/transformed_primitive.h"
 
 namespace rt {
 
@@ -134,6 +136,18 @@ std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<Fla
             if (const Sphere* sphere = leaves[i].sphere) {
                 for (int a = 0; a < 3; ++a) spheres[i].center[a] = static_cast<float>(sphere->getCenter()[a]);
                 spheres[i].radius = roundUpToFloat(sphere->getRadius());
+            } else if (typeid(*leaves[i].object) == typeid(TransformedPrimitive)) {
+                // A sphere below a Transform: the ball around its ellipsoid (a type test on
+                // the object being read anyway, not a dynamic_cast at every triangle of a mesh).
+                const auto& transformed = static_cast<const TransformedPrimitive&>(*leaves[i].object);
+                glm::dvec3 center;
+                double radius = 0;
+                if (const Sphere* sphere = transformed.sphere();
+                    sphere && transformed.frame().enclosingBallOfSphere(sphere->getCenter(), sphere->getRadius(),
+                                                                        center, radius)) {
+                    for (int a = 0; a < 3; ++a) spheres[i].center[a] = static_cast<float>(center[a]);
+                    spheres[i].radius = roundUpToFloat(radius);
+                }
             }
             const BoundingBox box = leaves[i].object->boundingBox();
             for (int a = 0; a < 3; ++a) {

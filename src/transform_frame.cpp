@@ -44,6 +44,25 @@ void TransformFrame::derive() {
         m_normalRowAbsSum = std::max(m_normalRowAbsSum, std::fabs(m_normalToWorld[0][row]) +
                                                             std::fabs(m_normalToWorld[1][row]) +
                                                             std::fabs(m_normalToWorld[2][row]));
+    // sigma_max(M)^2 is the largest eigenvalue of M M^T, at most its largest absolute row
+    // sum (Gershgorin); each entry (M M^T)_ij = sum_k m_ik m_jk is computed within gamma(3) of
+    // sum_k |m_ik m_jk|, counted in (as 4u). The rounded m is within u |m| of the exact M per
+    // entry: sigma_max(M) <= sigma_max(m) + ||M - m||_F <= sigma_max(m) + u ||m||_F. The sums
+    // and the square root round a few more times: the factor 1 + 2^-40.
+    double rowSum = 0;
+    for (int i = 0; i < 3; ++i) {
+        double sum = 0;
+        for (int j = 0; j < 3; ++j) {
+            double value = 0, magnitude = 0;
+            for (int k = 0; k < 3; ++k) {
+                value += m_toWorld[k][i] * m_toWorld[k][j];
+                magnitude += std::fabs(m_toWorld[k][i] * m_toWorld[k][j]);
+            }
+            sum += std::fabs(value) + 4 * kUnitRoundoff * magnitude;
+        }
+        rowSum = std::max(rowSum, sum);
+    }
+    m_largestStretch = (std::sqrt(rowSum) + kUnitRoundoff * std::sqrt(frobenius2)) * (1 + 0x1p-40);
     m_maxTranslationAbs = m_maxRowAbsSum = 0;
     for (int row = 0; row < 3; ++row) {
         m_maxTranslationAbs = std::max(m_maxTranslationAbs, std::fabs(m_toObject[3][row]));
@@ -170,6 +189,24 @@ BoundingBox TransformFrame::worldBoxOfSphere(const glm::dvec3& center, double ra
     }
     if (!isFinite(box.min) || !isFinite(box.max)) return worldBox(BoundingBox{center - radius, center + radius});
     return widened(box);
+}
+
+// The exact image is {M (C + R u) + T : |u| <= 1} with C, R the exact centre and radius; q =
+// fl(m c + t) from the doubles. As in worldBoxOfSphere, |(M C + T)_i - q_i| <= imageError(i,
+// |c| + r) (M's rounding, C's and R's, the products' and sums'), so the centre is within
+// sqrt(sum of their squares) of q, and |M R u| <= R sigma_max(M) <= r (1 + u) m_largestStretch.
+bool TransformFrame::enclosingBallOfSphere(const glm::dvec3& center, double radius, glm::dvec3& ballCenter,
+                                           double& ballRadius) const {
+    ballCenter = glm::dvec3(m_toWorld * glm::dvec4(center, 1.0));
+    const glm::dvec3 far = glm::abs(center) + glm::dvec3(radius);
+    double centerError2 = 0;
+    for (int i = 0; i < 3; ++i) {
+        const double e = imageError(i, far);
+        centerError2 += e * e;
+    }
+    ballRadius = roundBoundUp((radius * (1 + kUnitRoundoff) * m_largestStretch + std::sqrt(centerError2)) *
+                              (1 + 8 * kUnitRoundoff));
+    return isFinite(ballCenter) && std::isfinite(ballRadius);
 }
 
 bool TransformFrame::intersect(Object3D& child, const Object3D& self, const Ray& r, Hit& h, float tmin) const {

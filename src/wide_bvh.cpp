@@ -384,6 +384,7 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
     float tileLimit = packetLimit();
 
     const RayContext& ctx = rays[0]->context();
+    const bool exactRays = ctx.arithmetic.exact;
     const double originOne = std::fabs(o.x) + std::fabs(o.y) + std::fabs(o.z);
     const __m128 down = _mm_set1_ps(kDown);
     const __m128 up = _mm_set1_ps(kUp);
@@ -416,7 +417,9 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
             if (item.count <= kMostFiltered) {
                 for (uint32_t i = 0; i < item.count; ++i) {
                     const FloatSphere& sphere = spheres[item.child + i];
-                    if (sphere.radius > 0) {
+                    // A ball around a sphere below a Transform, for the exact method only:
+                    // another's double test may meet what exactly misses it.
+                    if (sphere.radius > 0 && (exactRays || leaves[item.child + i].sphere)) {
                         filters[i] = SphereMissFilter(o, originOne, ctx.originError, ctx.directionError, sphere);
                         filtered[i] = true;
                     }

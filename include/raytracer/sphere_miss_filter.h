@@ -14,7 +14,8 @@ namespace rt {
 
 // A sphere in float, as a BVH leaf keeps it beside its entry (read without touching the Sphere
 // object, which is wherever the scene put it): its centre rounded to nearest, its radius
-// rounded up; no sphere (another primitive): radius -1.
+// rounded up; for a sphere below a Transform, the same of a ball around its ellipsoid
+// (TransformFrame::enclosingBallOfSphere); no sphere (another primitive): radius -1.
 struct FloatSphere {
     float center[3];
     float radius;

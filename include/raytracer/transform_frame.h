@@ -51,6 +51,12 @@ public:
     // A world box holding the image of the sphere (an ellipsoid): centre M c, half-width
     // r |row i of M's 3x3| along axis i, widened as worldBox.
     BoundingBox worldBoxOfSphere(const glm::dvec3& center, double radius) const;
+    // A ball holding the exact image of the sphere (its exact centre and radius, the decimals
+    // its doubles were rounded from), centred at the double ballCenter exactly, of radius
+    // ballRadius: for a filter that passes the rays certainly missing it (the packet walk's
+    // SphereMissFilter). False where the doubles overflow.
+    bool enclosingBallOfSphere(const glm::dvec3& center, double radius, glm::dvec3& ballCenter,
+                               double& ballRadius) const;
 
     // Object3D's questions about an object seen through the frame, child being the object in
     // object space and self the object the world's hits name (transform.h says what each
@@ -85,6 +91,9 @@ private:
     // a lower bound on |(M^-1)^T n| over unit vectors n (1 / the Frobenius norm of M's 3x3).
     double m_normalRowAbsSum = 0;
     double m_shortestNormal = 0;
+    // An upper bound on the largest singular value of the exact M's 3x3 (how far it stretches a
+    // unit vector), for enclosingBallOfSphere.
+    double m_largestStretch = 0;
 };
 
 }  // namespace rt

@@ -33,6 +33,8 @@ public:
 
     const TransformFrame& frame() const { return *m_frame; }
     Object3D& primitive() const { return *m_primitive; }
+    // The primitive when it is a sphere, else null.
+    const Sphere* sphere() const { return m_sphere; }
 
 private:
     const TransformFrame* m_frame;

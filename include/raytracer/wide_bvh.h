@@ -66,8 +66,9 @@ public:
     // all, a node culled only if no ray of the packet can cross it (interval arithmetic over
     // the directions' inverses), each ray testing a leaf's box on its own before its
     // primitives; otherwise each ray walks alone. nearest[k] and pads[k] belong to rays[k].
-    // spheres[i] is leaves[i] in float (sphere_miss_filter.h), read instead of the object to
-    // pass the rays that certainly miss it.
+    // spheres[i] is leaves[i] in float (sphere_miss_filter.h), or a ball around it (a sphere
+    // below a Transform: filtered for exact rays only), read instead of the object to pass the
+    // rays that certainly miss it.
     void walkPacket(const Ray* const* rays, int n, const double* pads, const FlatPrimitive* leaves,
                     const FloatSphere* spheres, NearestHit* const* nearest) const;
 

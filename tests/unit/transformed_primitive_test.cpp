@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "raytracer/group.h"
 #include "raytracer/renderer.h"
@@ -144,6 +145,112 @@ TEST(TransformedPrimitive, TheWorldBoxHoldsTheEllipsoid) {
             }
         }
     }
+}
+
+TEST(TransformedPrimitive, TheEnclosingBallHoldsTheEllipsoid) {
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    for (int trial = 0; trial < 200; ++trial) {
+        const double magnitude = std::pow(10.0, static_cast<int>(trial % 9) - 4);
+        ExactMatrix m = ExactMatrix::identity();
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 4; ++j) m.at(i, j) = exact::Rational(unit(rng) * magnitude);
+        if (!m.inverse()) continue;
+        const TransformFrame frame(m);
+        const glm::dvec3 c(unit(rng) * 100, unit(rng), unit(rng) * 1e-3);
+        const double r = std::fabs(unit(rng)) * magnitude + 1e-9;
+        glm::dvec3 ballCenter;
+        double ballRadius = 0;
+        ASSERT_TRUE(frame.enclosingBallOfSphere(c, r, ballCenter, ballRadius));
+        const glm::dmat4& w = frame.toWorld();
+        // The farthest points: along the right singular vectors, found by power iteration on
+        // M^T M, and random ones.
+        long double v[3] = {1, 0.5, 0.25};
+        for (int k = 0; k < 300; ++k) {
+            long double u[3];
+            if (k < 100) {
+                long double mv[3], next[3];
+                for (int i = 0; i < 3; ++i) {
+                    mv[i] = 0;
+                    for (int j = 0; j < 3; ++j) mv[i] += static_cast<long double>(w[j][i]) * v[j];
+                }
+                for (int j = 0; j < 3; ++j) {
+                    next[j] = 0;
+                    for (int i = 0; i < 3; ++i) next[j] += static_cast<long double>(w[j][i]) * mv[i];
+                }
+                const long double vLength = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2]);
+                for (int j = 0; j < 3; ++j) v[j] = next[j] / vLength;
+                for (int j = 0; j < 3; ++j) u[j] = (k % 2 ? -1 : 1) * v[j];
+            } else {
+                for (long double& x : u) x = unit(rng);
+            }
+            const long double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            long double d2 = 0;
+            for (int i = 0; i < 3; ++i) {
+                long double p = w[3][i];
+                for (int j = 0; j < 3; ++j) p += static_cast<long double>(w[j][i]) * (c[j] + r * u[j] / len);
+                d2 += (p - ballCenter[i]) * (p - ballCenter[i]);
+            }
+            ASSERT_LE(std::sqrt(d2), static_cast<long double>(ballRadius)) << trial << " " << k;
+        }
+    }
+    // A rotation and a uniform scale: the ball is the transformed sphere itself, nearly.
+    ExactMatrix m = ExactMatrix::identity();
+    const double s = 2.5, a = 0.6, b = 0.8;  // cos, sin of a rotation about z
+    m.at(0, 0) = exact::Rational(s * a), m.at(0, 1) = exact::Rational(-s * b);
+    m.at(1, 0) = exact::Rational(s * b), m.at(1, 1) = exact::Rational(s * a);
+    m.at(2, 2) = exact::Rational(s), m.at(0, 3) = exact::Rational(3);
+    glm::dvec3 ballCenter;
+    double ballRadius = 0;
+    ASSERT_TRUE(TransformFrame(m).enclosingBallOfSphere(glm::dvec3(1, 2, 3), 0.5, ballCenter, ballRadius));
+    EXPECT_GE(ballRadius, 1.25);
+    EXPECT_LT(ballRadius, 1.25 * (1 + 1e-9));
+}
+
+TEST(TransformedPrimitive, PacketsOfRaysFindTheSameHitsAsOneRayAtATime) {
+    // Spheres below sheared, scaled, rotated transforms, crowded: the packet walk's filter
+    // passes rays beside the balls around their ellipsoids; every ray must find what the
+    // one-ray walk (no filter) finds.
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    std::string text = "PerspectiveCamera { center 6 4 9 direction -6 -4 -9 up 0 1 0 angle 22 }\n"
+                       "Materials { numMaterials 1 Material { diffuseColor 1 0 0 } }\n"
+                       "Group { numObjects 4 MaterialIndex 0\n";
+    for (int g = 0; g < 4; ++g) {
+        text += "Transform { Translate " + std::to_string(unit(rng)) + " 0 0 Scale 1.4 0.9 " +
+                std::to_string(1 + 0.5 * unit(rng)) + " Rotate { 1 0.2 0.3 " + std::to_string(90 * unit(rng)) +
+                " } Matrix { 1 0.3 0 0 0 1 0 0 0.2 0 1 0 0 0 0 1 } Group { numObjects 150\n";
+        for (int k = 0; k < 150; ++k)
+            text += "Sphere { center " + std::to_string(unit(rng)) + " " + std::to_string(unit(rng)) + " " +
+                    std::to_string(unit(rng)) + " radius " + std::to_string(0.05 + 0.15 * std::fabs(unit(rng))) + " }\n";
+        text += "} }\n";
+    }
+    text += "}\n";
+    Scene scene = parseScene(text, "scene.txt");
+    const int size = 48;
+    const float tmin = scene.camera->getTMin();
+    int hits = 0;
+    for (int y0 = 0; y0 < size; y0 += 8)
+        for (int x0 = 0; x0 < size; x0 += 8) {
+            std::vector<Ray> rays;
+            for (int j = y0; j < y0 + 8; ++j)
+                for (int i = x0; i < x0 + 8; ++i) rays.push_back(scene.camera->generateRay(pixelSample(i, j, size, size)));
+            const Ray* tile[64];
+            Hit packet[64];
+            bool changed[64];
+            for (int k = 0; k < 64; ++k) tile[k] = &rays[static_cast<size_t>(k)];
+            scene.root->intersectPacket(tile, packet, changed, 64, tmin);
+            for (int k = 0; k < 64; ++k) {
+                Hit single;
+                const bool any = scene.root->intersect(rays[static_cast<size_t>(k)], single, tmin);
+                ASSERT_EQ(changed[k], any) << x0 << "," << y0 << " " << k;
+                ASSERT_EQ(packet[k].getObject(), single.getObject()) << x0 << "," << y0 << " " << k;
+                ASSERT_EQ(packet[k].getT(), single.getT());
+                hits += any;
+            }
+        }
+    EXPECT_GT(hits, size * size / 8);
+    EXPECT_LT(hits, size * size);
 }
 
 constexpr const char* kTwoMaterials =
