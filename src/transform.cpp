@@ -190,7 +190,7 @@ Object3D& parseTransform(SceneParser& in, int depth) {
     } catch (const std::invalid_argument& e) {
         in.fail(keyword, e.what());
     }
-    in.scene().backFacesPossible = true;
+    // Whether its child shows back faces is the child's to say (a sphere's, back_faces.h).
     return *in.scene().otherObjects.back();
 }
 

@@ -71,6 +71,10 @@ void TransformFrame::derive() {
     }
 }
 
+bool TransformFrame::wellConditioned() const {
+    return m_maxRowAbsSum * m_largestStretch <= 1024 && m_maxRowAbsSum <= 0x1p40 && m_largestStretch <= 0x1p40;
+}
+
 exact::ExactRay TransformFrame::ObjectSpace::exactRay(const ScreenSample& sample) const {
     return frame->toObject(world->exactRay(sample));
 }

@@ -18,7 +18,12 @@ struct Scene;
 // That holds for the exact ray and the exact hit, which the exact method decides; it is
 // claimed for the exact method only, and only where every sphere is certainly outside and
 // small enough in magnitude that Sphere::normalError is finite at every hit (else shading
-// falls back to the doubles' own back-face test, which this must not pre-empt).
+// falls back to the doubles' own back-face test, which this must not pre-empt). Below a
+// Transform the same holds in object space, where the exact ray is the world's through the
+// exact M^-1 and facing is the world's (d' = M^-1 d, n = (M^-1)^T n': d.n = d'.n'), for
+// frames well conditioned enough that the bounds there stay finite too
+// (TransformFrame::wellConditioned); an orthographic camera's scene with a Transform is
+// shaded from the normal as before.
 bool backFacesPossible(const Scene& scene);
 
 }  // namespace rt

@@ -71,6 +71,11 @@ public:
                                                    const exact::ExactHit& worldHit, float tmin) const;
 
     const glm::dmat4& toWorld() const { return m_toWorld; }
+    // Whether M^-1's row sums A and M's stretch S (an upper bound on its largest singular
+    // value) are moderate, A S <= 1024 and each <= 2^40: then a unit world direction within
+    // 2^-30 of the exact one maps to an object-space d whose bounds stay finite (the sphere
+    // test's |d|^2 is at least 1 / (2 S^2), far above its error bound), as back_faces.cpp needs.
+    bool wellConditioned() const;
 
 private:
     // Everything but the exact matrices, from them.

@@ -80,6 +80,38 @@ TEST(BackFaces, OrthographicCameraSeesNoSpheresBack) {
                           sphereGroup("Sphere { center 0 0 0 radius 5 }", 1)));
 }
 
+TEST(BackFaces, BelowATransformTheObjectSpaceOriginCounts) {
+    // Sphere radius 1 stretched to z in [-20, 20]: the camera at z = 10 is inside.
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") +
+                         sphereGroup("Transform { Scale 1 1 20 Sphere { center 0 0 0 radius 1 } }", 1)));
+    // Radius 20 shrunk to 2: the camera at z = 10 is outside (in object space at z = 100).
+    EXPECT_FALSE(possible(perspectiveAt("0 0 10") +
+                          sphereGroup("Transform { UniformScale 0.1 Sphere { center 0 0 0 radius 20 } }", 1)));
+    // Nested, with a group between: (0, 0, 12) - (0, 0, 10), then z / 3: 2/3, inside the
+    // unit sphere (the inner frame alone would put it at 4, outside).
+    EXPECT_TRUE(possible(perspectiveAt("0 0 12") +
+                         sphereGroup("Transform { Translate 0 0 10 Group { numObjects 1 "
+                                     "Transform { Scale 1 1 3 Sphere { center 0 0 0 radius 1 } } } }", 1)));
+    EXPECT_FALSE(possible(perspectiveAt("0 0 14") +
+                          sphereGroup("Transform { Translate 0 0 10 Group { numObjects 1 "
+                                      "Transform { Scale 1 1 3 Sphere { center 0 0 0 radius 1 } } } }", 1)));
+    // A sphere beside the transforms counts too.
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") +
+                         sphereGroup("Transform { UniformScale 0.1 Sphere { center 0 0 0 radius 20 } } "
+                                     "Sphere { center 0 0 10 radius 1 }", 2)));
+}
+
+TEST(BackFacesArePossible, BelowAnIllConditionedTransform) {
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") +
+                         sphereGroup("Transform { Scale 1 1 1e-6 Sphere { center 0 0 0 radius 1 } }", 1)));
+}
+
+TEST(BackFacesArePossible, BelowATransformUnderAnOrthographicCamera) {
+    // As before: a transformed sphere's shading there keeps its normal.
+    EXPECT_TRUE(possible("OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }\n" + kMaterial +
+                         sphereGroup("Transform { UniformScale 2 Sphere { center 0 0 0 radius 1 } }", 1)));
+}
+
 TEST(BackFaces, RenderFromInsideASphereIsBlackFromOutsideItsColour) {
     auto centrePixel = [](const std::string& text) {
         Scene scene = parseScene(text, "scene.txt");
@@ -92,6 +124,9 @@ TEST(BackFaces, RenderFromInsideASphereIsBlackFromOutsideItsColour) {
     const std::string sphere = sphereGroup("Sphere { center 0 0 0 radius 2 }", 1);
     EXPECT_EQ(centrePixel(perspectiveAt("0 0 1") + sphere), (std::array<int, 3>{0, 0, 0}));
     EXPECT_EQ(centrePixel(perspectiveAt("0 0 10") + sphere), (std::array<int, 3>{255, 127, 63}));
+    const std::string stretched = sphereGroup("Transform { Scale 1 1 20 Sphere { center 0 0 0 radius 1 } }", 1);
+    EXPECT_EQ(centrePixel(perspectiveAt("0 0 10") + stretched), (std::array<int, 3>{0, 0, 0}));
+    EXPECT_EQ(centrePixel(perspectiveAt("0 0 30") + stretched), (std::array<int, 3>{255, 127, 63}));
 }
 
 }  // namespace
