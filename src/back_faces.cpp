@@ -16,11 +16,13 @@ namespace rt {
 
 namespace {
 
-// Coordinates and radii within [2^-800, 2^100] (the radius) and below 2^100 (the rest) keep
-// every bound of the sphere test and of Sphere::normalError finite: t and its error stay
-// below about 2^150, and dividing by the radius below 2^950.
+// Coordinates and radii within [2^-500, 2^100] (the radius) and below 2^100 (the rest) keep
+// every bound of the sphere test and of Sphere::normalError finite: in the world t and its
+// error stay below about 2^110; in an object space of a well-conditioned frame (|d| within
+// [2^-41, 2^42], 1 / |d|^2 below 2^81) the discriminant's bounds below 2^620, so t's error
+// times |d| below 2^360; divided by the radius, below 2^860.
 constexpr double kLargest = 0x1p100;
-constexpr double kSmallestRadius = 0x1p-800;
+constexpr double kSmallestRadius = 0x1p-500;
 // The largest world direction error for which TransformFrame::wellConditioned answers.
 constexpr double kLargestDirectionError = 0x1p-30;
 

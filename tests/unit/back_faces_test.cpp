@@ -70,6 +70,14 @@ TEST(BackFacesArePossible, UnderAMethodOtherThanExact) {
     EXPECT_TRUE(possible(text, IntersectionMethod::FloatAlgebraic));
 }
 
+TEST(BackFacesArePossible, WhereANormalBoundMightNotBeFinite) {
+    // A coordinate above 2^100 (a radius below 2^-500 too, which the scene format cannot
+    // write): shading may fall back to the doubles' own test, which is left to decide.
+    EXPECT_TRUE(possible(perspectiveAt("0 0 10") + sphereGroup("Sphere { center 0 0 -1e31 radius 1 }", 1)));
+    EXPECT_TRUE(possible(perspectiveAt("0 0 1e31") + sphereGroup("Sphere { center 0 0 0 radius 1 }", 1)));
+    EXPECT_FALSE(possible(perspectiveAt("0 0 10") + sphereGroup("Sphere { center 0 0 -1e29 radius 1e-99 }", 1)));
+}
+
 TEST(BackFacesArePossible, WithAnObjectOtherThanASphere) {
     EXPECT_TRUE(possible(perspectiveAt("0 0 10") + sphereGroup("Plane { normal 0 0 1 offset -5 }", 1)));
 }
