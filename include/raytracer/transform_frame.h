@@ -51,6 +51,12 @@ public:
     // A world box holding the image of the sphere (an ellipsoid): centre M c, half-width
     // r |row i of M's 3x3| along axis i, widened as worldBox.
     BoundingBox worldBoxOfSphere(const glm::dvec3& center, double radius) const;
+    // A ball holding the exact image of the sphere (its exact centre and radius, the decimals
+    // its doubles were rounded from), centred at the double ballCenter exactly, of radius
+    // ballRadius: for a filter that passes the rays certainly missing it (the packet walk's
+    // SphereMissFilter). False where the doubles overflow.
+    bool enclosingBallOfSphere(const glm::dvec3& center, double radius, glm::dvec3& ballCenter,
+                               double& ballRadius) const;
 
     // Object3D's questions about an object seen through the frame, child being the object in
     // object space and self the object the world's hits name (transform.h says what each
@@ -65,6 +71,11 @@ public:
                                                    const exact::ExactHit& worldHit, float tmin) const;
 
     const glm::dmat4& toWorld() const { return m_toWorld; }
+    // Whether M^-1's row sums A and M's stretch S (an upper bound on its largest singular
+    // value) are moderate, A S <= 1024 and each <= 2^40: then a unit world direction within
+    // 2^-30 of the exact one maps to an object-space d whose bounds stay finite (the sphere
+    // test's |d|^2 is at least 1 / (2 S^2), far above its error bound), as back_faces.cpp needs.
+    bool wellConditioned() const;
 
 private:
     // Everything but the exact matrices, from them.
@@ -85,6 +96,9 @@ private:
     // a lower bound on |(M^-1)^T n| over unit vectors n (1 / the Frobenius norm of M's 3x3).
     double m_normalRowAbsSum = 0;
     double m_shortestNormal = 0;
+    // An upper bound on the largest singular value of the exact M's 3x3 (how far it stretches a
+    // unit vector), for enclosingBallOfSphere.
+    double m_largestStretch = 0;
 };
 
 }  // namespace rt
