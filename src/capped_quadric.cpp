@@ -33,6 +33,58 @@ int signOf(const Bounded& b) {
 
 [[gnu::always_inline]] inline Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
+// The last few hits the filter named on this thread, with everything its verdict depends on
+// (the solid, the ray's doubles and their error bounds, tmin): shading asks the hit solid for
+// its normal and the normal's error bound right after the walk found it, and this spares both
+// a second and a third run of the filter. Same inputs, same verdict: nothing is approximated.
+struct RememberedHit {
+    const void* solid = nullptr;
+    double origin[3], direction[3], originError, directionError;
+    float tmin;
+    int candidate;
+};
+constexpr int kRememberedHits = 4;  // the nearest hit is among the last few hits of its ray
+struct RememberedHits {
+    RememberedHit hits[kRememberedHits];
+    unsigned next = 0;
+};
+thread_local RememberedHits tRemembered;
+
+bool sameInputs(const RememberedHit& m, const void* solid, const Ray& r, float tmin) {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    // Compared as bits would be stricter still; as doubles, -0 and 0 are the same ray, and
+    // the filter gives the same verdict for either (no NaN reaches a recorded hit).
+    return m.solid == solid && m.tmin == tmin && m.origin[0] == o.x && m.origin[1] == o.y && m.origin[2] == o.z &&
+           m.direction[0] == d.x && m.direction[1] == d.y && m.direction[2] == d.z &&
+           m.originError == ctx.originError && m.directionError == ctx.directionError;
+}
+
+void rememberHit(const void* solid, const Ray& r, float tmin, int candidate) {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    RememberedHits& all = tRemembered;
+    RememberedHit& m = all.hits[all.next++ % kRememberedHits];
+    m.solid = solid;
+    m.origin[0] = o.x, m.origin[1] = o.y, m.origin[2] = o.z;
+    m.direction[0] = d.x, m.direction[1] = d.y, m.direction[2] = d.z;
+    m.originError = ctx.originError;
+    m.directionError = ctx.directionError;
+    m.tmin = tmin;
+    m.candidate = candidate;
+}
+
+bool rememberedCandidate(const void* solid, const Ray& r, float tmin, int& candidate) {
+    for (const RememberedHit& m : tRemembered.hits)
+        if (sameInputs(m, solid, r, tmin)) {
+            candidate = m.candidate;
+            return true;
+        }
+    return false;
+}
+
 }  // namespace
 
 namespace {
@@ -183,13 +235,27 @@ const CappedQuadric::ExactData& CappedQuadric::exactData() const {
     return *expected;
 }
 
+// The solid is the convex hull of its base disc and its end disc (a cylinder's) or apex (a
+// cone's), so its box is theirs. A disc of radius r about the unit axis reaches r sqrt(1 -
+// a_i^2 / a.a) = r sqrt((a_j^2 + a_k^2) / a.a) along coordinate i: far less than r for a
+// slanted solid, and tighter boxes mean fewer rays offered to the filter by the accelerators.
+// That factor is taken from the axis as rounded (each coordinate within u of the exact one,
+// a.a too), with no cancellation: within a few u relative of the exact one, widened by 1e-12
+// relative; the radius bound m_boundRadius and the absolute pad (the rounding of the ends, as
+// before) hold the rest.
 BoundingBox CappedQuadric::boundingBox() const {
     BoundingBox box;
+    const glm::dvec3 end = m_base + m_axis;
+    const bool endIsDisc = m_cap2Double[1] >= 0;
     for (int i = 0; i < 3; ++i) {
-        const double lo = std::min(m_base[i], m_base[i] + m_axis[i]);
-        const double hi = std::max(m_base[i], m_base[i] + m_axis[i]);
-        const double pad = m_boundRadius * (1 + 1e-12) +
-                           1e-12 * (std::fabs(lo) + std::fabs(hi) + m_boundRadius) + 1e-300;
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const double across = m_axis[j] * m_axis[j] + m_axis[k] * m_axis[k];
+        // An axis too short to square without underflow keeps the full radius.
+        const double reach = m_axis2 > 1e-200 ? std::min(1.0, squareRoot(across / m_axis2) * (1 + 1e-12)) : 1.0;
+        const double disc = m_boundRadius * reach * (1 + 1e-12);
+        const double lo = std::min(m_base[i] - disc, endIsDisc ? end[i] - disc : end[i]);
+        const double hi = std::max(m_base[i] + disc, endIsDisc ? end[i] + disc : end[i]);
+        const double pad = 1e-12 * (std::fabs(lo) + std::fabs(hi) + m_boundRadius) + 1e-300;
         box.min[i] = lo - pad;
         box.max[i] = hi + pad;
     }
@@ -267,6 +333,10 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
         const Bounded disc = q.b * q.b - q.a * q.c;
         const int sd = signOf(disc);
         if (sd == 2) return Verdict::Unsure;
+        // A > 0 and no real root: the side's function is positive all along the ray, which
+        // then never enters the region it bounds. That region holds the whole solid (the caps
+        // too: each cap disc lies where the function is <= 0), so the ray misses it.
+        if (sd < 0 && sa > 0) return Verdict::Miss;
         if (sd >= 0) {
             const Bounded root = sqrtOfNonNegative(disc);
             const Bounded lo = (-q.b - root) / q.a, hi = (-q.b + root) / q.a;
@@ -434,6 +504,7 @@ bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
     Bounded t;
     const Verdict v = filtered(r, tmin, candidate, t);
     if (v == Verdict::Miss) return false;
+    if (v == Verdict::Hit) rememberHit(this, r, tmin, candidate);
     if (v == Verdict::Unsure) {
         const RayContext& ctx = r.context();
         if (!ctx.exactSource || !ctx.arithmetic.exact) return false;
@@ -450,16 +521,6 @@ bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
 glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) const {
     // Which surface was hit; on a rim (a cap and the side at exactly the same t) the one whose
     // face the ray sees, so a closed solid shows no black rim.
-    std::vector<int> candidates;
-    int candidate = -1;
-    Bounded t;
-    if (filtered(ray, tmin, candidate, t) == Verdict::Hit) {
-        candidates.push_back(candidate);
-    } else {
-        const RayContext& ctx = ray.context();
-        if (ctx.exactSource && ctx.arithmetic.exact)
-            exactNearest(ctx.exactSource->exactRay(ray.sample()), tmin, &candidates);
-    }
     const glm::dvec3 unitAxis = m_axis / std::sqrt(m_axis2);
     auto normalOf = [&](int k) -> glm::dvec3 {
         if (k == 2) return -unitAxis;
@@ -469,6 +530,14 @@ glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) c
         // No gradient only at a cone's apex, where outward is along the axis.
         return length > 0 ? n / length : unitAxis;
     };
+    int candidate = -1;
+    Bounded t;
+    if (rememberedCandidate(this, ray, tmin, candidate) || filtered(ray, tmin, candidate, t) == Verdict::Hit)
+        return normalOf(candidate);  // one candidate: its normal, whichever way it faces
+    std::vector<int> candidates;
+    const RayContext& ctx = ray.context();
+    if (ctx.exactSource && ctx.arithmetic.exact)
+        exactNearest(ctx.exactSource->exactRay(ray.sample()), tmin, &candidates);
     if (candidates.empty()) candidates.push_back(0);
     for (const int k : candidates) {
         const glm::dvec3 n = normalOf(k);
@@ -519,7 +588,8 @@ double CappedQuadric::normalError(const Ray& ray, const Hit& hit, float tmin) co
     constexpr double kNothingKnown = 2.0;
     int candidate = -1;
     Bounded tFiltered;
-    if (filtered(ray, tmin, candidate, tFiltered) != Verdict::Hit) return kNothingKnown;
+    if (!rememberedCandidate(this, ray, tmin, candidate) && filtered(ray, tmin, candidate, tFiltered) != Verdict::Hit)
+        return kNothingKnown;
     if (candidate >= 2) return gamma(6);
     const RayContext& ctx = ray.context();
     const double t = hit.getT();
