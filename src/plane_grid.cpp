@@ -561,6 +561,11 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             center = box.center();
             const glm::dvec3 half = (box.max - box.min) * 0.5;
             p.radius = squareRoot(glm::dot(half, half)) * (1 + 4 * kUnitRoundoff);
+            // Or the object's own, where it knows a tighter one (its centre is in the box).
+            if (const auto sphere = prim.object->boundingSphere()) {
+                center = sphere->centre;
+                p.radius = sphere->radius;
+            }
             pMax = std::max({std::fabs(box.min.x), std::fabs(box.min.y), std::fabs(box.min.z),
                              std::fabs(box.max.x), std::fabs(box.max.y), std::fabs(box.max.z)});
         }

@@ -70,6 +70,8 @@ public:
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
+    // The sphere missesBoundingSphere tests (capped_quadric.cpp).
+    std::optional<BoundingSphere> boundingSphere() const override { return BoundingSphere{m_boundCentre, m_boundSphereRadius}; }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
     glm::dvec3 normalAt(const Ray& ray, const Hit& hit, float tmin) const override;
     // The side's gradient (the axis at a cone's apex), -a on the base cap, a on the end cap; on

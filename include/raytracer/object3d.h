@@ -29,6 +29,15 @@ public:
     // A box holding every point the object can be hit at, enlarged enough that a box test in
     // floating point never culls a ray that hits the object.
     virtual BoundingBox boundingBox() const = 0;
+    // A sphere holding every point the object can be hit at, for accelerators that place
+    // primitives by spheres (the plane grid's discs), where the object knows one tighter than
+    // its box's (a slanted cylinder's box's sphere has about three times the cross-section of
+    // its own); nullopt (the default): the sphere around the box.
+    struct BoundingSphere {
+        glm::dvec3 centre;
+        double radius;
+    };
+    virtual std::optional<BoundingSphere> boundingSphere() const { return std::nullopt; }
 
     // The exact ray parameter of this object's intersection with an exactly known ray, for
     // deciding ties and depth bytes that floating point cannot; nullopt if it cannot say (the
