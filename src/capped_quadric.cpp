@@ -1,4 +1,6 @@
 #include "raytracer/capped_quadric.h"
+#include "raytracer/cone.h"
+#include "raytracer/cylinder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -183,11 +185,11 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const Quadri
                              std::unique_ptr<const WrittenQuadric> written, bool endCap, const Material* material)
     : Object3D(material),
       m_base(g.base),
-      m_end(g.end),
       m_axis(g.axis),
-      m_radius(g.radius),
-      m_radius2Double(g.radius2),
       m_axis2(g.axis2),
+      m_radius2Double(g.radius2),
+      m_end(g.end),
+      m_radius(g.radius),
       m_written(std::move(written)) {
     if (g.degenerate) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
     // A positive double is the rounding of a positive number only; 0 or less is decided exactly.
@@ -288,24 +290,34 @@ bool CappedQuadric::sideOfOneSignWithin(const Coefficients& q, const Bounded& wa
 // doubles with one bound derived here (a static filter), before any Bounded arithmetic. The
 // line o* + t d* is at distance |f* x d*| / |d*| from c, f* = c - o*, with |o* - o| <= eo and
 // |d* - d| <= ed per coordinate (sqrt(3) eo, sqrt(3) ed in norm). With f = fl(c - o) (within 2u
-// |f| of c - o) and X, F, D the computed |f x d|, |f|, |d| (each cross coordinate errs by at
-// most gamma(2) |f| |d|, and the norms and roots by a few u relative, all within 1e-14 F D),
+// |f| of c - o) and X, F, D the norms |x|, |f|, |d| of the computed cross product x = f x d
+// and of f and d (each cross coordinate errs by at most gamma(2) |f| |d|: X is within
+// 1e-14 F D of |f x d|),
 //   |f* x d*| >= X - 1e-14 F D - sqrt(3) eo (D + sqrt(3) ed) - sqrt(3) ed F (1 + 2u),
 //   |d*| <= D + sqrt(3) ed,
-// so the line misses if X exceeds R (D + 2 ed) + 1e-14 F D + 2 eo (D + 2 ed) + 2 ed F, which,
-// all of its terms positive, is computed within a few u and is widened by 1e-14 relative.
+// so the line misses if X exceeds R (D + 2 ed) + E, E = 1e-14 F D + 2 eo (D + 2 ed) + 2 ed F.
+// That is decided without a square root: squared, with X^2 >= x.x (1 - 4u) and D^2 <= d.d
+// (1 + 4u) for the computed sums, and in the small terms the L1 norms F1 >= F and D1 >= D:
+//   (R (D + 2 ed) + E)^2 <= R^2 (d.d (1 + 4u) + 4 ed D1 + 4 ed^2) + 2 R (D1 + 2 ed) E1 + E1^2
+// with E1 = E at F1, D1; all of its terms positive, it is computed within a few u and widened
+// by 1e-14 relative.
 bool CappedQuadric::missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& d, double eo, double ed) const {
     const double f0 = m_boundCentre.x - o.x, f1 = m_boundCentre.y - o.y, f2 = m_boundCentre.z - o.z;
     const double x0 = f1 * d.z - f2 * d.y, x1 = f2 * d.x - f0 * d.z, x2 = f0 * d.y - f1 * d.x;
-    const double X = squareRoot(x0 * x0 + x1 * x1 + x2 * x2);
-    const double F = squareRoot(f0 * f0 + f1 * f1 + f2 * f2);
-    const double D = squareRoot(d.x * d.x + d.y * d.y + d.z * d.z);
-    const double reach = D + 2 * ed;
-    const double bound = (m_boundSphereRadius * reach + 1e-14 * F * D + 2 * eo * reach + 2 * ed * F) * (1 + 1e-14) + 1e-300;
-    return X > bound;
+    const double XX = x0 * x0 + x1 * x1 + x2 * x2;
+    const double DD = d.x * d.x + d.y * d.y + d.z * d.z;
+    const double F1 = std::fabs(f0) + std::fabs(f1) + std::fabs(f2);
+    const double D1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+    const double R = m_boundSphereRadius;
+    const double reach1 = D1 + 2 * ed;
+    const double E1 = 1e-14 * F1 * D1 + 2 * eo * reach1 + 2 * ed * F1;
+    const double bound2 = (R * R * (DD * (1 + 4 * kUnitRoundoff) + 4 * ed * D1 + 4 * ed * ed) + 2 * R * reach1 * E1 + E1 * E1) *
+                              (1 + 1e-14) + 1e-300;
+    return XX * (1 - 4 * kUnitRoundoff) > bound2;
 }
 
-CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
+template <typename Solid>
+CappedQuadric::Verdict CappedQuadric::filteredAs(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& dir = r.getDirection();
@@ -319,7 +331,10 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
     const Bounded dd = dot(d, d);
     const Bounded da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
-    const Coefficients q = side(dd, da, wd, wa, ww);
+    // The side's quadratic, as CappedQuadricOf<Solid>::side gives it (inlined here).
+    Coefficients q;
+    Solid::coefficients(dd, da, wd, wa, ww, aa, Bounded{m_radius2Double, 2 * kUnitRoundoff * m_radius2Double}, q.a,
+                        q.b, q.c);
 
     std::array<std::optional<Bounded>, 4> t;  // the candidates that are hits
     // The side's roots, where the axial coordinate is within the solid.
@@ -327,6 +342,8 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     const bool sideClear = (sa == 2 || signOf(q.b * q.b - q.a * q.c) == 2) && sideOfOneSignWithin(q, wa, da, aa);
     if (sa == 2 && !sideClear) return Verdict::Unsure;
     std::array<std::optional<Bounded>, 2> roots;
+    Bounded root;             // sqrt of the discriminant, where there are two roots
+    bool secondRoot = false;  // whether roots[1] is still to be worked out
     if (sideClear) {
         // No root of the side between the cap planes: only the caps can be hit.
     } else if (sa != 0) {
@@ -338,9 +355,10 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
         // too: each cap disc lies where the function is <= 0), so the ray misses it.
         if (sd < 0 && sa > 0) return Verdict::Miss;
         if (sd >= 0) {
-            const Bounded root = sqrtOfNonNegative(disc);
-            const Bounded lo = (-q.b - root) / q.a, hi = (-q.b + root) / q.a;
-            roots = sa > 0 ? std::array<std::optional<Bounded>, 2>{lo, hi} : std::array<std::optional<Bounded>, 2>{hi, lo};
+            // The nearer root first; the farther one only if the nearer does not settle it.
+            root = sqrtOfNonNegative(disc);
+            roots[0] = sa > 0 ? (-q.b - root) / q.a : (-q.b + root) / q.a;
+            secondRoot = true;
         }
     } else {
         const int sb = signOf(q.b);
@@ -361,6 +379,7 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
             return Verdict::Hit;
         }
     }
+    if (secondRoot) roots[1] = sa > 0 ? (-q.b + root) / q.a : (-q.b - root) / q.a;
     for (int k = 0; k < 2; ++k) {
         if (!roots[k]) continue;
         const Bounded s = wa + *roots[k] * da;
@@ -409,6 +428,11 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     }
     return candidate < 0 ? Verdict::Miss : Verdict::Hit;
 }
+
+static_assert(alignof(Cylinder) == 64 && alignof(Cone) == 64, "each solid starts a cache line");
+
+template CappedQuadric::Verdict CappedQuadric::filteredAs<Cylinder>(const Ray&, float, int&, Bounded&) const;
+template CappedQuadric::Verdict CappedQuadric::filteredAs<Cone>(const Ray&, float, int&, Bounded&) const;
 
 std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const exact::ExactRay& ray, float tmin,
                                                                         std::vector<int>* tied) const {
@@ -499,10 +523,11 @@ std::optional<exact::Depth> CappedQuadric::exactDepth(const exact::ExactRay& ray
     return nearestHit->second;
 }
 
-bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
+template <typename Solid>
+bool CappedQuadric::intersectAs(const Ray& r, Hit& h, float tmin) {
     int candidate = -1;
     Bounded t;
-    const Verdict v = filtered(r, tmin, candidate, t);
+    const Verdict v = filteredAs<Solid>(r, tmin, candidate, t);
     if (v == Verdict::Miss) return false;
     if (v == Verdict::Hit) rememberHit(this, r, tmin, candidate);
     if (v == Verdict::Unsure) {
@@ -517,6 +542,9 @@ bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
     }
     return recordIfNearer(r, h, t, *this, m_material, tmin);
 }
+
+template bool CappedQuadric::intersectAs<Cylinder>(const Ray&, Hit&, float);
+template bool CappedQuadric::intersectAs<Cone>(const Ray&, Hit&, float);
 
 glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) const {
     // Which surface was hit; on a rim (a cap and the side at exactly the same t) the one whose

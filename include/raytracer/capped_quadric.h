@@ -60,7 +60,7 @@ inline FieldScalar operator*(const FieldScalar& a, const FieldScalar& b) { retur
 // The nearest hit at t >= tmin is decided in Bounded arithmetic where its bounds can, and
 // exactly in the ray's field where they cannot (the decisions are signs of polynomials in the
 // scene's decimals and the ray's coordinates, and t is a root of a quadratic: an exact::Depth).
-class CappedQuadric : public Object3D {
+class alignas(64) CappedQuadric : public Object3D {
 public:
     // For solids read plainly (quadric_run.h): every number the shortest decimal of its double.
     struct ShortestDecimals {};
@@ -68,7 +68,8 @@ public:
     void setMaterial(const Material* material) { m_material = material; }
     ~CappedQuadric() override;
 
-    bool intersect(const Ray& r, Hit& h, float tmin) override;
+    // (CappedQuadricOf's: intersectAs, with the solid's filter inlined.)
+    bool intersect(const Ray& r, Hit& h, float tmin) override = 0;
     BoundingBox boundingBox() const override;
     // The sphere missesBoundingSphere tests (capped_quadric.cpp).
     std::optional<BoundingSphere> boundingSphere() const override { return BoundingSphere{m_boundCentre, m_boundSphereRadius}; }
@@ -125,22 +126,34 @@ protected:
     virtual void sideNormal(const Bounded w[3], Bounded n[3]) const = 0;
     virtual exact::Vec3 sideNormal(const exact::Tower& field, const exact::Vec3& w) const = 0;
 
-    // First, in the object's first cache line with its vtable and material: what most rays
-    // that reach the solid need (missesBoundingSphere).
+    // The object is aligned to a cache line (the class's alignas) and its data ordered by use:
+    // first, in the first line with the vtable and the material, what every ray the
+    // accelerator offers needs (missesBoundingSphere); then, ending the second line, the rest
+    // of what the filter reads; then what only the box, the exact path and the errors' text
+    // read. A ray that passes the sphere touches two lines, one that misses it one.
     glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
     double m_boundSphereRadius = 0;
-    glm::dvec3 m_base, m_end, m_axis;  // base and end as written, axis = end - base rounded once
-    double m_radius = 0;                  // as written
-    double m_radius2Double = 0;           // the exact r^2 rounded once
-    double m_axis2 = 0;                   // the exact a.a rounded once
-    double m_cap2Double[2] = {-1, -1};    // squared cap radii rounded once, < 0: no cap
+    glm::dvec3 m_base, m_axis;          // base as written, axis = end - base rounded once
+    double m_axis2 = 0;                 // the exact a.a rounded once
+    double m_radius2Double = 0;         // the exact r^2 rounded once
+    double m_cap2Double[2] = {-1, -1};  // squared cap radii rounded once, < 0: no cap
+    glm::dvec3 m_end;                   // as written
+    double m_radius = 0;                // as written
     double m_boundRadius = 0;  // bounds the distance of any point of the solid from its axis
 
-private:
     // Which candidate (0, 1: the side's smaller and larger root; 2, 3: the caps) is the nearest
     // at t >= tmin; nullopt for a miss. The filtered path may also answer "unsure".
     enum class Verdict { Hit, Miss, Unsure };
-    Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const;
+    virtual Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const = 0;
+    // filtered() for the solid whose side's quadratic Solid::coefficients gives (CappedQuadricOf's),
+    // inlined: defined and instantiated for Cylinder and Cone in capped_quadric.cpp.
+    template <typename Solid>
+    Verdict filteredAs(const Ray& r, float tmin, int& candidate, Bounded& t) const;
+    // intersect() with filteredAs<Solid>: one virtual call per ray and solid, not two.
+    template <typename Solid>
+    bool intersectAs(const Ray& r, Hit& h, float tmin);
+
+private:
     bool missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& d, double originError, double directionError) const;
     // The side's polynomial certainly has no zero between the cap planes (capped_quadric.cpp).
     static bool sideOfOneSignWithin(const Coefficients& q, const Bounded& wa, const Bounded& da, const Bounded& aa);
@@ -156,13 +169,20 @@ private:
 
 // A solid whose side's quadratic Derived::coefficients(dd, da, wd, wa, ww, aa, r2, a, b, c)
 // and outward normal Derived::gradient(w, a, aa, r2, n) give once, for any number type: this
-// writes CappedQuadric's side() and sideNormal() overloads with them.
+// writes CappedQuadric's side() and sideNormal() overloads with them, and its intersect() and
+// filtered() with that quadratic inlined into the filter.
 template <typename Derived>
 class CappedQuadricOf : public CappedQuadric {
 protected:
     using CappedQuadric::CappedQuadric;
 
+public:
+    bool intersect(const Ray& r, Hit& h, float tmin) override { return intersectAs<Derived>(r, h, tmin); }
+
 private:
+    Verdict filtered(const Ray& r, float tmin, int& candidate, Bounded& t) const override {
+        return filteredAs<Derived>(r, tmin, candidate, t);
+    }
     Coefficients side(Bounded dd, Bounded da, Bounded wd, Bounded wa, Bounded ww) const override {
         Coefficients q;
         const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
