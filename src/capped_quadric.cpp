@@ -429,8 +429,6 @@ CappedQuadric::Verdict CappedQuadric::filteredAs(const Ray& r, float tmin, int& 
     return candidate < 0 ? Verdict::Miss : Verdict::Hit;
 }
 
-static_assert(alignof(Cylinder) == 64 && alignof(Cone) == 64, "each solid starts a cache line");
-
 template CappedQuadric::Verdict CappedQuadric::filteredAs<Cylinder>(const Ray&, float, int&, Bounded&) const;
 template CappedQuadric::Verdict CappedQuadric::filteredAs<Cone>(const Ray&, float, int&, Bounded&) const;
 

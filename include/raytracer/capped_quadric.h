@@ -60,7 +60,7 @@ inline FieldScalar operator*(const FieldScalar& a, const FieldScalar& b) { retur
 // The nearest hit at t >= tmin is decided in Bounded arithmetic where its bounds can, and
 // exactly in the ray's field where they cannot (the decisions are signs of polynomials in the
 // scene's decimals and the ray's coordinates, and t is a root of a quadratic: an exact::Depth).
-class alignas(64) CappedQuadric : public Object3D {
+class CappedQuadric : public Object3D {
 public:
     // For solids read plainly (quadric_run.h): every number the shortest decimal of its double.
     struct ShortestDecimals {};
@@ -126,11 +126,11 @@ protected:
     virtual void sideNormal(const Bounded w[3], Bounded n[3]) const = 0;
     virtual exact::Vec3 sideNormal(const exact::Tower& field, const exact::Vec3& w) const = 0;
 
-    // The object is aligned to a cache line (the class's alignas) and its data ordered by use:
-    // first, in the first line with the vtable and the material, what every ray the
-    // accelerator offers needs (missesBoundingSphere); then, ending the second line, the rest
-    // of what the filter reads; then what only the box, the exact path and the errors' text
-    // read. A ray that passes the sphere touches two lines, one that misses it one.
+    // The data ordered by use: first, with the vtable and the material, what every ray the
+    // accelerator offers needs (missesBoundingSphere); then, within the first 128 bytes, the
+    // rest of what the filter reads; then what only the box, the exact path and the errors'
+    // text read. (Not aligned to a cache line: an over-aligned allocation costs a million
+    // solids about 120 MB more than their 184 bytes each.)
     glm::dvec3 m_boundCentre{0.0};  // a sphere holding the solid (capped_quadric.cpp)
     double m_boundSphereRadius = 0;
     glm::dvec3 m_base, m_axis;          // base as written, axis = end - base rounded once
