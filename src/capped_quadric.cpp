@@ -1,4 +1,6 @@
 #include "raytracer/capped_quadric.h"
+#include "raytracer/cone.h"
+#include "raytracer/cylinder.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +34,58 @@ int signOf(const Bounded& b) {
 }
 
 [[gnu::always_inline]] inline Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// The last few hits the filter named on this thread, with everything its verdict depends on
+// (the solid, the ray's doubles and their error bounds, tmin): shading asks the hit solid for
+// its normal and the normal's error bound right after the walk found it, and this spares both
+// a second and a third run of the filter. Same inputs, same verdict: nothing is approximated.
+struct RememberedHit {
+    const void* solid = nullptr;
+    double origin[3], direction[3], originError, directionError;
+    float tmin;
+    int candidate;
+};
+constexpr int kRememberedHits = 4;  // the nearest hit is among the last few hits of its ray
+struct RememberedHits {
+    RememberedHit hits[kRememberedHits];
+    unsigned next = 0;
+};
+thread_local RememberedHits tRemembered;
+
+bool sameInputs(const RememberedHit& m, const void* solid, const Ray& r, float tmin) {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    // Compared as bits would be stricter still; as doubles, -0 and 0 are the same ray, and
+    // the filter gives the same verdict for either (no NaN reaches a recorded hit).
+    return m.solid == solid && m.tmin == tmin && m.origin[0] == o.x && m.origin[1] == o.y && m.origin[2] == o.z &&
+           m.direction[0] == d.x && m.direction[1] == d.y && m.direction[2] == d.z &&
+           m.originError == ctx.originError && m.directionError == ctx.directionError;
+}
+
+void rememberHit(const void* solid, const Ray& r, float tmin, int candidate) {
+    const RayContext& ctx = r.context();
+    const glm::dvec3& o = r.getOrigin();
+    const glm::dvec3& d = r.getDirection();
+    RememberedHits& all = tRemembered;
+    RememberedHit& m = all.hits[all.next++ % kRememberedHits];
+    m.solid = solid;
+    m.origin[0] = o.x, m.origin[1] = o.y, m.origin[2] = o.z;
+    m.direction[0] = d.x, m.direction[1] = d.y, m.direction[2] = d.z;
+    m.originError = ctx.originError;
+    m.directionError = ctx.directionError;
+    m.tmin = tmin;
+    m.candidate = candidate;
+}
+
+bool rememberedCandidate(const void* solid, const Ray& r, float tmin, int& candidate) {
+    for (const RememberedHit& m : tRemembered.hits)
+        if (sameInputs(m, solid, r, tmin)) {
+            candidate = m.candidate;
+            return true;
+        }
+    return false;
+}
 
 }  // namespace
 
@@ -131,11 +185,11 @@ CappedQuadric::CappedQuadric(const char* what, const char* endName, const Quadri
                              std::unique_ptr<const WrittenQuadric> written, bool endCap, const Material* material)
     : Object3D(material),
       m_base(g.base),
-      m_end(g.end),
       m_axis(g.axis),
-      m_radius(g.radius),
-      m_radius2Double(g.radius2),
       m_axis2(g.axis2),
+      m_radius2Double(g.radius2),
+      m_end(g.end),
+      m_radius(g.radius),
       m_written(std::move(written)) {
     if (g.degenerate) throw std::invalid_argument(std::string(what) + " base and " + endName + " must differ");
     // A positive double is the rounding of a positive number only; 0 or less is decided exactly.
@@ -183,13 +237,27 @@ const CappedQuadric::ExactData& CappedQuadric::exactData() const {
     return *expected;
 }
 
+// The solid is the convex hull of its base disc and its end disc (a cylinder's) or apex (a
+// cone's), so its box is theirs. A disc of radius r about the unit axis reaches r sqrt(1 -
+// a_i^2 / a.a) = r sqrt((a_j^2 + a_k^2) / a.a) along coordinate i: far less than r for a
+// slanted solid, and tighter boxes mean fewer rays offered to the filter by the accelerators.
+// That factor is taken from the axis as rounded (each coordinate within u of the exact one,
+// a.a too), with no cancellation: within a few u relative of the exact one, widened by 1e-12
+// relative; the radius bound m_boundRadius and the absolute pad (the rounding of the ends, as
+// before) hold the rest.
 BoundingBox CappedQuadric::boundingBox() const {
     BoundingBox box;
+    const glm::dvec3 end = m_base + m_axis;
+    const bool endIsDisc = m_cap2Double[1] >= 0;
     for (int i = 0; i < 3; ++i) {
-        const double lo = std::min(m_base[i], m_base[i] + m_axis[i]);
-        const double hi = std::max(m_base[i], m_base[i] + m_axis[i]);
-        const double pad = m_boundRadius * (1 + 1e-12) +
-                           1e-12 * (std::fabs(lo) + std::fabs(hi) + m_boundRadius) + 1e-300;
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const double across = m_axis[j] * m_axis[j] + m_axis[k] * m_axis[k];
+        // An axis too short to square without underflow keeps the full radius.
+        const double reach = m_axis2 > 1e-200 ? std::min(1.0, squareRoot(across / m_axis2) * (1 + 1e-12)) : 1.0;
+        const double disc = m_boundRadius * reach * (1 + 1e-12);
+        const double lo = std::min(m_base[i] - disc, endIsDisc ? end[i] - disc : end[i]);
+        const double hi = std::max(m_base[i] + disc, endIsDisc ? end[i] + disc : end[i]);
+        const double pad = 1e-12 * (std::fabs(lo) + std::fabs(hi) + m_boundRadius) + 1e-300;
         box.min[i] = lo - pad;
         box.max[i] = hi + pad;
     }
@@ -222,24 +290,34 @@ bool CappedQuadric::sideOfOneSignWithin(const Coefficients& q, const Bounded& wa
 // doubles with one bound derived here (a static filter), before any Bounded arithmetic. The
 // line o* + t d* is at distance |f* x d*| / |d*| from c, f* = c - o*, with |o* - o| <= eo and
 // |d* - d| <= ed per coordinate (sqrt(3) eo, sqrt(3) ed in norm). With f = fl(c - o) (within 2u
-// |f| of c - o) and X, F, D the computed |f x d|, |f|, |d| (each cross coordinate errs by at
-// most gamma(2) |f| |d|, and the norms and roots by a few u relative, all within 1e-14 F D),
+// |f| of c - o) and X, F, D the norms |x|, |f|, |d| of the computed cross product x = f x d
+// and of f and d (each cross coordinate errs by at most gamma(2) |f| |d|: X is within
+// 1e-14 F D of |f x d|),
 //   |f* x d*| >= X - 1e-14 F D - sqrt(3) eo (D + sqrt(3) ed) - sqrt(3) ed F (1 + 2u),
 //   |d*| <= D + sqrt(3) ed,
-// so the line misses if X exceeds R (D + 2 ed) + 1e-14 F D + 2 eo (D + 2 ed) + 2 ed F, which,
-// all of its terms positive, is computed within a few u and is widened by 1e-14 relative.
+// so the line misses if X exceeds R (D + 2 ed) + E, E = 1e-14 F D + 2 eo (D + 2 ed) + 2 ed F.
+// That is decided without a square root: squared, with X^2 >= x.x (1 - 4u) and D^2 <= d.d
+// (1 + 4u) for the computed sums, and in the small terms the L1 norms F1 >= F and D1 >= D:
+//   (R (D + 2 ed) + E)^2 <= R^2 (d.d (1 + 4u) + 4 ed D1 + 4 ed^2) + 2 R (D1 + 2 ed) E1 + E1^2
+// with E1 = E at F1, D1; all of its terms positive, it is computed within a few u and widened
+// by 1e-14 relative.
 bool CappedQuadric::missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& d, double eo, double ed) const {
     const double f0 = m_boundCentre.x - o.x, f1 = m_boundCentre.y - o.y, f2 = m_boundCentre.z - o.z;
     const double x0 = f1 * d.z - f2 * d.y, x1 = f2 * d.x - f0 * d.z, x2 = f0 * d.y - f1 * d.x;
-    const double X = squareRoot(x0 * x0 + x1 * x1 + x2 * x2);
-    const double F = squareRoot(f0 * f0 + f1 * f1 + f2 * f2);
-    const double D = squareRoot(d.x * d.x + d.y * d.y + d.z * d.z);
-    const double reach = D + 2 * ed;
-    const double bound = (m_boundSphereRadius * reach + 1e-14 * F * D + 2 * eo * reach + 2 * ed * F) * (1 + 1e-14) + 1e-300;
-    return X > bound;
+    const double XX = x0 * x0 + x1 * x1 + x2 * x2;
+    const double DD = d.x * d.x + d.y * d.y + d.z * d.z;
+    const double F1 = std::fabs(f0) + std::fabs(f1) + std::fabs(f2);
+    const double D1 = std::fabs(d.x) + std::fabs(d.y) + std::fabs(d.z);
+    const double R = m_boundSphereRadius;
+    const double reach1 = D1 + 2 * ed;
+    const double E1 = 1e-14 * F1 * D1 + 2 * eo * reach1 + 2 * ed * F1;
+    const double bound2 = (R * R * (DD * (1 + 4 * kUnitRoundoff) + 4 * ed * D1 + 4 * ed * ed) + 2 * R * reach1 * E1 + E1 * E1) *
+                              (1 + 1e-14) + 1e-300;
+    return XX * (1 - 4 * kUnitRoundoff) > bound2;
 }
 
-CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
+template <typename Solid>
+CappedQuadric::Verdict CappedQuadric::filteredAs(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& dir = r.getDirection();
@@ -253,7 +331,10 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     const Bounded aa{m_axis2, kUnitRoundoff * m_axis2};
     const Bounded dd = dot(d, d);
     const Bounded da = dot(d, a), wd = dot(w, d), wa = dot(w, a), ww = dot(w, w);
-    const Coefficients q = side(dd, da, wd, wa, ww);
+    // The side's quadratic, as CappedQuadricOf<Solid>::side gives it (inlined here).
+    Coefficients q;
+    Solid::coefficients(dd, da, wd, wa, ww, aa, Bounded{m_radius2Double, 2 * kUnitRoundoff * m_radius2Double}, q.a,
+                        q.b, q.c);
 
     std::array<std::optional<Bounded>, 4> t;  // the candidates that are hits
     // The side's roots, where the axial coordinate is within the solid.
@@ -261,16 +342,23 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     const bool sideClear = (sa == 2 || signOf(q.b * q.b - q.a * q.c) == 2) && sideOfOneSignWithin(q, wa, da, aa);
     if (sa == 2 && !sideClear) return Verdict::Unsure;
     std::array<std::optional<Bounded>, 2> roots;
+    Bounded root;             // sqrt of the discriminant, where there are two roots
+    bool secondRoot = false;  // whether roots[1] is still to be worked out
     if (sideClear) {
         // No root of the side between the cap planes: only the caps can be hit.
     } else if (sa != 0) {
         const Bounded disc = q.b * q.b - q.a * q.c;
         const int sd = signOf(disc);
         if (sd == 2) return Verdict::Unsure;
+        // A > 0 and no real root: the side's function is positive all along the ray, which
+        // then never enters the region it bounds. That region holds the whole solid (the caps
+        // too: each cap disc lies where the function is <= 0), so the ray misses it.
+        if (sd < 0 && sa > 0) return Verdict::Miss;
         if (sd >= 0) {
-            const Bounded root = sqrtOfNonNegative(disc);
-            const Bounded lo = (-q.b - root) / q.a, hi = (-q.b + root) / q.a;
-            roots = sa > 0 ? std::array<std::optional<Bounded>, 2>{lo, hi} : std::array<std::optional<Bounded>, 2>{hi, lo};
+            // The nearer root first; the farther one only if the nearer does not settle it.
+            root = sqrtOfNonNegative(disc);
+            roots[0] = sa > 0 ? (-q.b - root) / q.a : (-q.b + root) / q.a;
+            secondRoot = true;
         }
     } else {
         const int sb = signOf(q.b);
@@ -291,6 +379,7 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
             return Verdict::Hit;
         }
     }
+    if (secondRoot) roots[1] = sa > 0 ? (-q.b + root) / q.a : (-q.b - root) / q.a;
     for (int k = 0; k < 2; ++k) {
         if (!roots[k]) continue;
         const Bounded s = wa + *roots[k] * da;
@@ -339,6 +428,9 @@ CappedQuadric::Verdict CappedQuadric::filtered(const Ray& r, float tmin, int& ca
     }
     return candidate < 0 ? Verdict::Miss : Verdict::Hit;
 }
+
+template CappedQuadric::Verdict CappedQuadric::filteredAs<Cylinder>(const Ray&, float, int&, Bounded&) const;
+template CappedQuadric::Verdict CappedQuadric::filteredAs<Cone>(const Ray&, float, int&, Bounded&) const;
 
 std::optional<std::pair<int, exact::Depth>> CappedQuadric::exactNearest(const exact::ExactRay& ray, float tmin,
                                                                         std::vector<int>* tied) const {
@@ -429,11 +521,13 @@ std::optional<exact::Depth> CappedQuadric::exactDepth(const exact::ExactRay& ray
     return nearestHit->second;
 }
 
-bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
+template <typename Solid>
+bool CappedQuadric::intersectAs(const Ray& r, Hit& h, float tmin) {
     int candidate = -1;
     Bounded t;
-    const Verdict v = filtered(r, tmin, candidate, t);
+    const Verdict v = filteredAs<Solid>(r, tmin, candidate, t);
     if (v == Verdict::Miss) return false;
+    if (v == Verdict::Hit) rememberHit(this, r, tmin, candidate);
     if (v == Verdict::Unsure) {
         const RayContext& ctx = r.context();
         if (!ctx.exactSource || !ctx.arithmetic.exact) return false;
@@ -447,19 +541,12 @@ bool CappedQuadric::intersect(const Ray& r, Hit& h, float tmin) {
     return recordIfNearer(r, h, t, *this, m_material, tmin);
 }
 
+template bool CappedQuadric::intersectAs<Cylinder>(const Ray&, Hit&, float);
+template bool CappedQuadric::intersectAs<Cone>(const Ray&, Hit&, float);
+
 glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) const {
     // Which surface was hit; on a rim (a cap and the side at exactly the same t) the one whose
     // face the ray sees, so a closed solid shows no black rim.
-    std::vector<int> candidates;
-    int candidate = -1;
-    Bounded t;
-    if (filtered(ray, tmin, candidate, t) == Verdict::Hit) {
-        candidates.push_back(candidate);
-    } else {
-        const RayContext& ctx = ray.context();
-        if (ctx.exactSource && ctx.arithmetic.exact)
-            exactNearest(ctx.exactSource->exactRay(ray.sample()), tmin, &candidates);
-    }
     const glm::dvec3 unitAxis = m_axis / std::sqrt(m_axis2);
     auto normalOf = [&](int k) -> glm::dvec3 {
         if (k == 2) return -unitAxis;
@@ -469,6 +556,14 @@ glm::dvec3 CappedQuadric::normalAt(const Ray& ray, const Hit& hit, float tmin) c
         // No gradient only at a cone's apex, where outward is along the axis.
         return length > 0 ? n / length : unitAxis;
     };
+    int candidate = -1;
+    Bounded t;
+    if (rememberedCandidate(this, ray, tmin, candidate) || filtered(ray, tmin, candidate, t) == Verdict::Hit)
+        return normalOf(candidate);  // one candidate: its normal, whichever way it faces
+    std::vector<int> candidates;
+    const RayContext& ctx = ray.context();
+    if (ctx.exactSource && ctx.arithmetic.exact)
+        exactNearest(ctx.exactSource->exactRay(ray.sample()), tmin, &candidates);
     if (candidates.empty()) candidates.push_back(0);
     for (const int k : candidates) {
         const glm::dvec3 n = normalOf(k);
@@ -519,7 +614,8 @@ double CappedQuadric::normalError(const Ray& ray, const Hit& hit, float tmin) co
     constexpr double kNothingKnown = 2.0;
     int candidate = -1;
     Bounded tFiltered;
-    if (filtered(ray, tmin, candidate, tFiltered) != Verdict::Hit) return kNothingKnown;
+    if (!rememberedCandidate(this, ray, tmin, candidate) && filtered(ray, tmin, candidate, tFiltered) != Verdict::Hit)
+        return kNothingKnown;
     if (candidate >= 2) return gamma(6);
     const RayContext& ctx = ray.context();
     const double t = hit.getT();
