@@ -130,6 +130,108 @@ bool atLeast(Int128 x, int e, double c) {
     return left >= m;
 }
 
+// The unit normal from integers alone, for the common case of small components: with lowest
+// the least of the exponents and m_i = I_i 10^(e_i - lowest), u_i = m_i / sqrt(M), M the sum of
+// the m_j^2 (the power of ten cancels). A double approximation is within a few units of the
+// last place of |u_i|, and the truncation is the double c with c <= |u_i| < next(c), found by
+// stepping from it with an exact test of c <= |u_i|, that is c^2 M <= m_i^2: with c = C 2^k,
+// C an integer of 53 bits, C^2 M <= m_i^2 2^-2k, integers of at most 256 bits. No component
+// can equal a double when two or more are non-zero (truncatedUnitNormal), so the test never
+// meets a tie. Each |m_i| < 2^63 keeps M below 2^128; larger ones (or powers of ten too far
+// apart) decline.
+struct UInt256 {
+    uint64_t word[4] = {0, 0, 0, 0};  // least significant first
+};
+
+UInt256 product(UInt128 a, UInt128 b) {
+    const uint64_t a0 = static_cast<uint64_t>(a), a1 = static_cast<uint64_t>(a >> 64);
+    const uint64_t b0 = static_cast<uint64_t>(b), b1 = static_cast<uint64_t>(b >> 64);
+    const UInt128 p00 = UInt128(a0) * b0, p01 = UInt128(a0) * b1, p10 = UInt128(a1) * b0, p11 = UInt128(a1) * b1;
+    UInt256 r;
+    r.word[0] = static_cast<uint64_t>(p00);
+    // The middle column: at most three 64-bit halves and a carry, below 2^66.
+    const UInt128 middle = (p00 >> 64) + static_cast<uint64_t>(p01) + static_cast<uint64_t>(p10);
+    r.word[1] = static_cast<uint64_t>(middle);
+    const UInt128 high = (middle >> 64) + (p01 >> 64) + (p10 >> 64) + static_cast<uint64_t>(p11);
+    r.word[2] = static_cast<uint64_t>(high);
+    r.word[3] = static_cast<uint64_t>((high >> 64) + (p11 >> 64));
+    return r;
+}
+
+// x 2^shift, for x 2^shift < 2^256.
+UInt256 shifted(UInt128 x, int shift) {
+    const uint64_t in[2] = {static_cast<uint64_t>(x), static_cast<uint64_t>(x >> 64)};
+    UInt256 r;
+    const int whole = shift / 64, bits = shift % 64;
+    for (int i = 0; i < 2; ++i) {
+        if (i + whole < 4) r.word[i + whole] |= bits == 0 ? in[i] : in[i] << bits;
+        if (bits != 0 && i + whole + 1 < 4) r.word[i + whole + 1] |= in[i] >> (64 - bits);
+    }
+    return r;
+}
+
+bool lessOrEqual(const UInt256& a, const UInt256& b) {
+    for (int i = 3; i >= 0; --i)
+        if (a.word[i] != b.word[i]) return a.word[i] < b.word[i];
+    return true;
+}
+
+int bitLength(UInt128 x) {
+    const auto high = static_cast<uint64_t>(x >> 64);
+    return high != 0 ? 128 - std::countl_zero(high) : 64 - std::countl_zero(static_cast<uint64_t>(x));
+}
+
+// Whether c <= m / sqrt(M), exactly, for a positive double c <= 1, m > 0 and M > 0 below 2^128
+// (m^2 below 2^126).
+bool belowOrAt(double c, UInt128 mSquared, UInt128 M) {
+    int e = 0;
+    const double f = std::frexp(c, &e);
+    const auto C = static_cast<uint64_t>(std::ldexp(f, 53));  // exact: 53 bits
+    const int shift = 53 - e;                                   // -2k for c = C 2^k, k = e - 53 <= -52
+    const int twice = 2 * shift;
+    // C^2 M < 2^234: m^2 2^twice at least 2^234 is certainly larger.
+    if (bitLength(mSquared) - 1 + twice >= 234) return true;
+    return lessOrEqual(product(UInt128(C) * C, M), shifted(mSquared, twice));
+}
+
+std::optional<std::array<double, 3>> integerUnitNormal(const DecimalNormal& n) {
+    const int lowest = std::min({n.exponent[0], n.exponent[1], n.exponent[2]});
+    UInt128 m[3];
+    UInt128 M = 0;
+    for (int i = 0; i < 3; ++i) {
+        const int shift = n.exponent[i] - lowest;
+        if (shift > kMaxShift) return std::nullopt;
+        const auto power = static_cast<UInt128>(kPowersOfTen.value[shift]);
+        const auto magnitudeI = static_cast<UInt128>(magnitude(n.component[i]));
+        if (magnitudeI >= (UInt128(1) << 63) || magnitudeI * power >= (UInt128(1) << 63)) return std::nullopt;
+        m[i] = magnitudeI * power;
+        M += m[i] * m[i];
+    }
+    const double root = std::sqrt(static_cast<double>(M));
+    std::array<double, 3> out{};
+    for (int i = 0; i < 3; ++i) {
+        if (m[i] == 0) continue;
+        const UInt128 mSquared = m[i] * m[i];
+        // Within a few units of the last place; below 1, as |u_i| is.
+        double c = std::min(static_cast<double>(m[i]) / root, std::nextafter(1.0, 0.0));
+        bool settled = false;
+        for (int step = 0; step < 16 && !settled; ++step) {
+            if (!belowOrAt(c, mSquared, M)) {
+                c = std::nextafter(c, 0.0);
+            } else {
+                const double next = std::nextafter(c, 2.0);
+                if (next < 1.0 && belowOrAt(next, mSquared, M))
+                    c = next;
+                else
+                    settled = true;
+            }
+        }
+        if (!settled) return std::nullopt;
+        out[static_cast<size_t>(i)] = n.component[i] < 0 ? -c : c;
+    }
+    return out;
+}
+
 }  // namespace
 
 std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* const v[3]) {
@@ -183,14 +285,15 @@ std::optional<std::array<double, 3>> truncatedNormal(const DecimalNormal& n) {
 }
 
 std::optional<std::array<double, 3>> truncatedUnitNormal(const DecimalNormal& n) {
+    const int nonZero = (n.component[0] != 0) + (n.component[1] != 0) + (n.component[2] != 0);
+    if (nonZero > 1)
+        if (const auto fromIntegers = integerUnitNormal(n)) return fromIntegers;
     std::array<double, 3> out{};
     long double c[3];
-    int nonZero = 0;
     for (int i = 0; i < 3; ++i) {
         const auto approx = approximate(n.component[i], n.exponent[i]);
         if (!approx) return std::nullopt;
         c[i] = *approx;
-        if (n.component[i] != 0) ++nonZero;
     }
     // A rational unit-vector component is a double only when it is 0 or +-1 (p / 2^k with p
     // odd would need 4^k - p^2, which is 3 mod 4, to be a sum of two squares). +-1 is what

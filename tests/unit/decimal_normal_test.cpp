@@ -97,6 +97,35 @@ TEST(DecimalNormal, RandomDecimalTrianglesRoundAsGmpDoes) {
     EXPECT_EQ(decided, kTriangles);
 }
 
+// A mesh's small triangles (a torus's, six decimals), slivers whose normal is nearly along an
+// axis (a component far below the others: tiny unit components), and corners whose axes have
+// different powers of ten: the integer path's truncations are GMP's.
+TEST(DecimalNormal, MeshSliversAndMixedScalesRoundAsGmpDoes) {
+    std::mt19937_64 rng(1106);
+    std::uniform_int_distribution<long long> base(-9000000, 9000000), offset(-40000, 40000), tiny(0, 2);
+    auto sixDecimals = [](long long v) {
+        char text[64];
+        const long long m = v < 0 ? -v : v;
+        std::snprintf(text, sizeof text, "%s%lld.%06lld", v < 0 ? "-" : "", m / 1000000, m % 1000000);
+        return std::string(text);
+    };
+    for (int t = 0; t < 4000; ++t) {
+        std::string text[3][3];
+        long long first[3];
+        for (int i = 0; i < 3; ++i) first[i] = base(rng);
+        for (int k = 0; k < 3; ++k)
+            for (int i = 0; i < 3; ++i) {
+                // Every fourth triangle is nearly flat along z: its normal nearly (0, 0, 1).
+                const long long d = k == 0 ? 0 : (t % 4 == 1 && i == 2) ? (k == 1 ? 1 : -1) * (1 + tiny(rng)) : offset(rng);
+                text[k][i] = sixDecimals(first[i] + d);
+            }
+        // Every fourth has integer x coordinates: that axis's power of ten differs.
+        if (t % 4 == 2)
+            for (int k = 0; k < 3; ++k) text[k][0] = std::to_string((first[0] + 1000000 * k * (t % 7 + 1)) / 1000000);
+        EXPECT_TRUE(agreesWithGmp(corners(text))) << t;
+    }
+}
+
 TEST(DecimalNormal, AxisAlignedAndIntegerTrianglesAreExact) {
     const std::string square[3][3] = {{"0", "0", "0"}, {"1", "0", "0"}, {"0", "1", "0"}};
     EXPECT_TRUE(agreesWithGmp(corners(square)));
