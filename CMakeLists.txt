@@ -97,6 +97,7 @@ add_library(raytracer_core STATIC
     src/light.cpp
     src/material.cpp
     src/matrix.cpp
+    src/mesh_triangles.cpp
     src/morton_order.cpp
     src/nearest_first.cpp
     src/obj_reader.cpp

@@ -132,13 +132,13 @@ bool atLeast(Int128 x, int e, double c) {
 
 // The unit normal from integers alone, for the common case of small components: with lowest
 // the least of the exponents and m_i = I_i 10^(e_i - lowest), u_i = m_i / sqrt(M), M the sum of
-// the m_j^2 (the power of ten cancels). A double approximation is within a few units of the
-// last place of |u_i|, and the truncation is the double c with c <= |u_i| < next(c), found by
-// stepping from it with an exact test of c <= |u_i|, that is c^2 M <= m_i^2: with c = C 2^k,
-// C an integer of 53 bits, C^2 M <= m_i^2 2^-2k, integers of at most 256 bits. No component
-// can equal a double when two or more are non-zero (truncatedUnitNormal), so the test never
-// meets a tie. Each |m_i| < 2^63 keeps M below 2^128; larger ones (or powers of ten too far
-// apart) decline.
+// the m_j^2 (the power of ten cancels, and with it the scaling the 80-bit path does). The m_i
+// are exact in 80-bit long doubles, so that approximation settles nearly every component;
+// the rest are settled exactly, with no GMP: c <= |u_i| iff c^2 M <= m_i^2, that is, with c =
+// C 2^k and C an integer of 53 bits, C^2 M <= m_i^2 2^-2k, integers of at most 256 bits, and
+// the truncation is the double c with c <= |u_i| < next(c). No component can equal a double
+// when two or more are non-zero (truncatedUnitNormal), so the test never meets a tie. Each
+// |m_i| < 2^63 keeps M below 2^128; larger ones (or powers of ten too far apart) decline.
 struct UInt256 {
     uint64_t word[4] = {0, 0, 0, 0};  // least significant first
 };
@@ -181,16 +181,14 @@ int bitLength(UInt128 x) {
     return high != 0 ? 128 - std::countl_zero(high) : 64 - std::countl_zero(static_cast<uint64_t>(x));
 }
 
-// Whether c <= m / sqrt(M), exactly, for a positive double c <= 1, m > 0 and M > 0 below 2^128
-// (m^2 below 2^126).
-bool belowOrAt(double c, UInt128 mSquared, UInt128 M) {
-    int e = 0;
-    const double f = std::frexp(c, &e);
-    const auto C = static_cast<uint64_t>(std::ldexp(f, 53));  // exact: 53 bits
-    const int shift = 53 - e;                                   // -2k for c = C 2^k, k = e - 53 <= -52
-    const int twice = 2 * shift;
+// Whether c <= m / sqrt(M), exactly, for the positive double c < 2 of the given bits (normal:
+// c > 2^-1022), m > 0 and M > 0 below 2^128, m^2 of mSquaredBits bits.
+bool belowOrAt(uint64_t bits, UInt128 mSquared, int mSquaredBits, UInt128 M) {
+    // c = C 2^k, C the 53-bit significand, k = E - 1075 < -51: compare C^2 M with m^2 2^-2k.
+    const uint64_t C = (bits & ((uint64_t(1) << 52) - 1)) | (uint64_t(1) << 52);
+    const int twice = 2 * (1075 - static_cast<int>(bits >> 52));
     // C^2 M < 2^234: m^2 2^twice at least 2^234 is certainly larger.
-    if (bitLength(mSquared) - 1 + twice >= 234) return true;
+    if (mSquaredBits - 1 + twice >= 234) return true;
     return lessOrEqual(product(UInt128(C) * C, M), shifted(mSquared, twice));
 }
 
@@ -207,27 +205,38 @@ std::optional<std::array<double, 3>> integerUnitNormal(const DecimalNormal& n) {
         m[i] = magnitudeI * power;
         M += m[i] * m[i];
     }
-    const double root = std::sqrt(static_cast<double>(M));
+    // m_i exact; the squares and their sum within 3 roundings, the root 2.5, the reciprocal
+    // 3.5 and u_i 4.5 (first order): truncation's 12 covers them, the higher orders and the
+    // interval's ends, as in truncatedUnitNormal.
+    const long double c[3] = {static_cast<long double>(static_cast<uint64_t>(m[0])),
+                              static_cast<long double>(static_cast<uint64_t>(m[1])),
+                              static_cast<long double>(static_cast<uint64_t>(m[2]))};
+    const long double inverseLength = 1.0L / std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    constexpr uint64_t kBelowOne = 0x3FEFFFFFFFFFFFFF;  // the largest double below 1
     std::array<double, 3> out{};
     for (int i = 0; i < 3; ++i) {
         if (m[i] == 0) continue;
         const UInt128 mSquared = m[i] * m[i];
-        // Within a few units of the last place; below 1, as |u_i| is.
-        double c = std::min(static_cast<double>(m[i]) / root, std::nextafter(1.0, 0.0));
-        bool settled = false;
+        const int mSquaredBits = bitLength(mSquared);
+        const long double u = c[i] * inverseLength;
+        const std::optional<double> quick = truncation(u, 12 * kLongRoundoff * u, [&](double x) -> std::optional<bool> {
+            return belowOrAt(std::bit_cast<uint64_t>(x), mSquared, mSquaredBits, M);
+        });
+        // Else from the nearest double, within a few units of the last place (and at least
+        // 2^-64), below 1 as |u_i| is: consecutive positive doubles have consecutive bits.
+        uint64_t bits = std::min(std::bit_cast<uint64_t>(quick ? *quick : static_cast<double>(u)), kBelowOne);
+        bool settled = quick.has_value() && *quick < 1.0;
         for (int step = 0; step < 16 && !settled; ++step) {
-            if (!belowOrAt(c, mSquared, M)) {
-                c = std::nextafter(c, 0.0);
-            } else {
-                const double next = std::nextafter(c, 2.0);
-                if (next < 1.0 && belowOrAt(next, mSquared, M))
-                    c = next;
-                else
-                    settled = true;
-            }
+            if (!belowOrAt(bits, mSquared, mSquaredBits, M))
+                --bits;
+            else if (bits < kBelowOne && belowOrAt(bits + 1, mSquared, mSquaredBits, M))
+                ++bits;
+            else
+                settled = true;
         }
         if (!settled) return std::nullopt;
-        out[static_cast<size_t>(i)] = n.component[i] < 0 ? -c : c;
+        const double magnitudeU = std::bit_cast<double>(bits);
+        out[static_cast<size_t>(i)] = n.component[i] < 0 ? -magnitudeU : magnitudeU;
     }
     return out;
 }
@@ -249,7 +258,8 @@ std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* cons
             const ExactValue& x = (*v[k])[static_cast<size_t>(i)];
             const int shift = x.exponent() - lowest;
             if (shift > kMaxShift) return std::nullopt;
-            at[k] = Int128(x.significand()) * kPowersOfTen.value[shift];  // |significand| < 10^18
+            // |significand| < 10^18; most corners of a mesh share the power of ten.
+            at[k] = shift == 0 ? Int128(x.significand()) : Int128(x.significand()) * kPowersOfTen.value[shift];
         }
         e1[i] = at[1] - at[0];
         e2[i] = at[2] - at[0];
@@ -257,9 +267,24 @@ std::optional<DecimalNormal> decimalNormal(const std::array<ExactValue, 3>* cons
         scale[i] = lowest;
     }
     DecimalNormal n;
-    n.component[0] = e1[1] * e2[2] - e1[2] * e2[1];
-    n.component[1] = e1[2] * e2[0] - e1[0] * e2[2];
-    n.component[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    // A small triangle's edges (below 2^31, as a mesh's nearly always are) in 64-bit products.
+    constexpr Int128 kSmallEdge = Int128(1) << 31;
+    bool small = true;
+    for (int i = 0; i < 3; ++i) small = small && magnitude(e1[i]) < kSmallEdge && magnitude(e2[i]) < kSmallEdge;
+    if (small) {
+        int64_t a[3], b[3];
+        for (int i = 0; i < 3; ++i) {
+            a[i] = static_cast<int64_t>(e1[i]);
+            b[i] = static_cast<int64_t>(e2[i]);
+        }
+        n.component[0] = a[1] * b[2] - a[2] * b[1];
+        n.component[1] = a[2] * b[0] - a[0] * b[2];
+        n.component[2] = a[0] * b[1] - a[1] * b[0];
+    } else {
+        n.component[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        n.component[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        n.component[2] = e1[0] * e2[1] - e1[1] * e2[0];
+    }
     n.exponent[0] = scale[1] + scale[2];
     n.exponent[1] = scale[2] + scale[0];
     n.exponent[2] = scale[0] + scale[1];

@@ -13,8 +13,8 @@ namespace rt {
 
 namespace {
 
-std::shared_ptr<const TriangleVertices> ownVertices(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c) {
-    auto v = std::make_shared<TriangleVertices>();
+TriangleVertices* ownVertices(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c) {
+    auto* v = new TriangleVertices;
     v->reserve(3);
     v->add(a);
     v->add(b);
@@ -24,20 +24,22 @@ std::shared_ptr<const TriangleVertices> ownVertices(const SceneVec3& a, const Sc
 
 }  // namespace
 
+// A mesh's triangles are millions: one cache line each (mesh_triangles.h aligns them).
+static_assert(sizeof(Triangle) == 64);
+
 Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material)
-    : Object3D(material), m_vertices(ownVertices(a, b, c)), m_index{0, 1, 2} {
+    : Object3D(material), m_vertices(ownVertices(a, b, c)), m_index{0, 1, 2}, m_ownsVertices(true) {
     computeNormal();
 }
 
-Triangle::Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
-                   const Material* material)
-    : Object3D(material), m_vertices(std::move(vertices)), m_index{i, j, k} {
+Triangle::Triangle(const TriangleVertices& vertices, uint32_t i, uint32_t j, uint32_t k, const Material* material)
+    : Object3D(material), m_vertices(&vertices), m_index{i, j, k} {
     computeNormal();
 }
 
-Triangle::Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
-                   const Material* material, DeferredNormal)
-    : Object3D(material), m_vertices(std::move(vertices)), m_index{i, j, k} {}
+Triangle::~Triangle() {
+    if (m_ownsVertices) delete m_vertices;
+}
 
 exact::Rational Triangle::exactCoordinate(int k, int i) const {
     return exact::toRational(m_vertices->exact[m_index[k]][static_cast<size_t>(i)]);

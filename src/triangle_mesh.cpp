@@ -1,13 +1,10 @@
 // TriangleMesh: the triangles of an .obj file (obj_reader.h), in a group of their own.
 #include <sys/stat.h>
 
-#include <deque>
-#include <memory>
 #include <string>
 #include <utility>
 
 #include "raytracer/obj_reader.h"
-#include "raytracer/parallel_parts.h"
 #include "raytracer/scene.h"
 #include "raytracer/scene_grammar.h"
 
@@ -41,21 +38,10 @@ Object3D& parseTriangleMesh(SceneParser& in, int) {
     }
     in.expectClose(keyword);
     Group& group = in.scene().groups.emplace_back(static_cast<int>(mesh.faces.size()));
-    // The triangles share the mesh's vertices (indices, not copies).
-    const auto vertices = std::make_shared<const TriangleVertices>(std::move(mesh.vertices));
-    std::deque<Triangle>& triangles = in.scene().triangles;
-    const size_t first = triangles.size();
-    int index = 0;
-    for (const auto& f : mesh.faces)
-        group.addObject(index++, &triangles.emplace_back(vertices, f[0], f[1], f[2], material, Triangle::DeferredNormal{}));
+    // The triangles share the mesh's vertices (indices, not copies), and are made in parallel.
+    MeshTriangles& triangles = in.scene().meshes.emplace_back(std::move(mesh.vertices), mesh.faces, material);
     mesh.faces = {};
-    // The normals, exact and independent of one another, in parallel parts.
-    const size_t count = triangles.size() - first;
-    const int parts = preparationParts(count, 16384);
-    runParts(parts, [&](int part) {
-        const size_t end = first + partBegin(count, parts, part + 1);
-        for (size_t i = first + partBegin(count, parts, part); i < end; ++i) triangles[i].computeNormal();
-    });
+    for (size_t i = 0; i < triangles.size(); ++i) group.addObject(static_cast<int>(i), &triangles[i]);
     in.scene().backFacesPossible = true;
     return group;
 }

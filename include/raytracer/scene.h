@@ -10,6 +10,7 @@
 #include "raytracer/group.h"
 #include "raytracer/light.h"
 #include "raytracer/material.h"
+#include "raytracer/mesh_triangles.h"
 #include "raytracer/sphere.h"
 #include "raytracer/triangle.h"
 
@@ -31,7 +32,8 @@ struct Scene {
     // The spheres of long runs (sphere_run.h), one deque for each part of a run read on a thread
     // of its own, where they were built.
     std::deque<std::deque<Sphere>> sphereRuns;
-    std::deque<Triangle> triangles;  // a mesh's are many: in blocks too
+    std::deque<Triangle> triangles;
+    std::deque<MeshTriangles> meshes;  // the triangles of each .obj mesh, and its vertices
     std::deque<Group> groups;
     std::vector<std::unique_ptr<Object3D>> otherObjects;  // planes, transforms
     Group* root = nullptr;

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <cstdint>
-#include <memory>
 
 #include "raytracer/exact.h"
 #include "raytracer/exact_normal.h"
@@ -25,23 +24,22 @@ namespace rt {
 // cannot settle it.
 //
 // Its corners are indices into shared vertices (triangle_vertices.h): a mesh's triangles share
-// one array. Nothing GMP is kept: the exact normal and vertices are rebuilt from the vertices'
-// exact decimals when a decision needs them, and the unit normal, truncated, is worked out once
-// at construction, without GMP when the vertices are plain decimals (decimal_normal.h): every
-// shaded pixel asks for it.
+// one array, which outlives them (mesh_triangles.h). Nothing GMP is kept: the exact normal and
+// vertices are rebuilt from the vertices' exact decimals when a decision needs them, and the
+// unit normal, truncated, is worked out once at construction, without GMP when the vertices
+// are plain decimals (decimal_normal.h): every shaded pixel asks for it. 64 bytes, so that a
+// mesh's, aligned, take one cache line each: the intersection and the shading of a hit read
+// one line.
 class Triangle final : public Object3D {
 public:
+    // A triangle of its own, its three vertices owned by it.
     Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material);
-    // The triangle of vertices i, j, k (counter-clockwise) of a shared array.
-    Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
-             const Material* material);
-    // The same, its normal left for computeNormal(), which must run (on any one thread) before
-    // the triangle is used: a mesh's triangles are made one after another, their normals in
-    // parallel (triangle_mesh.cpp).
-    struct DeferredNormal {};
-    Triangle(std::shared_ptr<const TriangleVertices> vertices, uint32_t i, uint32_t j, uint32_t k,
-             const Material* material, DeferredNormal);
-    void computeNormal();
+    // The triangle of vertices i, j, k (counter-clockwise) of a shared array, which must
+    // outlive it.
+    Triangle(const TriangleVertices& vertices, uint32_t i, uint32_t j, uint32_t k, const Material* material);
+    ~Triangle() override;
+    Triangle(const Triangle&) = delete;
+    Triangle& operator=(const Triangle&) = delete;
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
@@ -64,9 +62,12 @@ private:
     void exactNormal(exact::Rational out[3]) const;
     exact::Rational exactCoordinate(int k, int i) const;
 
-    std::shared_ptr<const TriangleVertices> m_vertices;
+    void computeNormal();
+
+    const TriangleVertices* m_vertices;
     uint32_t m_index[3];
     bool m_degenerate = false;
+    bool m_ownsVertices = false;  // a triangle of its own: its three vertices are deleted with it
     // The unit normal, each component truncated (zero for a degenerate triangle): within
     // kUnitNormalError of the exact one per component (triangle.cpp).
     glm::dvec3 m_unitNormal{0.0};

@@ -153,12 +153,12 @@ TEST(DecimalNormal, SharedVerticesGiveTheStandaloneTrianglesNormal) {
     const SceneVec3 a(parsed("0.1"), parsed("0.2"), parsed("0.3"));
     const SceneVec3 b(parsed("1.7"), parsed("-0.2"), parsed("0.35"));
     const SceneVec3 c(parsed("0.15"), parsed("0.9"), parsed("-2.5"));
-    auto shared = std::make_shared<TriangleVertices>();
+    auto shared = std::make_unique<TriangleVertices>();
     shared->add(c);
     shared->add(a);
     shared->add(b);
     const Triangle alone(a, b, c, nullptr);
-    const Triangle indexed(shared, 1, 2, 0, nullptr);
+    const Triangle indexed(*shared, 1, 2, 0, nullptr);
     const Ray ray({0, 0, 10}, {0, 0, -1});
     Hit hit;
     EXPECT_EQ(alone.normalAt(ray, hit, 0.0f), indexed.normalAt(ray, hit, 0.0f));

@@ -29,7 +29,9 @@ SceneNumber decimal(int64_t significand, int32_t exponent) {
 // with z from {0, 0.1, -0.1, 0.25}, each quad split along alternating diagonals; then the same
 // triangles again (every hit ties with its duplicate).
 std::deque<Triangle> gridMesh(int n, const Material* first, const Material* second) {
-    auto vertices = std::make_shared<TriangleVertices>();
+    // The triangles' vertices outlive them: kept for the whole test program.
+    static std::deque<TriangleVertices> keptVertices;
+    TriangleVertices* vertices = &keptVertices.emplace_back();
     std::mt19937 rng(5);
     const int64_t zs[] = {0, 1, -1, 25};
     for (int j = 0; j <= n; ++j)
@@ -44,11 +46,11 @@ std::deque<Triangle> gridMesh(int n, const Material* first, const Material* seco
             for (int i = 0; i < n; ++i) {
                 const uint32_t a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
                 if ((i + j) % 2) {
-                    triangles.emplace_back(vertices, a, b, c, material);
-                    triangles.emplace_back(vertices, a, c, d, material);
+                    triangles.emplace_back(*vertices, a, b, c, material);
+                    triangles.emplace_back(*vertices, a, c, d, material);
                 } else {
-                    triangles.emplace_back(vertices, a, b, d, material);
-                    triangles.emplace_back(vertices, b, c, d, material);
+                    triangles.emplace_back(*vertices, a, b, d, material);
+                    triangles.emplace_back(*vertices, b, c, d, material);
                 }
             }
     return triangles;

@@ -1,0 +1,63 @@
+// mesh_triangles.h: a mesh's triangles, made in parallel parts, are the faces in order, each on
+// a cache line of its own, with the normal the same triangle gets on its own.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <random>
+#include <string>
+
+#include "raytracer/hit.h"
+#include "raytracer/mesh_triangles.h"
+#include "raytracer/ray.h"
+
+namespace rt {
+namespace {
+
+SceneNumber decimal(int64_t significand, int32_t exponent) {
+    SceneNumber n;
+    const std::string text = std::to_string(significand) + "e" + std::to_string(exponent);
+    EXPECT_EQ(parseSceneNumber(text, n), NumberStatus::Ok);
+    return n;
+}
+
+TEST(MeshTriangles, ManyFacesInOrderAlignedWithTheirOwnNormals) {
+    std::mt19937_64 rng(11);
+    std::uniform_int_distribution<int64_t> coordinate(-3000000, 3000000);
+    TriangleVertices vertices;
+    std::vector<SceneVec3> corners;
+    const size_t kVertices = 3000;
+    for (size_t v = 0; v < kVertices; ++v) {
+        corners.emplace_back(decimal(coordinate(rng), -6), decimal(coordinate(rng), -6), decimal(coordinate(rng), -6));
+        vertices.add(corners.back());
+    }
+    // Enough faces for several parts (each at least 16384), one of them degenerate.
+    std::vector<std::array<uint32_t, 3>> faces(70000);
+    std::uniform_int_distribution<uint32_t> index(0, kVertices - 1);
+    for (auto& f : faces) f = {index(rng), index(rng), index(rng)};
+    faces[12345] = {7, 7, 9};
+    const Material* material = reinterpret_cast<const Material*>(&faces);  // never read
+    MeshTriangles mesh(std::move(vertices), faces, material);
+    ASSERT_EQ(mesh.size(), faces.size());
+    const Ray ray({0, 0, 10}, {0, 0, -1});
+    Hit hit;
+    for (size_t i = 0; i < faces.size(); i += 7) {
+        const Triangle& t = mesh[i];
+        EXPECT_EQ(reinterpret_cast<uintptr_t>(&t) % 64, 0u) << i;
+        EXPECT_EQ(&t.vertices(), &mesh.vertices());
+        for (int k = 0; k < 3; ++k) EXPECT_EQ(t.vertexIndex(k), faces[i][static_cast<size_t>(k)]);
+        EXPECT_EQ(t.getMaterial(), material);
+        const Triangle alone(corners[faces[i][0]], corners[faces[i][1]], corners[faces[i][2]], material);
+        EXPECT_EQ(t.degenerate(), alone.degenerate()) << i;
+        EXPECT_EQ(t.normalAt(ray, hit, 0.0f), alone.normalAt(ray, hit, 0.0f)) << i;
+    }
+    EXPECT_TRUE(mesh[12345].degenerate());
+    EXPECT_FALSE(mesh[0].degenerate());
+}
+
+TEST(MeshTriangles, AnEmptyMeshHasNoTriangles) {
+    const MeshTriangles mesh(TriangleVertices{}, {}, nullptr);
+    EXPECT_EQ(mesh.size(), 0u);
+}
+
+}  // namespace
+}  // namespace rt
