@@ -229,37 +229,60 @@ private:
         return true;
     }
 
+    // The lines in [begin, end), in one scan of their characters (no search for each line's
+    // end: they are short). A word ends at a space, at the line's end or at the part's.
     bool fill(size_t begin, size_t end, Counts next, size_t vertexCount, ObjMesh& mesh) const {
-        for (size_t at = begin; at < end;) {
-            const size_t stop = lineEnd(at, end);
-            char kind;
-            kindOf(at, stop, kind);  // (counted: it is one of the three)
-            if (kind == 'v') {
+        const char* p = m_text.data() + begin;
+        const char* const stop = m_text.data() + end;
+        auto skipSpaces = [&] {
+            while (p < stop && isSpace(*p)) ++p;
+        };
+        auto atLineEnd = [&] { return p == stop || *p == '\n'; };
+        auto wordEnd = [&] {
+            const char* e = p;
+            while (e < stop && *e != '\n' && !isSpace(*e)) ++e;
+            return e;
+        };
+        while (p < stop) {
+            skipSpaces();
+            if (atLineEnd()) {
+            } else if (*p == '#') {
+                const void* newline = std::memchr(p, '\n', static_cast<size_t>(stop - p));
+                p = newline ? static_cast<const char*>(newline) : stop;
+            } else if (*p == 'v') {  // counted: the word is "v"
+                ++p;
                 SceneNumber c[3];
                 for (SceneNumber& x : c) {
-                    const std::string_view w = word(at, stop);
+                    skipSpaces();
+                    const char* const e = wordEnd();
+                    const auto w = std::string_view(p, static_cast<size_t>(e - p));
                     if (w.empty() || w.size() > 18 || parseSceneNumber(w, x) != NumberStatus::Ok ||
                         !isGeometryMagnitude(x.value))
                         return false;
+                    p = e;
                 }
                 mesh.vertices.positions[next.vertices] = glm::dvec3(c[0].value, c[1].value, c[2].value);
                 mesh.vertices.exact[next.vertices] = {c[0].exact, c[1].exact, c[2].exact};
                 ++next.vertices;
-            } else if (kind == 'f') {
+            } else {  // 'f', counted likewise
+                ++p;
                 std::array<uint32_t, 3>& face = mesh.faces[next.faces++];
                 for (uint32_t& index : face) {
-                    const std::string_view w = word(at, stop);
-                    const std::string_view first = w.substr(0, w.find('/'));
-                    unsigned long long i = 0;
-                    const auto [p, ec] = std::from_chars(first.data(), first.data() + first.size(), i);
-                    if (first.empty() || first[0] < '0' || first[0] > '9' || ec != std::errc() ||
-                        p != first.data() + first.size() || i < 1 || i > vertexCount)
-                        return false;
+                    skipSpaces();
+                    // Digits (what from_chars takes), then the end of the word or a '/' and
+                    // anything up to it; at most 19 digits, which cannot overflow.
+                    uint64_t i = 0;
+                    int digits = 0;
+                    for (; p < stop && *p >= '0' && *p <= '9'; ++p, ++digits) i = i * 10 + static_cast<uint64_t>(*p - '0');
+                    if (digits == 0 || digits > 19 || i < 1 || i > vertexCount) return false;
+                    if (p < stop && *p == '/') p = wordEnd();
+                    if (!atLineEnd() && !isSpace(*p)) return false;
                     index = static_cast<uint32_t>(i - 1);
                 }
             }
-            if (kind != 0 && !word(at, stop).empty()) return false;  // a word too many
-            at = stop + 1;
+            skipSpaces();
+            if (!atLineEnd()) return false;  // a word too many
+            if (p < stop) ++p;  // the newline
         }
         return true;
     }

@@ -91,5 +91,42 @@ TEST(ObjReaderInParallel, ReportsTheFirstErrorAsTheOnePassReaderDoes) {
               ExactValue::Kind::LongDecimal);
 }
 
+// The fast path scans words without cutting lines first: every way a word or a line may end
+// (at a space, a tab, '\r', the text's end with no newline), and the index forms it accepts or
+// leaves to the one-pass reader, give the one-pass reader's mesh or its error.
+TEST(ObjReaderInParallel, WordAndLineEndsAsTheOnePassReaderSees) {
+    auto outcome = [](const ObjMesh& m) {
+        std::string out;
+        for (size_t i = 0; i < m.vertices.size(); ++i)
+            for (int k = 0; k < 3; ++k) {
+                out += std::to_string(m.vertices.positions[i][k]);
+                out += ',';
+            }
+        for (const auto& f : m.faces)
+            for (const uint32_t index : f) {
+                out += std::to_string(index);
+                out += ' ';
+            }
+        return out;
+    };
+    auto result = [&](bool parallel, const std::string& t) {
+        try {
+            return outcome(parallel ? parseObjInParallel(t, "m.obj") : parseObj(t, "m.obj"));
+        } catch (const ParseError& e) {
+            return formatParseError(e);
+        }
+    };
+    const std::string vertices = "v 0 0 0\nv 1 0 0\n\tv 0 1 0\r\n";
+    for (const char* tail :
+         {"f 1 2 3", "f 1 2 3\n", "f 1 2 3 \r\n# end", "f\t1/2\t2//3 3/x/y\n", "f 0001 02 3\n", "f 00000000000000000001 2 3\n",
+          "f 1x 2 3\n", "f 1 2 4\n", "f 0 1 2\n", "f 1 2\n", "f 1 2 3 1\n", "f 1 2 3/\n", "f /1 2 3\n", "f -1 2 3\n",
+          "f 1 2 99999999999999999999999\n", "v 1 2\n", "v 1 2 3 4\n", "v 1 2 3 # c\n", "v 1 2 x\n", "v 1e-200 2 3\n",
+          "v 1 2 3", "# only a comment", "\n\n  \n", "vv 1 2 3\n", "f1 2 3\n", "v 1 2 3\r", "f 1 2 3\r"})
+        {
+        const std::string text = vertices + std::string(tail);
+        EXPECT_EQ(result(true, text), result(false, text)) << tail;
+    }
+}
+
 }  // namespace
 }  // namespace rt
