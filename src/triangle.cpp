@@ -57,45 +57,27 @@ void Triangle::exactNormal(exact::Rational out[3]) const {
     out[2] = e1[0] * e2[1] - e1[1] * e2[0];
 }
 
-// Whether the triangle is degenerate and its unit normal, both exact: from 128-bit integers
+// The unit normal and whether the triangle is degenerate, both exact: from 128-bit integers
 // for plain decimal vertices (decimal_normal.h), from GMP rationals for any other (long
-// decimals, magnitudes too far apart), as exact::unitVector rounds. For plain decimals only the
-// first is settled here, the second at the first call of unitNormal.
+// decimals, magnitudes too far apart), as exact::unitVector rounds.
 void Triangle::computeNormal() {
     const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
                                                     &m_vertices->exact[m_index[2]]};
     m_unitNormal = glm::dvec3(0.0);
     if (const auto n = decimalNormal(v)) {
         m_degenerate = n->zero();
-        if (!m_degenerate) m_normalState.store(kNormalLater, std::memory_order_relaxed);
-        return;
-    }
-    m_unitNormal = workOutUnitNormal();
-    m_degenerate = m_unitNormal == glm::dvec3(0.0);  // no unit vector is zero
-}
-
-glm::dvec3 Triangle::workOutUnitNormal() const {
-    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
-                                                    &m_vertices->exact[m_index[2]]};
-    if (const auto n = decimalNormal(v)) {
-        if (n->zero()) return glm::dvec3(0.0);
-        if (const auto unit = truncatedUnitNormal(*n)) return glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
+        if (m_degenerate) return;
+        if (const auto unit = truncatedUnitNormal(*n)) {
+            m_unitNormal = glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
+            return;
+        }
     }
     exact::Rational n[3];
     exactNormal(n);
-    if (n[0] == 0 && n[1] == 0 && n[2] == 0) return glm::dvec3(0.0);
+    m_degenerate = n[0] == 0 && n[1] == 0 && n[2] == 0;
+    if (m_degenerate) return;
     const auto unit = exact::unitVector(n);
-    return glm::dvec3(unit[0], unit[1], unit[2]);
-}
-
-glm::dvec3 Triangle::unitNormalNow() const {
-    const glm::dvec3 unit = workOutUnitNormal();
-    uint8_t later = kNormalLater;
-    // Ready meanwhile (the member holds the same value), or another thread writing it: leave it.
-    if (!m_normalState.compare_exchange_strong(later, kNormalWriting, std::memory_order_acquire)) return unit;
-    m_unitNormal = unit;
-    m_normalState.store(kNormalReady, std::memory_order_release);
-    return unit;
+    m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
 }
 
 namespace {
@@ -193,7 +175,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
     // d . N and (a - o) . N with the unit normal: t is their quotient whatever N's length.
-    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), unitNormal(), kUnitNormalError);
+    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_unitNormal, kUnitNormalError);
     int sn = certainSign(dn);
     const glm::dvec3& a = vertex(0);
     const glm::dvec3& b = vertex(1);
@@ -229,7 +211,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
         toA[i] = a[i] - o[i];
         toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError;
     }
-    const Bounded num = dotWithNormal(toA, toAError, unitNormal(), kUnitNormalError);
+    const Bounded num = dotWithNormal(toA, toAError, m_unitNormal, kUnitNormalError);
     Bounded t;
     if (dn.certainlyPositive() || dn.certainlyNegative()) {
         t = num / dn;

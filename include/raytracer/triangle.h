@@ -1,6 +1,5 @@
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 
 #include "raytracer/exact.h"
@@ -44,7 +43,7 @@ public:
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
-    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return unitNormal(); }
+    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return m_unitNormal; }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
                                                    float tmin) const override;
@@ -63,31 +62,15 @@ private:
     void exactNormal(exact::Rational out[3]) const;
     exact::Rational exactCoordinate(int k, int i) const;
 
-    // Whether it is degenerate, at construction; the unit normal too unless it is left to
-    // the first that asks (unitNormal).
     void computeNormal();
-    // The unit normal, truncated: worked out at the first call for plain decimal vertices
-    // (most of a mesh's triangles are never hit, nor tested by a ray, and the normal is a
-    // large part of a mesh's preparation), the same value whichever thread asks first.
-    glm::dvec3 unitNormal() const {
-        if (m_normalState.load(std::memory_order_acquire) == kNormalReady) return m_unitNormal;
-        return unitNormalNow();
-    }
-    glm::dvec3 unitNormalNow() const;
-    glm::dvec3 workOutUnitNormal() const;
 
     const TriangleVertices* m_vertices;
     uint32_t m_index[3];
     bool m_degenerate = false;
     bool m_ownsVertices = false;  // a triangle of its own: its three vertices are deleted with it
-    // m_unitNormal is written by the one thread that moves this from kNormalLater to
-    // kNormalWriting, and read only once it is kNormalReady; any other thread that asks
-    // meanwhile works the value out for itself.
-    enum : uint8_t { kNormalLater, kNormalWriting, kNormalReady };
-    mutable std::atomic<uint8_t> m_normalState{kNormalReady};
     // The unit normal, each component truncated (zero for a degenerate triangle): within
     // kUnitNormalError of the exact one per component (triangle.cpp).
-    mutable glm::dvec3 m_unitNormal{0.0};
+    glm::dvec3 m_unitNormal{0.0};
 };
 
 }  // namespace rt

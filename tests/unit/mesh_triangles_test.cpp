@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <random>
 #include <string>
-#include <thread>
 
 #include "raytracer/hit.h"
 #include "raytracer/mesh_triangles.h"
@@ -58,39 +57,6 @@ TEST(MeshTriangles, ManyFacesInOrderAlignedWithTheirOwnNormals) {
 TEST(MeshTriangles, AnEmptyMeshHasNoTriangles) {
     const MeshTriangles mesh(TriangleVertices{}, {}, nullptr);
     EXPECT_EQ(mesh.size(), 0u);
-}
-
-// The unit normal is worked out when first asked for: threads asking for the same triangles'
-// at once all get the value the triangle has on its own, and so does a later ask.
-TEST(MeshTriangles, NormalsAskedForByThreadsAtOnceAreTheTrianglesOwn) {
-    TriangleVertices vertices;
-    std::vector<SceneVec3> corners;
-    std::mt19937_64 rng(12);
-    std::uniform_int_distribution<int64_t> coordinate(-900000, 900000);
-    for (int v = 0; v < 600; ++v) {
-        corners.emplace_back(decimal(coordinate(rng), -5), decimal(coordinate(rng), -4), decimal(coordinate(rng), -5));
-        vertices.add(corners.back());
-    }
-    std::vector<std::array<uint32_t, 3>> faces(20000);
-    std::uniform_int_distribution<uint32_t> index(0, 599);
-    for (auto& f : faces) f = {index(rng), index(rng), index(rng)};
-    MeshTriangles mesh(std::move(vertices), faces, nullptr);
-    const Ray ray({0, 0, 10}, {0, 0, -1});
-    std::vector<glm::dvec3> seen[4];
-    std::vector<std::thread> threads;
-    for (auto& normals : seen)
-        threads.emplace_back([&mesh, &ray, &normals] {
-            Hit hit;
-            for (size_t i = 0; i < mesh.size(); ++i) normals.push_back(mesh[i].normalAt(ray, hit, 0.0f));
-        });
-    for (auto& t : threads) t.join();
-    Hit hit;
-    for (size_t i = 0; i < faces.size(); ++i) {
-        const Triangle alone(corners[faces[i][0]], corners[faces[i][1]], corners[faces[i][2]], nullptr);
-        const glm::dvec3 expected = alone.normalAt(ray, hit, 0.0f);
-        for (const auto& normals : seen) ASSERT_EQ(normals[i], expected) << i;
-        ASSERT_EQ(mesh[i].normalAt(ray, hit, 0.0f), expected) << i;
-    }
 }
 
 }  // namespace
