@@ -52,11 +52,13 @@ TrianglePlacer::TrianglePlacer(const std::vector<FlatPrimitive>& primitives, con
         return;
     }
     m_corners.resize(total);
+    m_cornerErrors.resize(total);
     // (p - c) . U, V, D, exactly as a sphere's centre is projected (plane_grid.cpp), so the
     // same bound holds (cornerError).
     const glm::dvec3& c = rays.planeOrigin;
     for (const TriangleVertices* array : arrays) {
         VertexInPlane* out = m_corners.data() + m_base[array];
+        double* outError = m_cornerErrors.data() + m_base[array];
         const size_t n = array->size();
         const int parts = preparationParts(n);
         runParts(parts, [&](int part) {
@@ -64,6 +66,7 @@ TrianglePlacer::TrianglePlacer(const std::vector<FlatPrimitive>& primitives, con
             for (size_t j = partBegin(n, parts, part); j < end; ++j) {
                 const glm::dvec3 rel = array->positions[j] - c;
                 out[j] = {glm::dot(rel, rays.axisU), glm::dot(rel, rays.axisV), glm::dot(rel, rays.direction)};
+                outError[j] = cornerError(array->positions[j]);
             }
         });
     }
@@ -90,7 +93,7 @@ std::optional<TrianglePlacer::Placement> TrianglePlacer::place(const Triangle& t
     double err = 0;
     for (int k = 0; k < 3; ++k) {
         index[k] = last.base + triangle.vertexIndex(k);
-        err = std::max(err, cornerError(array.positions[triangle.vertexIndex(k)]));
+        err = std::max(err, m_cornerErrors[index[k]]);
     }
     const VertexInPlane* w[3] = {&m_corners[index[0]], &m_corners[index[1]], &m_corners[index[2]]};
 

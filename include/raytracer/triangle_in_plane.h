@@ -112,6 +112,9 @@ private:
     bool m_allTriangles = true;
     std::unordered_map<const TriangleVertices*, uint32_t> m_base;  // each array's first corner
     std::vector<VertexInPlane> m_corners;
+    // cornerError of each corner, worked out with its projection (a corner is shared by about
+    // six triangles), for place.
+    std::vector<double> m_cornerErrors;
 };
 
 }  // namespace rt
