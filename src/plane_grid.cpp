@@ -1,10 +1,16 @@
 #include "raytracer/plane_grid.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <chrono>
+#include <ctime>
+#include <cstdio>
+#include <cstdlib>
 
 #include <glm/geometric.hpp>
 
@@ -21,6 +27,7 @@
 namespace rt {
 
 namespace {
+struct PhaseTimer { static double cpu(){ timespec ts; clock_gettime(CLOCK_PROCESS_CPUTIME_ID,&ts); return ts.tv_sec*1e3+ts.tv_nsec*1e-6;} double t=cpu(); bool on=std::getenv("GRID_TIMES"); void lap(const char* n){ if(!on) return; double x=cpu(); long rss=0,hwm=0; if(FILE* f=std::fopen("/proc/self/status","r")){char line[256]; while(std::fgets(line,256,f)){ std::sscanf(line,"VmRSS: %ld",&rss); std::sscanf(line,"VmHWM: %ld",&hwm);} std::fclose(f);} std::fprintf(stderr,"grid %s %.1f cpu-ms rss %ld MB hwm %ld MB\n",n,x-t,rss/1024,hwm/1024); t=x;} };
 
 // floor(x) clamped to 0..n-1, for any x (a plain cast is undefined beyond int's range).
 int cellIndex(double x, int n) {
@@ -51,6 +58,12 @@ CellRange cellRange(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
             cellIndex((e.v + reach - grid.v0) * grid.invCell, grid.nv)};
 }
 
+// The cell a disc's centre lies in (clamped to the grid).
+size_t centreCell(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
+    return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
+           static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
+}
+
 // The rows and the cells that all discs' ranges span together.
 struct Spans {
     double rows = 0, cells = 0;
@@ -64,6 +77,61 @@ Spans spans(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries)
         total.cells += double(r.iu1 - r.iu0 + 1) * double(r.iv1 - r.iv0 + 1);
     }
     return total;
+}
+
+// The grid's cells over the part of the plane the rays cover that the entries reach: about
+// two a disc, at least 32 x 32, at most 4096 x 4096; one cell for all (invCell 0 puts every
+// ray in it) where the discs span no area. Returns what the discs span together.
+Spans layOut(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, double view) {
+    double uMin = view, uMax = -view, vMin = view, vMax = -view;
+    for (const auto& e : entries) {
+        const double reach = squareRoot(e.reach2);
+        uMin = std::min(uMin, e.u - reach);
+        uMax = std::max(uMax, e.u + reach);
+        vMin = std::min(vMin, e.v - reach);
+        vMax = std::max(vMax, e.v + reach);
+    }
+    uMin = std::max(uMin, -view);
+    vMin = std::max(vMin, -view);
+    uMax = std::min(uMax, view);
+    vMax = std::min(vMax, view);
+    grid.u0 = uMin;
+    grid.v0 = vMin;
+    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
+        grid.nu = grid.nv = 1;
+        grid.nuLimit = grid.nvLimit = 1;
+        grid.invCell = 0;
+        return spans(grid, entries);
+    }
+    const double width = uMax - uMin, height = vMax - vMin;
+    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
+    // that cover only a corner of its cell.
+    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
+    double cell = squareRoot(width * height / targetCells);
+    cell = std::max({cell, width / 4096, height / 4096});
+    // A mesh's discs tile its surface, each overlapping its neighbours: with two cells a disc
+    // they would span some 36 cells each. Cells of about two thirds of the typical (median)
+    // disc's diameter list each in about six, and a ray's cell holds about three times the
+    // discs over its point. (Spheres, which cover a scene sparsely, keep the cells above.)
+    if (!grid.triangles.empty()) {
+        std::vector<double> sample;
+        const size_t step = std::max<size_t>(1, entries.size() / 4096);
+        for (size_t k = 0; k < entries.size(); k += step) sample.push_back(entries[k].reach2);
+        std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
+        cell = std::max(cell, (2.0 / 3.0) * 2 * squareRoot(sample[sample.size() / 2]));
+    }
+    setLayout(grid, width, height, cell);
+    // Coarser cells where the discs are large against them: filling the cells walks each
+    // disc's rows (fillCells), so the rows that all discs span together must stay within
+    // a few per disc, whatever their sizes.
+    const double rowBudget = 16.0 * static_cast<double>(entries.size()) + 65536;
+    Spans spanned = spans(grid, entries);
+    while (grid.nv > 1 && spanned.rows > rowBudget) {
+        cell *= 2;
+        setLayout(grid, width, height, cell);
+        spanned = spans(grid, entries);
+    }
+    return spanned;
 }
 
 // First open slot at or after i, over slots that close one by one (union-find with path
@@ -120,111 +188,174 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
     return far + 0x1p-40 * (std::fabs(ps.z) + ps.coordinateError + root) + kUnderflowSlack;
 }
 
-// Every disc (nearest first) in every cell it touches, counted, then placed: what the grid
-// holds when that fits the budget (the caller checked). A cell that would hold more than
-// kMaxPerCell keeps its nearest kMaxPerCell and ends in a kContinueInTree entry (whose tNear
-// is the next disc's) if mayTruncate; otherwise the result is false, and nothing placed. Then
-// every list is what fillCells, hiding nothing, would leave: the first kMaxPerCell of the
-// discs that touch the cell, in order.
-// A counting sort by cell, in parts of the discs on threads of their own: each part counts its
-// listings per cell, then places them from where the parts before it end in that cell, so each
-// list is in disc order, nearest first, as one pass would leave it.
-bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const std::vector<uint32_t>& nearestOrder,
-                    bool mayTruncate, uint32_t maxPerCell) {
+// Items placed by cell, a counting sort in parts of the items on threads of their own: each
+// part counts its item's cells, then places them from where the parts before it end in that
+// cell, so each cell's items keep the items' order. eachCellOf(j, f) calls f(c) for the cells
+// of item j; start gets cells + 1 offsets (under 2^32 listings in all: the caller's budget),
+// after counting, when startsReady(start) returns false nothing is placed; place(slot, j)
+// stores item j at slot. Every buffer a part fills is allocated here, on the calling thread:
+// memory a thread of its own allocates stays in its malloc arena, resident, after it is freed.
+template <typename EachCellOf, typename StartsReady, typename Place>
+bool placeByCell(size_t items, size_t cells, std::vector<uint32_t>& start, const EachCellOf& eachCellOf,
+                 const StartsReady& startsReady, const Place& place) {
+    PhaseTimer timer;
+    const int parts = preparationParts(items);
+    std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
+    for (auto& count : next) count.assign(cells, 0);
+    runParts(parts, [&](int part) {
+        std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
+        for (size_t j = partBegin(items, parts, part); j < partBegin(items, parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { ++count[c]; });
+    });
+    timer.lap(" count");
+    start.assign(cells + 1, 0);
+    uint32_t total = 0;
+    for (size_t c = 0; c < cells; ++c) {
+        for (auto& count : next) {
+            const uint32_t mine = count[c];
+            count[c] = total;
+            total += mine;
+        }
+        start[c + 1] = total;
+    }
+    timer.lap(" prefix");
+    if (!startsReady(start)) return false;
+    timer.lap(" ready");
+    runParts(parts, [&](int part) {
+        std::vector<uint32_t>& slot = next[static_cast<size_t>(part)];
+        for (size_t j = partBegin(items, parts, part); j < partBegin(items, parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { place(slot[c]++, j); });
+    });
+    timer.lap(" place");
+    return true;
+}
+
+// The bits of a depth (not NaN) as an unsigned integer in the same order, 0 and -0 alike.
+uint64_t orderedBits(double t) {
+    const uint64_t bits = std::bit_cast<uint64_t>(t + 0.0);  // (-0 + 0 is +0)
+    return bits >> 63 ? ~bits : bits | (uint64_t{1} << 63);
+}
+
+// Where a disc goes in a list: nearest first (tNear), equal depths in depth-first order (tie,
+// the primitive's order or anything that rises with it): a strict total order.
+struct ListKey {
+    double tNear;
+    uint32_t tie;
+    bool operator<(const ListKey& o) const { return tNear != o.tNear ? tNear < o.tNear : tie < o.tie; }
+};
+
+// Every disc in every cell it touches, each list nearest first (keyOf(j): disc j's ListKey),
+// what the grid holds when that fits the budget (the caller
+// checked). A cell that would hold more than maxPerCell keeps its nearest maxPerCell and ends
+// in a kContinueInTree entry (whose tNear is the next disc's) if mayTruncate; otherwise the
+// result is false, and nothing placed. Then every list is what fillCells, hiding nothing,
+// would leave: the first maxPerCell of the discs that touch the cell, nearest first.
+// The discs are listed in the order they are stored in (the order of their cells, or a mesh's
+// own), so that the listings a part writes, and the discs it reads, lie near each other; then
+// each list is sorted on its own: a cell holds a few, or is cut to its nearest maxPerCell in
+// time linear in its length (nth_element), so the whole stays linear.
+template <typename KeyOf>
+bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool mayTruncate, uint32_t maxPerCell,
+                    const KeyOf& keyOf) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
     const size_t discCount = entries.size();
-    // The k-th disc nearest first.
-    auto nth = [&](size_t k) { return nearestOrder.empty() ? k : static_cast<size_t>(nearestOrder[k]); };
-    const int parts = preparationParts(discCount);
-    // Listings per cell and part, then where the part places its next one (a rank in the
-    // cell's list from cellStart: past maxPerCell, left out).
-    std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
+    bool anyLong = false;
     auto eachCellOf = [&](size_t j, auto&& f) {
         const CellRange r = cellRange(grid, entries[j]);
         for (int iv = r.iv0; iv <= r.iv1; ++iv)
             for (int iu = r.iu0; iu <= r.iu1; ++iu) f(static_cast<size_t>(iv) * grid.nu + iu);
     };
-    // (Every buffer a part fills is allocated here, on the calling thread: memory a thread of
-    // its own allocates stays in its malloc arena, resident, after it is freed.)
-    for (auto& count : next) count.assign(cells, 0);
+    auto startsReady = [&](const std::vector<uint32_t>& start) {
+        for (size_t c = 0; c < cells && !anyLong; ++c) anyLong = start[c + 1] - start[c] > maxPerCell;
+        if (anyLong && !mayTruncate) return false;
+        grid.cellDiscs.resize(start.back());
+        return true;
+    };
+    if (!placeByCell(discCount, cells, grid.cellStart, eachCellOf, startsReady,
+                     [&](uint32_t slot, size_t j) { grid.cellDiscs[slot] = static_cast<uint32_t>(j); })) {
+        grid.cellStart = {};
+        return false;
+    }
+    PhaseTimer timer;
+    // Each list nearest first; a long one's nearest maxPerCell, and the next disc after them.
+    uint32_t* listed = grid.cellDiscs.data();
+    const int parts = preparationParts(grid.cellDiscs.size());
+    auto nearer = [&](uint32_t a, uint32_t b) { return keyOf(a) < keyOf(b); };
     runParts(parts, [&](int part) {
-        std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
-        for (size_t k = partBegin(discCount, parts, part); k < partBegin(discCount, parts, part + 1); ++k)
-            eachCellOf(nth(k), [&](size_t c) { ++count[c]; });
-    });
-    grid.cellStart.assign(cells + 1, 0);
-    // The kContinueInTree entry of each truncated cell, in cell order after the discs.
-    std::vector<uint32_t> continuing;
-    for (size_t c = 0; c < cells; ++c) {
-        uint64_t inCell = 0;
-        for (auto& count : next) {
-            const uint32_t mine = count[c];
-            // Fits: at most the listings of the cells so far, which the budget keeps under 2^32.
-            count[c] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
-            inCell += mine;
-        }
-        if (inCell > maxPerCell) {
-            if (!mayTruncate) {
-                grid.cellStart = {};
-                return false;
+        // A short list (most are) is ranked without branches on the order of its discs, which
+        // is random (a sort by insertion would mispredict about once a disc): each disc's
+        // place is the number of discs before it, on 128-bit keys (orderedBits of tNear, then
+        // the tie, then the disc, so that all differ) compared as integers.
+        constexpr size_t kShort = 16;
+        unsigned __int128 key[kShort];
+        for (size_t c = partBegin(cells, parts, part); c < partBegin(cells, parts, part + 1); ++c) {
+            uint32_t* begin = listed + grid.cellStart[c];
+            uint32_t* end = listed + grid.cellStart[c + 1];
+            const size_t length = static_cast<size_t>(end - begin);
+            if (length < 2) continue;
+            if (length <= kShort) {
+                for (size_t k = 0; k < length; ++k) {
+                    const ListKey lk = keyOf(begin[k]);
+                    key[k] = (static_cast<unsigned __int128>(orderedBits(lk.tNear)) << 64) |
+                             (static_cast<unsigned __int128>(lk.tie) << 32) | begin[k];
+                }
+                for (size_t k = 0; k < length; ++k) {
+                    size_t place = 0;
+                    for (size_t i = 0; i < length; ++i) place += key[i] < key[k] ? 1 : 0;
+                    begin[place] = static_cast<uint32_t>(key[k]);
+                }
+                continue;
             }
-            continuing.push_back(static_cast<uint32_t>(c));
-            inCell = maxPerCell + 1;
-        }
-        grid.cellStart[c + 1] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
-    }
-    grid.cellDiscs.resize(grid.cellStart.back());
-    // The entries that end lists early go after the discs (finish builds the tree over those
-    // it needs); each one's tNear is that of the disc ranked maxPerCell, found below.
-    std::vector<uint32_t> continueOf(continuing.empty() ? 0 : cells, 0);
-    for (const uint32_t c : continuing) {
-        continueOf[c] = static_cast<uint32_t>(entries.size());
-        grid.cellDiscs[grid.cellStart[c] + maxPerCell] = static_cast<uint32_t>(entries.size());
-        entries.push_back({0, 0, -1, 0, PlaneGrid::kContinueInTree});
-    }
-    grid.truncated = grid.truncated || !continuing.empty();
-    runParts(parts, [&](int part) {
-        std::vector<uint32_t>& place = next[static_cast<size_t>(part)];
-        for (size_t k = partBegin(discCount, parts, part); k < partBegin(discCount, parts, part + 1); ++k) {
-            const size_t j = nth(k);
-            eachCellOf(j, [&](size_t c) {
-                const uint32_t slot = place[c]++;
-                const uint32_t rank = slot - grid.cellStart[c];
-                if (rank < maxPerCell)
-                    grid.cellDiscs[slot] = static_cast<uint32_t>(j);
-                else if (rank == maxPerCell)  // one disc per truncated cell: no other part writes it
-                    entries[continueOf[c]].tNear = entries[j].tNear;
-            });
+            if (length > maxPerCell) {
+                std::nth_element(begin, begin + maxPerCell, end, nearer);
+                end = begin + maxPerCell;
+            }
+            std::sort(begin, end, nearer);
         }
     });
+    timer.lap(" sort"); if (timer.on) std::fprintf(stderr, "listings %zu cells %zu discs %zu\n", grid.cellDiscs.size(), cells, discCount);
+    if (!anyLong) return true;
+    // Long lists cut short, in place (a list never moves up): each ends in the entry of its
+    // own that leads to the tree, after the discs (in cell order), whose tNear is the first
+    // left out's.
+    uint32_t to = 0;
+    for (size_t c = 0; c < cells; ++c) {
+        const uint32_t from = grid.cellStart[c], length = grid.cellStart[c + 1] - from;
+        grid.cellStart[c] = to;
+        const uint32_t kept = std::min(length, maxPerCell);
+        std::copy(listed + from, listed + from + kept, listed + to);
+        if (length > maxPerCell) {
+            const double tNear = entries[listed[from + maxPerCell]].tNear;
+            listed[to + maxPerCell] = static_cast<uint32_t>(entries.size());
+            entries.push_back({0, 0, -1, tNear, PlaneGrid::kContinueInTree});
+            to += maxPerCell + 1;
+        } else {
+            to += kept;
+        }
+    }
+    grid.cellStart[cells] = to;
+    grid.cellDiscs.resize(to);
+    grid.cellDiscs.shrink_to_fit();
+    grid.truncated = true;
     return true;
 }
 
-// Lists the discs (nearest first) in the cells they touch, leaving out what may be left out
-// (above; hidden discs only if hideBehindCovers), in time and memory linear in the discs and
-// the cells: each disc visits only the cells still open among those it touches. Where every
-// list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
-// have always been.
-// nearestOrder: the discs nearest first, when entries are not (empty: they are); emptied if
-// the serial path below needed them sorted, and sorted them.
-void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, std::vector<uint32_t>& nearestOrder,
-               const Spans& spanned, bool hideBehindCovers) {
+// The listings the grid may hold: with one kContinueInTree entry a cell at most they stay
+// under 2^32 (cellStart's offsets are 32 bits): only a scene of some 500 million discs reaches
+// that bound.
+double listingBudget(size_t discs, size_t cells) {
+    return std::min(8.0 * static_cast<double>(discs) + 4.0 * static_cast<double>(cells), 4e9 - static_cast<double>(cells));
+}
+
+// Lists the discs (entries, nearest first) in the cells they touch, leaving out what may be
+// left out (above; hidden discs only if hideBehindCovers), in time and memory linear in the
+// discs and the cells: each disc visits only the cells still open among those it touches.
+// Where every list fits whole, within the budget and kMaxPerCell (most scenes),
+// fillWholeLists lists them faster, and exactly as this would.
+void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
-    // The listings, with one kContinueInTree entry a cell at most, stay under 2^32 (cellStart's
-    // offsets are 32 bits): only a scene of some 500 million discs reaches that bound.
-    const double budget = std::min(8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells),
-                                   4e9 - static_cast<double>(cells));
-    // Without hidden discs to leave out, fillCells would leave exactly what fillWholeLists does.
-    if (spanned.cells <= budget &&
-        fillWholeLists(grid, entries, nearestOrder, !hideBehindCovers, grid.triangles.empty() ? kMaxPerCell : kMaxPerMeshCell))
-        return;
-    if (!nearestOrder.empty()) {
-        std::vector<PlaneGrid::Entry> sorted(entries.size());
-        for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[nearestOrder[k]];
-        entries.swap(sorted);
-        nearestOrder = {};
-    }
+    const double budget = listingBudget(entries.size(), cells);
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
     const double inf = std::numeric_limits<double>::infinity();
@@ -361,19 +492,18 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<Pl
 
 // The grid keeps the discs (the first discCount of entries; fillCells added the rest), and
 // builds the tree over them if some list ends early.
-// inSpatialOrder: the entries are in primitive order, which for a mesh is already an order of
-// neighbours (and the triangles' kernel data in theirs): kept as it is.
-void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount, bool inSpatialOrder) {
+// reorderDiscs: the entries are nearest first (fillCells), to be stored by their cells;
+// reorderTriangles: the triangles' kernel data are not in the order of the discs yet (they
+// are in primitive order, which for a mesh in primitive order is already one of neighbours).
+void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount, bool reorderDiscs,
+            bool reorderTriangles) {
     // The discs stored in the order of the cells their centres lie in (a stable counting sort)
     // rather than nearest first: a cell's discs overlap it, so they then lie near each other
     // in memory, and a ray reads a few cache lines for them instead of one each. The lists
     // keep their order (nearest first); only the indices in them change.
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
-    if (discCount >= 4096 && cells > 1 && !inSpatialOrder) {
-        auto cellOfCentre = [&](const PlaneGrid::Entry& e) {
-            return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
-                   static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
-        };
+    if (discCount >= 4096 && cells > 1 && reorderDiscs) {
+        auto cellOfCentre = [&](const PlaneGrid::Entry& e) { return centreCell(grid, e); };
         std::vector<uint32_t> place(cells + 1, 0);
         for (size_t j = 0; j < discCount; ++j) ++place[cellOfCentre(entries[j]) + 1];
         std::partial_sum(place.begin(), place.end(), place.begin());
@@ -395,7 +525,7 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discC
     }
     grid.discs = std::move(entries);
     // The triangles' kernel data in the same order as their discs, for the same reason.
-    if (!grid.triangles.empty() && !inSpatialOrder) {
+    if (!grid.triangles.empty() && reorderTriangles) {
         std::vector<TriangleInPlane> ordered;
         ordered.reserve(grid.triangles.size());
         for (size_t j = 0; j < discCount; ++j) {
@@ -508,10 +638,116 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
     grid.leavesOutHidden = true;
 }
 
+// The entries stored in the order of the cells their centres lie in: a cell's discs overlap
+// it, so they then lie near each other in memory, and a ray reads a few cache lines for them
+// instead of one each. In place (no second copy of the entries at the build's peak), in two
+// passes each of whose working sets stays in cache: the entries swapped into runs of up to
+// 1024 consecutive cells (an American flag sort: every entry moves at most once), then each
+// run counting-sorted by cell on its own, runs in parts on threads of their own.
+void storeByCentreCell(const PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries) {
+    const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
+    constexpr size_t kRunCells = 1024;
+    const size_t runs = (cells + kRunCells - 1) / kRunCells;
+    auto runOf = [&](const PlaneGrid::Entry& e) { return centreCell(grid, e) / kRunCells; };
+    std::vector<size_t> head(runs + 1, 0);
+    for (const auto& e : entries) ++head[runOf(e) + 1];
+    std::partial_sum(head.begin(), head.end(), head.begin());
+    const std::vector<size_t> runStart = head;
+    for (size_t r = 0; r < runs; ++r)
+        while (head[r] < runStart[r + 1]) {
+            PlaneGrid::Entry& here = entries[head[r]];
+            const size_t to = runOf(here);
+            if (to == r)
+                ++head[r];
+            else
+                std::swap(here, entries[head[to]++]);
+        }
+    head = {};
+    const int parts = preparationParts(entries.size());
+    runParts(parts, [&](int part) {
+        std::vector<PlaneGrid::Entry> run;
+        std::vector<uint32_t> slot(kRunCells + 1);
+        for (size_t r = partBegin(runs, parts, part); r < partBegin(runs, parts, part + 1); ++r) {
+            const size_t begin = runStart[r], end = runStart[r + 1];
+            if (end - begin < 2) continue;
+            run.assign(entries.begin() + static_cast<ptrdiff_t>(begin), entries.begin() + static_cast<ptrdiff_t>(end));
+            std::fill(slot.begin(), slot.end(), 0);
+            for (const auto& e : run) ++slot[centreCell(grid, e) - r * kRunCells + 1];
+            std::partial_sum(slot.begin(), slot.end(), slot.begin());
+            for (const auto& e : run) entries[begin + slot[centreCell(grid, e) - r * kRunCells]++] = e;
+        }
+    });
+}
+
+// Whether hideInnerConcentricSpheres might hide any sphere: two spheres neighbours in
+// depth-first order with the same exact centre, or two entries with the same plane
+// coordinates (it hides no others). Entries with the same (u, v) share a centre cell: each
+// cell's run (the entries stored by storeByCentreCell) is compared within itself, a few
+// entries each.
+bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid,
+                       const std::vector<PlaneGrid::Entry>& entries) {
+    for (size_t i = 1; i < primitives.size(); ++i) {
+        const Sphere* s = primitives[i].sphere;
+        const Sphere* k = primitives[i - 1].sphere;
+        if (s && k && s->hasSameExactCenter(*k)) return true;
+    }
+    std::vector<std::array<double, 2>> places;
+    std::vector<std::array<double, 3>> keys;
+    for (size_t begin = 0, end; begin < entries.size(); begin = end) {
+        const size_t cell = centreCell(grid, entries[begin]);
+        for (end = begin + 1; end < entries.size() && centreCell(grid, entries[end]) == cell;) ++end;
+        if (end - begin < 2) continue;
+        // The plane coordinates first (in the entries, near each other), the depths (in
+        // spheres, by primitive) only where two share them.
+        places.clear();
+        for (size_t j = begin; j < end; ++j) places.push_back({entries[j].u, entries[j].v});
+        std::sort(places.begin(), places.end());
+        if (std::adjacent_find(places.begin(), places.end()) == places.end()) continue;
+        keys.clear();
+        for (size_t j = begin; j < end; ++j)
+            if (primitives[entries[j].primitive].sphere)
+                keys.push_back({entries[j].u, entries[j].v, grid.spheres[entries[j].primitive].z});
+        std::sort(keys.begin(), keys.end());
+        if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) return true;
+    }
+    return false;
+}
+
+// The entries (each primitive's at most once) nearest first, equal depths in depth-first
+// order. depthFirst: the primitives' orders rise with their indices, so that the order is a
+// stable radix sort's (linear) from primitive order, which the entries are put back in first.
+void sortNearestFirst(std::vector<PlaneGrid::Entry>& entries, const std::vector<FlatPrimitive>& primitives,
+                      bool depthFirst) {
+    if (!depthFirst) {
+        std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+            if (a.tNear != b.tNear) return a.tNear < b.tNear;
+            return primitives[a.primitive].order < primitives[b.primitive].order;
+        });
+        return;
+    }
+    if (!std::is_sorted(entries.begin(), entries.end(),
+                        [](const auto& a, const auto& b) { return a.primitive < b.primitive; })) {
+        std::vector<uint32_t> slot(primitives.size() + 1, 0);
+        for (const auto& e : entries) slot[e.primitive + 1] = 1;
+        std::partial_sum(slot.begin(), slot.end(), slot.begin());
+        std::vector<PlaneGrid::Entry> inOrder(entries.size());
+        for (const auto& e : entries) inOrder[slot[e.primitive]] = e;
+        entries = std::move(inOrder);
+    }
+    std::vector<double> depths(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
+    const std::vector<uint32_t> order = nearestFirstOrder(depths);
+    depths = {};
+    std::vector<PlaneGrid::Entry> sorted(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[order[k]];
+    entries = std::move(sorted);
+}
+
 }  // namespace
 
 std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& primitives,
                                           const RayContext& context) {
+    PhaseTimer timer;
     const ParallelRays& rays = *context.parallel;
     auto grid = std::make_unique<PlaneGrid>();
     grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
@@ -593,6 +829,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         }
         return p;
     };
+    timer.lap("setup");
     std::optional<uint32_t> firstInExactFrame;  // (only a sphere can be)
     for (uint32_t i = 0; i < primitives.size() && !firstInExactFrame; ++i)
         if (primitives[i].sphere && placeInDouble(i).inExactFrame) firstInExactFrame = i;
@@ -626,6 +863,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             originInField = field.scale(root, s0);
         }
     }
+    timer.lap("firstExact");
     const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
     const DepthOrigin* origin = grid->origin.get();
 
@@ -730,6 +968,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i)
             placeEntry(static_cast<uint32_t>(i), out, partTriangles[static_cast<size_t>(part)], cache);
     });
+    timer.lap("place");
     std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);
     grid->triangles = std::move(partTriangles[0]);
     for (int part = 1; part < parts; ++part) {
@@ -745,97 +984,72 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     }
     grid->triangles.shrink_to_fit();
     if (trianglePlacer) grid->corners = trianglePlacer->takeCorners();
-    // Nearest first; among equal depths, the depth-first order: the entries are in primitive
-    // order, which is the depth-first order when the orders rise (a stable sort in linear
-    // time), else they are sorted by comparison.
+    // Spheres with the same centre, where the grid has an exact frame, are left out but for
+    // the one that shows (hideInnerConcentricSpheres), from the entries nearest first; those
+    // are sorted so only where some may be: a large scene's entries are checked in the order
+    // of their cells (mayHideConcentric), which they are stored in anyway, and a small one's
+    // are sorted.
     const bool depthFirst = std::is_sorted(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
         return primitives[a.primitive].order < primitives[b.primitive].order;
     });
-    // A grid of triangles alone keeps them in primitive order (a mesh's is already one of
-    // neighbours, which finish would otherwise restore) and fills its lists from the order.
-    std::vector<uint32_t> nearestOrder;
-    if (depthFirst) {
-        std::vector<double> depths(entries.size());
-        for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
-        nearestOrder = nearestFirstOrder(depths);
-        depths = {};
-        if (!grid->spheres.empty()) {
-            std::vector<PlaneGrid::Entry> sorted(entries.size());
-            for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[nearestOrder[k]];
-            entries.swap(sorted);
-            nearestOrder = {};
-        }
-    } else {
-        std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-            if (a.tNear != b.tNear) return a.tNear < b.tNear;
-            return primitives[a.primitive].order < primitives[b.primitive].order;
-        });
+    // A grid of triangles alone, in depth-first order, keeps them in primitive order (a mesh's
+    // is already one of neighbours); other large grids store the discs by their centres'
+    // cells, small ones nearest first.
+    timer.lap("join+depthFirst"); if (timer.on) std::fprintf(stderr, "depthFirst %d\n", int(depthFirst));
+    const bool meshOrder = depthFirst && grid->spheres.empty();
+    bool nearestFirst = false;
+    Spans spanned = layOut(*grid, entries, view);
+    auto byCells = [&] {
+        return !meshOrder && entries.size() >= 4096 && static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv) > 1;
+    };
+    bool stored = byCells();
+    timer.lap("layOut");
+    if (stored) storeByCentreCell(*grid, entries);
+    timer.lap("layout");
+    if (grid->exactFrame && !grid->spheres.empty() &&
+        (!stored || mayHideConcentric(primitives, *grid, entries))) {
+        sortNearestFirst(entries, primitives, depthFirst);
+        nearestFirst = true;
+        const size_t before = entries.size();
+        hideInnerConcentricSpheres(primitives, *grid, entries);
+        if (entries.size() != before) spanned = layOut(*grid, entries, view);
+        stored = byCells();
+        if (stored) storeByCentreCell(*grid, entries);
     }
-    if (grid->exactFrame && !grid->spheres.empty()) hideInnerConcentricSpheres(primitives, *grid, entries);
-
-    // About two cells per disc, over the part of the plane the rays cover.
-    double uMin = view, uMax = -view, vMin = view, vMax = -view;
-    for (const auto& e : entries) {
-        const double reach = squareRoot(e.reach2);
-        uMin = std::min(uMin, e.u - reach);
-        uMax = std::max(uMax, e.u + reach);
-        vMin = std::min(vMin, e.v - reach);
-        vMax = std::max(vMax, e.v + reach);
+    if (!stored && !meshOrder && !nearestFirst) {
+        sortNearestFirst(entries, primitives, depthFirst);
+        nearestFirst = true;
+        if (!grid->triangles.empty()) spanned = layOut(*grid, entries, view);  // (it samples the discs in order)
     }
-    uMin = std::max(uMin, -view);
-    vMin = std::max(vMin, -view);
-    uMax = std::min(uMax, view);
-    vMax = std::min(vMax, view);
-    grid->u0 = uMin;
-    grid->v0 = vMin;
-    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
-        // One cell for all (invCell 0 puts every ray in it); no disc can be known to cover it.
-        grid->nu = grid->nv = 1;
-        grid->nuLimit = grid->nvLimit = 1;
-        grid->invCell = 0;
-        const size_t discCount = entries.size();
-        fillCells(*grid, entries, nearestOrder, spans(*grid, entries), false);
-        finish(*grid, std::move(entries), discCount, !nearestOrder.empty());
-        return grid;
-    }
-    const double width = uMax - uMin, height = vMax - vMin;
-    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
-    // that cover only a corner of its cell.
-    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
-    double cell = squareRoot(width * height / targetCells);
-    cell = std::max({cell, width / 4096, height / 4096});
-    // A mesh's discs tile its surface, each overlapping its neighbours: with two cells a disc
-    // they would span some 36 cells each. Cells of about two thirds of the typical (median)
-    // disc's diameter list each in about six, and a ray's cell holds about three times the
-    // discs over its point. (Spheres, which cover a scene sparsely, keep the cells above.)
-    if (!grid->triangles.empty()) {
-        std::vector<double> sample;
-        const size_t step = std::max<size_t>(1, entries.size() / 4096);
-        for (size_t k = 0; k < entries.size(); k += step) sample.push_back(entries[k].reach2);
-        std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
-        cell = std::max(cell, (2.0 / 3.0) * 2 * squareRoot(sample[sample.size() / 2]));
-    }
-    setLayout(*grid, width, height, cell);
-    // Coarser cells where the discs are large against them: filling the cells walks each
-    // disc's rows (fillCells), so the rows that all discs span together must stay within
-    // a few per disc, whatever their sizes.
-    const double rowBudget = 16.0 * static_cast<double>(entries.size()) + 65536;
-    Spans spanned = spans(*grid, entries);
-    while (grid->nv > 1 && spanned.rows > rowBudget) {
-        cell *= 2;
-        setLayout(*grid, width, height, cell);
-        spanned = spans(*grid, entries);
-    }
+    timer.lap("concentric");
     // Hidden discs may be left out only where every decision is the exact one (the exact
     // method, rays that can be rebuilt exactly, spheres, whose exact depths compareDepths
     // knows) and the nearer root is all that counts (tmin = -infinity, which
-    // Group::intersect checks per ray).
+    // Group::intersect checks per ray); and not in the one cell of a degenerate layout.
     const bool exactDecisions =
-        grid->exactKernel && context.exactSource &&
+        grid->invCell != 0 && grid->exactKernel && context.exactSource &&
         std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
     const size_t discCount = entries.size();
-    fillCells(*grid, entries, nearestOrder, spanned, exactDecisions);
-    finish(*grid, std::move(entries), discCount, !nearestOrder.empty());
+    const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
+    // A disc's place in a list: nearest first, equal depths in depth-first order.
+    auto keyOf = [&](uint32_t j) {
+        const PlaneGrid::Entry& e = entries[j];
+        return ListKey{e.tNear, depthFirst ? e.primitive : primitives[e.primitive].order};
+    };
+    if (spanned.cells <= listingBudget(discCount, cells) &&
+        fillWholeLists(*grid, entries, !exactDecisions, grid->triangles.empty() ? kMaxPerCell : kMaxPerMeshCell, keyOf)) {
+        timer.lap("fill");
+        finish(*grid, std::move(entries), discCount, false, !meshOrder);
+        timer.lap("finish");
+        return grid;
+    }
+    // Some list must leave out hidden discs, or the lists would pass the budget: filled one
+    // disc at a time, nearest first.
+    if (!nearestFirst) sortNearestFirst(entries, primitives, depthFirst);
+    fillCells(*grid, entries, exactDecisions);
+    timer.lap("fill");
+    finish(*grid, std::move(entries), discCount, true, true);
+    timer.lap("finish");
     return grid;
 }
 
