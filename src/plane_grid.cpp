@@ -2,15 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
-#include <chrono>
-#include <ctime>
-#include <cstdio>
-#include <cstdlib>
+#include <span>
 
 #include <glm/geometric.hpp>
 
@@ -27,7 +25,6 @@
 namespace rt {
 
 namespace {
-struct PhaseTimer { static double cpu(){ timespec ts; clock_gettime(CLOCK_PROCESS_CPUTIME_ID,&ts); return ts.tv_sec*1e3+ts.tv_nsec*1e-6;} double t=cpu(); bool on=std::getenv("GRID_TIMES"); void lap(const char* n){ if(!on) return; double x=cpu(); long rss=0,hwm=0; if(FILE* f=std::fopen("/proc/self/status","r")){char line[256]; while(std::fgets(line,256,f)){ std::sscanf(line,"VmRSS: %ld",&rss); std::sscanf(line,"VmHWM: %ld",&hwm);} std::fclose(f);} std::fprintf(stderr,"grid %s %.1f cpu-ms rss %ld MB hwm %ld MB\n",n,x-t,rss/1024,hwm/1024); t=x;} };
 
 // floor(x) clamped to 0..n-1, for any x (a plain cast is undefined beyond int's range).
 int cellIndex(double x, int n) {
@@ -69,12 +66,48 @@ struct Spans {
     double rows = 0, cells = 0;
 };
 
-Spans spans(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
+// The entries in runs, one a part (the parts' own vectors as they were placed, or one vector
+// split), so that a pass over them all takes one thread a run.
+using EntryRuns = std::vector<std::span<const PlaneGrid::Entry>>;
+
+EntryRuns runsOf(const std::vector<PlaneGrid::Entry>& entries) {
+    const int parts = preparationParts(entries.size());
+    EntryRuns runs;
+    for (int part = 0; part < parts; ++part)
+        runs.emplace_back(entries.data() + partBegin(entries.size(), parts, part),
+                          partBegin(entries.size(), parts, part + 1) - partBegin(entries.size(), parts, part));
+    return runs;
+}
+
+size_t countOf(const EntryRuns& runs) {
+    size_t n = 0;
+    for (const auto& run : runs) n += run.size();
+    return n;
+}
+
+// Calls f(run index, run) for every run, each on a thread of its own (but the first); a
+// small scene's one run on this thread.
+template <typename F>
+void eachRun(const EntryRuns& runs, const F& f) {
+    runParts(static_cast<int>(runs.size()), [&](int r) { f(static_cast<size_t>(r), runs[static_cast<size_t>(r)]); });
+}
+
+Spans spans(const PlaneGrid& grid, const EntryRuns& runs) {
+    // (Sums of whole numbers, exact in double: in any order the same.)
+    std::vector<Spans> partial(runs.size());
+    eachRun(runs, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
+        Spans total;
+        for (const auto& e : run) {
+            const CellRange range = cellRange(grid, e);
+            total.rows += range.iv1 - range.iv0 + 1;
+            total.cells += double(range.iu1 - range.iu0 + 1) * double(range.iv1 - range.iv0 + 1);
+        }
+        partial[r] = total;
+    });
     Spans total;
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
-        total.rows += r.iv1 - r.iv0 + 1;
-        total.cells += double(r.iu1 - r.iu0 + 1) * double(r.iv1 - r.iv0 + 1);
+    for (const Spans& p : partial) {
+        total.rows += p.rows;
+        total.cells += p.cells;
     }
     return total;
 }
@@ -82,31 +115,47 @@ Spans spans(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries)
 // The grid's cells over the part of the plane the rays cover that the entries reach: about
 // two a disc, at least 32 x 32, at most 4096 x 4096; one cell for all (invCell 0 puts every
 // ray in it) where the discs span no area. Returns what the discs span together.
-Spans layOut(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, double view) {
+Spans layOut(PlaneGrid& grid, const EntryRuns& runs, double view) {
+    // (Minima and maxima: in any order the same.)
+    struct Box {
+        double uMin, uMax, vMin, vMax;
+    };
+    std::vector<Box> boxes(runs.size(), Box{view, -view, view, -view});
+    eachRun(runs, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
+        Box box = boxes[r];
+        for (const auto& e : run) {
+            const double reach = squareRoot(e.reach2);
+            box.uMin = std::min(box.uMin, e.u - reach);
+            box.uMax = std::max(box.uMax, e.u + reach);
+            box.vMin = std::min(box.vMin, e.v - reach);
+            box.vMax = std::max(box.vMax, e.v + reach);
+        }
+        boxes[r] = box;
+    });
     double uMin = view, uMax = -view, vMin = view, vMax = -view;
-    for (const auto& e : entries) {
-        const double reach = squareRoot(e.reach2);
-        uMin = std::min(uMin, e.u - reach);
-        uMax = std::max(uMax, e.u + reach);
-        vMin = std::min(vMin, e.v - reach);
-        vMax = std::max(vMax, e.v + reach);
+    for (const Box& box : boxes) {
+        uMin = std::min(uMin, box.uMin);
+        uMax = std::max(uMax, box.uMax);
+        vMin = std::min(vMin, box.vMin);
+        vMax = std::max(vMax, box.vMax);
     }
+    const size_t count = countOf(runs);
     uMin = std::max(uMin, -view);
     vMin = std::max(vMin, -view);
     uMax = std::min(uMax, view);
     vMax = std::min(vMax, view);
     grid.u0 = uMin;
     grid.v0 = vMin;
-    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
+    if (count == 0 || !(uMax > uMin) || !(vMax > vMin)) {
         grid.nu = grid.nv = 1;
         grid.nuLimit = grid.nvLimit = 1;
         grid.invCell = 0;
-        return spans(grid, entries);
+        return spans(grid, runs);
     }
     const double width = uMax - uMin, height = vMax - vMin;
     // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
     // that cover only a corner of its cell.
-    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
+    const double targetCells = std::clamp(2.0 * static_cast<double>(count), 1024.0, double(1 << 22));
     double cell = squareRoot(width * height / targetCells);
     cell = std::max({cell, width / 4096, height / 4096});
     // A mesh's discs tile its surface, each overlapping its neighbours: with two cells a disc
@@ -115,8 +164,12 @@ Spans layOut(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, doub
     // discs over its point. (Spheres, which cover a scene sparsely, keep the cells above.)
     if (!grid.triangles.empty()) {
         std::vector<double> sample;
-        const size_t step = std::max<size_t>(1, entries.size() / 4096);
-        for (size_t k = 0; k < entries.size(); k += step) sample.push_back(entries[k].reach2);
+        const size_t step = std::max<size_t>(1, count / 4096);
+        size_t k = 0, runFirst = 0;  // every step-th entry of them all
+        for (const auto& run : runs) {
+            for (; k < runFirst + run.size(); k += step) sample.push_back(run[k - runFirst].reach2);
+            runFirst += run.size();
+        }
         std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
         cell = std::max(cell, (2.0 / 3.0) * 2 * squareRoot(sample[sample.size() / 2]));
     }
@@ -124,12 +177,12 @@ Spans layOut(PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries, doub
     // Coarser cells where the discs are large against them: filling the cells walks each
     // disc's rows (fillCells), so the rows that all discs span together must stay within
     // a few per disc, whatever their sizes.
-    const double rowBudget = 16.0 * static_cast<double>(entries.size()) + 65536;
-    Spans spanned = spans(grid, entries);
+    const double rowBudget = 16.0 * static_cast<double>(count) + 65536;
+    Spans spanned = spans(grid, runs);
     while (grid.nv > 1 && spanned.rows > rowBudget) {
         cell *= 2;
         setLayout(grid, width, height, cell);
-        spanned = spans(grid, entries);
+        spanned = spans(grid, runs);
     }
     return spanned;
 }
@@ -189,44 +242,53 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
 }
 
 // Items placed by cell, a counting sort in parts of the items on threads of their own: each
-// part counts its item's cells, then places them from where the parts before it end in that
-// cell, so each cell's items keep the items' order. eachCellOf(j, f) calls f(c) for the cells
-// of item j; start gets cells + 1 offsets (under 2^32 listings in all: the caller's budget),
-// after counting, when startsReady(start) returns false nothing is placed; place(slot, j)
-// stores item j at slot. Every buffer a part fills is allocated here, on the calling thread:
-// memory a thread of its own allocates stays in its malloc arena, resident, after it is freed.
-template <typename EachCellOf, typename StartsReady, typename Place>
+// part counts its items' cells, then places them in the cell's share of the parts' before it
+// end, in any order within a cell (the caller sorts each cell's items). eachCellOf(j, f) calls
+// f(c) for the cells of item j; start gets cells + 1 offsets (under 2^32 listings in all: the
+// caller's budget). After counting, sized(total, longest), given the listings in all and the
+// longest cell's, may refuse (false: nothing placed);
+// place(slot, j) stores item j at slot. The first part counts, and places, in start itself
+// (backwards from the end of its share of each cell, so that start ends as each cell's
+// first): one array of a count a cell fewer at the build's peak. Every buffer a part fills is
+// allocated here, on the calling thread: memory a thread of its own allocates stays in its
+// malloc arena, resident, after it is freed.
+template <typename EachCellOf, typename Sized, typename Place>
 bool placeByCell(size_t items, size_t cells, std::vector<uint32_t>& start, const EachCellOf& eachCellOf,
-                 const StartsReady& startsReady, const Place& place) {
-    PhaseTimer timer;
+                 const Sized& sized, const Place& place) {
     const int parts = preparationParts(items);
+    start.assign(cells + 1, 0);
     std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
-    for (auto& count : next) count.assign(cells, 0);
+    for (int part = 1; part < parts; ++part) next[static_cast<size_t>(part)].assign(cells, 0);
     runParts(parts, [&](int part) {
-        std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
+        uint32_t* count = part == 0 ? start.data() : next[static_cast<size_t>(part)].data();
         for (size_t j = partBegin(items, parts, part); j < partBegin(items, parts, part + 1); ++j)
             eachCellOf(j, [&](size_t c) { ++count[c]; });
     });
-    timer.lap(" count");
-    start.assign(cells + 1, 0);
-    uint32_t total = 0;
+    // The first part's share of cell c ends at start[c]; each other part's begins at its next[c].
+    uint32_t total = 0, longest = 0;
     for (size_t c = 0; c < cells; ++c) {
-        for (auto& count : next) {
-            const uint32_t mine = count[c];
-            count[c] = total;
+        const uint32_t cellBegin = total;
+        total += start[c];
+        start[c] = total;
+        for (int part = 1; part < parts; ++part) {
+            uint32_t& count = next[static_cast<size_t>(part)][c];
+            const uint32_t mine = count;
+            count = total;
             total += mine;
         }
-        start[c + 1] = total;
+        longest = std::max(longest, total - cellBegin);
     }
-    timer.lap(" prefix");
-    if (!startsReady(start)) return false;
-    timer.lap(" ready");
+    start[cells] = total;
+    if (!sized(total, longest)) return false;
     runParts(parts, [&](int part) {
+        const size_t first = partBegin(items, parts, part), end = partBegin(items, parts, part + 1);
+        if (part == 0) {
+            for (size_t j = end; j-- > first;) eachCellOf(j, [&](size_t c) { place(--start[c], j); });
+            return;
+        }
         std::vector<uint32_t>& slot = next[static_cast<size_t>(part)];
-        for (size_t j = partBegin(items, parts, part); j < partBegin(items, parts, part + 1); ++j)
-            eachCellOf(j, [&](size_t c) { place(slot[c]++, j); });
+        for (size_t j = first; j < end; ++j) eachCellOf(j, [&](size_t c) { place(slot[c]++, j); });
     });
-    timer.lap(" place");
     return true;
 }
 
@@ -235,6 +297,9 @@ uint64_t orderedBits(double t) {
     const uint64_t bits = std::bit_cast<uint64_t>(t + 0.0);  // (-0 + 0 is +0)
     return bits >> 63 ? ~bits : bits | (uint64_t{1} << 63);
 }
+
+// 128-bit keys for the ranking of short lists (a GCC and Clang extension, said so for -Wpedantic).
+__extension__ typedef unsigned __int128 RankKey;
 
 // Where a disc goes in a list: nearest first (tNear), equal depths in depth-first order (tie,
 // the primitive's order or anything that rises with it): a strict total order.
@@ -265,10 +330,10 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
         for (int iv = r.iv0; iv <= r.iv1; ++iv)
             for (int iu = r.iu0; iu <= r.iu1; ++iu) f(static_cast<size_t>(iv) * grid.nu + iu);
     };
-    auto startsReady = [&](const std::vector<uint32_t>& start) {
-        for (size_t c = 0; c < cells && !anyLong; ++c) anyLong = start[c + 1] - start[c] > maxPerCell;
+    auto startsReady = [&](uint32_t total, uint32_t longest) {
+        anyLong = longest > maxPerCell;
         if (anyLong && !mayTruncate) return false;
-        grid.cellDiscs.resize(start.back());
+        grid.cellDiscs.resize(total);
         return true;
     };
     if (!placeByCell(discCount, cells, grid.cellStart, eachCellOf, startsReady,
@@ -276,7 +341,6 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
         grid.cellStart = {};
         return false;
     }
-    PhaseTimer timer;
     // Each list nearest first; a long one's nearest maxPerCell, and the next disc after them.
     uint32_t* listed = grid.cellDiscs.data();
     const int parts = preparationParts(grid.cellDiscs.size());
@@ -287,7 +351,7 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
         // place is the number of discs before it, on 128-bit keys (orderedBits of tNear, then
         // the tie, then the disc, so that all differ) compared as integers.
         constexpr size_t kShort = 16;
-        unsigned __int128 key[kShort];
+        RankKey key[kShort];
         for (size_t c = partBegin(cells, parts, part); c < partBegin(cells, parts, part + 1); ++c) {
             uint32_t* begin = listed + grid.cellStart[c];
             uint32_t* end = listed + grid.cellStart[c + 1];
@@ -296,8 +360,8 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
             if (length <= kShort) {
                 for (size_t k = 0; k < length; ++k) {
                     const ListKey lk = keyOf(begin[k]);
-                    key[k] = (static_cast<unsigned __int128>(orderedBits(lk.tNear)) << 64) |
-                             (static_cast<unsigned __int128>(lk.tie) << 32) | begin[k];
+                    key[k] = (static_cast<RankKey>(orderedBits(lk.tNear)) << 64) |
+                             (static_cast<RankKey>(lk.tie) << 32) | begin[k];
                 }
                 for (size_t k = 0; k < length; ++k) {
                     size_t place = 0;
@@ -313,7 +377,6 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
             std::sort(begin, end, nearer);
         }
     });
-    timer.lap(" sort"); if (timer.on) std::fprintf(stderr, "listings %zu cells %zu discs %zu\n", grid.cellDiscs.size(), cells, discCount);
     if (!anyLong) return true;
     // Long lists cut short, in place (a list never moves up): each ends in the entry of its
     // own that leads to the tree, after the discs (in cell order), whose tNear is the first
@@ -638,45 +701,64 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
     grid.leavesOutHidden = true;
 }
 
-// The entries stored in the order of the cells their centres lie in: a cell's discs overlap
-// it, so they then lie near each other in memory, and a ray reads a few cache lines for them
-// instead of one each. In place (no second copy of the entries at the build's peak), in two
-// passes each of whose working sets stays in cache: the entries swapped into runs of up to
-// 1024 consecutive cells (an American flag sort: every entry moves at most once), then each
-// run counting-sorted by cell on its own, runs in parts on threads of their own.
-void storeByCentreCell(const PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries) {
+// The entries (the parts' vectors, emptied) stored in the order of the cells their centres
+// lie in: a cell's discs overlap it, so they then lie near each other in memory, and a ray
+// reads a few cache lines for them instead of one each. In two passes, each part on a thread
+// of its own and each pass's working set in cache: every part's entries scattered into bands
+// of 1024 consecutive cells (a few thousand places to write to, not one per cell), then each
+// band counting-sorted by cell on its own. Deterministic: within a cell, the entries keep
+// their order.
+std::vector<PlaneGrid::Entry> storeByCentreCell(const PlaneGrid& grid, std::vector<std::vector<PlaneGrid::Entry>>& partEntries) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
-    constexpr size_t kRunCells = 1024;
-    const size_t runs = (cells + kRunCells - 1) / kRunCells;
-    auto runOf = [&](const PlaneGrid::Entry& e) { return centreCell(grid, e) / kRunCells; };
-    std::vector<size_t> head(runs + 1, 0);
-    for (const auto& e : entries) ++head[runOf(e) + 1];
-    std::partial_sum(head.begin(), head.end(), head.begin());
-    const std::vector<size_t> runStart = head;
-    for (size_t r = 0; r < runs; ++r)
-        while (head[r] < runStart[r + 1]) {
-            PlaneGrid::Entry& here = entries[head[r]];
-            const size_t to = runOf(here);
-            if (to == r)
-                ++head[r];
-            else
-                std::swap(here, entries[head[to]++]);
-        }
-    head = {};
-    const int parts = preparationParts(entries.size());
+    constexpr size_t kBandCells = 1024;
+    const size_t bands = (cells + kBandCells - 1) / kBandCells;
+    const int parts = static_cast<int>(partEntries.size());
+    auto bandOf = [&](const PlaneGrid::Entry& e) { return centreCell(grid, e) / kBandCells; };
+    std::vector<std::vector<size_t>> next(partEntries.size(), std::vector<size_t>(bands, 0));
     runParts(parts, [&](int part) {
-        std::vector<PlaneGrid::Entry> run;
-        std::vector<uint32_t> slot(kRunCells + 1);
-        for (size_t r = partBegin(runs, parts, part); r < partBegin(runs, parts, part + 1); ++r) {
-            const size_t begin = runStart[r], end = runStart[r + 1];
+        std::vector<size_t>& count = next[static_cast<size_t>(part)];
+        for (const auto& e : partEntries[static_cast<size_t>(part)]) ++count[bandOf(e)];
+    });
+    std::vector<size_t> bandStart(bands + 1, 0);
+    size_t total = 0;
+    for (size_t b = 0; b < bands; ++b) {
+        bandStart[b] = total;
+        for (auto& count : next) {
+            const size_t mine = count[b];
+            count[b] = total;
+            total += mine;
+        }
+    }
+    bandStart[bands] = total;
+    std::vector<PlaneGrid::Entry> stored(total);
+    runParts(parts, [&](int part) {
+        std::vector<size_t>& slot = next[static_cast<size_t>(part)];
+        for (const auto& e : partEntries[static_cast<size_t>(part)]) stored[slot[bandOf(e)]++] = e;
+    });
+    partEntries = {};
+    next = {};
+    const int sortParts = preparationParts(total);
+    runParts(sortParts, [&](int part) {
+        std::vector<PlaneGrid::Entry> band;
+        std::vector<uint32_t> slot(kBandCells + 1);
+        for (size_t b = partBegin(bands, sortParts, part); b < partBegin(bands, sortParts, part + 1); ++b) {
+            const size_t begin = bandStart[b], end = bandStart[b + 1];
             if (end - begin < 2) continue;
-            run.assign(entries.begin() + static_cast<ptrdiff_t>(begin), entries.begin() + static_cast<ptrdiff_t>(end));
+            band.assign(stored.begin() + static_cast<ptrdiff_t>(begin), stored.begin() + static_cast<ptrdiff_t>(end));
             std::fill(slot.begin(), slot.end(), 0);
-            for (const auto& e : run) ++slot[centreCell(grid, e) - r * kRunCells + 1];
+            for (const auto& e : band) ++slot[centreCell(grid, e) - b * kBandCells + 1];
             std::partial_sum(slot.begin(), slot.end(), slot.begin());
-            for (const auto& e : run) entries[begin + slot[centreCell(grid, e) - r * kRunCells]++] = e;
+            for (const auto& e : band) stored[begin + slot[centreCell(grid, e) - b * kBandCells]++] = e;
         }
     });
+    return stored;
+}
+
+// The same for entries in one vector.
+void storeByCentreCell(const PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries) {
+    std::vector<std::vector<PlaneGrid::Entry>> one(1);
+    one[0] = std::move(entries);
+    entries = storeByCentreCell(grid, one);
 }
 
 // Whether hideInnerConcentricSpheres might hide any sphere: two spheres neighbours in
@@ -686,31 +768,47 @@ void storeByCentreCell(const PlaneGrid& grid, std::vector<PlaneGrid::Entry>& ent
 // entries each.
 bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid,
                        const std::vector<PlaneGrid::Entry>& entries) {
-    for (size_t i = 1; i < primitives.size(); ++i) {
-        const Sphere* s = primitives[i].sphere;
-        const Sphere* k = primitives[i - 1].sphere;
-        if (s && k && s->hasSameExactCenter(*k)) return true;
-    }
-    std::vector<std::array<double, 2>> places;
-    std::vector<std::array<double, 3>> keys;
-    for (size_t begin = 0, end; begin < entries.size(); begin = end) {
-        const size_t cell = centreCell(grid, entries[begin]);
-        for (end = begin + 1; end < entries.size() && centreCell(grid, entries[end]) == cell;) ++end;
-        if (end - begin < 2) continue;
-        // The plane coordinates first (in the entries, near each other), the depths (in
-        // spheres, by primitive) only where two share them.
-        places.clear();
-        for (size_t j = begin; j < end; ++j) places.push_back({entries[j].u, entries[j].v});
-        std::sort(places.begin(), places.end());
-        if (std::adjacent_find(places.begin(), places.end()) == places.end()) continue;
-        keys.clear();
-        for (size_t j = begin; j < end; ++j)
-            if (primitives[entries[j].primitive].sphere)
-                keys.push_back({entries[j].u, entries[j].v, grid.spheres[entries[j].primitive].z});
-        std::sort(keys.begin(), keys.end());
-        if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) return true;
-    }
-    return false;
+    std::atomic<bool> may{false};
+    const int neighbourParts = preparationParts(primitives.size());
+    runParts(neighbourParts, [&](int part) {
+        const size_t end = partBegin(primitives.size(), neighbourParts, part + 1);
+        for (size_t i = std::max<size_t>(1, partBegin(primitives.size(), neighbourParts, part)); i < end; ++i) {
+            const Sphere* s = primitives[i].sphere;
+            const Sphere* k = primitives[i - 1].sphere;
+            if (s && k && s->hasSameExactCenter(*k)) {
+                may = true;
+                return;
+            }
+        }
+    });
+    if (may) return true;
+    // Each part takes the cells whose runs start in its share of the entries.
+    const int parts = preparationParts(entries.size());
+    runParts(parts, [&](int part) {
+        std::vector<std::array<double, 2>> places;
+        std::vector<std::array<double, 3>> keys;
+        size_t begin = partBegin(entries.size(), parts, part);
+        const size_t last = partBegin(entries.size(), parts, part + 1);
+        while (begin > 0 && begin < last && centreCell(grid, entries[begin]) == centreCell(grid, entries[begin - 1])) ++begin;
+        for (size_t end; begin < last && !may.load(std::memory_order_relaxed); begin = end) {
+            const size_t cell = centreCell(grid, entries[begin]);
+            for (end = begin + 1; end < entries.size() && centreCell(grid, entries[end]) == cell;) ++end;
+            if (end - begin < 2) continue;
+            // The plane coordinates first (in the entries, near each other), the depths (in
+            // spheres, by primitive) only where two share them.
+            places.clear();
+            for (size_t j = begin; j < end; ++j) places.push_back({entries[j].u, entries[j].v});
+            std::sort(places.begin(), places.end());
+            if (std::adjacent_find(places.begin(), places.end()) == places.end()) continue;
+            keys.clear();
+            for (size_t j = begin; j < end; ++j)
+                if (primitives[entries[j].primitive].sphere)
+                    keys.push_back({entries[j].u, entries[j].v, grid.spheres[entries[j].primitive].z});
+            std::sort(keys.begin(), keys.end());
+            if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) may = true;
+        }
+    });
+    return may;
 }
 
 // The entries (each primitive's at most once) nearest first, equal depths in depth-first
@@ -747,7 +845,6 @@ void sortNearestFirst(std::vector<PlaneGrid::Entry>& entries, const std::vector<
 
 std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& primitives,
                                           const RayContext& context) {
-    PhaseTimer timer;
     const ParallelRays& rays = *context.parallel;
     auto grid = std::make_unique<PlaneGrid>();
     grid->contextId = context.id != 0 ? context.id : std::numeric_limits<uint64_t>::max();
@@ -829,10 +926,26 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         }
         return p;
     };
-    timer.lap("setup");
-    std::optional<uint32_t> firstInExactFrame;  // (only a sphere can be)
-    for (uint32_t i = 0; i < primitives.size() && !firstInExactFrame; ++i)
-        if (primitives[i].sphere && placeInDouble(i).inExactFrame) firstInExactFrame = i;
+    // (Only a sphere can be, and only with an exact frame. Searched in parts, each part from
+    // its first primitive until it finds one or reaches one an earlier part found.)
+    std::optional<uint32_t> firstInExactFrame;
+    if (grid->exactFrame) {
+        const int searchParts = preparationParts(primitives.size());
+        std::atomic<uint32_t> first{std::numeric_limits<uint32_t>::max()};
+        runParts(searchParts, [&](int part) {
+            const size_t end = partBegin(primitives.size(), searchParts, part + 1);
+            for (size_t i = partBegin(primitives.size(), searchParts, part); i < end; ++i) {
+                if ((i & 1023) == 0 && first.load(std::memory_order_relaxed) < i) return;
+                if (primitives[i].sphere && placeInDouble(static_cast<uint32_t>(i)).inExactFrame) {
+                    uint32_t seen = first.load();
+                    while (i < seen && !first.compare_exchange_weak(seen, static_cast<uint32_t>(i))) {
+                    }
+                    return;
+                }
+            }
+        });
+        if (first.load() != std::numeric_limits<uint32_t>::max()) firstInExactFrame = first.load();
+    }
 
     // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
     // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
@@ -863,7 +976,6 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             originInField = field.scale(root, s0);
         }
     }
-    timer.lap("firstExact");
     const bool anyInExactFrame = grid->origin != nullptr;  // else every sphere stays in double
     const DepthOrigin* origin = grid->origin.get();
 
@@ -968,60 +1080,77 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i)
             placeEntry(static_cast<uint32_t>(i), out, partTriangles[static_cast<size_t>(part)], cache);
     });
-    timer.lap("place");
-    std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);
+    // A part's triangle indices count from its own first.
     grid->triangles = std::move(partTriangles[0]);
     for (int part = 1; part < parts; ++part) {
-        // A part's triangle indices count from its own first.
         const uint32_t offset = static_cast<uint32_t>(grid->triangles.size());
-        for (PlaneGrid::Entry& e : partEntries[static_cast<size_t>(part)])
-            if (e.triangle != PlaneGrid::kNoTriangle) e.triangle += offset;
-        entries.insert(entries.end(), partEntries[static_cast<size_t>(part)].begin(), partEntries[static_cast<size_t>(part)].end());
-        partEntries[static_cast<size_t>(part)] = {};
+        if (offset > 0)
+            for (PlaneGrid::Entry& e : partEntries[static_cast<size_t>(part)])
+                if (e.triangle != PlaneGrid::kNoTriangle) e.triangle += offset;
         grid->triangles.insert(grid->triangles.end(), partTriangles[static_cast<size_t>(part)].begin(),
                                partTriangles[static_cast<size_t>(part)].end());
         partTriangles[static_cast<size_t>(part)] = {};
     }
     grid->triangles.shrink_to_fit();
     if (trianglePlacer) grid->corners = trianglePlacer->takeCorners();
+    EntryRuns placed;
+    for (const auto& part : partEntries) placed.emplace_back(part.data(), part.size());
+    const size_t placedCount = countOf(placed);
     // Spheres with the same centre, where the grid has an exact frame, are left out but for
     // the one that shows (hideInnerConcentricSpheres), from the entries nearest first; those
     // are sorted so only where some may be: a large scene's entries are checked in the order
     // of their cells (mayHideConcentric), which they are stored in anyway, and a small one's
     // are sorted.
-    const bool depthFirst = std::is_sorted(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-        return primitives[a.primitive].order < primitives[b.primitive].order;
+    std::vector<char> partInOrder(placed.size());
+    eachRun(placed, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
+        partInOrder[r] = std::is_sorted(run.begin(), run.end(), [&](const auto& a, const auto& b) {
+            return primitives[a.primitive].order < primitives[b.primitive].order;
+        });
     });
+    bool depthFirst = std::all_of(partInOrder.begin(), partInOrder.end(), [](char inOrder) { return inOrder != 0; });
+    for (size_t r = 0, last = 0; r < placed.size() && depthFirst; ++r) {
+        if (placed[r].empty()) continue;
+        if (r > last && !placed[last].empty() &&
+            primitives[placed[r].front().primitive].order < primitives[placed[last].back().primitive].order)
+            depthFirst = false;
+        last = r;
+    }
     // A grid of triangles alone, in depth-first order, keeps them in primitive order (a mesh's
     // is already one of neighbours); other large grids store the discs by their centres'
     // cells, small ones nearest first.
-    timer.lap("join+depthFirst"); if (timer.on) std::fprintf(stderr, "depthFirst %d\n", int(depthFirst));
     const bool meshOrder = depthFirst && grid->spheres.empty();
     bool nearestFirst = false;
-    Spans spanned = layOut(*grid, entries, view);
-    auto byCells = [&] {
-        return !meshOrder && entries.size() >= 4096 && static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv) > 1;
+    Spans spanned = layOut(*grid, placed, view);
+    std::vector<PlaneGrid::Entry> entries;
+    auto byCells = [&](size_t count) {
+        return !meshOrder && count >= 4096 && static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv) > 1;
     };
-    bool stored = byCells();
-    timer.lap("layOut");
-    if (stored) storeByCentreCell(*grid, entries);
-    timer.lap("layout");
+    bool stored = byCells(placedCount);
+    if (stored) {
+        entries = storeByCentreCell(*grid, partEntries);
+    } else {
+        entries = std::move(partEntries[0]);
+        for (size_t part = 1; part < partEntries.size(); ++part) {
+            entries.insert(entries.end(), partEntries[part].begin(), partEntries[part].end());
+            partEntries[part] = {};
+        }
+    }
+    placed = {};
     if (grid->exactFrame && !grid->spheres.empty() &&
         (!stored || mayHideConcentric(primitives, *grid, entries))) {
         sortNearestFirst(entries, primitives, depthFirst);
         nearestFirst = true;
         const size_t before = entries.size();
         hideInnerConcentricSpheres(primitives, *grid, entries);
-        if (entries.size() != before) spanned = layOut(*grid, entries, view);
-        stored = byCells();
+        if (entries.size() != before) spanned = layOut(*grid, runsOf(entries), view);
+        stored = byCells(entries.size());
         if (stored) storeByCentreCell(*grid, entries);
     }
     if (!stored && !meshOrder && !nearestFirst) {
         sortNearestFirst(entries, primitives, depthFirst);
         nearestFirst = true;
-        if (!grid->triangles.empty()) spanned = layOut(*grid, entries, view);  // (it samples the discs in order)
+        if (!grid->triangles.empty()) spanned = layOut(*grid, runsOf(entries), view);  // (it samples the discs in order)
     }
-    timer.lap("concentric");
     // Hidden discs may be left out only where every decision is the exact one (the exact
     // method, rays that can be rebuilt exactly, spheres, whose exact depths compareDepths
     // knows) and the nearer root is all that counts (tmin = -infinity, which
@@ -1038,18 +1167,14 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     };
     if (spanned.cells <= listingBudget(discCount, cells) &&
         fillWholeLists(*grid, entries, !exactDecisions, grid->triangles.empty() ? kMaxPerCell : kMaxPerMeshCell, keyOf)) {
-        timer.lap("fill");
         finish(*grid, std::move(entries), discCount, false, !meshOrder);
-        timer.lap("finish");
         return grid;
     }
     // Some list must leave out hidden discs, or the lists would pass the budget: filled one
     // disc at a time, nearest first.
     if (!nearestFirst) sortNearestFirst(entries, primitives, depthFirst);
     fillCells(*grid, entries, exactDecisions);
-    timer.lap("fill");
     finish(*grid, std::move(entries), discCount, true, true);
-    timer.lap("finish");
     return grid;
 }
 
