@@ -765,9 +765,10 @@ void storeByCentreCell(const PlaneGrid& grid, std::vector<PlaneGrid::Entry>& ent
 // depth-first order with the same exact centre, or two entries with the same plane
 // coordinates (it hides no others). Entries with the same (u, v) share a centre cell: each
 // cell's run (the entries stored by storeByCentreCell) is compared within itself, a few
-// entries each.
+// entries each (a crowded cell answers "maybe" at once).
 bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid,
                        const std::vector<PlaneGrid::Entry>& entries) {
+    constexpr size_t kCrowdedCell = 64;
     std::atomic<bool> may{false};
     const int neighbourParts = preparationParts(primitives.size());
     runParts(neighbourParts, [&](int part) {
@@ -794,6 +795,12 @@ bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const Plane
             const size_t cell = centreCell(grid, entries[begin]);
             for (end = begin + 1; end < entries.size() && centreCell(grid, entries[end]) == cell;) ++end;
             if (end - begin < 2) continue;
+            // Many centres in one cell (discs piled up): the scene is not one of scattered
+            // discs, and the sort by depth settles it, in linear time, rather than sorts here.
+            if (end - begin > kCrowdedCell) {
+                may = true;
+                return;
+            }
             // The plane coordinates first (in the entries, near each other), the depths (in
             // spheres, by primitive) only where two share them.
             places.clear();
@@ -1122,8 +1129,11 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     bool nearestFirst = false;
     Spans spanned = layOut(*grid, placed, view);
     std::vector<PlaneGrid::Entry> entries;
+    // (Where the lists cannot all be whole, fillCells takes the discs nearest first, and they
+    // are stored by cell after it, as they always were.)
     auto byCells = [&](size_t count) {
-        return !meshOrder && count >= 4096 && static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv) > 1;
+        const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
+        return !meshOrder && count >= 4096 && cells > 1 && spanned.cells <= listingBudget(count, cells);
     };
     bool stored = byCells(placedCount);
     if (stored) {
@@ -1145,6 +1155,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         if (entries.size() != before) spanned = layOut(*grid, runsOf(entries), view);
         stored = byCells(entries.size());
         if (stored) storeByCentreCell(*grid, entries);
+        nearestFirst = !stored;
     }
     if (!stored && !meshOrder && !nearestFirst) {
         sortNearestFirst(entries, primitives, depthFirst);
@@ -1167,7 +1178,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     };
     if (spanned.cells <= listingBudget(discCount, cells) &&
         fillWholeLists(*grid, entries, !exactDecisions, grid->triangles.empty() ? kMaxPerCell : kMaxPerMeshCell, keyOf)) {
-        finish(*grid, std::move(entries), discCount, false, !meshOrder);
+        finish(*grid, std::move(entries), discCount, nearestFirst, !meshOrder);
         return grid;
     }
     // Some list must leave out hidden discs, or the lists would pass the budget: filled one
