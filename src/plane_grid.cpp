@@ -1,10 +1,14 @@
 #include "raytracer/plane_grid.h"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <span>
 
 #include <glm/geometric.hpp>
 
@@ -51,19 +55,136 @@ CellRange cellRange(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
             cellIndex((e.v + reach - grid.v0) * grid.invCell, grid.nv)};
 }
 
+// The cell a disc's centre lies in (clamped to the grid).
+size_t centreCell(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
+    return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
+           static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
+}
+
 // The rows and the cells that all discs' ranges span together.
 struct Spans {
     double rows = 0, cells = 0;
 };
 
-Spans spans(const PlaneGrid& grid, const std::vector<PlaneGrid::Entry>& entries) {
+// The entries in runs, one a part (the parts' own vectors as they were placed, or one vector
+// split), so that a pass over them all takes one thread a run.
+using EntryRuns = std::vector<std::span<const PlaneGrid::Entry>>;
+
+EntryRuns runsOf(const std::vector<PlaneGrid::Entry>& entries) {
+    const int parts = preparationParts(entries.size());
+    EntryRuns runs;
+    for (int part = 0; part < parts; ++part)
+        runs.emplace_back(entries.data() + partBegin(entries.size(), parts, part),
+                          partBegin(entries.size(), parts, part + 1) - partBegin(entries.size(), parts, part));
+    return runs;
+}
+
+size_t countOf(const EntryRuns& runs) {
+    size_t n = 0;
+    for (const auto& run : runs) n += run.size();
+    return n;
+}
+
+// Calls f(run index, run) for every run, each on a thread of its own (but the first); a
+// small scene's one run on this thread.
+template <typename F>
+void eachRun(const EntryRuns& runs, const F& f) {
+    runParts(static_cast<int>(runs.size()), [&](int r) { f(static_cast<size_t>(r), runs[static_cast<size_t>(r)]); });
+}
+
+Spans spans(const PlaneGrid& grid, const EntryRuns& runs) {
+    // (Sums of whole numbers, exact in double: in any order the same.)
+    std::vector<Spans> partial(runs.size());
+    eachRun(runs, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
+        Spans total;
+        for (const auto& e : run) {
+            const CellRange range = cellRange(grid, e);
+            total.rows += range.iv1 - range.iv0 + 1;
+            total.cells += double(range.iu1 - range.iu0 + 1) * double(range.iv1 - range.iv0 + 1);
+        }
+        partial[r] = total;
+    });
     Spans total;
-    for (const auto& e : entries) {
-        const CellRange r = cellRange(grid, e);
-        total.rows += r.iv1 - r.iv0 + 1;
-        total.cells += double(r.iu1 - r.iu0 + 1) * double(r.iv1 - r.iv0 + 1);
+    for (const Spans& p : partial) {
+        total.rows += p.rows;
+        total.cells += p.cells;
     }
     return total;
+}
+
+// The grid's cells over the part of the plane the rays cover that the entries reach: about
+// two a disc, at least 32 x 32, at most 4096 x 4096; one cell for all (invCell 0 puts every
+// ray in it) where the discs span no area. Returns what the discs span together.
+Spans layOut(PlaneGrid& grid, const EntryRuns& runs, double view) {
+    // (Minima and maxima: in any order the same.)
+    struct Box {
+        double uMin, uMax, vMin, vMax;
+    };
+    std::vector<Box> boxes(runs.size(), Box{view, -view, view, -view});
+    eachRun(runs, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
+        Box box = boxes[r];
+        for (const auto& e : run) {
+            const double reach = squareRoot(e.reach2);
+            box.uMin = std::min(box.uMin, e.u - reach);
+            box.uMax = std::max(box.uMax, e.u + reach);
+            box.vMin = std::min(box.vMin, e.v - reach);
+            box.vMax = std::max(box.vMax, e.v + reach);
+        }
+        boxes[r] = box;
+    });
+    double uMin = view, uMax = -view, vMin = view, vMax = -view;
+    for (const Box& box : boxes) {
+        uMin = std::min(uMin, box.uMin);
+        uMax = std::max(uMax, box.uMax);
+        vMin = std::min(vMin, box.vMin);
+        vMax = std::max(vMax, box.vMax);
+    }
+    const size_t count = countOf(runs);
+    uMin = std::max(uMin, -view);
+    vMin = std::max(vMin, -view);
+    uMax = std::min(uMax, view);
+    vMax = std::min(vMax, view);
+    grid.u0 = uMin;
+    grid.v0 = vMin;
+    if (count == 0 || !(uMax > uMin) || !(vMax > vMin)) {
+        grid.nu = grid.nv = 1;
+        grid.nuLimit = grid.nvLimit = 1;
+        grid.invCell = 0;
+        return spans(grid, runs);
+    }
+    const double width = uMax - uMin, height = vMax - vMin;
+    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
+    // that cover only a corner of its cell.
+    const double targetCells = std::clamp(2.0 * static_cast<double>(count), 1024.0, double(1 << 22));
+    double cell = squareRoot(width * height / targetCells);
+    cell = std::max({cell, width / 4096, height / 4096});
+    // A mesh's discs tile its surface, each overlapping its neighbours: with two cells a disc
+    // they would span some 36 cells each. Cells of about two thirds of the typical (median)
+    // disc's diameter list each in about six, and a ray's cell holds about three times the
+    // discs over its point. (Spheres, which cover a scene sparsely, keep the cells above.)
+    if (!grid.triangles.empty()) {
+        std::vector<double> sample;
+        const size_t step = std::max<size_t>(1, count / 4096);
+        size_t k = 0, runFirst = 0;  // every step-th entry of them all
+        for (const auto& run : runs) {
+            for (; k < runFirst + run.size(); k += step) sample.push_back(run[k - runFirst].reach2);
+            runFirst += run.size();
+        }
+        std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
+        cell = std::max(cell, (2.0 / 3.0) * 2 * squareRoot(sample[sample.size() / 2]));
+    }
+    setLayout(grid, width, height, cell);
+    // Coarser cells where the discs are large against them: filling the cells walks each
+    // disc's rows (fillCells), so the rows that all discs span together must stay within
+    // a few per disc, whatever their sizes.
+    const double rowBudget = 16.0 * static_cast<double>(count) + 65536;
+    Spans spanned = spans(grid, runs);
+    while (grid.nv > 1 && spanned.rows > rowBudget) {
+        cell *= 2;
+        setLayout(grid, width, height, cell);
+        spanned = spans(grid, runs);
+    }
+    return spanned;
 }
 
 // First open slot at or after i, over slots that close one by one (union-find with path
@@ -120,111 +241,184 @@ double coveredDepth(const PlaneGrid& grid, const PlaneGrid::Entry& e, const Plan
     return far + 0x1p-40 * (std::fabs(ps.z) + ps.coordinateError + root) + kUnderflowSlack;
 }
 
-// Every disc (nearest first) in every cell it touches, counted, then placed: what the grid
-// holds when that fits the budget (the caller checked). A cell that would hold more than
-// kMaxPerCell keeps its nearest kMaxPerCell and ends in a kContinueInTree entry (whose tNear
-// is the next disc's) if mayTruncate; otherwise the result is false, and nothing placed. Then
-// every list is what fillCells, hiding nothing, would leave: the first kMaxPerCell of the
-// discs that touch the cell, in order.
-// A counting sort by cell, in parts of the discs on threads of their own: each part counts its
-// listings per cell, then places them from where the parts before it end in that cell, so each
-// list is in disc order, nearest first, as one pass would leave it.
-bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, const std::vector<uint32_t>& nearestOrder,
-                    bool mayTruncate, uint32_t maxPerCell) {
+// Items placed by cell, a counting sort in parts of the items on threads of their own: each
+// part counts its items' cells, then places them in the cell's share of the parts' before it
+// end, in any order within a cell (the caller sorts each cell's items). eachCellOf(j, f) calls
+// f(c) for the cells of item j; start gets cells + 1 offsets (under 2^32 listings in all: the
+// caller's budget). After counting, sized(total, longest), given the listings in all and the
+// longest cell's, may refuse (false: nothing placed);
+// place(slot, j) stores item j at slot. The first part counts, and places, in start itself
+// (backwards from the end of its share of each cell, so that start ends as each cell's
+// first): one array of a count a cell fewer at the build's peak. Every buffer a part fills is
+// allocated here, on the calling thread: memory a thread of its own allocates stays in its
+// malloc arena, resident, after it is freed.
+template <typename EachCellOf, typename Sized, typename Place>
+bool placeByCell(size_t items, size_t cells, std::vector<uint32_t>& start, const EachCellOf& eachCellOf,
+                 const Sized& sized, const Place& place) {
+    const int parts = preparationParts(items);
+    start.assign(cells + 1, 0);
+    std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
+    for (int part = 1; part < parts; ++part) next[static_cast<size_t>(part)].assign(cells, 0);
+    runParts(parts, [&](int part) {
+        uint32_t* count = part == 0 ? start.data() : next[static_cast<size_t>(part)].data();
+        for (size_t j = partBegin(items, parts, part); j < partBegin(items, parts, part + 1); ++j)
+            eachCellOf(j, [&](size_t c) { ++count[c]; });
+    });
+    // The first part's share of cell c ends at start[c]; each other part's begins at its next[c].
+    uint32_t total = 0, longest = 0;
+    for (size_t c = 0; c < cells; ++c) {
+        const uint32_t cellBegin = total;
+        total += start[c];
+        start[c] = total;
+        for (int part = 1; part < parts; ++part) {
+            uint32_t& count = next[static_cast<size_t>(part)][c];
+            const uint32_t mine = count;
+            count = total;
+            total += mine;
+        }
+        longest = std::max(longest, total - cellBegin);
+    }
+    start[cells] = total;
+    if (!sized(total, longest)) return false;
+    runParts(parts, [&](int part) {
+        const size_t first = partBegin(items, parts, part), end = partBegin(items, parts, part + 1);
+        if (part == 0) {
+            for (size_t j = end; j-- > first;) eachCellOf(j, [&](size_t c) { place(--start[c], j); });
+            return;
+        }
+        std::vector<uint32_t>& slot = next[static_cast<size_t>(part)];
+        for (size_t j = first; j < end; ++j) eachCellOf(j, [&](size_t c) { place(slot[c]++, j); });
+    });
+    return true;
+}
+
+// The bits of a depth (not NaN) as an unsigned integer in the same order, 0 and -0 alike.
+uint64_t orderedBits(double t) {
+    const uint64_t bits = std::bit_cast<uint64_t>(t + 0.0);  // (-0 + 0 is +0)
+    return bits >> 63 ? ~bits : bits | (uint64_t{1} << 63);
+}
+
+// 128-bit keys for the ranking of short lists (a GCC and Clang extension, said so for -Wpedantic).
+__extension__ typedef unsigned __int128 RankKey;
+
+// Where a disc goes in a list: nearest first (tNear), equal depths in depth-first order (tie,
+// the primitive's order or anything that rises with it): a strict total order.
+struct ListKey {
+    double tNear;
+    uint32_t tie;
+    bool operator<(const ListKey& o) const { return tNear != o.tNear ? tNear < o.tNear : tie < o.tie; }
+};
+
+// Every disc in every cell it touches, each list nearest first (keyOf(j): disc j's ListKey),
+// what the grid holds when that fits the budget (the caller
+// checked). A cell that would hold more than maxPerCell keeps its nearest maxPerCell and ends
+// in a kContinueInTree entry (whose tNear is the next disc's) if mayTruncate; otherwise the
+// result is false, and nothing placed. Then every list is what fillCells, hiding nothing,
+// would leave: the first maxPerCell of the discs that touch the cell, nearest first.
+// The discs are listed in the order they are stored in (the order of their cells, or a mesh's
+// own), so that the listings a part writes, and the discs it reads, lie near each other; then
+// each list is sorted on its own: a cell holds a few, or is cut to its nearest maxPerCell in
+// time linear in its length (nth_element), so the whole stays linear.
+template <typename KeyOf>
+bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool mayTruncate, uint32_t maxPerCell,
+                    const KeyOf& keyOf) {
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
     const size_t discCount = entries.size();
-    // The k-th disc nearest first.
-    auto nth = [&](size_t k) { return nearestOrder.empty() ? k : static_cast<size_t>(nearestOrder[k]); };
-    const int parts = preparationParts(discCount);
-    // Listings per cell and part, then where the part places its next one (a rank in the
-    // cell's list from cellStart: past maxPerCell, left out).
-    std::vector<std::vector<uint32_t>> next(static_cast<size_t>(parts));
+    bool anyLong = false;
     auto eachCellOf = [&](size_t j, auto&& f) {
         const CellRange r = cellRange(grid, entries[j]);
         for (int iv = r.iv0; iv <= r.iv1; ++iv)
             for (int iu = r.iu0; iu <= r.iu1; ++iu) f(static_cast<size_t>(iv) * grid.nu + iu);
     };
-    // (Every buffer a part fills is allocated here, on the calling thread: memory a thread of
-    // its own allocates stays in its malloc arena, resident, after it is freed.)
-    for (auto& count : next) count.assign(cells, 0);
+    auto startsReady = [&](uint32_t total, uint32_t longest) {
+        anyLong = longest > maxPerCell;
+        if (anyLong && !mayTruncate) return false;
+        grid.cellDiscs.resize(total);
+        return true;
+    };
+    if (!placeByCell(discCount, cells, grid.cellStart, eachCellOf, startsReady,
+                     [&](uint32_t slot, size_t j) { grid.cellDiscs[slot] = static_cast<uint32_t>(j); })) {
+        grid.cellStart = {};
+        return false;
+    }
+    // Each list nearest first; a long one's nearest maxPerCell, and the next disc after them.
+    uint32_t* listed = grid.cellDiscs.data();
+    const int parts = preparationParts(grid.cellDiscs.size());
+    auto nearer = [&](uint32_t a, uint32_t b) { return keyOf(a) < keyOf(b); };
     runParts(parts, [&](int part) {
-        std::vector<uint32_t>& count = next[static_cast<size_t>(part)];
-        for (size_t k = partBegin(discCount, parts, part); k < partBegin(discCount, parts, part + 1); ++k)
-            eachCellOf(nth(k), [&](size_t c) { ++count[c]; });
-    });
-    grid.cellStart.assign(cells + 1, 0);
-    // The kContinueInTree entry of each truncated cell, in cell order after the discs.
-    std::vector<uint32_t> continuing;
-    for (size_t c = 0; c < cells; ++c) {
-        uint64_t inCell = 0;
-        for (auto& count : next) {
-            const uint32_t mine = count[c];
-            // Fits: at most the listings of the cells so far, which the budget keeps under 2^32.
-            count[c] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
-            inCell += mine;
-        }
-        if (inCell > maxPerCell) {
-            if (!mayTruncate) {
-                grid.cellStart = {};
-                return false;
+        // A short list (most are) is ranked without branches on the order of its discs, which
+        // is random (a sort by insertion would mispredict about once a disc): each disc's
+        // place is the number of discs before it, on 128-bit keys (orderedBits of tNear, then
+        // the tie, then the disc, so that all differ) compared as integers.
+        constexpr size_t kShort = 16;
+        RankKey key[kShort];
+        for (size_t c = partBegin(cells, parts, part); c < partBegin(cells, parts, part + 1); ++c) {
+            uint32_t* begin = listed + grid.cellStart[c];
+            uint32_t* end = listed + grid.cellStart[c + 1];
+            const size_t length = static_cast<size_t>(end - begin);
+            if (length < 2) continue;
+            if (length <= kShort) {
+                for (size_t k = 0; k < length; ++k) {
+                    const ListKey lk = keyOf(begin[k]);
+                    key[k] = (static_cast<RankKey>(orderedBits(lk.tNear)) << 64) |
+                             (static_cast<RankKey>(lk.tie) << 32) | begin[k];
+                }
+                for (size_t k = 0; k < length; ++k) {
+                    size_t place = 0;
+                    for (size_t i = 0; i < length; ++i) place += key[i] < key[k] ? 1 : 0;
+                    begin[place] = static_cast<uint32_t>(key[k]);
+                }
+                continue;
             }
-            continuing.push_back(static_cast<uint32_t>(c));
-            inCell = maxPerCell + 1;
-        }
-        grid.cellStart[c + 1] = static_cast<uint32_t>(grid.cellStart[c] + inCell);
-    }
-    grid.cellDiscs.resize(grid.cellStart.back());
-    // The entries that end lists early go after the discs (finish builds the tree over those
-    // it needs); each one's tNear is that of the disc ranked maxPerCell, found below.
-    std::vector<uint32_t> continueOf(continuing.empty() ? 0 : cells, 0);
-    for (const uint32_t c : continuing) {
-        continueOf[c] = static_cast<uint32_t>(entries.size());
-        grid.cellDiscs[grid.cellStart[c] + maxPerCell] = static_cast<uint32_t>(entries.size());
-        entries.push_back({0, 0, -1, 0, PlaneGrid::kContinueInTree});
-    }
-    grid.truncated = grid.truncated || !continuing.empty();
-    runParts(parts, [&](int part) {
-        std::vector<uint32_t>& place = next[static_cast<size_t>(part)];
-        for (size_t k = partBegin(discCount, parts, part); k < partBegin(discCount, parts, part + 1); ++k) {
-            const size_t j = nth(k);
-            eachCellOf(j, [&](size_t c) {
-                const uint32_t slot = place[c]++;
-                const uint32_t rank = slot - grid.cellStart[c];
-                if (rank < maxPerCell)
-                    grid.cellDiscs[slot] = static_cast<uint32_t>(j);
-                else if (rank == maxPerCell)  // one disc per truncated cell: no other part writes it
-                    entries[continueOf[c]].tNear = entries[j].tNear;
-            });
+            if (length > maxPerCell) {
+                std::nth_element(begin, begin + maxPerCell, end, nearer);
+                end = begin + maxPerCell;
+            }
+            std::sort(begin, end, nearer);
         }
     });
+    if (!anyLong) return true;
+    // Long lists cut short, in place (a list never moves up): each ends in the entry of its
+    // own that leads to the tree, after the discs (in cell order), whose tNear is the first
+    // left out's.
+    uint32_t to = 0;
+    for (size_t c = 0; c < cells; ++c) {
+        const uint32_t from = grid.cellStart[c], length = grid.cellStart[c + 1] - from;
+        grid.cellStart[c] = to;
+        const uint32_t kept = std::min(length, maxPerCell);
+        std::copy(listed + from, listed + from + kept, listed + to);
+        if (length > maxPerCell) {
+            const double tNear = entries[listed[from + maxPerCell]].tNear;
+            listed[to + maxPerCell] = static_cast<uint32_t>(entries.size());
+            entries.push_back({0, 0, -1, tNear, PlaneGrid::kContinueInTree});
+            to += maxPerCell + 1;
+        } else {
+            to += kept;
+        }
+    }
+    grid.cellStart[cells] = to;
+    grid.cellDiscs.resize(to);
+    grid.cellDiscs.shrink_to_fit();
+    grid.truncated = true;
     return true;
 }
 
-// Lists the discs (nearest first) in the cells they touch, leaving out what may be left out
-// (above; hidden discs only if hideBehindCovers), in time and memory linear in the discs and
-// the cells: each disc visits only the cells still open among those it touches. Where every
-// list fits whole, within the budget and kMaxPerCell (most scenes), they are whole, as they
-// have always been.
-// nearestOrder: the discs nearest first, when entries are not (empty: they are); emptied if
-// the serial path below needed them sorted, and sorted them.
-void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, std::vector<uint32_t>& nearestOrder,
-               const Spans& spanned, bool hideBehindCovers) {
+// The listings the grid may hold: with one kContinueInTree entry a cell at most they stay
+// under 2^32 (cellStart's offsets are 32 bits): only a scene of some 500 million discs reaches
+// that bound.
+double listingBudget(size_t discs, size_t cells) {
+    return std::min(8.0 * static_cast<double>(discs) + 4.0 * static_cast<double>(cells), 4e9 - static_cast<double>(cells));
+}
+
+// Lists the discs (entries, nearest first) in the cells they touch, leaving out what may be
+// left out (above; hidden discs only if hideBehindCovers), in time and memory linear in the
+// discs and the cells: each disc visits only the cells still open among those it touches.
+// Where every list fits whole, within the budget and kMaxPerCell (most scenes),
+// fillWholeLists lists them faster, and exactly as this would.
+void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool hideBehindCovers) {
     const uint32_t nu = static_cast<uint32_t>(grid.nu), nv = static_cast<uint32_t>(grid.nv);
     const size_t cells = static_cast<size_t>(nu) * nv;
-    // The listings, with one kContinueInTree entry a cell at most, stay under 2^32 (cellStart's
-    // offsets are 32 bits): only a scene of some 500 million discs reaches that bound.
-    const double budget = std::min(8.0 * static_cast<double>(entries.size()) + 4.0 * static_cast<double>(cells),
-                                   4e9 - static_cast<double>(cells));
-    // Without hidden discs to leave out, fillCells would leave exactly what fillWholeLists does.
-    if (spanned.cells <= budget &&
-        fillWholeLists(grid, entries, nearestOrder, !hideBehindCovers, grid.triangles.empty() ? kMaxPerCell : kMaxPerMeshCell))
-        return;
-    if (!nearestOrder.empty()) {
-        std::vector<PlaneGrid::Entry> sorted(entries.size());
-        for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[nearestOrder[k]];
-        entries.swap(sorted);
-        nearestOrder = {};
-    }
+    const double budget = listingBudget(entries.size(), cells);
     const double margin = 0x1p-40 * (std::fabs(grid.u0) + std::fabs(grid.v0) +
                                      (std::max(nu, nv) + 1.0) / grid.invCell);
     const double inf = std::numeric_limits<double>::infinity();
@@ -361,19 +555,18 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<Pl
 
 // The grid keeps the discs (the first discCount of entries; fillCells added the rest), and
 // builds the tree over them if some list ends early.
-// inSpatialOrder: the entries are in primitive order, which for a mesh is already an order of
-// neighbours (and the triangles' kernel data in theirs): kept as it is.
-void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount, bool inSpatialOrder) {
+// reorderDiscs: the entries are nearest first (fillCells), to be stored by their cells;
+// reorderTriangles: the triangles' kernel data are not in the order of the discs yet (they
+// are in primitive order, which for a mesh in primitive order is already one of neighbours).
+void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discCount, bool reorderDiscs,
+            bool reorderTriangles) {
     // The discs stored in the order of the cells their centres lie in (a stable counting sort)
     // rather than nearest first: a cell's discs overlap it, so they then lie near each other
     // in memory, and a ray reads a few cache lines for them instead of one each. The lists
     // keep their order (nearest first); only the indices in them change.
     const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
-    if (discCount >= 4096 && cells > 1 && !inSpatialOrder) {
-        auto cellOfCentre = [&](const PlaneGrid::Entry& e) {
-            return static_cast<size_t>(cellIndex((e.v - grid.v0) * grid.invCell, grid.nv)) * static_cast<size_t>(grid.nu) +
-                   static_cast<size_t>(cellIndex((e.u - grid.u0) * grid.invCell, grid.nu));
-        };
+    if (discCount >= 4096 && cells > 1 && reorderDiscs) {
+        auto cellOfCentre = [&](const PlaneGrid::Entry& e) { return centreCell(grid, e); };
         std::vector<uint32_t> place(cells + 1, 0);
         for (size_t j = 0; j < discCount; ++j) ++place[cellOfCentre(entries[j]) + 1];
         std::partial_sum(place.begin(), place.end(), place.begin());
@@ -395,7 +588,7 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discC
     }
     grid.discs = std::move(entries);
     // The triangles' kernel data in the same order as their discs, for the same reason.
-    if (!grid.triangles.empty() && !inSpatialOrder) {
+    if (!grid.triangles.empty() && reorderTriangles) {
         std::vector<TriangleInPlane> ordered;
         ordered.reserve(grid.triangles.size());
         for (size_t j = 0; j < discCount; ++j) {
@@ -508,6 +701,153 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
     grid.leavesOutHidden = true;
 }
 
+// The entries (the parts' vectors, emptied) stored in the order of the cells their centres
+// lie in: a cell's discs overlap it, so they then lie near each other in memory, and a ray
+// reads a few cache lines for them instead of one each. In two passes, each part on a thread
+// of its own and each pass's working set in cache: every part's entries scattered into bands
+// of 1024 consecutive cells (a few thousand places to write to, not one per cell), then each
+// band counting-sorted by cell on its own. Deterministic: within a cell, the entries keep
+// their order.
+std::vector<PlaneGrid::Entry> storeByCentreCell(const PlaneGrid& grid, std::vector<std::vector<PlaneGrid::Entry>>& partEntries) {
+    const size_t cells = static_cast<size_t>(grid.nu) * static_cast<size_t>(grid.nv);
+    constexpr size_t kBandCells = 1024;
+    const size_t bands = (cells + kBandCells - 1) / kBandCells;
+    const int parts = static_cast<int>(partEntries.size());
+    auto bandOf = [&](const PlaneGrid::Entry& e) { return centreCell(grid, e) / kBandCells; };
+    std::vector<std::vector<size_t>> next(partEntries.size(), std::vector<size_t>(bands, 0));
+    runParts(parts, [&](int part) {
+        std::vector<size_t>& count = next[static_cast<size_t>(part)];
+        for (const auto& e : partEntries[static_cast<size_t>(part)]) ++count[bandOf(e)];
+    });
+    std::vector<size_t> bandStart(bands + 1, 0);
+    size_t total = 0;
+    for (size_t b = 0; b < bands; ++b) {
+        bandStart[b] = total;
+        for (auto& count : next) {
+            const size_t mine = count[b];
+            count[b] = total;
+            total += mine;
+        }
+    }
+    bandStart[bands] = total;
+    std::vector<PlaneGrid::Entry> stored(total);
+    runParts(parts, [&](int part) {
+        std::vector<size_t>& slot = next[static_cast<size_t>(part)];
+        for (const auto& e : partEntries[static_cast<size_t>(part)]) stored[slot[bandOf(e)]++] = e;
+    });
+    partEntries = {};
+    next = {};
+    const int sortParts = preparationParts(total);
+    runParts(sortParts, [&](int part) {
+        std::vector<PlaneGrid::Entry> band;
+        std::vector<uint32_t> slot(kBandCells + 1);
+        for (size_t b = partBegin(bands, sortParts, part); b < partBegin(bands, sortParts, part + 1); ++b) {
+            const size_t begin = bandStart[b], end = bandStart[b + 1];
+            if (end - begin < 2) continue;
+            band.assign(stored.begin() + static_cast<ptrdiff_t>(begin), stored.begin() + static_cast<ptrdiff_t>(end));
+            std::fill(slot.begin(), slot.end(), 0);
+            for (const auto& e : band) ++slot[centreCell(grid, e) - b * kBandCells + 1];
+            std::partial_sum(slot.begin(), slot.end(), slot.begin());
+            for (const auto& e : band) stored[begin + slot[centreCell(grid, e) - b * kBandCells]++] = e;
+        }
+    });
+    return stored;
+}
+
+// The same for entries in one vector.
+void storeByCentreCell(const PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries) {
+    std::vector<std::vector<PlaneGrid::Entry>> one(1);
+    one[0] = std::move(entries);
+    entries = storeByCentreCell(grid, one);
+}
+
+// Whether hideInnerConcentricSpheres might hide any sphere: two spheres neighbours in
+// depth-first order with the same exact centre, or two entries with the same plane
+// coordinates (it hides no others). Entries with the same (u, v) share a centre cell: each
+// cell's run (the entries stored by storeByCentreCell) is compared within itself, a few
+// entries each (a crowded cell answers "maybe" at once).
+bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const PlaneGrid& grid,
+                       const std::vector<PlaneGrid::Entry>& entries) {
+    constexpr size_t kCrowdedCell = 64;
+    std::atomic<bool> may{false};
+    const int neighbourParts = preparationParts(primitives.size());
+    runParts(neighbourParts, [&](int part) {
+        const size_t end = partBegin(primitives.size(), neighbourParts, part + 1);
+        for (size_t i = std::max<size_t>(1, partBegin(primitives.size(), neighbourParts, part)); i < end; ++i) {
+            const Sphere* s = primitives[i].sphere;
+            const Sphere* k = primitives[i - 1].sphere;
+            if (s && k && s->hasSameExactCenter(*k)) {
+                may = true;
+                return;
+            }
+        }
+    });
+    if (may) return true;
+    // Each part takes the cells whose runs start in its share of the entries.
+    const int parts = preparationParts(entries.size());
+    runParts(parts, [&](int part) {
+        std::vector<std::array<double, 2>> places;
+        std::vector<std::array<double, 3>> keys;
+        size_t begin = partBegin(entries.size(), parts, part);
+        const size_t last = partBegin(entries.size(), parts, part + 1);
+        while (begin > 0 && begin < last && centreCell(grid, entries[begin]) == centreCell(grid, entries[begin - 1])) ++begin;
+        for (size_t end; begin < last && !may.load(std::memory_order_relaxed); begin = end) {
+            const size_t cell = centreCell(grid, entries[begin]);
+            for (end = begin + 1; end < entries.size() && centreCell(grid, entries[end]) == cell;) ++end;
+            if (end - begin < 2) continue;
+            // Many centres in one cell (discs piled up): the scene is not one of scattered
+            // discs, and the sort by depth settles it, in linear time, rather than sorts here.
+            if (end - begin > kCrowdedCell) {
+                may = true;
+                return;
+            }
+            // The plane coordinates first (in the entries, near each other), the depths (in
+            // spheres, by primitive) only where two share them.
+            places.clear();
+            for (size_t j = begin; j < end; ++j) places.push_back({entries[j].u, entries[j].v});
+            std::sort(places.begin(), places.end());
+            if (std::adjacent_find(places.begin(), places.end()) == places.end()) continue;
+            keys.clear();
+            for (size_t j = begin; j < end; ++j)
+                if (primitives[entries[j].primitive].sphere)
+                    keys.push_back({entries[j].u, entries[j].v, grid.spheres[entries[j].primitive].z});
+            std::sort(keys.begin(), keys.end());
+            if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) may = true;
+        }
+    });
+    return may;
+}
+
+// The entries (each primitive's at most once) nearest first, equal depths in depth-first
+// order. depthFirst: the primitives' orders rise with their indices, so that the order is a
+// stable radix sort's (linear) from primitive order, which the entries are put back in first.
+void sortNearestFirst(std::vector<PlaneGrid::Entry>& entries, const std::vector<FlatPrimitive>& primitives,
+                      bool depthFirst) {
+    if (!depthFirst) {
+        std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
+            if (a.tNear != b.tNear) return a.tNear < b.tNear;
+            return primitives[a.primitive].order < primitives[b.primitive].order;
+        });
+        return;
+    }
+    if (!std::is_sorted(entries.begin(), entries.end(),
+                        [](const auto& a, const auto& b) { return a.primitive < b.primitive; })) {
+        std::vector<uint32_t> slot(primitives.size() + 1, 0);
+        for (const auto& e : entries) slot[e.primitive + 1] = 1;
+        std::partial_sum(slot.begin(), slot.end(), slot.begin());
+        std::vector<PlaneGrid::Entry> inOrder(entries.size());
+        for (const auto& e : entries) inOrder[slot[e.primitive]] = e;
+        entries = std::move(inOrder);
+    }
+    std::vector<double> depths(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
+    const std::vector<uint32_t> order = nearestFirstOrder(depths);
+    depths = {};
+    std::vector<PlaneGrid::Entry> sorted(entries.size());
+    for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[order[k]];
+    entries = std::move(sorted);
+}
+
 }  // namespace
 
 std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& primitives,
@@ -598,9 +938,26 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         }
         return p;
     };
-    std::optional<uint32_t> firstInExactFrame;  // (only a sphere can be)
-    for (uint32_t i = 0; i < primitives.size() && !firstInExactFrame; ++i)
-        if (primitives[i].sphere && placeInDouble(i).inExactFrame) firstInExactFrame = i;
+    // (Only a sphere can be, and only with an exact frame. Searched in parts, each part from
+    // its first primitive until it finds one or reaches one an earlier part found.)
+    std::optional<uint32_t> firstInExactFrame;
+    if (grid->exactFrame) {
+        const int searchParts = preparationParts(primitives.size());
+        std::atomic<uint32_t> first{std::numeric_limits<uint32_t>::max()};
+        runParts(searchParts, [&](int part) {
+            const size_t end = partBegin(primitives.size(), searchParts, part + 1);
+            for (size_t i = partBegin(primitives.size(), searchParts, part); i < end; ++i) {
+                if ((i & 1023) == 0 && first.load(std::memory_order_relaxed) < i) return;
+                if (primitives[i].sphere && placeInDouble(static_cast<uint32_t>(i)).inExactFrame) {
+                    uint32_t seen = first.load();
+                    while (i < seen && !first.compare_exchange_weak(seen, static_cast<uint32_t>(i))) {
+                    }
+                    return;
+                }
+            }
+        });
+        if (first.load() != std::numeric_limits<uint32_t>::max()) firstInExactFrame = first.load();
+    }
 
     // The depth origin: for spheres placed exactly, the exact depth t0 = s0 |D| of the first
     // one's centre (D the camera's direction as written, |D| = sqrt(delta): every centre's
@@ -735,112 +1092,105 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         for (size_t i = partBegin(primitives.size(), parts, part); i < end; ++i)
             placeEntry(static_cast<uint32_t>(i), out, partTriangles[static_cast<size_t>(part)], cache);
     });
-    std::vector<PlaneGrid::Entry> entries = std::move(partEntries[0]);
+    // A part's triangle indices count from its own first.
     grid->triangles = std::move(partTriangles[0]);
     for (int part = 1; part < parts; ++part) {
-        // A part's triangle indices count from its own first.
         const uint32_t offset = static_cast<uint32_t>(grid->triangles.size());
-        for (PlaneGrid::Entry& e : partEntries[static_cast<size_t>(part)])
-            if (e.triangle != PlaneGrid::kNoTriangle) e.triangle += offset;
-        entries.insert(entries.end(), partEntries[static_cast<size_t>(part)].begin(), partEntries[static_cast<size_t>(part)].end());
-        partEntries[static_cast<size_t>(part)] = {};
+        if (offset > 0)
+            for (PlaneGrid::Entry& e : partEntries[static_cast<size_t>(part)])
+                if (e.triangle != PlaneGrid::kNoTriangle) e.triangle += offset;
         grid->triangles.insert(grid->triangles.end(), partTriangles[static_cast<size_t>(part)].begin(),
                                partTriangles[static_cast<size_t>(part)].end());
         partTriangles[static_cast<size_t>(part)] = {};
     }
     grid->triangles.shrink_to_fit();
     if (trianglePlacer) grid->corners = trianglePlacer->takeCorners();
-    // Nearest first; among equal depths, the depth-first order: the entries are in primitive
-    // order, which is the depth-first order when the orders rise (a stable sort in linear
-    // time), else they are sorted by comparison.
-    const bool depthFirst = std::is_sorted(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-        return primitives[a.primitive].order < primitives[b.primitive].order;
-    });
-    // A grid of triangles alone keeps them in primitive order (a mesh's is already one of
-    // neighbours, which finish would otherwise restore) and fills its lists from the order.
-    std::vector<uint32_t> nearestOrder;
-    if (depthFirst) {
-        std::vector<double> depths(entries.size());
-        for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
-        nearestOrder = nearestFirstOrder(depths);
-        depths = {};
-        if (!grid->spheres.empty()) {
-            std::vector<PlaneGrid::Entry> sorted(entries.size());
-            for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[nearestOrder[k]];
-            entries.swap(sorted);
-            nearestOrder = {};
-        }
-    } else {
-        std::sort(entries.begin(), entries.end(), [&](const auto& a, const auto& b) {
-            if (a.tNear != b.tNear) return a.tNear < b.tNear;
+    EntryRuns placed;
+    for (const auto& part : partEntries) placed.emplace_back(part.data(), part.size());
+    const size_t placedCount = countOf(placed);
+    // Spheres with the same centre, where the grid has an exact frame, are left out but for
+    // the one that shows (hideInnerConcentricSpheres), from the entries nearest first; those
+    // are sorted so only where some may be: a large scene's entries are checked in the order
+    // of their cells (mayHideConcentric), which they are stored in anyway, and a small one's
+    // are sorted.
+    std::vector<char> partInOrder(placed.size());
+    eachRun(placed, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
+        partInOrder[r] = std::is_sorted(run.begin(), run.end(), [&](const auto& a, const auto& b) {
             return primitives[a.primitive].order < primitives[b.primitive].order;
         });
+    });
+    bool depthFirst = std::all_of(partInOrder.begin(), partInOrder.end(), [](char inOrder) { return inOrder != 0; });
+    for (size_t r = 0, last = 0; r < placed.size() && depthFirst; ++r) {
+        if (placed[r].empty()) continue;
+        if (r > last && !placed[last].empty() &&
+            primitives[placed[r].front().primitive].order < primitives[placed[last].back().primitive].order)
+            depthFirst = false;
+        last = r;
     }
-    if (grid->exactFrame && !grid->spheres.empty()) hideInnerConcentricSpheres(primitives, *grid, entries);
-
-    // About two cells per disc, over the part of the plane the rays cover.
-    double uMin = view, uMax = -view, vMin = view, vMax = -view;
-    for (const auto& e : entries) {
-        const double reach = squareRoot(e.reach2);
-        uMin = std::min(uMin, e.u - reach);
-        uMax = std::max(uMax, e.u + reach);
-        vMin = std::min(vMin, e.v - reach);
-        vMax = std::max(vMax, e.v + reach);
+    // A grid of triangles alone, in depth-first order, keeps them in primitive order (a mesh's
+    // is already one of neighbours); other large grids store the discs by their centres'
+    // cells, small ones nearest first.
+    const bool meshOrder = depthFirst && grid->spheres.empty();
+    bool nearestFirst = false;
+    Spans spanned = layOut(*grid, placed, view);
+    std::vector<PlaneGrid::Entry> entries;
+    // (Where the lists cannot all be whole, fillCells takes the discs nearest first, and they
+    // are stored by cell after it, as they always were.)
+    auto byCells = [&](size_t count) {
+        const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
+        return !meshOrder && count >= 4096 && cells > 1 && spanned.cells <= listingBudget(count, cells);
+    };
+    bool stored = byCells(placedCount);
+    if (stored) {
+        entries = storeByCentreCell(*grid, partEntries);
+    } else {
+        entries = std::move(partEntries[0]);
+        for (size_t part = 1; part < partEntries.size(); ++part) {
+            entries.insert(entries.end(), partEntries[part].begin(), partEntries[part].end());
+            partEntries[part] = {};
+        }
     }
-    uMin = std::max(uMin, -view);
-    vMin = std::max(vMin, -view);
-    uMax = std::min(uMax, view);
-    vMax = std::min(vMax, view);
-    grid->u0 = uMin;
-    grid->v0 = vMin;
-    if (entries.empty() || !(uMax > uMin) || !(vMax > vMin)) {
-        // One cell for all (invCell 0 puts every ray in it); no disc can be known to cover it.
-        grid->nu = grid->nv = 1;
-        grid->nuLimit = grid->nvLimit = 1;
-        grid->invCell = 0;
-        const size_t discCount = entries.size();
-        fillCells(*grid, entries, nearestOrder, spans(*grid, entries), false);
-        finish(*grid, std::move(entries), discCount, !nearestOrder.empty());
-        return grid;
+    placed = {};
+    if (grid->exactFrame && !grid->spheres.empty() &&
+        (!stored || mayHideConcentric(primitives, *grid, entries))) {
+        sortNearestFirst(entries, primitives, depthFirst);
+        nearestFirst = true;
+        const size_t before = entries.size();
+        hideInnerConcentricSpheres(primitives, *grid, entries);
+        if (entries.size() != before) spanned = layOut(*grid, runsOf(entries), view);
+        stored = byCells(entries.size());
+        if (stored) storeByCentreCell(*grid, entries);
+        nearestFirst = !stored;
     }
-    const double width = uMax - uMin, height = vMax - vMin;
-    // At least 32 x 32 cells: with few discs, coarser cells would make every ray test discs
-    // that cover only a corner of its cell.
-    const double targetCells = std::clamp(2.0 * static_cast<double>(entries.size()), 1024.0, double(1 << 22));
-    double cell = squareRoot(width * height / targetCells);
-    cell = std::max({cell, width / 4096, height / 4096});
-    // A mesh's discs tile its surface, each overlapping its neighbours: with two cells a disc
-    // they would span some 36 cells each. Cells of about two thirds of the typical (median)
-    // disc's diameter list each in about six, and a ray's cell holds about three times the
-    // discs over its point. (Spheres, which cover a scene sparsely, keep the cells above.)
-    if (!grid->triangles.empty()) {
-        std::vector<double> sample;
-        const size_t step = std::max<size_t>(1, entries.size() / 4096);
-        for (size_t k = 0; k < entries.size(); k += step) sample.push_back(entries[k].reach2);
-        std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
-        cell = std::max(cell, (2.0 / 3.0) * 2 * squareRoot(sample[sample.size() / 2]));
-    }
-    setLayout(*grid, width, height, cell);
-    // Coarser cells where the discs are large against them: filling the cells walks each
-    // disc's rows (fillCells), so the rows that all discs span together must stay within
-    // a few per disc, whatever their sizes.
-    const double rowBudget = 16.0 * static_cast<double>(entries.size()) + 65536;
-    Spans spanned = spans(*grid, entries);
-    while (grid->nv > 1 && spanned.rows > rowBudget) {
-        cell *= 2;
-        setLayout(*grid, width, height, cell);
-        spanned = spans(*grid, entries);
+    if (!stored && !meshOrder && !nearestFirst) {
+        sortNearestFirst(entries, primitives, depthFirst);
+        nearestFirst = true;
+        if (!grid->triangles.empty()) spanned = layOut(*grid, runsOf(entries), view);  // (it samples the discs in order)
     }
     // Hidden discs may be left out only where every decision is the exact one (the exact
     // method, rays that can be rebuilt exactly, spheres, whose exact depths compareDepths
     // knows) and the nearer root is all that counts (tmin = -infinity, which
-    // Group::intersect checks per ray).
+    // Group::intersect checks per ray); and not in the one cell of a degenerate layout.
     const bool exactDecisions =
-        grid->exactKernel && context.exactSource &&
+        grid->invCell != 0 && grid->exactKernel && context.exactSource &&
         std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
     const size_t discCount = entries.size();
-    fillCells(*grid, entries, nearestOrder, spanned, exactDecisions);
-    finish(*grid, std::move(entries), discCount, !nearestOrder.empty());
+    const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
+    // A disc's place in a list: nearest first, equal depths in depth-first order.
+    auto keyOf = [&](uint32_t j) {
+        const PlaneGrid::Entry& e = entries[j];
+        return ListKey{e.tNear, depthFirst ? e.primitive : primitives[e.primitive].order};
+    };
+    if (spanned.cells <= listingBudget(discCount, cells) &&
+        fillWholeLists(*grid, entries, !exactDecisions, grid->triangles.empty() ? kMaxPerCell : kMaxPerMeshCell, keyOf)) {
+        finish(*grid, std::move(entries), discCount, nearestFirst, !meshOrder);
+        return grid;
+    }
+    // Some list must leave out hidden discs, or the lists would pass the budget: filled one
+    // disc at a time, nearest first.
+    if (!nearestFirst) sortNearestFirst(entries, primitives, depthFirst);
+    fillCells(*grid, entries, exactDecisions);
+    finish(*grid, std::move(entries), discCount, true, true);
     return grid;
 }
 
