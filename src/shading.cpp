@@ -416,7 +416,7 @@ bool Shader::backFacing(const glm::dvec3& rayDirection, const glm::dvec3& normal
     return glm::dot(rayDirection, normal) > 0x1p-40;
 }
 
-bool Shader::backFacing(const Ray& ray, const Hit& hit, const glm::dvec3& normal, LazyExactHit& exactHit) const {
+bool Shader::backFacing(const Ray& ray, const Hit&, const glm::dvec3& normal, LazyExactHit& exactHit) const {
     if (!exactHit.exactShading()) return backFacing(ray.getDirection(), normal);
     {
         // |d.n - exact| <= ed |n|_1 + en |d|_1 + 3 ed en + gamma(3) sum |d_i n_i| (the dot's
@@ -445,7 +445,7 @@ std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const
     return normalBytes(ray, hit, normal, exactHit);
 }
 
-std::array<uint8_t, 3> Shader::normalBytes(const Ray& ray, const Hit& hit, const glm::dvec3& normal,
+std::array<uint8_t, 3> Shader::normalBytes(const Ray&, const Hit& hit, const glm::dvec3& normal,
                                            LazyExactHit& exactHit) const {
     if (!exactHit.exactShading()) return normalBytes(normal);
     const Object3D* object = hit.getObject();
