@@ -1217,25 +1217,12 @@ def new_paths_report(bench, res, note=None):
           "as one user geometry that moves each ray itself, user-geometry spheres and capped cones, `rtcIntersect16` over 4x4 "
           "tiles, parallel readers; `bench/README.md`)." % bench.threads, ""]
     L += comparison_table(res["cases"])
-    L += ["Where ours loses (perf record -g at 1024x1024 to 2048x2048, 2026-12-22):", "",
-          "- Perspective spheres: the packet walk of the four-wide BVH (about a third of the "
-          "profile, mostly cache misses on nodes and on the objects of rays the float miss "
-          "filter passes), the per-pixel output (about 10%) and `Sphere::normalError` (about "
-          "8%: shading bounds a normal at every pixel, since a perspective camera can show back "
-          "faces). Embree walks an 8-wide BVH with 16-ray packets.",
-          "- Meshes: the render, cache misses on the grid's entries, the triangles' kernel data "
-          "and the hit's `Triangle` (material, normal); in parse and build the exact normals "
-          "(about 14%), the serial construction of the triangles and the flattening (a virtual "
-          "`boundingBox()` per primitive). Memory: a `Triangle` 72 B, exact vertex decimals "
-          "48 B a vertex, grid entry and kernel data 64 B a triangle.",
-          "- Transforms: each primitive below a Transform is now in the group's BVH through its "
-          "exactly composed matrix; what is left is the sphere test in object space (about 20%) "
-          "and moving the ray there (about 12%); the rest is the perspective path's.",
-          "- Cylinders and cones: under the orthographic camera the grid walk (about a third, "
-          "mostly the cache miss on each solid's material in `NearestHit::consider`) and the "
-          "double filter (`CappedQuadric::filtered`, 29%); under the perspective camera the "
-          "filter (27%) and the packet walk (20%). The solids (184 B each) lie in file order, "
-          "not in the accelerators' order.", ""]
+    L += ["Where ours loses (perf record -g at 1024x1024 to 2048x2048, 2026-12-22, after this round's changes):", "",
+          "- Perspective spheres: the packet walk of the four-wide BVH (about 59% of the profile, mostly cache misses on leaf entries and nodes); making the rays (about 6%) and the tile loop (about 7%). An unlit scene seen from outside every sphere no longer bounds a normal at any pixel (`back_faces.h`). Embree walks an 8-wide BVH with 16-ray packets. At 10^6 the parse and the BVH build are most of the rest.",
+          "- Meshes: under the orthographic camera the plane grid (render kernel about a quarter, `cellRange` about 10%, sorting and filling the lists about 10%), the exact unit normals (8-11%), the .obj parse (about 6%) and page faults (about 5%); under the perspective camera the BVH walk (about 16%), the triangle test (about 14%) and `boundingBox()` (called three times a triangle, once in a serial loop of the flattening). Memory: a `Triangle` 64 B, exact vertex decimals 48 B a vertex, grid entry and kernel data 64 B a triangle.",
+          "- Transforms: the packet walk (about a third) and the object-space sphere test (about 23%: `boundedDiscriminantAnyLength`, `nearestT`, `objectRay`); a sphere below a Transform is filtered by the ball around its ellipsoid, and a float test of the ellipsoid itself would cull more.",
+          "- Cylinders and cones: the bounded filter (`CappedQuadric::filtered`, about 41% under the perspective camera, spread over its arithmetic), the packet walk (about 20%) and the bounding-sphere test (about 9%: the BVH's boxes still offer rays that miss the solid's sphere); under the orthographic camera the filter, then the grid walk and `normalError`. The solids still lie in file order, not in the accelerators' order.",
+          ""]
     if res["variants"]:
         L += ["Embree's alternatives, each in one loop with Embree's default and ours on the "
               "case it concerns (ratio = alternative / default; differing pixels against "
