@@ -169,6 +169,36 @@ struct BandTargets {
     }
 };
 
+// A flat pixel's colour and depth bytes (writePixel<true>), with what they need of the job
+// copied out of it: a loop that makes one of these per band keeps the copies in registers,
+// where fields read through the job would be loaded again after every byte store (a store
+// through uint8_t* may alias anything).
+struct FlatPixelWriter {
+    explicit FlatPixelWriter(const Job& job)
+        : background(job.background), red(job.colorRed), depthMapping(job.depthMapping), tmin(job.tmin) {}
+
+    __attribute__((always_inline)) void write(const RowTargets& rows, int i, const Ray& ray, const Hit& hit,
+                                              bool any) const {
+        if (rows.color) {
+            const std::array<uint8_t, 3>& c = any ? Shader::flatBytes(*hit.getMaterial()) : background;
+            uint8_t* const p = rows.color + 3 * i;
+            p[red] = c[0];
+            p[1] = c[1];
+            p[2 - red] = c[2];
+        }
+        if (rows.depth) {
+            const uint8_t d = any ? depthMapping->byteOf(ray, hit, tmin) : 0;
+            uint8_t* const p = rows.depth + 3 * i;
+            p[0] = p[1] = p[2] = d;
+        }
+    }
+
+    std::array<uint8_t, 3> background;
+    int red;
+    const DepthMapping* depthMapping;
+    float tmin;
+};
+
 // Everything a pixel gets from its ray and nearest hit: colour, normal, depth, t. kFlat: the
 // colour is the material's own (no lights, no back faces, no fog) and there is neither a
 // normals image nor -t, so no normal and no exact hit is ever asked for; that is the flat
@@ -179,13 +209,7 @@ template <bool kFlat>
 __attribute__((always_inline)) inline void writePixel(const Job& job, const RowTargets& rows, int i, const Ray& ray,
                                                       const Hit& hit, bool any) {
     if constexpr (kFlat) {
-        if (rows.color) {
-            const std::array<uint8_t, 3>& c = any ? Shader::flatBytes(*hit.getMaterial()) : job.background;
-            uint8_t* p = rows.color + 3 * i;
-            p[job.colorRed] = c[0];
-            p[1] = c[1];
-            p[2 - job.colorRed] = c[2];
-        }
+        FlatPixelWriter(job).write(rows, i, ray, hit, any);
     } else {
         glm::dvec3 normal(0.0);
         if (any && job.needNormal) normal = hit.getObject()->normalAt(ray, hit, job.tmin);
@@ -211,10 +235,10 @@ __attribute__((always_inline)) inline void writePixel(const Job& job, const RowT
         }
         if (rows.rayParameter)
             rows.rayParameter[i] = any ? rayParameterOf(ray, hit, job.tmin) : std::numeric_limits<float>::infinity();
-    }
-    if (rows.depth) {
-        const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
-        rows.depth[3 * i] = rows.depth[3 * i + 1] = rows.depth[3 * i + 2] = d;
+        if (rows.depth) {
+            const uint8_t d = any ? job.depthMapping->byteOf(ray, hit, job.tmin) : 0;
+            rows.depth[3 * i] = rows.depth[3 * i + 1] = rows.depth[3 * i + 2] = d;
+        }
     }
 }
 
@@ -268,43 +292,23 @@ void renderTiles(const Job& job, const BandTargets& band, int y1, std::vector<Ra
 // loop's instructions, a division among them).
 void renderParallelFlatRows(const Job& job, const BandTargets& band, int y1) {
     const RayContext& context = *job.parallel;
-    const ParallelRays& p = *context.parallel;
-    const glm::dvec3 direction = p.direction;
+    const glm::dvec3 direction = context.parallel->direction;
     Group& root = *job.root;
-    const float tmin = job.tmin;
+    const FlatPixelWriter writer(job);
     const int w = job.w, h = job.h;
-    const std::array<uint8_t, 3> background = job.background;
-    const int red = job.colorRed, blue = 2 - job.colorRed;
-    const DepthMapping* const depthMapping = job.depthMapping;
-    // pixelSample's and parallelRay's arithmetic (camera.h), term by term: the same doubles.
-    const int64_t s = std::max(w, h);
-    const int64_t denominator = 2 * s;
-    const double scale = p.size / static_cast<double>(2 * denominator);
+    const double scale = parallelRayScale(*context.parallel, pixelSample(0, 0, w, h).denominator);
     for (int y = band.y0; y < y1; ++y) {
         const RowTargets rows = band.row(y);
-        uint8_t* const color = rows.color;
-        uint8_t* const depth = rows.depth;
         const int j = h - 1 - y;  // rows from the top; j counts from the bottom
-        const int64_t yNumerator = 2 * int64_t{j} + 1 + s - h;
-        const double v = static_cast<double>(2 * yNumerator - denominator) * scale;
+        const ScreenSample first = pixelSample(0, j, w, h);
+        const double v = parallelRayCoordinate(first.yNumerator, first.denominator, scale);
         for (int i = 0; i < w; ++i) {
-            const int64_t xNumerator = 2 * int64_t{i} + 1 + s - w;
-            const double u = static_cast<double>(2 * xNumerator - denominator) * scale;
-            const Ray ray(direction, context, ScreenSample{xNumerator, yNumerator, denominator}, u, v);
+            const ScreenSample sample = pixelSample(i, j, w, h);
+            const double u = parallelRayCoordinate(sample.xNumerator, sample.denominator, scale);
+            const Ray ray(direction, context, sample, u, v);  // parallelRay's, term by term
             Hit hit;
-            const bool any = root.intersect(ray, hit, tmin);
-            if (color) {
-                const std::array<uint8_t, 3>& c = any ? Shader::flatBytes(*hit.getMaterial()) : background;
-                uint8_t* const q = color + 3 * i;
-                q[red] = c[0];
-                q[1] = c[1];
-                q[blue] = c[2];
-            }
-            if (depth) {
-                const uint8_t d = any ? depthMapping->byteOf(ray, hit, tmin) : 0;
-                uint8_t* const q = depth + 3 * i;
-                q[0] = q[1] = q[2] = d;
-            }
+            const bool any = root.intersect(ray, hit, writer.tmin);
+            writer.write(rows, i, ray, hit, any);
         }
     }
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -40,13 +41,20 @@ public:
 // (2 denominator): the integer part is exact (the numbers are far below 2^53), so u has two
 // roundings plus size's own, |u' - u| <= gamma(3)|u|. (Computing size / (2 denominator) first
 // rounds twice as well; it saves a division per ray.) Inline, so that a render loop inlines it.
+// The two steps apart, for a loop over many samples of one denominator (a row of pixels),
+// which works the scale out once: the same doubles.
+inline double parallelRayScale(const ParallelRays& p, int64_t denominator) {
+    return p.size / static_cast<double>(2 * denominator);
+}
+inline double parallelRayCoordinate(int64_t numerator, int64_t denominator, double scale) {
+    return static_cast<double>(2 * numerator - denominator) * scale;
+}
 inline Ray parallelRay(const RayContext& context, const ScreenSample& s) {
     const ParallelRays& p = *context.parallel;
-    const double scale = p.size / static_cast<double>(2 * s.denominator);
-    const double u = static_cast<double>(2 * s.xNumerator - s.denominator) * scale;
-    const double v = static_cast<double>(2 * s.yNumerator - s.denominator) * scale;
+    const double scale = parallelRayScale(p, s.denominator);
     // The origin planeOrigin + u axisU + v axisV, worked out when asked for.
-    return Ray(p.direction, context, s, u, v);
+    return Ray(p.direction, context, s, parallelRayCoordinate(s.xNumerator, s.denominator, scale),
+               parallelRayCoordinate(s.yNumerator, s.denominator, scale));
 }
 
 }  // namespace rt
