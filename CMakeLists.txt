@@ -93,6 +93,7 @@ add_library(raytracer_core STATIC
     src/image_bands.cpp
     src/image_diff.cpp
     src/image_format_limits.cpp
+    src/executable_folder.cpp
     src/image_output.cpp
     src/intersection_method.cpp
     src/light.cpp

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <dlfcn.h>
-#include <limits.h>
 #include <stdexcept>
 #include <unistd.h>
 #include <vector>
 
 #include "raytracer/diagnostics.h"
+#include "raytracer/executable_folder.h"
 #include "raytracer/image_format_limits.h"
 #include "raytracer/oiio_module.h"
 #include "raytracer/tga_writer.h"
@@ -33,14 +33,7 @@ namespace {
 // The first that exists is loaded, so that installed copies need nothing on any search path.
 std::vector<std::string> moduleCandidates() {
     if (const char* env = std::getenv("RAYTRACER_OIIO_MODULE")) return {env};
-    char exe[PATH_MAX];
-    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    std::string folder;
-    if (n > 0) {
-        exe[n] = '\0';
-        folder = exe;
-        folder = folder.substr(0, folder.rfind('/') + 1);
-    }
+    const std::string folder = executableFolder();
     return {folder + RAYTRACER_OIIO_MODULE_NAME,
             folder + RAYTRACER_OIIO_MODULE_INSTALL_DIR "/" RAYTRACER_OIIO_MODULE_NAME};
 }

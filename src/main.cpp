@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
-#include <climits>
 #include <cstdio>
 #include <cstring>
 #include <new>
@@ -17,6 +16,7 @@
 
 #include "raytracer/command_line.h"
 #include "raytracer/diagnostics.h"
+#include "raytracer/executable_folder.h"
 #include "raytracer/float_image_output.h"
 #include "raytracer/image_diff.h"
 #include "raytracer/image_output.h"
@@ -105,14 +105,7 @@ bool needsImageModule(const rt::Options& options) {
 // from beside the module (the build tree) or from <prefix>/lib/raytracer/ (installed). Nothing
 // has been read or written yet.
 [[noreturn]] void runModuleRenderer(char** argv) {
-    char exe[PATH_MAX];
-    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-    std::string folder;
-    if (n > 0) {
-        exe[n] = '\0';
-        folder = exe;
-        folder = folder.substr(0, folder.rfind('/') + 1);
-    }
+    const std::string folder = rt::executableFolder();
     const std::string beside = folder + RAYTRACER_MODULE_RENDERER_NAME;
     const std::string installed =
         folder + RAYTRACER_MODULE_RENDERER_INSTALL_DIR "/" RAYTRACER_MODULE_RENDERER_NAME;
