@@ -50,6 +50,25 @@ int openTextFile(const std::string& path, const char* what, const std::string& n
     return fd;
 }
 
+// Reads up to size bytes of fd into into, retrying after a signal; returns how many there
+// were (fewer when the file was cut short since its size was taken). On an error closes fd
+// and throws.
+size_t readUpTo(int fd, char* into, size_t size, const std::string& named) {
+    size_t got = 0;
+    while (got < size) {
+        const ssize_t n = ::read(fd, into + got, size - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            const int err = errno;
+            ::close(fd);
+            throw InputError("cannot read " + named + ": " + std::strerror(err));
+        }
+        if (n == 0) break;
+        got += static_cast<size_t>(n);
+    }
+    return got;
+}
+
 // ---- A mapped file truncated under us -------------------------------------------------------
 // The one guarded mapping (null: none), for the SIGBUS handler, which reads only these and
 // calls only mmap (a system call) and the handler it replaced.
@@ -106,18 +125,7 @@ MappedTextFile::MappedTextFile(const std::string& path, const char* what)
         // than the mapping, its page fault, the SIGBUS handler and the munmap. A copy cannot
         // lose pages; a file cut short between fstat and read is reported all the same.
         m_copy = std::make_unique<char[]>(size);
-        size_t got = 0;
-        while (got < size) {
-            const ssize_t n = ::read(fd, m_copy.get() + got, size - got);
-            if (n < 0 && errno == EINTR) continue;
-            if (n < 0) {
-                const int err = errno;
-                ::close(fd);
-                throw InputError("cannot read " + named + ": " + std::strerror(err));
-            }
-            if (n == 0) break;
-            got += static_cast<size_t>(n);
-        }
+        const size_t got = readUpTo(fd, m_copy.get(), size, named);
         ::close(fd);
         if (got < size) throw InputError("cannot read " + named + ": it was truncated while it was read");
         m_data = m_copy.get();
@@ -165,18 +173,7 @@ std::string readTextFile(const std::string& path, const char* what) {
     text.reserve(size);
     adviseHugePages(text.data(), text.capacity());
     text.resize(size);
-    size_t got = 0;
-    while (got < text.size()) {
-        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) {
-            const int err = errno;
-            ::close(fd);
-            throw InputError("cannot read " + named + ": " + std::strerror(err));
-        }
-        if (n == 0) break;
-        got += static_cast<size_t>(n);
-    }
+    const size_t got = readUpTo(fd, text.data(), text.size(), named);
     ::close(fd);
     text.resize(got);
     return text;
