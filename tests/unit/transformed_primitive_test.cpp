@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -109,20 +110,43 @@ TEST(TransformedPrimitive, TheSameSurfaceThroughTheSameFrame) {
     EXPECT_FALSE(TransformedPrimitive(frame, a).hasSameExactSurface(a));
 }
 
+// A sphere seen through a random affine matrix whose entries are about 10^(trial % 9 - 4);
+// nothing when the matrix is singular.
+struct RandomEllipsoid {
+    ExactMatrix matrix;
+    glm::dvec3 center;
+    double radius;
+};
+std::optional<RandomEllipsoid> randomEllipsoid(int trial, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> unit(-1, 1);
+    const double magnitude = std::pow(10.0, static_cast<int>(trial % 9) - 4);
+    ExactMatrix m = ExactMatrix::identity();
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 4; ++j) m.at(i, j) = exact::Rational(unit(rng) * magnitude);
+    if (!m.inverse()) return std::nullopt;
+    const glm::dvec3 c(unit(rng) * 100, unit(rng), unit(rng) * 1e-3);
+    const double r = std::fabs(unit(rng)) * magnitude + 1e-9;
+    return RandomEllipsoid{m, c, r};
+}
+
+// Coordinate i of the world point w (c + r u), in long double from the rounded matrix w.
+long double worldCoordinate(const glm::dmat4& w, const glm::dvec3& c, double r, const long double (&u)[3], int i) {
+    long double p = w[3][i];
+    for (int j = 0; j < 3; ++j) p += static_cast<long double>(w[j][i]) * (c[j] + r * u[j]);
+    return p;
+}
+
 // Points of the transformed sphere, M (c + r u) for unit u, worked out in long double from the
 // rounded matrix, lie in its world box, for shears, rotations and scales of every size.
 TEST(TransformedPrimitive, TheWorldBoxHoldsTheEllipsoid) {
     std::mt19937_64 rng(11);
     std::uniform_real_distribution<double> unit(-1, 1);
     for (int trial = 0; trial < 200; ++trial) {
-        const double magnitude = std::pow(10.0, static_cast<int>(trial % 9) - 4);
-        ExactMatrix m = ExactMatrix::identity();
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 4; ++j) m.at(i, j) = exact::Rational(unit(rng) * magnitude);
-        if (!m.inverse()) continue;
-        const TransformFrame frame(m);
-        const glm::dvec3 c(unit(rng) * 100, unit(rng), unit(rng) * 1e-3);
-        const double r = std::fabs(unit(rng)) * magnitude + 1e-9;
+        const std::optional<RandomEllipsoid> e = randomEllipsoid(trial, rng);
+        if (!e) continue;
+        const TransformFrame frame(e->matrix);
+        const glm::dvec3& c = e->center;
+        const double r = e->radius;
         const BoundingBox box = frame.worldBoxOfSphere(c, r);
         const glm::dmat4& w = frame.toWorld();
         for (int k = 0; k < 200; ++k) {
@@ -138,8 +162,7 @@ TEST(TransformedPrimitive, TheWorldBoxHoldsTheEllipsoid) {
                 for (long double& x : u) x /= len;
             }
             for (int i = 0; i < 3; ++i) {
-                long double p = w[3][i];
-                for (int j = 0; j < 3; ++j) p += static_cast<long double>(w[j][i]) * (c[j] + r * u[j]);
+                const long double p = worldCoordinate(w, c, r, u, i);
                 ASSERT_GE(p, box.min[i]) << trial << " " << k << " " << i;
                 ASSERT_LE(p, box.max[i]) << trial << " " << k << " " << i;
             }
@@ -151,14 +174,11 @@ TEST(TransformedPrimitive, TheEnclosingBallHoldsTheEllipsoid) {
     std::mt19937_64 rng(12);
     std::uniform_real_distribution<double> unit(-1, 1);
     for (int trial = 0; trial < 200; ++trial) {
-        const double magnitude = std::pow(10.0, static_cast<int>(trial % 9) - 4);
-        ExactMatrix m = ExactMatrix::identity();
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 4; ++j) m.at(i, j) = exact::Rational(unit(rng) * magnitude);
-        if (!m.inverse()) continue;
-        const TransformFrame frame(m);
-        const glm::dvec3 c(unit(rng) * 100, unit(rng), unit(rng) * 1e-3);
-        const double r = std::fabs(unit(rng)) * magnitude + 1e-9;
+        const std::optional<RandomEllipsoid> e = randomEllipsoid(trial, rng);
+        if (!e) continue;
+        const TransformFrame frame(e->matrix);
+        const glm::dvec3& c = e->center;
+        const double r = e->radius;
         glm::dvec3 ballCenter;
         double ballRadius = 0;
         ASSERT_TRUE(frame.enclosingBallOfSphere(c, r, ballCenter, ballRadius));
@@ -185,10 +205,10 @@ TEST(TransformedPrimitive, TheEnclosingBallHoldsTheEllipsoid) {
                 for (long double& x : u) x = unit(rng);
             }
             const long double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            for (long double& x : u) x /= len;
             long double d2 = 0;
             for (int i = 0; i < 3; ++i) {
-                long double p = w[3][i];
-                for (int j = 0; j < 3; ++j) p += static_cast<long double>(w[j][i]) * (c[j] + r * u[j] / len);
+                const long double p = worldCoordinate(w, c, r, u, i);
                 d2 += (p - ballCenter[i]) * (p - ballCenter[i]);
             }
             ASSERT_LE(std::sqrt(d2), static_cast<long double>(ballRadius)) << trial << " " << k;
