@@ -406,30 +406,7 @@ def run_as_unprivileged(make_unreadable):
         user = None
         exe = ctx.raytracer
         if os.geteuid() == 0:
-            try:
-                pw = pwd.getpwnam("nobody")
-                user = (pw.pw_uid, pw.pw_gid)
-            except KeyError:
-                user = (65534, 65534)
-            bindir = ctx.work.parent / (ctx.work.name + ".bin")
-            if bindir.exists():
-                shutil.rmtree(bindir)
-            bindir.mkdir()
-            exe = bindir / ctx.raytracer.name
-            shutil.copy2(ctx.raytracer, exe)
-            for mod in ctx.raytracer.parent.glob("libraytracer_oiio*"):
-                shutil.copy2(mod, bindir / mod.name)
-            for d in (ctx.work, bindir):
-                p = d
-                while p != p.parent:
-                    st = p.stat()
-                    if not (st.st_mode & 0o001):
-                        _skip(f"running as root, and {p} is not searchable by 'nobody' "
-                              f"(mode {oct(st.st_mode & 0o777)}): cannot drop privileges for this test")
-                    p = p.parent
-            probe = subprocess.run(["true"], preexec_fn=ctx.preexec(user=user), capture_output=True)
-            if probe.returncode != 0:
-                _skip("running as root and cannot switch to user 'nobody' (setuid refused)")
+            user, exe = _nobody_copy(ctx)
         ctx.write("scene.txt", GOOD)
         make_unreadable(ctx)
         for variant in ("fresh", "existing"):
