@@ -36,34 +36,30 @@ ExactMatrix ExactMatrix::translate(const exact::Rational& x, const exact::Ration
     return m;
 }
 
-ExactMatrix ExactMatrix::rotateX(double sine, double cosine) {
-    ExactMatrix m = identity();
-    const exact::Rational s = rationalOf(sine), c = rationalOf(cosine);
-    m.m_rows[1][1] = c;
-    m.m_rows[1][2] = -s;
-    m.m_rows[2][1] = s;
-    m.m_rows[2][2] = c;
+namespace {
+
+// The rotation by the angle of (sine, cosine) in the plane of axes i and j, turning axis i
+// towards axis j: X rotates y towards z, Y rotates z towards x, Z rotates x towards y.
+ExactMatrix planeRotation(ExactMatrix m, int i, int j, const exact::Rational& s, const exact::Rational& c) {
+    m.at(i, i) = c;
+    m.at(i, j) = -s;
+    m.at(j, i) = s;
+    m.at(j, j) = c;
     return m;
+}
+
+}  // namespace
+
+ExactMatrix ExactMatrix::rotateX(double sine, double cosine) {
+    return planeRotation(identity(), 1, 2, rationalOf(sine), rationalOf(cosine));
 }
 
 ExactMatrix ExactMatrix::rotateY(double sine, double cosine) {
-    ExactMatrix m = identity();
-    const exact::Rational s = rationalOf(sine), c = rationalOf(cosine);
-    m.m_rows[0][0] = c;
-    m.m_rows[0][2] = s;
-    m.m_rows[2][0] = -s;
-    m.m_rows[2][2] = c;
-    return m;
+    return planeRotation(identity(), 2, 0, rationalOf(sine), rationalOf(cosine));
 }
 
 ExactMatrix ExactMatrix::rotateZ(double sine, double cosine) {
-    ExactMatrix m = identity();
-    const exact::Rational s = rationalOf(sine), c = rationalOf(cosine);
-    m.m_rows[0][0] = c;
-    m.m_rows[0][1] = -s;
-    m.m_rows[1][0] = s;
-    m.m_rows[1][1] = c;
-    return m;
+    return planeRotation(identity(), 0, 1, rationalOf(sine), rationalOf(cosine));
 }
 
 // Rodrigues' formula, R = c I + s [a]x + (1 - c) a a^T, for a unit axis a.
