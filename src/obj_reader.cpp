@@ -254,12 +254,13 @@ private:
                 SceneNumber c[3];
                 for (SceneNumber& x : c) {
                     skipSpaces();
-                    const char* const e = wordEnd();
-                    const auto w = std::string_view(p, static_cast<size_t>(e - p));
-                    if (w.empty() || w.size() > 18 || parseSceneNumber(w, x) != NumberStatus::Ok ||
-                        !isGeometryMagnitude(x.value))
-                        return false;
-                    p = e;
+                    if (!plainDecimal(p, stop, x)) {
+                        const char* const e = wordEnd();
+                        const auto w = std::string_view(p, static_cast<size_t>(e - p));
+                        if (w.empty() || w.size() > 18 || parseSceneNumber(w, x) != NumberStatus::Ok) return false;
+                        p = e;
+                    }
+                    if (!isGeometryMagnitude(x.value)) return false;
                 }
                 mesh.vertices.positions[next.vertices] = glm::dvec3(c[0].value, c[1].value, c[2].value);
                 mesh.vertices.exact[next.vertices] = {c[0].exact, c[1].exact, c[2].exact};
@@ -284,6 +285,38 @@ private:
             if (!atLineEnd()) return false;  // a word too many
             if (p < stop) ++p;  // the newline
         }
+        return true;
+    }
+
+    // The word at p if it is a plain decimal, [+-]digits[.digits] with at most 15 digits in
+    // all, followed by a space, the line's end or the part's: its number exactly as
+    // parseSceneNumber reads it (significand and exponent of the digits as written, zero as
+    // 0 * 10^0, the nearest double by Clinger's fast path: a significand below 10^15 and 10^k
+    // for k <= 15 are exact doubles, so one division rounds correctly), in one scan of its
+    // characters, p moved past it. False, p unmoved, for any other word: parseSceneNumber
+    // reads those.
+    static bool plainDecimal(const char*& p, const char* stop, SceneNumber& out) {
+        const char* q = p;
+        bool negative = false;
+        if (q < stop && (*q == '-' || *q == '+')) negative = *q++ == '-';
+        const char* const first = q;
+        int64_t significand = 0;
+        // At most 16 digits are read (a 16th means too many), so the significand cannot overflow.
+        while (q < stop && *q >= '0' && *q <= '9' && q - first < 16) significand = significand * 10 + (*q++ - '0');
+        const long before = q - first;
+        long after = 0;
+        if (q < stop && *q == '.') {
+            const char* const point = ++q;
+            while (q < stop && *q >= '0' && *q <= '9' && (q - point) + before < 16)
+                significand = significand * 10 + (*q++ - '0');
+            after = q - point;
+        }
+        if (before + after == 0 || before + after > 15) return false;
+        if (q < stop && *q != '\n' && !isSpace(*q)) return false;
+        const double value = static_cast<double>(significand) / kExactPowersOfTen[after];
+        out = SceneNumber(negative ? -value : value, ExactValue::fromDecimal(negative ? -significand : significand,
+                                                                            -static_cast<int32_t>(after)));
+        p = q;
         return true;
     }
 

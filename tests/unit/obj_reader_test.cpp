@@ -2,6 +2,8 @@
 // out-of-range index is reported, and the column of the first word too many.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
 #include <string>
 
 #include "raytracer/diagnostics.h"
@@ -89,6 +91,42 @@ TEST(ObjReaderInParallel, ReportsTheFirstErrorAsTheOnePassReaderDoes) {
     EXPECT_EQ(errorInParallel(text + "\nv 1.00000000000000000000001 2 3\n"), "no error");
     EXPECT_EQ(parseObjInParallel(text + "\nv 1.00000000000000000000001 2 3\n", "m.obj").vertices.exact.back()[0].kind(),
               ExactValue::Kind::LongDecimal);
+}
+
+// The fast path reads plain decimals itself: every such form (signs, leading and trailing
+// zeros, no digits on one side of the point, zero, 15 and 16 digits) and the words next to
+// them give the one-pass reader's doubles and exact values, bit for bit.
+TEST(ObjReaderInParallel, PlainDecimalsAreTheOnePassReadersNumbers) {
+    const char* const numbers[] = {"0", "-0", "-0.000", "+1.5", "5.", ".5", "-.25", "000123.4500", "0.050",
+                                   "123456789012345", "1234567890.12345", "1234567890123456", "1234567890.123456",
+                                   "0.000000000000001", "0.0000000000000001", "0.1e1", "7E-3", "3.14159265358979",
+                                   "-99999.9999999999", "0.3", "1e-99", "12345678901234567890"};
+    std::string text;
+    for (const char* a : numbers)
+        for (const char* b : {"1", "0.1"}) text += std::string("v ") + a + " " + b + "\t" + a + "\r\n";
+    const ObjMesh one = parseObj(text, "m.obj");
+    const ObjMesh parts = parseObjInParallel(text, "m.obj");
+    ASSERT_EQ(parts.vertices.size(), one.vertices.size());
+    for (size_t i = 0; i < one.vertices.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(std::bit_cast<uint64_t>(parts.vertices.positions[i][k]), std::bit_cast<uint64_t>(one.vertices.positions[i][k]))
+                << numbers[i / 2];
+            EXPECT_TRUE(parts.vertices.exact[i][static_cast<size_t>(k)] == one.vertices.exact[i][static_cast<size_t>(k)])
+                << numbers[i / 2];
+        }
+    for (const char* bad : {"1.5.", "1.5x", "--1", "+", ".", "1..2", "-"}) {
+        const std::string t = std::string("v 1 ") + bad + " 2\n";
+        auto error = [&](bool parallel) {
+            try {
+                parallel ? parseObjInParallel(t, "m.obj") : parseObj(t, "m.obj");
+            } catch (const ParseError& e) {
+                return formatParseError(e);
+            }
+            return std::string("no error");
+        };
+        EXPECT_EQ(error(true), error(false)) << bad;
+        EXPECT_NE(error(true), "no error") << bad;
+    }
 }
 
 // The fast path scans words without cutting lines first: every way a word or a line may end
