@@ -29,12 +29,12 @@ static_assert(sizeof(Triangle) == 64);
 
 Triangle::Triangle(const SceneVec3& a, const SceneVec3& b, const SceneVec3& c, const Material* material)
     : Object3D(material), m_vertices(ownVertices(a, b, c)), m_index{0, 1, 2}, m_ownsVertices(true) {
-    computeNormal();
+    classify();
 }
 
 Triangle::Triangle(const TriangleVertices& vertices, uint32_t i, uint32_t j, uint32_t k, const Material* material)
     : Object3D(material), m_vertices(&vertices), m_index{i, j, k} {
-    computeNormal();
+    classify();
 }
 
 Triangle::~Triangle() {
@@ -57,27 +57,51 @@ void Triangle::exactNormal(exact::Rational out[3]) const {
     out[2] = e1[0] * e2[1] - e1[1] * e2[0];
 }
 
-// The unit normal and whether the triangle is degenerate, both exact: from 128-bit integers
-// for plain decimal vertices (decimal_normal.h), from GMP rationals for any other (long
-// decimals, magnitudes too far apart), as exact::unitVector rounds.
-void Triangle::computeNormal() {
+// Whether the triangle is degenerate, exactly: from 128-bit integers for plain decimal
+// vertices (decimal_normal.h), which leave the unit normal for later; from GMP rationals for
+// any other (long decimals, magnitudes too far apart), which give the unit normal too, as
+// exact::unitVector rounds.
+void Triangle::classify() {
     const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
                                                     &m_vertices->exact[m_index[2]]};
-    m_unitNormal = glm::dvec3(0.0);
     if (const auto n = decimalNormal(v)) {
         m_degenerate = n->zero();
-        if (m_degenerate) return;
-        if (const auto unit = truncatedUnitNormal(*n)) {
-            m_unitNormal = glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
-            return;
-        }
+        if (m_degenerate) m_normalState.store(kNormalReady, std::memory_order_relaxed);  // zero
+        return;
     }
     exact::Rational n[3];
     exactNormal(n);
     m_degenerate = n[0] == 0 && n[1] == 0 && n[2] == 0;
-    if (m_degenerate) return;
+    if (!m_degenerate) {
+        const auto unit = exact::unitVector(n);
+        m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
+    }
+    m_normalState.store(kNormalReady, std::memory_order_relaxed);
+}
+
+// The unit normal of a triangle that is not degenerate, each component truncated: from the
+// integers of plain decimal vertices where they settle it, else from GMP rationals (the
+// same doubles either way).
+glm::dvec3 Triangle::exactUnitNormal() const {
+    const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
+                                                    &m_vertices->exact[m_index[2]]};
+    if (const auto n = decimalNormal(v))
+        if (const auto unit = truncatedUnitNormal(*n)) return glm::dvec3((*unit)[0], (*unit)[1], (*unit)[2]);
+    exact::Rational n[3];
+    exactNormal(n);
     const auto unit = exact::unitVector(n);
-    m_unitNormal = glm::dvec3(unit[0], unit[1], unit[2]);
+    return glm::dvec3(unit[0], unit[1], unit[2]);
+}
+
+glm::dvec3 Triangle::firstUnitNormal() const {
+    const glm::dvec3 unit = exactUnitNormal();
+    uint8_t expected = kNormalUnknown;
+    if (m_normalState.compare_exchange_strong(expected, kNormalStoring, std::memory_order_acquire,
+                                              std::memory_order_relaxed)) {
+        m_unitNormal = unit;
+        m_normalState.store(kNormalReady, std::memory_order_release);
+    }
+    return unit;
 }
 
 namespace {
@@ -174,19 +198,38 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
-    // d . N and (a - o) . N with the unit normal: t is their quotient whatever N's length.
-    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), m_unitNormal, kUnitNormalError);
-    int sn = certainSign(dn);
     const glm::dvec3& a = vertex(0);
     const glm::dvec3& b = vertex(1);
     const glm::dvec3& c = vertex(2);
+    const glm::dvec3* const corners[3] = {&a, &b, &c};
+    auto edge = [&](int k) {
+        return edgeFunction(*corners[(k + 1) % 3], *corners[(k + 2) % 3], o, ctx.originError, d, ctx.directionError);
+    };
+    Bounded e[3];
+    int edgesKnown = 0;
+    // A triangle whose unit normal no ray has needed yet: two edges of certainly opposite signs
+    // are a miss whatever the sign of d . N (one of them is opposite to it, or it is zero), so
+    // the normal is worked out only for a ray that passes that test. What follows then is the
+    // same test as for any triangle, with the same edge values.
+    if (m_normalState.load(std::memory_order_acquire) != kNormalReady) {
+        bool positive = false, negative = false;
+        for (int k = 0; k < 3; ++k) {
+            e[k] = edge(k);
+            positive = positive || e[k].certainlyPositive();
+            negative = negative || e[k].certainlyNegative();
+            if (positive && negative) return std::nullopt;
+        }
+        edgesKnown = 3;
+    }
+    // d . N and (a - o) . N with the unit normal: t is their quotient whatever N's length.
+    const glm::dvec3 unit = unitNormal();
+    const Bounded dn = dotWithNormal(d, glm::dvec3(ctx.directionError), unit, kUnitNormalError);
+    int sn = certainSign(dn);
     // Each edge in turn: most rays a structure offers a triangle miss it, and the first edge
     // that certainly has the wrong sign settles that.
-    const glm::dvec3* const corners[3] = {&a, &b, &c};
-    Bounded e[3];
     bool unsure = sn == 2;
     for (int k = 0; k < 3; ++k) {
-        e[k] = edgeFunction(*corners[(k + 1) % 3], *corners[(k + 2) % 3], o, ctx.originError, d, ctx.directionError);
+        if (k >= edgesKnown) e[k] = edge(k);
         if (sn == 2) continue;
         const int s = certainSign(e[k]);
         if (s == -sn) return std::nullopt;  // certainly outside
@@ -211,7 +254,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
         toA[i] = a[i] - o[i];
         toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError;
     }
-    const Bounded num = dotWithNormal(toA, toAError, m_unitNormal, kUnitNormalError);
+    const Bounded num = dotWithNormal(toA, toAError, unit, kUnitNormalError);
     Bounded t;
     if (dn.certainlyPositive() || dn.certainlyNegative()) {
         t = num / dn;

@@ -11,7 +11,7 @@
 namespace rt {
 
 // The triangles of one mesh and the vertices they share, in one block that the scene owns.
-// The triangles are made in parallel parts (each works out its exact normal as it is made),
+// The triangles are made in parallel parts (each decides whether it is degenerate as it is made),
 // in one allocation aligned to the cache line: a 64-byte triangle then takes exactly one line,
 // which the intersection and the shading of a hit read. Neither moves once made.
 class MeshTriangles {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 
 #include "raytracer/exact.h"
@@ -26,10 +27,12 @@ namespace rt {
 // Its corners are indices into shared vertices (triangle_vertices.h): a mesh's triangles share
 // one array, which outlives them (mesh_triangles.h). Nothing GMP is kept: the exact normal and
 // vertices are rebuilt from the vertices' exact decimals when a decision needs them, and the
-// unit normal, truncated, is worked out once at construction, without GMP when the vertices
-// are plain decimals (decimal_normal.h): every shaded pixel asks for it. 64 bytes, so that a
-// mesh's, aligned, take one cache line each: the intersection and the shading of a hit read
-// one line.
+// unit normal, truncated, is worked out once, without GMP when the vertices are plain decimals
+// (decimal_normal.h), when first asked for (a hit's shading, or a ray that passes the edge
+// tests): most of a mesh's triangles are never hit by a ray an orthographic grid leaves to
+// them, and half are never shaded, so a mesh's construction decides only which are
+// degenerate. 64 bytes, so that a mesh's, aligned, take one cache line each: the intersection
+// and the shading of a hit read one line.
 class Triangle final : public Object3D {
 public:
     // A triangle of its own, its three vertices owned by it.
@@ -43,7 +46,7 @@ public:
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
-    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return m_unitNormal; }
+    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return unitNormal(); }
     std::optional<exact::Depth> exactDepth(const exact::ExactRay& ray, float tmin) const override;
     std::optional<exact::NormalVector> exactNormal(const exact::ExactRay& ray, const exact::ExactHit& hit,
                                                    float tmin) const override;
@@ -62,15 +65,29 @@ private:
     void exactNormal(exact::Rational out[3]) const;
     exact::Rational exactCoordinate(int k, int i) const;
 
-    void computeNormal();
+    // Whether the triangle is degenerate, and for the corners that are not plain decimals its
+    // unit normal at once (GMP either way).
+    void classify();
+    // The unit normal, each component truncated (zero for a degenerate triangle): within
+    // kUnitNormalError of the exact one per component (triangle.cpp). Worked out on the first
+    // call, from any thread; later calls read it.
+    glm::dvec3 unitNormal() const {
+        if (m_normalState.load(std::memory_order_acquire) == kNormalReady) return m_unitNormal;
+        return firstUnitNormal();
+    }
+    glm::dvec3 firstUnitNormal() const;
+    glm::dvec3 exactUnitNormal() const;
 
     const TriangleVertices* m_vertices;
     uint32_t m_index[3];
     bool m_degenerate = false;
     bool m_ownsVertices = false;  // a triangle of its own: its three vertices are deleted with it
-    // The unit normal, each component truncated (zero for a degenerate triangle): within
-    // kUnitNormalError of the exact one per component (triangle.cpp).
-    glm::dvec3 m_unitNormal{0.0};
+    // m_unitNormal is written by the one thread that moves the state from kNormalUnknown to
+    // kNormalStoring, and read only once the state is kNormalReady (release, acquire): another
+    // thread that finds it not ready works the same normal out for itself.
+    static constexpr uint8_t kNormalUnknown = 0, kNormalStoring = 1, kNormalReady = 2;
+    mutable std::atomic<uint8_t> m_normalState{kNormalUnknown};
+    mutable glm::dvec3 m_unitNormal{0.0};
 };
 
 }  // namespace rt

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "raytracer/hit.h"
 #include "raytracer/mesh_triangles.h"
@@ -52,6 +54,41 @@ TEST(MeshTriangles, ManyFacesInOrderAlignedWithTheirOwnNormals) {
     }
     EXPECT_TRUE(mesh[12345].degenerate());
     EXPECT_FALSE(mesh[0].degenerate());
+}
+
+// A triangle works its unit normal out when first asked: asked from several threads at once,
+// every thread gets the normal the same triangle gives on its own, before and after.
+TEST(MeshTriangles, TheUnitNormalAskedFromSeveralThreadsAtOnce) {
+    std::mt19937_64 rng(12);
+    std::uniform_int_distribution<int64_t> coordinate(-3000000, 3000000);
+    TriangleVertices vertices;
+    std::vector<SceneVec3> corners;
+    const size_t kVertices = 600;
+    for (size_t v = 0; v < kVertices; ++v) {
+        corners.emplace_back(decimal(coordinate(rng), -6), decimal(coordinate(rng), -6), decimal(coordinate(rng), -6));
+        vertices.add(corners.back());
+    }
+    std::vector<std::array<uint32_t, 3>> faces(20000);
+    std::uniform_int_distribution<uint32_t> index(0, kVertices - 1);
+    for (auto& f : faces) f = {index(rng), index(rng), index(rng)};
+    MeshTriangles mesh(std::move(vertices), faces, nullptr);
+    const Ray ray({0, 0, 10}, {0, 0, -1});
+    constexpr int kThreads = 4;
+    std::vector<std::vector<glm::dvec3>> seen(kThreads, std::vector<glm::dvec3>(faces.size()));
+    std::vector<std::thread> threads;
+    for (int k = 0; k < kThreads; ++k)
+        threads.emplace_back([&, k] {
+            Hit hit;
+            for (size_t i = 0; i < faces.size(); ++i) seen[static_cast<size_t>(k)][i] = mesh[i].normalAt(ray, hit, 0.0f);
+        });
+    for (std::thread& t : threads) t.join();
+    Hit hit;
+    for (size_t i = 0; i < faces.size(); ++i) {
+        const Triangle alone(corners[faces[i][0]], corners[faces[i][1]], corners[faces[i][2]], nullptr);
+        const glm::dvec3 expected = alone.normalAt(ray, hit, 0.0f);
+        for (int k = 0; k < kThreads; ++k) ASSERT_EQ(seen[static_cast<size_t>(k)][i], expected) << i;
+        ASSERT_EQ(mesh[i].normalAt(ray, hit, 0.0f), expected) << i;
+    }
 }
 
 TEST(MeshTriangles, AnEmptyMeshHasNoTriangles) {
