@@ -57,11 +57,40 @@ void Triangle::exactNormal(exact::Rational out[3]) const {
     out[2] = e1[0] * e2[1] - e1[1] * e2[0];
 }
 
-// Whether the triangle is degenerate, exactly: from 128-bit integers for plain decimal
-// vertices (decimal_normal.h), which leave the unit normal for later; from GMP rationals for
-// any other (long decimals, magnitudes too far apart), which give the unit normal too, as
-// exact::unitVector rounds.
+namespace {
+
+// Whether (b - a) x (c - a) of the exact corners is certainly not zero, from their nearest
+// doubles: some component of the cross product as doubles compute it exceeds its error bound.
+// The bound, with u the unit roundoff, mX the largest |coordinate| of corner X and mP, mQ the
+// largest |component| of the computed edges P = b - a, Q = c - a: each edge component within
+// dP = u (ma + mb + mP) of the exact one (two rounded corners, the subtraction), likewise dQ;
+// a cross product component within 2 (mP dQ + mQ dP + dP dQ) (the inputs) + 4u mP mQ (two
+// products and a difference rounded), as in edgeFunction below; 1 + 32u covers the roundings
+// of the bound itself, and the slack any underflow. Nearly every triangle of a mesh passes:
+// only the rest need the exact test.
+bool certainlyNotDegenerate(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    const glm::dvec3 P = b - a, Q = c - a;
+    const double cx = P[1] * Q[2] - P[2] * Q[1];
+    const double cy = P[2] * Q[0] - P[0] * Q[2];
+    const double cz = P[0] * Q[1] - P[1] * Q[0];
+    auto largest = [](const glm::dvec3& x) { return std::max({std::fabs(x[0]), std::fabs(x[1]), std::fabs(x[2])}); };
+    const double ma = largest(a), mb = largest(b), mc = largest(c), mP = largest(P), mQ = largest(Q);
+    const double dP = kUnitRoundoff * (ma + mb + mP);
+    const double dQ = kUnitRoundoff * (ma + mc + mQ);
+    const double bound = (2 * (mP * dQ + mQ * dP + dP * dQ) + 4 * kUnitRoundoff * (mP * mQ)) * (1 + 32 * kUnitRoundoff) +
+                         16 * kUnderflowSlack;
+    return std::max({std::fabs(cx), std::fabs(cy), std::fabs(cz)}) > bound;
+}
+
+}  // namespace
+
+// Whether the triangle is degenerate, exactly: certainly not for nearly every triangle, from
+// its corners' doubles (certainlyNotDegenerate), which leave the unit normal for later; for
+// the rest from 128-bit integers for plain decimal vertices (decimal_normal.h), from GMP
+// rationals for any other (long decimals, magnitudes too far apart), which give the unit
+// normal too, as exact::unitVector rounds.
 void Triangle::classify() {
+    if (certainlyNotDegenerate(vertex(0), vertex(1), vertex(2))) return;
     const std::array<ExactValue, 3>* const v[3] = {&m_vertices->exact[m_index[0]], &m_vertices->exact[m_index[1]],
                                                     &m_vertices->exact[m_index[2]]};
     if (const auto n = decimalNormal(v)) {

@@ -91,6 +91,26 @@ TEST(MeshTriangles, TheUnitNormalAskedFromSeveralThreadsAtOnce) {
     }
 }
 
+// Degeneracy is exact: corners in a line as decimals (whose doubles are not: 0.1 + 0.2 is not
+// 0.3 in doubles) make a degenerate triangle, and corners off the line by far less than the
+// doubles' rounding do not.
+TEST(MeshTriangles, DegenerateExactlyWhateverTheDoublesSay) {
+    auto number = [](const char* text) {
+        SceneNumber n;
+        EXPECT_EQ(parseSceneNumber(text, n), NumberStatus::Ok);
+        return n;
+    };
+    auto corner = [&](const char* x, const char* y, const char* z) { return SceneVec3(number(x), number(y), number(z)); };
+    const SceneVec3 origin = corner("0", "0", "0");
+    const SceneVec3 p = corner("0.1", "0.2", "0.3");
+    EXPECT_TRUE(Triangle(p, corner("0.2", "0.4", "0.6"), corner("0.3", "0.6", "0.9"), nullptr).degenerate());
+    EXPECT_TRUE(Triangle(origin, p, corner("0.7", "1.4", "2.1"), nullptr).degenerate());
+    EXPECT_TRUE(Triangle(p, p, corner("1", "2", "3"), nullptr).degenerate());
+    EXPECT_FALSE(Triangle(origin, p, corner("0.7", "1.4", "2.1000000000000000000001"), nullptr).degenerate());
+    EXPECT_FALSE(Triangle(p, corner("0.2", "0.4", "0.6000000000000001"), corner("0.3", "0.6", "0.9"), nullptr).degenerate());
+    EXPECT_FALSE(Triangle(origin, corner("1", "0", "0"), corner("0", "1", "0"), nullptr).degenerate());
+}
+
 TEST(MeshTriangles, AnEmptyMeshHasNoTriangles) {
     const MeshTriangles mesh(TriangleVertices{}, {}, nullptr);
     EXPECT_EQ(mesh.size(), 0u);
