@@ -59,11 +59,16 @@ void Triangle::exactNormal(exact::Rational out[3]) const {
 
 namespace {
 
+// What rounding a decimal to a subnormal double may cost at most, twice (two corners): there
+// the error is absolute, 2^-1075, not relative to the magnitude.
+constexpr double kSubnormalRounding = 0x1p-1074;
+
 // Whether (b - a) x (c - a) of the exact corners is certainly not zero, from their nearest
 // doubles: some component of the cross product as doubles compute it exceeds its error bound.
 // The bound, with u the unit roundoff, mX the largest |coordinate| of corner X and mP, mQ the
 // largest |component| of the computed edges P = b - a, Q = c - a: each edge component within
-// dP = u (ma + mb + mP) of the exact one (two rounded corners, the subtraction), likewise dQ;
+// dP = u (ma + mb + mP) + 2^-1074 of the exact one (two rounded corners, each within u of its
+// magnitude or, if subnormal, within 2^-1075 absolutely; the subtraction), likewise dQ;
 // a cross product component within 2 (mP dQ + mQ dP + dP dQ) (the inputs) + 4u mP mQ (two
 // products and a difference rounded), as in edgeFunction below; 1 + 32u covers the roundings
 // of the bound itself, and the slack any underflow. Nearly every triangle of a mesh passes:
@@ -75,8 +80,8 @@ bool certainlyNotDegenerate(const glm::dvec3& a, const glm::dvec3& b, const glm:
     const double cz = P[0] * Q[1] - P[1] * Q[0];
     auto largest = [](const glm::dvec3& x) { return std::max({std::fabs(x[0]), std::fabs(x[1]), std::fabs(x[2])}); };
     const double ma = largest(a), mb = largest(b), mc = largest(c), mP = largest(P), mQ = largest(Q);
-    const double dP = kUnitRoundoff * (ma + mb + mP);
-    const double dQ = kUnitRoundoff * (ma + mc + mQ);
+    const double dP = kUnitRoundoff * (ma + mb + mP) + kSubnormalRounding;
+    const double dQ = kUnitRoundoff * (ma + mc + mQ) + kSubnormalRounding;
     const double bound = (2 * (mP * dQ + mQ * dP + dP * dQ) + 4 * kUnitRoundoff * (mP * mQ)) * (1 + 32 * kUnitRoundoff) +
                          16 * kUnderflowSlack;
     return std::max({std::fabs(cx), std::fabs(cy), std::fabs(cz)}) > bound;
@@ -171,8 +176,9 @@ namespace {
 // bound on its error worked out from the magnitudes at the end, instead of a bound carried
 // through each of the 17 operations (a third of the cost). With u the unit roundoff,
 // mp = max |p_i|, mP = max |P_i| and likewise for q:
-//  - |P_i - P*_i| <= u mp + eo + u mP =: dP (the rounded vertex, the origin's error, the
-//    subtraction), likewise dQ;
+//  - |P_i - P*_i| <= u mp + 2^-1074 + eo + u mP =: dP (the rounded vertex, within u of its
+//    magnitude or, if subnormal, 2^-1075 absolutely; the origin's error; the subtraction),
+//    likewise dQ;
 //  - a cross product component errs by at most 2 (mP dQ + mQ dP + dP dQ) (the inputs) plus
 //    4u mP mQ (two products and a difference rounded): errC, bounded by 5u mP mQ there;
 //  - the dot product with d (each component within ed) errs by at most
@@ -192,8 +198,8 @@ Bounded edgeFunction(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3&
     const double mq = std::max({std::fabs(q[0]), std::fabs(q[1]), std::fabs(q[2])});
     const double mP = std::max({std::fabs(P0), std::fabs(P1), std::fabs(P2)});
     const double mQ = std::max({std::fabs(Q0), std::fabs(Q1), std::fabs(Q2)});
-    const double dP = kUnitRoundoff * (mp + mP) + eo;
-    const double dQ = kUnitRoundoff * (mq + mQ) + eo;
+    const double dP = kUnitRoundoff * (mp + mP) + eo + kSubnormalRounding;
+    const double dQ = kUnitRoundoff * (mq + mQ) + eo + kSubnormalRounding;
     const double errC = 2 * (mP * dQ + mQ * dP + dP * dQ) + 5 * kUnitRoundoff * (mP * mQ);
     const double ad0 = std::fabs(d[0]), ad1 = std::fabs(d[1]), ad2 = std::fabs(d[2]);
     const double ac0 = std::fabs(cx), ac1 = std::fabs(cy), ac2 = std::fabs(cz);
@@ -281,7 +287,7 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     glm::dvec3 toA, toAError;
     for (int i = 0; i < 3; ++i) {
         toA[i] = a[i] - o[i];
-        toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError;
+        toAError[i] = kUnitRoundoff * (std::fabs(a[i]) + std::fabs(toA[i])) + ctx.originError + kSubnormalRounding;
     }
     const Bounded num = dotWithNormal(toA, toAError, unit, kUnitNormalError);
     Bounded t;

@@ -111,6 +111,21 @@ TEST(MeshTriangles, DegenerateExactlyWhateverTheDoublesSay) {
     EXPECT_FALSE(Triangle(origin, corner("1", "0", "0"), corner("0", "1", "0"), nullptr).degenerate());
 }
 
+// Corners whose doubles are subnormal are rounded absolutely, not relatively: 3e-324 and
+// 4e-324 both round to 2^-1074, so the doubles of these corners, exactly in a line, are not,
+// by far more than a bound relative to the small corner's magnitude allows.
+TEST(MeshTriangles, DegenerateExactlyWithSubnormalCorners) {
+    auto coordinate = [](int64_t significand, int32_t exponent, double nearest) {
+        return SceneNumber(nearest, ExactValue::fromDecimal(significand, exponent));
+    };
+    const SceneVec3 origin(0.0, 0.0, 0.0);
+    const SceneVec3 tiny(coordinate(3, -324, 0x1p-1074), coordinate(4, -324, 0x1p-1074), coordinate(0, 0, 0.0));
+    const SceneVec3 large(coordinate(3, 24, 3e24), coordinate(4, 24, 4e24), coordinate(0, 0, 0.0));
+    EXPECT_TRUE(Triangle(origin, tiny, large, nullptr).degenerate());
+    const SceneVec3 off(coordinate(3, 24, 3e24), coordinate(41, 23, 4.1e24), coordinate(0, 0, 0.0));
+    EXPECT_FALSE(Triangle(origin, tiny, off, nullptr).degenerate());
+}
+
 TEST(MeshTriangles, AnEmptyMeshHasNoTriangles) {
     const MeshTriangles mesh(TriangleVertices{}, {}, nullptr);
     EXPECT_EQ(mesh.size(), 0u);
