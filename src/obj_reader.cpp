@@ -330,6 +330,20 @@ ObjMesh parseObjInParallel(std::string_view text, const std::string& fileName) {
     return parseObj(text, fileName);
 }
 
-ObjMesh loadObj(const std::string& path) { return parseObjInParallel(readTextFile(path, "mesh"), path); }
+// Mapped rather than copied: a million triangles are 37 MB of text, whose copy and the zeroed
+// pages it needs cost a tenth of the parse. A mapping another one's guard leaves unguarded
+// (a mesh of a scene itself mapped) could crash at a truncation: then the text is copied.
+ObjMesh loadObj(const std::string& path) {
+    const MappedTextFile file(path, "mesh");
+    if (!file.truncationSafe()) return parseObjInParallel(readTextFile(path, "mesh"), path);
+    try {
+        ObjMesh mesh = parseObjInParallel(file.text(), path);
+        file.checkUnchanged();
+        return mesh;
+    } catch (...) {
+        file.checkUnchanged();  // an error in zeros where the file was cut: say that instead
+        throw;
+    }
+}
 
 }  // namespace rt

@@ -32,6 +32,9 @@ public:
     std::string_view text() const { return {m_data, m_size}; }
     // Throws if a page of the text was lost to a truncation (then the text read had zeros).
     void checkUnchanged() const;
+    // Whether a truncation of the file cannot make reading the text crash: it was copied, is
+    // empty, or is the guarded mapping (false while another mapping holds the guard).
+    bool truncationSafe() const { return m_copy != nullptr || m_data == nullptr || m_guarded; }
 
 private:
     std::string m_named;  // "<what> 'path'", for the error

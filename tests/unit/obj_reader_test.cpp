@@ -4,10 +4,14 @@
 
 #include <bit>
 #include <cstdint>
+#include <fstream>
+#include <optional>
 #include <string>
 
 #include "raytracer/diagnostics.h"
 #include "raytracer/obj_reader.h"
+#include "raytracer/text_file.h"
+#include "test_temp_dir.h"
 
 namespace rt {
 namespace {
@@ -70,6 +74,30 @@ TEST(ObjReaderInParallel, GivesTheMeshOfTheOnePassReader) {
         ASSERT_TRUE(parts.vertices.exact[i] == one.vertices.exact[i]) << i;
     }
     for (size_t i = 0; i < one.faces.size(); ++i) ASSERT_EQ(parts.faces[i], one.faces[i]) << i;
+}
+
+// loadObj maps a large file, or copies it while another mapping (a scene's) holds the guard
+// against truncation: the same mesh either way, the one parseObj reads from its text.
+TEST(ObjReaderFile, MappedOrCopiedGivesTheMeshOfItsText) {
+    testing::TempDir dir;
+    const std::string text = largeObj(20000);
+    ASSERT_GT(text.size(), MappedTextFile::kCopiedBelow);
+    std::ofstream(dir.file("m.obj"), std::ios::binary) << text;
+    std::ofstream(dir.file("scene.txt"), std::ios::binary) << std::string(MappedTextFile::kCopiedBelow, ' ');
+    const ObjMesh one = parseObj(text, "m.obj");
+    for (const bool sceneMapped : {false, true}) {
+        std::optional<MappedTextFile> scene;
+        if (sceneMapped) scene.emplace(dir.file("scene.txt"), "scene");
+        EXPECT_EQ(MappedTextFile(dir.file("m.obj"), "mesh").truncationSafe(), !sceneMapped);
+        const ObjMesh loaded = loadObj(dir.file("m.obj"));
+        ASSERT_EQ(loaded.vertices.size(), one.vertices.size());
+        ASSERT_EQ(loaded.faces.size(), one.faces.size());
+        for (size_t i = 0; i < one.vertices.size(); ++i) {
+            ASSERT_EQ(loaded.vertices.positions[i], one.vertices.positions[i]) << i;
+            ASSERT_TRUE(loaded.vertices.exact[i] == one.vertices.exact[i]) << i;
+        }
+        for (size_t i = 0; i < one.faces.size(); ++i) ASSERT_EQ(loaded.faces[i], one.faces[i]) << i;
+    }
 }
 
 TEST(ObjReaderInParallel, ReportsTheFirstErrorAsTheOnePassReaderDoes) {
