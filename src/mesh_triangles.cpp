@@ -29,8 +29,11 @@ MeshTriangles::MeshTriangles(TriangleVertices vertices, const std::vector<std::a
     });
 }
 
+// A mesh's triangles own nothing (their corners are this block's vertices, the rest plain
+// values): their destructors would do nothing but read each one's cache line once more, a
+// million at the exit of a large scene. The block is released without running them, which the
+// language allows when nothing depends on a destructor's effects.
 MeshTriangles::~MeshTriangles() {
-    for (size_t i = 0; i < m_count; ++i) m_triangles[i].~Triangle();
     if (m_triangles) ::operator delete(m_triangles, kCacheLine);
 }
 
