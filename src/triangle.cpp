@@ -186,18 +186,31 @@ namespace {
 //    sums rounded; 4u used);
 // and evaluating that bound (about 20 roundings of non-negative terms) is covered by the
 // factor 1 + 32u, which exceeds (1 + u)^20, plus the underflow slack of each product.
-Bounded edgeFunction(const glm::dvec3& p, const glm::dvec3& q, const glm::dvec3& o, double eo,
-                     const glm::dvec3& d, double ed) {
-    const double P0 = p[0] - o[0], P1 = p[1] - o[1], P2 = p[2] - o[2];
-    const double Q0 = q[0] - o[0], Q1 = q[1] - o[1], Q2 = q[2] - o[2];
+// Each corner is in two edges: what the bound needs of it (P, mp, mP) is worked out once per
+// ray (SeenFromOrigin), the same values each edge would compute.
+struct SeenFromOrigin {
+    double P0, P1, P2;  // corner - o
+    double mp, mP;      // max |corner_i|, max |P_i|
+};
+
+SeenFromOrigin seenFrom(const glm::dvec3& p, const glm::dvec3& o) {
+    SeenFromOrigin s;
+    s.P0 = p[0] - o[0];
+    s.P1 = p[1] - o[1];
+    s.P2 = p[2] - o[2];
+    s.mp = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])});
+    s.mP = std::max({std::fabs(s.P0), std::fabs(s.P1), std::fabs(s.P2)});
+    return s;
+}
+
+Bounded edgeFunction(const SeenFromOrigin& p, const SeenFromOrigin& q, double eo, const glm::dvec3& d, double ed) {
+    const double P0 = p.P0, P1 = p.P1, P2 = p.P2;
+    const double Q0 = q.P0, Q1 = q.P1, Q2 = q.P2;
     const double cx = P1 * Q2 - P2 * Q1;
     const double cy = P2 * Q0 - P0 * Q2;
     const double cz = P0 * Q1 - P1 * Q0;
     const double value = d[0] * cx + d[1] * cy + d[2] * cz;
-    const double mp = std::max({std::fabs(p[0]), std::fabs(p[1]), std::fabs(p[2])});
-    const double mq = std::max({std::fabs(q[0]), std::fabs(q[1]), std::fabs(q[2])});
-    const double mP = std::max({std::fabs(P0), std::fabs(P1), std::fabs(P2)});
-    const double mQ = std::max({std::fabs(Q0), std::fabs(Q1), std::fabs(Q2)});
+    const double mp = p.mp, mq = q.mp, mP = p.mP, mQ = q.mP;
     const double dP = kUnitRoundoff * (mp + mP) + eo + kSubnormalRounding;
     const double dQ = kUnitRoundoff * (mq + mQ) + eo + kSubnormalRounding;
     const double errC = 2 * (mP * dQ + mQ * dP + dP * dQ) + 5 * kUnitRoundoff * (mP * mQ);
@@ -236,9 +249,9 @@ std::optional<Bounded> Triangle::parameter(const Ray& r, float tmin) const {
     const glm::dvec3& a = vertex(0);
     const glm::dvec3& b = vertex(1);
     const glm::dvec3& c = vertex(2);
-    const glm::dvec3* const corners[3] = {&a, &b, &c};
+    const SeenFromOrigin seen[3] = {seenFrom(a, o), seenFrom(b, o), seenFrom(c, o)};
     auto edge = [&](int k) {
-        return edgeFunction(*corners[(k + 1) % 3], *corners[(k + 2) % 3], o, ctx.originError, d, ctx.directionError);
+        return edgeFunction(seen[(k + 1) % 3], seen[(k + 2) % 3], ctx.originError, d, ctx.directionError);
     };
     Bounded e[3];
     int edgesKnown = 0;
