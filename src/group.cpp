@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/back_faces.h"
 #include "raytracer/bvh.h"
 #include "raytracer/flattening.h"
 #include "raytracer/image_plane_grid.h"
@@ -31,6 +32,8 @@ struct Group::Accel {
 Group::Group(int numObjects) : m_numObjects(numObjects) {
     if (numObjects < 0) throw std::invalid_argument("a group cannot have a negative size");
 }
+
+bool Group::showsNoBackFaces(const Viewpoint& viewpoint) const { return allShowNoBackFaces(m_objects, viewpoint); }
 
 Object3D* Group::getObject(int index) const {
     if (index < 0 || static_cast<size_t>(index) >= m_objects.size()) return nullptr;

@@ -8,6 +8,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "raytracer/back_faces.h"
 #include "raytracer/depth_order.h"
 #include "raytracer/flattening.h"
 #include "raytracer/plain_sphere_block.h"
@@ -434,6 +435,10 @@ int compareDepths(const Ray& ray, const DepthOrigin* originA, Bounded offsetA, c
         if (da && db) return exact::compare(exactRay, *da, *db);
     }
     return tA.value < tB.value ? -1 : tA.value > tB.value ? 1 : 0;
+}
+
+bool Sphere::showsNoBackFaces(const Viewpoint& viewpoint) const {
+    return sphereShowsNoBackFaces(viewpoint, m_center, m_radius);
 }
 
 // A sphere flattens as a sphere: the accelerators call its kernel (nearestT) directly.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include <glm/geometric.hpp>
@@ -118,6 +119,25 @@ void Transform::flattenBelow(const TransformFrame& frame, Transform& owner) cons
         std::vector<FlatPrimitive>& found = below.primitives();
         for (; taken < found.size(); ++taken) owner.m_flattened.emplace_back(frame, *found[taken].object);
     }
+}
+
+bool Transform::showsNoBackFaces(const Viewpoint& above) const {
+    // Under a camera whose nearer root counts, a transformed sphere's shading keeps its normal
+    // (as it always has): only a single viewpoint is taken into object space.
+    if (above.nearerRootCounts || !above.worldRay || !m_child) return false;
+    // This frame composed with those above, as the flattening composes them. Facing survives
+    // the matrix: with d' = M^-1 d and n = (M^-1)^T n', d.n = d'.n'.
+    std::optional<TransformFrame> composed;
+    const TransformFrame& frame = above.frame ? composed.emplace(*above.frame, m_frame) : m_frame;
+    if (!frame.wellConditioned()) return false;
+    TransformFrame::ObjectSpace space;
+    const Ray inside = frame.objectRay(*above.worldRay, space);
+    Viewpoint below;
+    below.origin = inside.getOrigin();
+    below.originError = space.context.originError;
+    below.frame = &frame;
+    below.worldRay = above.worldRay;
+    return m_child->showsNoBackFaces(below);
 }
 
 // The scene grammar's rule (scene_grammar.h): the transformations, composed in the course's

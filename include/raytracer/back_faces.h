@@ -1,8 +1,14 @@
 #pragma once
 
+#include <vector>
+
+#include <glm/vec3.hpp>
+
 namespace rt {
 
+class Object3D;
 struct Scene;
+struct Viewpoint;
 
 // Whether any hit of a render of the scene may be back-facing, as the camera's rays are
 // intersected now (Camera::setArithmetic): where none can be, and there are no lights, a
@@ -24,6 +30,21 @@ struct Scene;
 // frames well conditioned enough that the bounds there stay finite too
 // (TransformFrame::wellConditioned); an orthographic camera's scene with a Transform is
 // shaded from the normal as before.
+//
+// The objects answer for themselves (Object3D::showsNoBackFaces, asked of the root): a sphere
+// with sphereShowsNoBackFaces, a group with allShowNoBackFaces over its children, a transform
+// by asking its child in its object space. The camera gives the viewpoint: its tmin, and the
+// point its rays start from (Camera::singleViewpoint) if it has one.
 bool backFacesPossible(const Scene& scene);
+
+// A sphere's answer (its centre and radius the doubles nearest its decimals, within u of
+// them): for a viewpoint whose nearer root counts, true; else whether the exact viewpoint lies
+// strictly outside the exact sphere, in the viewpoint's space, with the magnitudes that keep
+// Sphere::normalError finite; false where it cannot tell.
+bool sphereShowsNoBackFaces(const Viewpoint& viewpoint, const glm::dvec3& center, double radius);
+// A group's answer: whether every one of objects (null slots aside) shows no back faces. A long
+// list (a million spheres) is split over the processors, each part stopping once any has
+// found one that may.
+bool allShowNoBackFaces(const std::vector<Object3D*>& objects, const Viewpoint& viewpoint);
 
 }  // namespace rt

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -34,6 +35,9 @@ public:
     // The context of its rays if they are all parallel (RayContext::parallel set), whose rays
     // parallelRay then makes from the context alone, with no virtual call; else null.
     virtual const RayContext* parallelRayContext() const { return nullptr; }
+    // The one point every ray it makes starts from (within its rays' originError of the exact
+    // one), if there is one: a perspective camera's centre. Else nullopt (the default).
+    virtual std::optional<glm::dvec3> singleViewpoint() const { return std::nullopt; }
 };
 
 // The ray of a context with parallel rays for an exact screen point. u = (x - 1/2) size with

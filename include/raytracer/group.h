@@ -49,6 +49,8 @@ public:
                                            float tmin) const override;
     // A group flattens into its children: it is frozen from then on.
     void appendPrimitives(Flattening& into) override;
+    // Whether every child shows none (back_faces.h).
+    bool showsNoBackFaces(const Viewpoint& viewpoint) const override;
 
     // Flattens the primitives below the group now rather than at the first intersect().
     void build();

@@ -12,6 +12,22 @@ namespace rt {
 
 class Flattening;
 class Material;
+class TransformFrame;
+
+// Where a camera's rays come from, as the object space of an object below transforms sees it:
+// what Object3D::showsNoBackFaces is asked with (back_faces.h).
+struct Viewpoint {
+    // The camera's tmin is minus infinity: every hit is its ray's nearer root, wherever the
+    // ray starts (the fields below are then unused).
+    bool nearerRootCounts = false;
+    // Else the one point every ray starts from (Camera::singleViewpoint).
+    glm::dvec3 origin{0.0};  // within originError, per coordinate, of the exact point
+    double originError = 0;
+    // The object space's map from the world, the frames of the transforms above composed as
+    // the flattening composes them; null: the world itself.
+    const TransformFrame* frame = nullptr;
+    const Ray* worldRay = nullptr;  // one of the camera's rays, which a frame takes into its space
+};
 
 // Anything a ray can hit.
 class Object3D {
@@ -73,6 +89,13 @@ public:
     // Whether exactNormal does not depend on the ray (a plane's, a triangle's): shading
     // decisions that depend on nothing else may then be made once for the object.
     virtual bool hasConstantNormal() const { return false; }
+
+    // Whether no exact hit of the camera's rays (from viewpoint) on any primitive below this
+    // object is back-facing, each such hit within magnitudes where normalError is finite:
+    // back_faces.h says why that lets a render skip the back-face test. Each kind of object
+    // answers for itself (a sphere that the viewpoint is certainly outside of; a group or a
+    // transform for what is below it); false, the default, where it cannot tell.
+    virtual bool showsNoBackFaces(const Viewpoint& /*viewpoint*/) const { return false; }
 
     const Material* getMaterial() const { return m_material; }
 

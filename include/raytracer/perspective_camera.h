@@ -32,6 +32,7 @@ public:
     exact::ExactRay exactRay(const ScreenSample& sample) const override;
     std::optional<exact::Vec3> exactViewDirection(const exact::ExactRay& ray) const override;
     void setArithmetic(const RayArithmetic& arithmetic) override;
+    std::optional<glm::dvec3> singleViewpoint() const override { return centerDouble(); }
 
     double tanHalfAngle() const { return m_tanHalf; }
     const RayContext& context() const { return m_context; }

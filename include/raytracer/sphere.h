@@ -59,6 +59,8 @@ public:
     std::optional<Bounded> nearestT(const Ray& r, float tmin) const;
 
     void appendPrimitives(Flattening& into) override;
+    // None where the nearer root counts or the viewpoint is certainly outside it (back_faces.h).
+    bool showsNoBackFaces(const Viewpoint& viewpoint) const override;
     // Another sphere with the same exact geometry (a final class: the type test is exact).
     bool hasSameExactSurface(const Object3D& other) const override {
         return typeid(other) == typeid(Sphere) && hasSameExactGeometry(static_cast<const Sphere&>(other));

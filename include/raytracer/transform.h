@@ -36,6 +36,10 @@ public:
     // seen through the composed frames of this transform and those below it (made once, kept
     // here); the groups below are flattened with it.
     void appendPrimitives(Flattening& into) override;
+    // The child's answer in object space: the viewpoint through this frame composed with those
+    // above it, for a frame well conditioned enough that the child's bounds stay finite (and
+    // false where the nearer root counts: there the shading keeps its normal, as it always has).
+    bool showsNoBackFaces(const Viewpoint& viewpoint) const override;
 
     Object3D* child() const { return m_child; }
     const TransformFrame& frame() const { return m_frame; }

@@ -2,10 +2,15 @@
 // and only the exact method's hits are known to be the near root.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <string>
+#include <vector>
 
 #include "raytracer/back_faces.h"
 #include "raytracer/intersection_method.h"
+#include "raytracer/object3d.h"
+#include "raytracer/orthographic_camera.h"
+#include "raytracer/perspective_camera.h"
 #include "raytracer/renderer.h"
 #include "raytracer/scene_parser.h"
 
@@ -22,6 +27,26 @@ std::string perspectiveAt(const std::string& center) {
 std::string sphereGroup(const std::string& spheres, int count) {
     return "Group { numObjects " + std::to_string(count) + " MaterialIndex 0 " + spheres + " }\n";
 }
+
+// An object of a kind the analysis has never heard of, which answers for itself (and counts
+// how often it was asked).
+class SelfDeclared final : public Object3D {
+public:
+    explicit SelfDeclared(bool showsNone) : m_showsNone(showsNone) {}
+    bool intersect(const Ray&, Hit&, float) override { return false; }
+    BoundingBox boundingBox() const override { return {}; }
+    glm::dvec3 normalAt(const Ray&, const Hit&, float) const override { return {0, 0, 1}; }
+    bool showsNoBackFaces(const Viewpoint& viewpoint) const override {
+        asked.fetch_add(1, std::memory_order_relaxed);
+        lastNearerRootCounts = viewpoint.nearerRootCounts;
+        return m_showsNone;
+    }
+    mutable std::atomic<int> asked{0};
+    mutable bool lastNearerRootCounts = false;
+
+private:
+    bool m_showsNone;
+};
 
 bool possible(const std::string& text, IntersectionMethod method = IntersectionMethod::Exact) {
     Scene scene = parseScene(text, "scene.txt");
@@ -118,6 +143,65 @@ TEST(BackFacesArePossible, BelowATransformUnderAnOrthographicCamera) {
     // As before: a transformed sphere's shading there keeps its normal.
     EXPECT_TRUE(possible("OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }\n" + kMaterial +
                          sphereGroup("Transform { UniformScale 2 Sphere { center 0 0 0 radius 1 } }", 1)));
+}
+
+TEST(BackFaces, EachObjectAnswersForItself) {
+    // The root's only object replaced by one of a kind the analysis does not know: its own
+    // answer decides, under either camera.
+    for (const std::string& camera : {perspectiveAt("0 0 10"),
+                                     "OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }\n" + kMaterial}) {
+        for (const bool showsNone : {true, false}) {
+            Scene scene = parseScene(camera + sphereGroup("Sphere { center 0 0 0 radius 1 }", 1), "scene.txt");
+            scene.camera->setArithmetic(arithmeticOf(IntersectionMethod::Exact));
+            SelfDeclared object(showsNone);
+            scene.root->addObject(0, &object);
+            EXPECT_EQ(backFacesPossible(scene), !showsNone) << camera;
+            EXPECT_EQ(object.asked.load(), 1);
+            EXPECT_EQ(object.lastNearerRootCounts, scene.camera->getTMin() < 0) << camera;
+        }
+    }
+}
+
+TEST(BackFaces, ALongListIsWalkedInPartsAndStopsAtOneThatMayShowABack) {
+    // More than two parts' worth (2^18 each): the walk is split, and a part that finds one
+    // object that may show a back face stops the others.
+    SelfDeclared none(true), may(false);
+    const size_t n = 3 * (size_t{1} << 18) + 5;
+    std::vector<Object3D*> objects(n, &none);
+    objects[7] = nullptr;  // an empty slot is skipped
+    Viewpoint viewpoint;
+    EXPECT_TRUE(allShowNoBackFaces(objects, viewpoint));
+    EXPECT_EQ(none.asked.load(), static_cast<int>(n - 1));
+    for (const size_t at : {size_t{0}, n / 2, n - 1}) {
+        objects[at] = &may;
+        EXPECT_FALSE(allShowNoBackFaces(objects, viewpoint)) << at;
+        objects[at] = &none;
+    }
+    EXPECT_EQ(may.asked.load(), 3);
+}
+
+TEST(BackFaces, ASphereShowsNoneWhereTheNearerRootCountsOrFromOutside) {
+    Viewpoint nearer;
+    nearer.nearerRootCounts = true;
+    nearer.origin = {0, 0, 0};  // unused: inside, yet the nearer root is its front
+    EXPECT_TRUE(sphereShowsNoBackFaces(nearer, {0, 0, 0}, 5));
+    Viewpoint at;
+    at.origin = {0, 0, 3};
+    EXPECT_FALSE(sphereShowsNoBackFaces(at, {0, 0, 0}, 5));  // inside
+    EXPECT_TRUE(sphereShowsNoBackFaces(at, {0, 0, 0}, 2.5));   // outside
+    EXPECT_FALSE(sphereShowsNoBackFaces(at, {0, 0, 0}, 3));    // on it
+    at.originError = 0.75;                                     // the exact point may be at 2.25
+    EXPECT_FALSE(sphereShowsNoBackFaces(at, {0, 0, 0}, 2.5));
+}
+
+TEST(BackFaces, APerspectiveCameraHasOneViewpointAnOrthographicNone) {
+    const Scene perspective = parseScene(perspectiveAt("1 2 10") + sphereGroup("Sphere { center 0 0 0 radius 1 }", 1), "scene.txt");
+    ASSERT_TRUE(perspective.camera->singleViewpoint());
+    EXPECT_EQ(*perspective.camera->singleViewpoint(), glm::dvec3(1, 2, 10));
+    const Scene orthographic = parseScene("OrthographicCamera { center 0 0 10 direction 0 0 -1 up 0 1 0 size 2 }\n" +
+                                              kMaterial + sphereGroup("Sphere { center 0 0 0 radius 1 }", 1),
+                                          "scene.txt");
+    EXPECT_FALSE(orthographic.camera->singleViewpoint());
 }
 
 TEST(BackFaces, RenderFromInsideASphereIsBlackFromOutsideItsColour) {
