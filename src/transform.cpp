@@ -91,13 +91,7 @@ glm::dvec3 Transform::normalAt(const Ray& r, const Hit& hit, float tmin) const {
 BoundingBox Transform::boundingBox() const { return m_frame.worldBox(m_child->boundingBox()); }
 
 void Transform::appendPrimitives(Flattening& into) {
-    {
-        const std::lock_guard lock(m_flattenMutex);
-        if (!m_flattenedOnce) {
-            flattenBelow(m_frame, *this);
-            m_flattenedOnce = true;
-        }
-    }
+    std::call_once(m_flattenOnce, [this] { flattenBelow(m_frame, *this); });
     for (TransformedPrimitive& primitive : m_flattened) into.addPrimitive(primitive);
 }
 

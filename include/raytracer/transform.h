@@ -57,10 +57,11 @@ private:
 
     Object3D* m_child;  // owned by the scene
     TransformFrame m_frame;
-    // What appendPrimitives made, once (under m_flattenMutex): the frames composed with those
-    // of transforms below, and one TransformedPrimitive per primitive below.
-    std::mutex m_flattenMutex;
-    bool m_flattenedOnce = false;
+    // What appendPrimitives made, once (the groups that flatten it may build on different
+    // threads): the frames composed with those of transforms below, and one
+    // TransformedPrimitive per primitive below. (std::call_once's cost per call, which Group
+    // avoids on its per-ray path, does not matter here: once per flattening.)
+    std::once_flag m_flattenOnce;
     std::deque<TransformFrame> m_frames;
     std::deque<TransformedPrimitive> m_flattened;
 };

@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "raytracer/group.h"
@@ -95,6 +97,35 @@ TEST(TransformedPrimitive, TheFlatteningIsMadeOnceForEveryGroupThatHoldsIt) {
     EXPECT_NE(flattenedHit(a), nullptr);
     EXPECT_EQ(a.getObject(), b.getObject());
     EXPECT_EQ(a.getT(), 4.0);
+}
+
+TEST(TransformedPrimitive, GroupsBuiltOnThreadsAtOnceShareOneFlattening) {
+    // Many groups hold one transform and build at the same time: each must see the one list
+    // it made (std::call_once), complete, none a second copy nor a half-made one.
+    std::deque<Sphere> spheres;  // (neither a sphere nor a group moves)
+    for (int k = 0; k < 64; ++k) spheres.emplace_back(SceneVec3{3.0 * k, 0.0, 0.0}, 1.0, &red);
+    Group inner(64);
+    for (int k = 0; k < 64; ++k) inner.addObject(k, &spheres[static_cast<size_t>(k)]);
+    Transform t(ExactMatrix::translate(0, 0, -5), &inner);
+    constexpr int kGroups = 8;
+    std::deque<Group> groups;
+    for (int g = 0; g < kGroups; ++g) groups.emplace_back(1).addObject(0, &t);
+    std::vector<std::thread> threads;
+    for (Group& group : groups) threads.emplace_back([&group] { group.build(); });
+    for (std::thread& thread : threads) thread.join();
+    for (const int k : {0, 31, 63}) {
+        const Ray ray({3.0 * k, 0, 0}, {0, 0, -1});
+        const Object3D* first = nullptr;
+        for (Group& group : groups) {
+            Hit h;
+            ASSERT_TRUE(group.intersect(ray, h, 0.0f)) << k;
+            ASSERT_NE(flattenedHit(h), nullptr);
+            EXPECT_EQ(&flattenedHit(h)->primitive(), &spheres[static_cast<size_t>(k)]);
+            if (!first) first = h.getObject();
+            EXPECT_EQ(h.getObject(), first);
+            EXPECT_EQ(h.getT(), 4.0);
+        }
+    }
 }
 
 TEST(TransformedPrimitive, TheSameSurfaceThroughTheSameFrame) {
