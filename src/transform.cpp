@@ -111,7 +111,7 @@ void Transform::flattenBelow(const TransformFrame& frame, Transform& owner) cons
         }
         object->appendPrimitives(below);
         std::vector<FlatPrimitive>& found = below.primitives();
-        for (; taken < found.size(); ++taken) owner.m_flattened.emplace_back(frame, *found[taken].object);
+        for (; taken < found.size(); ++taken) owner.m_flattened.emplace_back(frame, found[taken]);
     }
 }
 

@@ -9,11 +9,11 @@
 
 namespace rt {
 
-TransformedPrimitive::TransformedPrimitive(const TransformFrame& frame, Object3D& primitive)
-    : Object3D(primitive.getMaterial()),
+TransformedPrimitive::TransformedPrimitive(const TransformFrame& frame, const FlatPrimitive& primitive)
+    : Object3D(primitive.object->getMaterial()),
       m_frame(&frame),
-      m_primitive(&primitive),
-      m_sphere(typeid(primitive) == typeid(Sphere) ? static_cast<const Sphere*>(&primitive) : nullptr) {}
+      m_primitive(primitive.object),
+      m_sphere(primitive.sphere) {}
 
 bool TransformedPrimitive::intersect(const Ray& r, Hit& h, float tmin) {
     if (!m_sphere) return m_frame->intersect(*m_primitive, *this, r, h, tmin);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "raytracer/flat_primitive.h"
 #include "raytracer/object3d.h"
 #include "raytracer/transform_frame.h"
 
@@ -15,9 +16,10 @@ class Sphere;
 // transform in turn). Hits on it name it; it answers for the primitive in world terms.
 class TransformedPrimitive final : public Object3D {
 public:
-    // frame and primitive must outlive it (the Transform that flattened them owns the one,
-    // the scene the other); primitive is a primitive, not a group or a transform.
-    TransformedPrimitive(const TransformFrame& frame, Object3D& primitive);
+    // frame and primitive.object must outlive it (the Transform that flattened them owns the
+    // one, the scene the other); primitive is an entry of a flattening (a primitive, not a
+    // group or a transform), its sphere set where it added itself as one.
+    TransformedPrimitive(const TransformFrame& frame, const FlatPrimitive& primitive);
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
     BoundingBox boundingBox() const override;
