@@ -20,7 +20,21 @@ namespace rt {
 
 namespace {
 
+// A leaf holds at most two primitives, or one sphere (or ball: FloatSphere). The packet walk
+// tests a leaf's box for each ray and then, for a sphere, the sphere itself in float
+// (sphere_miss_filter.h): with one sphere to a leaf, each box is that sphere's own and culls
+// for it alone, which measured faster than the shallower tree of pairs (persp_random_1e5
+// whole process 0.89x cpu, 1e6 0.97x; paired alternating runs, medians). Other primitives
+// have no float filter behind the box: they keep their pairs, and their tree as it was.
 constexpr uint32_t kMaxLeafSize = 2;
+
+bool makesLeaf(const FloatSphere* spheres, uint32_t begin, uint32_t end) {
+    if (end - begin <= 1) return true;
+    if (end - begin > kMaxLeafSize) return false;
+    for (uint32_t i = begin; i < end; ++i)
+        if (spheres[i].radius > 0) return false;  // one the float filter takes
+    return true;
+}
 
 Bvh::Node emptyNode() {
     Bvh::Node node;
@@ -65,18 +79,18 @@ uint32_t splitOf(const uint64_t* keys, uint32_t begin, uint32_t end) {
 // The binary subtree over the primitives [begin, end) of leaf order (sorted by key, boxes[i] the i-th's), depth first (a node's left
 // child follows it), appended to nodes; returns its root's index.
 uint32_t buildSubtree(std::vector<Bvh::Node>& nodes, const uint64_t* keys, const FloatBox* boxes,
-                      uint32_t begin, uint32_t end) {
+                      const FloatSphere* spheres, uint32_t begin, uint32_t end) {
     const uint32_t self = static_cast<uint32_t>(nodes.size());
     nodes.push_back(emptyNode());
-    if (end - begin <= kMaxLeafSize) {
+    if (makesLeaf(spheres, begin, end)) {
         for (uint32_t i = begin; i < end; ++i) extend(nodes[self], boxes[i]);
         nodes[self].first = begin;
         nodes[self].count = end - begin;
         return self;
     }
     const uint32_t mid = splitOf(keys, begin, end);
-    buildSubtree(nodes, keys, boxes, begin, mid);
-    const uint32_t right = buildSubtree(nodes, keys, boxes, mid, end);
+    buildSubtree(nodes, keys, boxes, spheres, begin, mid);
+    const uint32_t right = buildSubtree(nodes, keys, boxes, spheres, mid, end);
     setToUnion(nodes[self], nodes[self + 1], nodes[right]);
     nodes[self].first = right;
     return self;
@@ -192,7 +206,7 @@ std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<Fla
         for (size_t t; (t = nextTask.fetch_add(1)) < tasks.size();) {
             const TopNode& range = top[static_cast<size_t>(tasks[t])];
             binary.clear();
-            buildSubtree(binary, keys.data(), boxes.data(), range.begin, range.end);
+            buildSubtree(binary, keys.data(), boxes.data(), spheres.data(), range.begin, range.end);
             built[t].root = binary[0];
             if (binary[0].count == 0) {
                 built[t].nodes.reserve(binary.size() / 2 + 1);
