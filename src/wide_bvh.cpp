@@ -414,6 +414,7 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
             constexpr uint32_t kMostFiltered = 4;
             SphereMissFilter filters[kMostFiltered];
             bool filtered[kMostFiltered] = {};
+            bool allFiltered = item.count <= kMostFiltered;
             if (item.count <= kMostFiltered) {
                 for (uint32_t i = 0; i < item.count; ++i) {
                     const FloatSphere& sphere = spheres[item.child + i];
@@ -423,8 +424,29 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                         filters[i] = SphereMissFilter(o, originOne, ctx.originError, ctx.directionError, sphere);
                         filtered[i] = true;
                     }
+                    allFiltered = allFiltered && filtered[i];
                 }
             }
+            // The box's bounds from the origin, the same for every group.
+            __m128 xNear[3], xFar[3];
+            for (int a = 0; a < 3; ++a) {
+                const __m128 oa = _mm_set1_ps(of[a]);
+                xNear[a] = _mm_sub_ps(bNear[a], oa);
+                xFar[a] = _mm_sub_ps(bFar[a], oa);
+            }
+            // The rays of group g that may cross the box: the slabs overlap, reach tmin and
+            // start within the ray's limit.
+            auto groupCrossing = [&](int g) {
+                __m128 lo = tMin;
+                __m128 hi = _mm_load_ps(&limit[4 * g]);
+                for (int a = 0; a < 3; ++a) {
+                    const __m128 ia = _mm_load_ps(&inv[a][4 * g]);
+                    const __m128 ea = _mm_load_ps(&e[a][4 * g]);
+                    lo = _mm_max_ps(lo, _mm_sub_ps(lower(_mm_mul_ps(xNear[a], ia)), ea));
+                    hi = _mm_min_ps(hi, _mm_add_ps(upper(_mm_mul_ps(xFar[a], ia)), ea));
+                }
+                return _mm_movemask_ps(_mm_cmple_ps(lo, hi));
+            };
             // The leaf's box for each part at once (a lane a part, as a node's test for the
             // whole packet), then for each ray of the parts that may cross it.
             int partMask = 0;
@@ -432,14 +454,11 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                 __m128 lo = tMin;
                 __m128 hi = _mm_load_ps(partLimit);
                 for (int a = 0; a < 3; ++a) {
-                    const __m128 oa = _mm_set1_ps(of[a]);
                     const __m128 iLo = _mm_load_ps(partInvLo[a]);
                     const __m128 iHi = _mm_load_ps(partInvHi[a]);
                     const __m128 ea = _mm_load_ps(partE[a]);
-                    const __m128 xn = _mm_sub_ps(bNear[a], oa);
-                    const __m128 xf = _mm_sub_ps(bFar[a], oa);
-                    const __m128 tn = _mm_min_ps(_mm_mul_ps(xn, iLo), _mm_mul_ps(xn, iHi));
-                    const __m128 tf = _mm_max_ps(_mm_mul_ps(xf, iLo), _mm_mul_ps(xf, iHi));
+                    const __m128 tn = _mm_min_ps(_mm_mul_ps(xNear[a], iLo), _mm_mul_ps(xNear[a], iHi));
+                    const __m128 tf = _mm_max_ps(_mm_mul_ps(xFar[a], iLo), _mm_mul_ps(xFar[a], iHi));
                     lo = _mm_max_ps(lo, _mm_sub_ps(lower(tn), ea));
                     hi = _mm_min_ps(hi, _mm_add_ps(upper(tf), ea));
                 }
@@ -449,25 +468,33 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                 const int q = __builtin_ctz(static_cast<unsigned>(partMask));
                 bool changed = false;
                 for (int g = 4 * q; g < std::min(groups, 4 * q + 4); ++g) {
-                    __m128 lo = tMin;
-                    __m128 hi = _mm_load_ps(&limit[4 * g]);
-                    for (int a = 0; a < 3; ++a) {
-                        const __m128 oa = _mm_set1_ps(of[a]);
-                        const __m128 ia = _mm_load_ps(&inv[a][4 * g]);
-                        const __m128 ea = _mm_load_ps(&e[a][4 * g]);
-                        lo = _mm_max_ps(lo, _mm_sub_ps(lower(_mm_mul_ps(_mm_sub_ps(bNear[a], oa), ia)), ea));
-                        hi = _mm_min_ps(hi, _mm_add_ps(upper(_mm_mul_ps(_mm_sub_ps(bFar[a], oa), ia)), ea));
-                    }
-                    // lo <= hi here means: the slabs overlap, reach tmin and start within the limit.
-                    const int crossing = _mm_movemask_ps(_mm_cmple_ps(lo, hi));
-                    if (!crossing) continue;
                     const __m128 dx = _mm_load_ps(&dir[0][4 * g]);
                     const __m128 dy = _mm_load_ps(&dir[1][4 * g]);
                     const __m128 dz = _mm_load_ps(&dir[2][4 * g]);
+                    // Each sphere's rays that may meet it, and those that may cross the box:
+                    // a ray is offered a sphere if it may do both. With every primitive a
+                    // sphere, the filter (the cheaper test, and the one that passes fewer rays
+                    // of a leaf of small spheres) goes first, and the box only if it passes any.
+                    int meets[kMostFiltered] = {0xf, 0xf, 0xf, 0xf};
+                    int crossing;
+                    if (allFiltered) {
+                        int any = 0;
+                        for (uint32_t i = 0; i < item.count; ++i) {
+                            meets[i] = _mm_movemask_ps(filters[i].mayMeet(dx, dy, dz));
+                            any |= meets[i];
+                        }
+                        if (!any) continue;
+                        crossing = groupCrossing(g);
+                    } else {
+                        crossing = groupCrossing(g);
+                        if (!crossing) continue;
+                        for (uint32_t i = 0; i < std::min(item.count, kMostFiltered); ++i)
+                            if (filtered[i]) meets[i] = _mm_movemask_ps(filters[i].mayMeet(dx, dy, dz));
+                    }
                     int tested = 0;
                     for (uint32_t i = 0; i < item.count; ++i) {
                         int mask = crossing;
-                        if (filtered[i]) mask &= _mm_movemask_ps(filters[i].mayMeet(dx, dy, dz));
+                        if (i < kMostFiltered) mask &= meets[i];
                         tested |= mask;
                         for (; mask; mask &= mask - 1) {
                             const int k = 4 * g + __builtin_ctz(static_cast<unsigned>(mask));
