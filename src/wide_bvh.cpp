@@ -32,6 +32,12 @@ struct Pending {
 constexpr double kMaxInverse = 0x1p100;
 constexpr float kDown = 1.0f - 0x1p-20f;
 constexpr float kUp = 1.0f + 0x1p-20f;
+// A ray's shift e per axis (floatRay) from its value in double: widened past the product's
+// rounding, at least a normal float (2^-100), rounded to nearest float and then up by more
+// than that rounding: no compare and step per axis.
+constexpr double kShiftWiden = 1 + 0x1p-18;
+constexpr double kShiftFloor = 0x1p-100;
+constexpr float kShiftUp = 1.0f + 0x1p-20f;
 
 // Whether float can take the ray; if so its origin, inverse direction and per-axis shift.
 bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e);
@@ -87,9 +93,7 @@ bool floatRay(const Ray& r, double pad, float* of, float* inv, float* e) {
         if (!(std::fabs(invD) < kMaxInverse) || !std::isfinite(of[a])) return false;
         inv[a] = static_cast<float>(invD);
         const double shift = (std::fabs(static_cast<double>(of[a]) - o[a]) + pad) * std::fabs(invD);
-        // Rounded to nearest (a normal float: at least 2^-100), then up by more than that
-        // rounding and the product's own: no compare and step per axis.
-        e[a] = static_cast<float>(shift * (1 + 0x1p-18) + 0x1p-100) * (1.0f + 0x1p-20f);
+        e[a] = static_cast<float>(shift * kShiftWiden + kShiftFloor) * kShiftUp;
     }
     return true;
 }
@@ -331,8 +335,8 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
         const __m128d maxInverse = _mm_set1_pd(kMaxInverse);
         const __m128d absMask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
         const __m128d one = _mm_set1_pd(1.0);
-        const __m128d widen = _mm_set1_pd(1 + 0x1p-18), tiny = _mm_set1_pd(0x1p-100);
-        const __m128 up20 = _mm_set1_ps(1.0f + 0x1p-20f);
+        const __m128d widen = _mm_set1_pd(kShiftWiden), shiftFloor = _mm_set1_pd(kShiftFloor);
+        const __m128 shiftUp = _mm_set1_ps(kShiftUp);
         int fits = 3;
         for (int k = 0; k < n; k += 2) {
             const __m128d pad = _mm_set_pd(pads[std::min(k + 1, n - 1)], pads[k]);
@@ -343,7 +347,7 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                 fits &= _mm_movemask_pd(_mm_cmplt_pd(absInv, maxInverse));
                 const __m128d shift = _mm_mul_pd(_mm_add_pd(_mm_set1_pd(originShift[a]), pad), absInv);
                 const __m128 invF = _mm_cvtpd_ps(invD);
-                const __m128 eF = _mm_mul_ps(_mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(shift, widen), tiny)), up20);
+                const __m128 eF = _mm_mul_ps(_mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(shift, widen), shiftFloor)), shiftUp);
                 alignas(16) float two[2][4];
                 _mm_store_ps(two[0], invF);
                 _mm_store_ps(two[1], eF);
