@@ -35,22 +35,31 @@ int signOf(const Bounded& b) {
 
 [[gnu::always_inline]] inline Bounded dot(const Bounded a[3], const Bounded b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-// The last few hits the filter named on this thread, with everything its verdict depends on
+// The hits the walk recorded on this thread, with everything the filter's verdict depends on
 // (the solid, the ray's doubles and their error bounds, tmin): shading asks the hit solid for
-// its normal and the normal's error bound right after the walk found it, and this spares both
-// a second and a third run of the filter. Same inputs, same verdict: nothing is approximated.
+// its normal and the normal's error bound once the walk is done, and this spares both a second
+// and a third run of the filter. Same inputs, same verdict: nothing is approximated. A packet
+// of rays (a tile of kTile x kBand pixels, renderer.cpp) walks the accelerator before any of
+// them is shaded, so each ray has its own slot, chosen by its pixel: the one solid whose hit it
+// recorded last (its nearest so far; hits behind it are not kept). Rays from elsewhere share
+// the slots by the same rule; a slot overwritten only costs a run of the filter.
 struct RememberedHit {
     const void* solid = nullptr;
     double origin[3], direction[3], originError, directionError;
     float tmin;
     int candidate;
 };
-constexpr int kRememberedHits = 4;  // the nearest hit is among the last few hits of its ray
-struct RememberedHits {
-    RememberedHit hits[kRememberedHits];
-    unsigned next = 0;
-};
-thread_local RememberedHits tRemembered;
+constexpr int kRememberedSide = 16;  // slots per row and column of pixels: a tile's 8 x 8 fit
+thread_local RememberedHit tRemembered[kRememberedSide * kRememberedSide];
+
+// The slot of the ray's pixel: pixel i has numerator 2 i + constant (renderer.cpp's
+// pixelSample), so the numerator halved runs through consecutive integers with i.
+RememberedHit& slotOf(const Ray& r) {
+    const ScreenSample& sample = r.sample();
+    const auto column = static_cast<uint64_t>(sample.xNumerator >> 1) % kRememberedSide;
+    const auto row = static_cast<uint64_t>(sample.yNumerator >> 1) % kRememberedSide;
+    return tRemembered[row * kRememberedSide + column];
+}
 
 bool sameInputs(const RememberedHit& m, const void* solid, const Ray& r, float tmin) {
     const RayContext& ctx = r.context();
@@ -67,8 +76,7 @@ void rememberHit(const void* solid, const Ray& r, float tmin, int candidate) {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& d = r.getDirection();
-    RememberedHits& all = tRemembered;
-    RememberedHit& m = all.hits[all.next++ % kRememberedHits];
+    RememberedHit& m = slotOf(r);
     m.solid = solid;
     m.origin[0] = o.x, m.origin[1] = o.y, m.origin[2] = o.z;
     m.direction[0] = d.x, m.direction[1] = d.y, m.direction[2] = d.z;
@@ -79,12 +87,10 @@ void rememberHit(const void* solid, const Ray& r, float tmin, int candidate) {
 }
 
 bool rememberedCandidate(const void* solid, const Ray& r, float tmin, int& candidate) {
-    for (const RememberedHit& m : tRemembered.hits)
-        if (sameInputs(m, solid, r, tmin)) {
-            candidate = m.candidate;
-            return true;
-        }
-    return false;
+    const RememberedHit& m = slotOf(r);
+    if (!sameInputs(m, solid, r, tmin)) return false;
+    candidate = m.candidate;
+    return true;
 }
 
 }  // namespace
@@ -527,7 +533,6 @@ bool CappedQuadric::intersectAs(const Ray& r, Hit& h, float tmin) {
     Bounded t;
     const Verdict v = filteredAs<Solid>(r, tmin, candidate, t);
     if (v == Verdict::Miss) return false;
-    if (v == Verdict::Hit) rememberHit(this, r, tmin, candidate);
     if (v == Verdict::Unsure) {
         const RayContext& ctx = r.context();
         if (!ctx.exactSource || !ctx.arithmetic.exact) return false;
@@ -538,7 +543,9 @@ bool CappedQuadric::intersectAs(const Ray& r, Hit& h, float tmin) {
         // bounded here: an infinite bound sends whatever depends on it to exact arithmetic).
         t = Bounded{exact::approximate(ray, exactHit->second), std::numeric_limits<double>::infinity()};
     }
-    return recordIfNearer(r, h, t, *this, m_material, tmin);
+    if (!recordIfNearer(r, h, t, *this, m_material, tmin)) return false;
+    if (v == Verdict::Hit) rememberHit(this, r, tmin, candidate);
+    return true;
 }
 
 template bool CappedQuadric::intersectAs<Cylinder>(const Ray&, Hit&, float);
