@@ -322,12 +322,119 @@ bool CappedQuadric::missesBoundingSphere(const glm::dvec3& o, const glm::dvec3& 
     return XX * (1 - 4 * kUnitRoundoff) > bound2;
 }
 
+namespace {
+
+// The plain-double stage of filteredAs (below) bounds its errors a priori, from two numbers per
+// formula worked out once for the formula as written, and one magnitude per formula per ray.
+//
+// Every input x (w = o - base as computed, d, a, a.a, r^2) has a double x~ and a bound m_x on
+// both |x~| and the exact |x|, with |x~ - x| <= delta m_x (one delta for all of them: the
+// largest ratio). A formula as coefficients() evaluates it, expanded, is a sum of monomials
+// c x_1 ... x_k of degree at most k; swapping the exact inputs for the doubles moves each
+// monomial by at most k delta |c| m_1 ... m_k (a telescoping sum), and evaluating it in doubles
+// multiplies each monomial by at most n factors (1 + e), |e| <= u (Higham, section 3.1), where
+// n counts the roundings a monomial meets: one more than the larger count of a sum's operands,
+// one more than the sum of a product's (its monomials are products of both operands'). So the
+// double is within (k delta + gamma(n)) M of the exact value, where M is the formula evaluated
+// on the bounds m with every subtraction an addition: an upper bound of the sum of its
+// monomials' magnitudes. M is computed in doubles too, from positive terms only, as are the m
+// (each within u of its exact bound): together within gamma(2 n + 20), below 1e-11 relative.
+// Gradual underflow adds at most 2^-1075 per operation, magnified by at most the later
+// factors; with every per-coordinate bound within [2^-20, 2^20] (and r^2 within [2^-40, 2^40])
+// that stays below 2^-780, far below kPlainUnderflow, which each bound adds (and which is
+// itself far below u M, M being at least 2^-20 per degree).
+struct Magnitude {
+    double value;
+};
+constexpr Magnitude operator+(Magnitude a, Magnitude b) { return {a.value + b.value}; }
+constexpr Magnitude operator-(Magnitude a, Magnitude b) { return {a.value + b.value}; }
+constexpr Magnitude operator*(Magnitude a, Magnitude b) { return {a.value * b.value}; }
+
+// A formula's degree k and rounding count n (above).
+struct Shape {
+    int degree = 0, depth = 0;
+};
+constexpr Shape operator+(Shape a, Shape b) { return {std::max(a.degree, b.degree), std::max(a.depth, b.depth) + 1}; }
+constexpr Shape operator-(Shape a, Shape b) { return a + b; }
+constexpr Shape operator*(Shape a, Shape b) { return {a.degree + b.degree, a.depth + b.depth + 1}; }
+
+// The shapes of A and of the discriminant B^2 - A C as Solid::coefficients and filteredAs
+// write them: a dot product of two 3-vectors has degree 2 and count 3, a.a and r^2 are inputs.
+struct SideShapes {
+    Shape a, disc;
+};
+template <typename Solid>
+constexpr SideShapes sideShapesOf() {
+    const Shape dot{2, 3}, input{1, 0};
+    Shape a, b, c;
+    Solid::coefficients(dot, dot, dot, dot, dot, input, input, a, b, c);
+    return {a, b * b - a * c};
+}
+
+constexpr double kPlainUnderflow = 0x1p-600;
+
+// The bound (k delta + gamma(n)) M of a formula of the given shape, widened for its own
+// roundings (all of positive terms).
+[[gnu::always_inline]] inline double plainBound(Shape shape, double delta, double magnitude) {
+    return (shape.degree * delta + gamma(shape.depth)) * magnitude * (1 + 1e-11) + kPlainUnderflow;
+}
+
+}  // namespace
+
 template <typename Solid>
 CappedQuadric::Verdict CappedQuadric::filteredAs(const Ray& r, float tmin, int& candidate, Bounded& tBest) const {
     const RayContext& ctx = r.context();
     const glm::dvec3& o = r.getOrigin();
     const glm::dvec3& dir = r.getDirection();
     if (missesBoundingSphere(o, dir, ctx.originError, ctx.directionError)) return Verdict::Miss;
+    {
+        // The plain-double stage: the same doubles as the Bounded stage below (the same
+        // operations in the same order), with a priori bounds (plainBound above). It settles
+        // the commonest case, a ray that passes the bounding sphere but misses the side's
+        // region, and leaves everything else to the Bounded stage. (Settling hits here too
+        // was measured slower: its root's bound is loose enough to send depth bytes and depth
+        // orders to the exact path, and tightening it costs what the stage saves.)
+        double wv[3], dv[3];
+        double wMax = 0, dMax = 0, aMax = 0, wError = 0;
+        for (int i = 0; i < 3; ++i) {
+            wv[i] = o[i] - m_base[i];
+            dv[i] = dir[i];
+            wMax = std::max(wMax, std::fabs(wv[i]));
+            dMax = std::max(dMax, std::fabs(dv[i]));
+            aMax = std::max(aMax, std::fabs(m_axis[i]));
+            // The exact base within u of it, the subtraction's rounding within u of w~.
+            wError = std::max(wError, std::fabs(m_base[i]) + std::fabs(wv[i]));
+        }
+        wError = (ctx.originError + kUnitRoundoff * wError) * (1 + 4 * kUnitRoundoff);
+        const double mw = wMax + wError, md = dMax + ctx.directionError, ma = aMax * (1 + 2 * kUnitRoundoff);
+        const double maa = m_axis2 * (1 + 2 * kUnitRoundoff), mr2 = m_radius2Double * (1 + 4 * kUnitRoundoff);
+        // a, a.a and r^2 within 2u of their bounds; w and d within their errors.
+        const double delta =
+            std::max({wError / mw, ctx.directionError / md, 2 * kUnitRoundoff}) * (1 + 4 * kUnitRoundoff);
+        constexpr double lo = 0x1p-20, hi = 0x1p20;
+        if (mw >= lo && mw <= hi && md >= lo && md <= hi && ma >= lo && ma <= hi && mr2 >= lo * lo &&
+            mr2 <= hi * hi && delta < 1e-6) {
+            auto dot3 = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+            const double av[3] = {m_axis[0], m_axis[1], m_axis[2]};
+            const double dd = dot3(dv, dv), da = dot3(dv, av), wd = dot3(wv, dv), wa = dot3(wv, av),
+                         ww = dot3(wv, wv);
+            double qa, qb, qc;
+            Solid::coefficients(dd, da, wd, wa, ww, m_axis2, m_radius2Double, qa, qb, qc);
+            // Each dot product's magnitude: 3 times the product of its vectors' bounds.
+            const Magnitude Mdd{3 * md * md}, Mda{3 * md * ma}, Mwd{3 * mw * md}, Mwa{3 * mw * ma}, Mww{3 * mw * mw};
+            Magnitude Ma{0}, Mb{0}, Mc{0};
+            Solid::coefficients(Mdd, Mda, Mwd, Mwa, Mww, Magnitude{maa}, Magnitude{mr2}, Ma, Mb, Mc);
+            constexpr SideShapes shapes = sideShapesOf<Solid>();
+            static_assert(shapes.disc.depth < 1000 && shapes.disc.degree <= 10, "plainBound's premises");
+            const double errorA = plainBound(shapes.a, delta, Ma.value);
+            if (qa > errorA) {
+                const double disc = qb * qb - qa * qc;
+                const double errorDisc = plainBound(shapes.disc, delta, (Mb * Mb + Ma * Mc).value);
+                // A > 0 and no real root: the side's region is never entered (as below).
+                if (disc < -errorDisc) return Verdict::Miss;
+            }
+        }
+    }
     Bounded w[3], d[3], a[3];
     for (int i = 0; i < 3; ++i) {
         w[i] = Bounded{o[i], ctx.originError} - Bounded{m_base[i], kUnitRoundoff * std::fabs(m_base[i])};

@@ -20,7 +20,7 @@ public:
     // w + t d for w, A = aa^2 dd - aa da^2 - r^2 da^2, B = aa^2 wd - aa wa da + r^2 (aa - wa) da,
     // C = aa^2 ww - aa wa^2 - r^2 (aa - wa)^2.
     template <typename T>
-    static void coefficients(const T& dd, const T& da, const T& wd, const T& wa, const T& ww, const T& aa,
+    static constexpr void coefficients(const T& dd, const T& da, const T& wd, const T& wa, const T& ww, const T& aa,
                              const T& r2, T& a, T& b, T& c) {
         const T aa2 = aa * aa;
         const T rest = aa - wa;

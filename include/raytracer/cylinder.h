@@ -19,7 +19,7 @@ public:
     // The side's quadratic A t^2 + 2 B t + C, for CappedQuadricOf, times a.a:
     // A = dd aa - da^2, B = wd aa - wa da, C = ww aa - wa^2 - r^2 aa.
     template <typename T>
-    static void coefficients(const T& dd, const T& da, const T& wd, const T& wa, const T& ww, const T& aa,
+    static constexpr void coefficients(const T& dd, const T& da, const T& wd, const T& wa, const T& ww, const T& aa,
                              const T& r2, T& a, T& b, T& c) {
         a = dd * aa - da * da;
         b = wd * aa - wa * da;
