@@ -390,7 +390,7 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
         if (length > maxPerCell) {
             const double tNear = entries[listed[from + maxPerCell]].tNear;
             listed[to + maxPerCell] = static_cast<uint32_t>(entries.size());
-            entries.push_back({0, 0, -1, tNear, PlaneGrid::kContinueInTree});
+            entries.push_back(PlaneGrid::makeEntry(0, 0, -1, tNear, PlaneGrid::kContinueInTree));
             to += maxPerCell + 1;
         } else {
             to += kept;
@@ -503,7 +503,7 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool hid
     for (size_t c = 0; c < cells; ++c)
         if (continueFrom[c] != inf) {
             grid.cellDiscs[next[c]] = static_cast<uint32_t>(entries.size());
-            entries.push_back({0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree});
+            entries.push_back(PlaneGrid::makeEntry(0, 0, -1, continueFrom[c], PlaneGrid::kContinueInTree));
         }
 }
 
@@ -524,7 +524,7 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<Pl
         uHi = std::max(uHi, entry(i).u);
         vLo = std::min(vLo, entry(i).v);
         vHi = std::max(vHi, entry(i).v);
-        tNear = std::min(tNear, entry(i).tNear);
+        tNear = std::min(tNear, double{entry(i).tNear});
     }
     const double cu = uLo + (uHi - uLo) * 0.5, cv = vLo + (vHi - vLo) * 0.5;
     double reach = 0, widest = 0;
@@ -1005,8 +1005,8 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         // value - error, lowered past the rounding of that difference.
         const double tNear = (near.value - near.error) - 4 * kUnitRoundoff * (std::fabs(near.value) + near.error) -
                              kUnderflowSlack;
-        entries.push_back({p.u, p.v, p.reach * p.reach * (1 + 4 * kUnitRoundoff), tNear, i,
-                           static_cast<uint32_t>(triangles.size())});
+        entries.push_back(PlaneGrid::makeEntry(p.u, p.v, p.reach * p.reach * (1 + 4 * kUnitRoundoff), tNear, i,
+                                               static_cast<uint32_t>(triangles.size())));
         triangles.push_back(p.plane);
     };
     // Each primitive's entry, if it may be seen (and its SphereInPlane): in parts on threads of
@@ -1054,7 +1054,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) return;
         const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
         const Bounded near = Bounded{z, zError} - exactly(reach);
-        entries.push_back({p.u, p.v, reach2, near.value - near.error, i});
+        entries.push_back(PlaneGrid::makeEntry(p.u, p.v, reach2, near.value - near.error, i));
         if (prim.sphere) {
             // The plane kernel's g = r^2 - du^2 - dv^2 (considerInPlane, group.cpp) errs by at most
             //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
@@ -1069,7 +1069,11 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
                                                 gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
                                            kUnderflowSlack);
-            grid->spheres[i] = {z, r2, roundBoundUp(p.err + zError), eg};
+            const float coordinateError = roundUpToFloat(roundBoundUp(p.err + zError));
+            const float discriminantError = roundUpToFloat(eg);
+            // (Bounds past float's range: the sphere's own code decides it, as it would any ray.)
+            if (std::isfinite(coordinateError) && std::isfinite(discriminantError))
+                grid->spheres[i] = {z, r2, coordinateError, discriminantError};
         }
     };
     const int parts = anyInExactFrame ? 1 : preparationParts(primitives.size());

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "raytracer/depth_origin.h"
+#include "raytracer/directed_float.h"
 #include "raytracer/flat_primitive.h"
 #include "raytracer/ray.h"
 #include "raytracer/triangle_in_plane.h"
@@ -26,25 +27,36 @@ struct PlaneGrid {
     static constexpr uint32_t kContinueInTree = 0xFFFFFFFF;
     static constexpr uint32_t kNoTriangle = 0xFFFFFFFF;
 
+    // 32 bytes: the centre in double (the kernel's du, dv are differences of it), the two
+    // bounds as floats rounded outward (makeEntry), which only lets a ray test a disc or go
+    // on past one a little longer than it must: a million discs take 8 MB less.
     struct Entry {
         double u, v;       // the disc's centre in the plane
-        double reach2;     // (radius + pad)^2: no ray farther from the centre can hit
-        double tNear;      // no ray hits the primitive at a smaller t
+        float reach2;      // >= (radius + pad)^2: no ray farther from the centre can hit
+        float tNear;       // no ray hits the primitive at a smaller t
         uint32_t primitive;
         // A triangle's index in triangles (its disc then bounds its corners in the plane, not
-        // its box); kNoTriangle for every other primitive. In what was padding: 40 bytes still.
+        // its box); kNoTriangle for every other primitive.
         uint32_t triangle = kNoTriangle;
     };
+    // The entry of a disc whose bounds are reach2 and tNear in double: rounded outward.
+    static Entry makeEntry(double u, double v, double reach2, double tNear, uint32_t primitive,
+                           uint32_t triangle = kNoTriangle) {
+        return {u, v, roundUpToFloat(reach2), roundDownToFloat(tNear), primitive, triangle};
+    }
     // A sphere as seen by the parallel rays: its depth along them; its centre's plane
     // coordinates (u, v) are in its Entry. Each of u, v and z is within coordinateError of
     // the exact one (see buildPlaneGrid).
     struct SphereInPlane {
         double z = 0;                  // from PlaneGrid::origin
         double radius2 = 0;            // radius^2 as rounded
-        double coordinateError = 0;    // of u, v and z alike
-        double discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
+        // The two error bounds rounded up to floats (a bound only needs to hold): 24 bytes a
+        // sphere, not 32. A sphere whose bounds pass float's range is not placed here at all
+        // (radius2 0: its own code decides it).
+        float coordinateError = 0;    // of u, v and z alike
+        float discriminantError = 0;  // of g = radius2 - du^2 - dv^2, for any ray of the grid
         // A sphere's radius2 is positive (radius >= 1e-100); any other primitive's is 0: no
-        // flag of its own, so a million of these take 32 bytes each.
+        // flag of its own.
         bool isSphere() const { return radius2 > 0; }
     };
 
