@@ -48,7 +48,7 @@ struct CellRange {
 };
 
 CellRange cellRange(const PlaneGrid& grid, const PlaneGrid::Entry& e) {
-    const double reach = squareRoot(e.reach2) * (1 + 4 * kUnitRoundoff);
+    const double reach = squareRoot(double{e.reach2}) * (1 + 4 * kUnitRoundoff);
     return {cellIndex((e.u - reach - grid.u0) * grid.invCell, grid.nu),
             cellIndex((e.u + reach - grid.u0) * grid.invCell, grid.nu),
             cellIndex((e.v - reach - grid.v0) * grid.invCell, grid.nv),
@@ -124,7 +124,7 @@ Spans layOut(PlaneGrid& grid, const EntryRuns& runs, double view) {
     eachRun(runs, [&](size_t r, std::span<const PlaneGrid::Entry> run) {
         Box box = boxes[r];
         for (const auto& e : run) {
-            const double reach = squareRoot(e.reach2);
+            const double reach = squareRoot(double{e.reach2});
             box.uMin = std::min(box.uMin, e.u - reach);
             box.uMax = std::max(box.uMax, e.u + reach);
             box.vMin = std::min(box.vMin, e.v - reach);
@@ -167,7 +167,7 @@ Spans layOut(PlaneGrid& grid, const EntryRuns& runs, double view) {
         const size_t step = std::max<size_t>(1, count / 4096);
         size_t k = 0, runFirst = 0;  // every step-th entry of them all
         for (const auto& run : runs) {
-            for (; k < runFirst + run.size(); k += step) sample.push_back(run[k - runFirst].reach2);
+            for (; k < runFirst + run.size(); k += step) sample.push_back(double{run[k - runFirst].reach2});
             runFirst += run.size();
         }
         std::nth_element(sample.begin(), sample.begin() + static_cast<ptrdiff_t>(sample.size() / 2), sample.end());
@@ -530,7 +530,7 @@ uint32_t buildTree(std::vector<PlaneGrid::TreeNode>& nodes, const std::vector<Pl
     double reach = 0, widest = 0;
     for (size_t i = begin; i < end; ++i) {
         const double du = entry(i).u - cu, dv = entry(i).v - cv;
-        const double own = squareRoot(entry(i).reach2);
+        const double own = squareRoot(double{entry(i).reach2});
         reach = std::max(reach, squareRoot(du * du + dv * dv) + own);
         widest = std::max(widest, own);
     }
@@ -668,7 +668,7 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
     // whole layer of equal spheres shares one tNear.
     std::vector<size_t> run;
     for (size_t a = 0; a < entries.size();) {
-        const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(entries[a].reach2) * 0x1p-20;
+        const double window = std::fabs(entries[a].tNear) * 0x1p-40 + squareRoot(double{entries[a].reach2}) * 0x1p-20;
         size_t end = a + 1;
         while (end < entries.size() && entries[end].tNear - entries[a].tNear <= window) ++end;
         if (end - a > 1) {
@@ -1061,13 +1061,15 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
             // through |du'^2 - du^2| <= e (2|du'| + e), plus the roundings of r^2 and of the
             // sums, doubled for the roundings of the bound itself. For every ray of the grid
-            // |u|, |v| <= rayLimit and, past its disc test, q <= reach2, so |du|, |dv| <= reach
-            // (1 + 16u) and |g| <= r^2 + reach2: one bound serves all, worked out here.
+            // |u|, |v| <= rayLimit and, past its disc test, q <= the entry's reach2 (reach2
+            // rounded up to a float, 2^-23 above it at most), so |du|, |dv| <= reach (1 + 2^-22)
+            // and |g| <= r^2 + that reach2: one bound serves all, worked out here.
             const double r2 = p.radius * p.radius;
-            const double duMax = reach * (1 + 16 * kUnitRoundoff);
+            const double tested = double{roundUpToFloat(reach2)};
+            const double duMax = reach * (1 + 0x1p-22);
             const double eu = p.err + gamma(4) * grid->rayLimit + kUnitRoundoff * duMax;
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
-                                                gamma(2) * reach2 + kUnitRoundoff * (r2 + reach2)) +
+                                                gamma(2) * tested + kUnitRoundoff * (r2 + tested)) +
                                            kUnderflowSlack);
             const float coordinateError = roundUpToFloat(roundBoundUp(p.err + zError));
             const float discriminantError = roundUpToFloat(eg);

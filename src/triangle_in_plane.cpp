@@ -123,12 +123,13 @@ std::optional<TrianglePlacer::Placement> TrianglePlacer::place(const Triangle& t
     p.zNear = Bounded{zLo, err};
 
     // The edge functions' bound, for a ray past the disc test: its computed (u, v) within
-    // reach (1 + 8u) of the centre (reach2 and the test's roundings, plane_grid.cpp), every
-    // corner within reach of it, so each difference p_u - u is at most M = 2 reach (1 + 16u)
-    // and within delta = err + rayError + u M (both inputs and the subtraction) of the exact
-    // one. Then f = X1 Y2 - X2 Y1 errs by at most 2 (2 M delta + delta^2) (the inputs) plus
-    // 4u M^2 (two products and a difference rounded); 1 + 32u covers the roundings here.
-    const double m = 2 * p.reach * (1 + 16 * kUnitRoundoff);
+    // reach (1 + 2^-23) of the centre (reach2, rounded up to a float, and the test's
+    // roundings, plane_grid.cpp), every corner within reach of it, so each difference
+    // p_u - u is at most M = 2 reach (1 + 2^-22) and within delta = err + rayError + u M (both
+    // inputs and the subtraction) of the exact one. Then f = X1 Y2 - X2 Y1 errs by at most
+    // 2 (2 M delta + delta^2) (the inputs) plus 4u M^2 (two products and a difference
+    // rounded); 1 + 32u covers the roundings here.
+    const double m = 2 * p.reach * (1 + 0x1p-22);
     const double delta = err + m_rayError + kUnitRoundoff * m;
     const double edgeError =
         roundBoundUp((4 * m * delta + 2 * delta * delta + 4 * kUnitRoundoff * m * m) * (1 + 32 * kUnitRoundoff)) +

@@ -29,7 +29,10 @@ struct PlaneGrid {
 
     // 32 bytes: the centre in double (the kernel's du, dv are differences of it), the two
     // bounds as floats rounded outward (makeEntry), which only lets a ray test a disc or go
-    // on past one a little longer than it must: a million discs take 8 MB less.
+    // on past one a little longer than it must: a million discs take 8 MB less. Reckon with
+    // them in double (double{e.reach2}): squareRoot of a float rounds in float, and may fall
+    // below the root, a disc's reach short by 2^-24 of it (a grid one ulp too small lost a
+    // tangent ray's hit).
     struct Entry {
         double u, v;       // the disc's centre in the plane
         float reach2;      // >= (radius + pad)^2: no ray farther from the centre can hit
