@@ -143,11 +143,11 @@ std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<Fla
             if (i + 16 < end) {
                 const FlatPrimitive& ahead = primitives[order[i + 16]];
                 __builtin_prefetch(ahead.object);
-                if (ahead.sphere) __builtin_prefetch(reinterpret_cast<const char*>(ahead.sphere) + 40);
+                if (ahead.sphere()) __builtin_prefetch(reinterpret_cast<const char*>(ahead.sphere()) + 40);
             }
             leaves[i] = primitives[order[i]];
             spheres[i] = FloatSphere{{0, 0, 0}, -1};
-            if (const Sphere* sphere = leaves[i].sphere) {
+            if (const Sphere* sphere = leaves[i].sphere()) {
                 for (int a = 0; a < 3; ++a) spheres[i].center[a] = static_cast<float>(sphere->getCenter()[a]);
                 spheres[i].radius = roundUpToFloat(sphere->getRadius());
             } else if (typeid(*leaves[i].object) == typeid(TransformedPrimitive)) {

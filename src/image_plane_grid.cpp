@@ -46,7 +46,7 @@ namespace {
             nearest.consider(e.primitive);
             return;
         }
-        if (!nearest.exactlyMeets(*primitives[e.primitive].sphere)) return;
+        if (!nearest.exactlyMeets(*primitives[e.primitive].sphere())) return;
     }
     const FlatPrimitive& prim = primitives[e.primitive];
     nearest.keep(Bounded{ps.z, ps.coordinateError} - sqrtOfNonNegative(Bounded{g, eg}), prim,

@@ -646,7 +646,7 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
     auto hideInner = [&](uint32_t a, uint32_t b) {
         const FlatPrimitive& pa = primitives[a];
         const FlatPrimitive& pb = primitives[b];
-        const int s = pa.sphere->compareExactRadius(*pb.sphere);
+        const int s = pa.sphere()->compareExactRadius(*pb.sphere());
         const bool aHidden = s < 0 || (s == 0 && pb.order < pa.order);
         hidden[aHidden ? a : b] = true;
         any = true;
@@ -655,8 +655,8 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
     // Runs in depth-first order: the largest of a run survives it.
     uint32_t keeper = 0;
     for (uint32_t i = 1; i < primitives.size(); ++i) {
-        const Sphere* s = primitives[i].sphere;
-        const Sphere* k = primitives[keeper].sphere;
+        const Sphere* s = primitives[i].sphere();
+        const Sphere* k = primitives[keeper].sphere();
         if (s && k && s->hasSameExactCenter(*k)) {
             if (!hideInner(keeper, i)) continue;
         }
@@ -674,7 +674,7 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
         if (end - a > 1) {
             run.clear();
             for (size_t k = a; k < end; ++k)
-                if (primitives[entries[k].primitive].sphere) run.push_back(k);
+                if (primitives[entries[k].primitive].isSphere) run.push_back(k);
             auto key = [&](size_t k) {
                 return std::array<double, 3>{entries[k].u, entries[k].v, grid.spheres[entries[k].primitive].z};
             };
@@ -685,7 +685,7 @@ void hideInnerConcentricSpheres(const std::vector<FlatPrimitive>& primitives, Pl
                 const uint32_t ik = entries[run[k]].primitive, ikeep = entries[run[keep]].primitive;
                 if (hidden[ik]) continue;
                 if (!hidden[ikeep] && key(run[k]) == key(run[keep]) &&
-                    primitives[ikeep].sphere->hasSameExactCenter(*primitives[ik].sphere) &&
+                    primitives[ikeep].sphere()->hasSameExactCenter(*primitives[ik].sphere()) &&
                     !hideInner(ikeep, ik))
                     continue;
                 keep = k;
@@ -774,8 +774,8 @@ bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const Plane
     runParts(neighbourParts, [&](int part) {
         const size_t end = partBegin(primitives.size(), neighbourParts, part + 1);
         for (size_t i = std::max<size_t>(1, partBegin(primitives.size(), neighbourParts, part)); i < end; ++i) {
-            const Sphere* s = primitives[i].sphere;
-            const Sphere* k = primitives[i - 1].sphere;
+            const Sphere* s = primitives[i].sphere();
+            const Sphere* k = primitives[i - 1].sphere();
             if (s && k && s->hasSameExactCenter(*k)) {
                 may = true;
                 return;
@@ -809,7 +809,7 @@ bool mayHideConcentric(const std::vector<FlatPrimitive>& primitives, const Plane
             if (std::adjacent_find(places.begin(), places.end()) == places.end()) continue;
             keys.clear();
             for (size_t j = begin; j < end; ++j)
-                if (primitives[entries[j].primitive].sphere)
+                if (primitives[entries[j].primitive].isSphere)
                     keys.push_back({entries[j].u, entries[j].v, grid.spheres[entries[j].primitive].z});
             std::sort(keys.begin(), keys.end());
             if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) may = true;
@@ -887,9 +887,9 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         Placed p;
         glm::dvec3 center;
         double pMax;
-        if (prim.sphere) {
-            center = prim.sphere->getCenter();
-            p.radius = prim.sphere->getRadius();
+        if (prim.sphere()) {
+            center = prim.sphere()->getCenter();
+            p.radius = prim.sphere()->getRadius();
             pMax = std::max({std::fabs(center.x), std::fabs(center.y), std::fabs(center.z)});
         } else {
             // Any other primitive: the sphere around its bounding box.
@@ -923,7 +923,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
                      gamma(2) * (pMax + cMax) + kUnderflowSlack);
         if (single)  // single precision errs near silhouettes by about 2^-24 of the magnitudes
             p.pad += 0x1p-16 * (pMax + cMax + p.radius + distance + rays.extent);
-        if (prim.sphere) {
+        if (prim.sphere()) {
             // |u - u*| for u = fl(fl(center - c) . axisU), u* = (center* - c*) . axisU*: the
             // rounded inputs (u (|center| + |c|) per component), the subtraction and the dot
             // product (gamma(4) of |rel|), and the basis error over |rel|; with L1 norms for
@@ -948,7 +948,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             const size_t end = partBegin(primitives.size(), searchParts, part + 1);
             for (size_t i = partBegin(primitives.size(), searchParts, part); i < end; ++i) {
                 if ((i & 1023) == 0 && first.load(std::memory_order_relaxed) < i) return;
-                if (primitives[i].sphere && placeInDouble(static_cast<uint32_t>(i)).inExactFrame) {
+                if (primitives[i].sphere() && placeInDouble(static_cast<uint32_t>(i)).inExactFrame) {
                     uint32_t seen = first.load();
                     while (i < seen && !first.compare_exchange_weak(seen, static_cast<uint32_t>(i))) {
                     }
@@ -980,7 +980,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         while (term > (size_t{1} << level)) ++level;
         const bool rationalRadicand = term == 0 || exact::isRational(field.radicand(level));
         std::unique_ptr<Sphere::ExactInFrame> holder;
-        const exact::Number& pz = primitives[*firstInExactFrame].sphere->inFrame(*frameRay, holder).pz;
+        const exact::Number& pz = primitives[*firstInExactFrame].sphere()->inFrame(*frameRay, holder).pz;
         if (rootValue && oneTerm && rationalRadicand) {
             const exact::Rational s0 = pz[term] / root[term];
             const exact::Rational scale = s0 * root[term];
@@ -1029,7 +1029,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         if (p.inExactFrame) {
             // The centre's exact plane coordinates, rounded: errors of their own magnitude.
             std::unique_ptr<Sphere::ExactInFrame> holder;
-            const Sphere::ExactInFrame& exactPlace = prim.sphere->inFrame(*frameRay, holder);
+            const Sphere::ExactInFrame& exactPlace = prim.sphere()->inFrame(*frameRay, holder);
             const exact::Tower& field = frameRay->field;
             u = roundedInField(field, exactPlace.pu);
             v = roundedInField(field, exactPlace.pv);
@@ -1055,7 +1055,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
         const Bounded near = Bounded{z, zError} - exactly(reach);
         entries.push_back(PlaneGrid::makeEntry(p.u, p.v, reach2, near.value - near.error, i));
-        if (prim.sphere) {
+        if (prim.sphere()) {
             // The plane kernel's g = r^2 - du^2 - dv^2 (considerInPlane, group.cpp) errs by at most
             //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
             // the errors of u (gamma(4)|u|, see Ray) and of the centre's coordinates followed
@@ -1179,7 +1179,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
     // Group::intersect checks per ray); and not in the one cell of a degenerate layout.
     const bool exactDecisions =
         grid->invCell != 0 && grid->exactKernel && context.exactSource &&
-        std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere; });
+        std::all_of(primitives.begin(), primitives.end(), [](const FlatPrimitive& p) { return p.sphere(); });
     const size_t discCount = entries.size();
     const size_t cells = static_cast<size_t>(grid->nu) * static_cast<size_t>(grid->nv);
     // A disc's place in a list: nearest first, equal depths in depth-first order.

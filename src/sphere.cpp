@@ -442,7 +442,9 @@ bool Sphere::showsNoBackFaces(const Viewpoint& viewpoint) const {
 }
 
 // A sphere flattens as a sphere: the accelerators call its kernel (nearestT) directly.
-void Sphere::appendPrimitives(Flattening& into) { into.addSphere(*this, *this); }
+void Flattening::addSphere(Sphere& sphere) { add(sphere, true); }
+
+void Sphere::appendPrimitives(Flattening& into) { into.addSphere(*this); }
 
 // The scene grammar's rule (scene_grammar.h): a sphere, with a positive radius.
 namespace {

@@ -20,7 +20,7 @@ double norm1(const glm::dvec3& x) { return std::fabs(x.x) + std::fabs(x.y) + std
 }  // namespace
 
 const Triangle* TrianglePlacer::triangleOf(const FlatPrimitive& prim) {
-    if (prim.sphere) return nullptr;
+    if (prim.isSphere) return nullptr;
     // Triangle is final: its exact type is all there is to compare.
     return typeid(*prim.object) == typeid(Triangle) ? static_cast<const Triangle*>(prim.object) : nullptr;
 }

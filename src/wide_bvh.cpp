@@ -424,7 +424,7 @@ void WideBvh::walkPacket(const Ray* const* rays, int n, const double* pads, cons
                     const FloatSphere& sphere = spheres[item.child + i];
                     // A ball around a sphere below a Transform, for the exact method only:
                     // another's double test may meet what exactly misses it.
-                    if (sphere.radius > 0 && (exactRays || leaves[item.child + i].sphere)) {
+                    if (sphere.radius > 0 && (exactRays || leaves[item.child + i].isSphere)) {
                         filters[i] = SphereMissFilter(o, originOne, ctx.originError, ctx.directionError, sphere);
                         filtered[i] = true;
                     }

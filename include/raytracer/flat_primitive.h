@@ -12,10 +12,15 @@ class Sphere;
 
 // A primitive below a group once the group is flattened, as its acceleration structures
 // index it.
+// 16 bytes (a million spheres' list is 16 MB, not 24): a sphere is the object itself, so a
+// flag says so rather than a second pointer.
 struct FlatPrimitive {
     Object3D* object = nullptr;
-    const Sphere* sphere = nullptr;  // the same object when it is a sphere: no virtual call
-    uint32_t order = 0;              // depth-first index below the group: ties go to the lowest
+    uint32_t order = 0;     // depth-first index below the group: ties go to the lowest
+    bool isSphere = false;  // object is a Sphere
+    // The object as a sphere, or null if it is none: no virtual call (defined in sphere.h,
+    // which any caller that reads the sphere includes).
+    const Sphere* sphere() const;
 };
 
 // Every primitive below a group, flattened, as its accelerators (accelerator.h) see them.

@@ -15,13 +15,13 @@ namespace rt {
 // explicit stack, so that nesting depth costs no call stack.
 class Flattening {
 public:
-    void addPrimitive(Object3D& object) { add(object, nullptr); }
-    void addSphere(Object3D& object, const Sphere& sphere) { add(object, &sphere); }
+    void addPrimitive(Object3D& object) { add(object, false); }
+    void addSphere(Sphere& sphere);  // (in sphere.cpp, where a Sphere is an Object3D)
     // Visits objects (null slots skipped) before whatever was pending; objects is referred to,
     // not copied, and must outlive the walk (a group's own list does).
     void expand(const std::vector<Object3D*>& objects) {
-        // The first list is the group's own: at least that many primitives, each 24 bytes (a
-        // million spheres' list grown by doubling would reach 25 MB, and 38 MB while it moves).
+        // The first list is the group's own: at least that many primitives, each 16 bytes (a
+        // million spheres' list grown by doubling would reach 17 MB, and 25 MB while it moves).
         if (m_pending.empty() && m_primitives.empty()) m_primitives.reserve(objects.size());
         m_pending.emplace_back(&objects, 0);
     }
@@ -42,8 +42,8 @@ public:
     std::vector<FlatPrimitive>& primitives() { return m_primitives; }
 
 private:
-    void add(Object3D& object, const Sphere* sphere) {
-        m_primitives.push_back({&object, sphere, static_cast<uint32_t>(m_primitives.size())});
+    void add(Object3D& object, bool isSphere) {
+        m_primitives.push_back({&object, static_cast<uint32_t>(m_primitives.size()), isSphere});
     }
 
     std::vector<FlatPrimitive> m_primitives;

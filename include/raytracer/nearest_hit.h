@@ -56,8 +56,8 @@ public:
     void consider(const FlatPrimitive& prim) {
         std::optional<Bounded> t;
         const Material* material = prim.object->getMaterial();
-        if (prim.sphere) {
-            t = prim.sphere->nearestT(m_ray, m_tmin);
+        if (prim.sphere()) {
+            t = prim.sphere()->nearestT(m_ray, m_tmin);
         } else {
             Hit own;
             if (prim.object->intersect(m_ray, own, m_tmin)) {

@@ -8,6 +8,7 @@
 
 #include "raytracer/exact.h"
 #include "raytracer/exact_normal.h"
+#include "raytracer/flat_primitive.h"
 #include "raytracer/object3d.h"
 #include "raytracer/robust.h"
 #include "raytracer/scene_number.h"
@@ -134,5 +135,9 @@ private:
     bool keepInFrame(const ExactInFrame* frame) const;
     mutable std::atomic<uintptr_t> m_exact{kExactIsDouble};
 };
+
+inline const Sphere* FlatPrimitive::sphere() const {
+    return isSphere ? static_cast<const Sphere*>(object) : nullptr;
+}
 
 }  // namespace rt

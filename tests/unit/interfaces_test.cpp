@@ -34,9 +34,9 @@ TEST(Interfaces, FlatteningListsPrimitivesDepthFirstAndSpheresAsSpheres) {
     const auto& flat = flattening.primitives();
     ASSERT_EQ(flat.size(), 3u);
     EXPECT_EQ(flat[0].object, &a);
-    EXPECT_EQ(flat[0].sphere, &a);
+    EXPECT_EQ(flat[0].sphere(), &a);
     EXPECT_EQ(flat[1].object, &p);
-    EXPECT_EQ(flat[1].sphere, nullptr);
+    EXPECT_EQ(flat[1].sphere(), nullptr);
     EXPECT_EQ(flat[2].object, &b);
     EXPECT_EQ(flat[2].order, 2u);
     // A flattened group is frozen: its objects now belong to the enclosing structure.

@@ -23,7 +23,7 @@ using test::red;
 std::vector<FlatPrimitive> flat(const std::deque<Sphere>& spheres) {
     std::vector<FlatPrimitive> primitives;
     for (const Sphere& s : spheres)
-        primitives.push_back({const_cast<Sphere*>(&s), &s, static_cast<uint32_t>(primitives.size())});
+        primitives.push_back({const_cast<Sphere*>(&s), static_cast<uint32_t>(primitives.size()), true});
     return primitives;
 }
 

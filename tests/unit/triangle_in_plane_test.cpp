@@ -59,7 +59,7 @@ std::deque<Triangle> gridMesh(int n, const Material* first, const Material* seco
 FlatPrimitives flat(std::deque<Triangle>& triangles) {
     FlatPrimitives primitives;
     for (Triangle& t : triangles) {
-        primitives.list.push_back({&t, nullptr, static_cast<uint32_t>(primitives.list.size())});
+        primitives.list.push_back({&t, static_cast<uint32_t>(primitives.list.size()), false});
         primitives.bounds.extend(t.boundingBox());
     }
     return primitives;
