@@ -12,6 +12,7 @@
 #include "raytracer/morton_order.h"
 #include "raytracer/nearest_hit.h"
 #include "raytracer/parallel_parts.h"
+#include "raytracer/release_memory.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
 #include "raytracer/transformed_primitive.h"
@@ -258,7 +259,7 @@ std::vector<WideBvh::Node> buildTree(const FlatPrimitives& flat, std::vector<Fla
                     if (node.count[k] == 0) node.child[k] += offset;
                 *to++ = node;
             }
-            built[t].nodes = {};
+            releaseMemory(built[t].nodes);
         }
     });
     return nodes;

@@ -17,6 +17,7 @@
 #include "raytracer/nearest_first.h"
 #include "raytracer/object3d.h"
 #include "raytracer/parallel_parts.h"
+#include "raytracer/release_memory.h"
 #include "raytracer/robust.h"
 #include "raytracer/sphere.h"
 #include "raytracer/triangle.h"
@@ -338,7 +339,7 @@ bool fillWholeLists(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, boo
     };
     if (!placeByCell(discCount, cells, grid.cellStart, eachCellOf, startsReady,
                      [&](uint32_t slot, size_t j) { grid.cellDiscs[slot] = static_cast<uint32_t>(j); })) {
-        grid.cellStart = {};
+        releaseMemory(grid.cellStart);
         return false;
     }
     // Each list nearest first; a long one's nearest maxPerCell, and the next disc after them.
@@ -484,7 +485,7 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool hid
                 close(iv, slot - slotOf(iv, 0));
             }
     }
-    hiddenBeyond = {};
+    releaseMemory(hiddenBeyond);
 
     // Counting sort by cell, stable: each cell's discs stay nearest first.
     grid.cellStart.assign(cells + 1, 0);
@@ -493,7 +494,7 @@ void fillCells(PlaneGrid& grid, std::vector<PlaneGrid::Entry>& entries, bool hid
         grid.truncated = grid.truncated || continues;
         grid.cellStart[c + 1] = grid.cellStart[c] + count[c] + (continues ? 1 : 0);
     }
-    count = {};
+    releaseMemory(count);
     grid.cellDiscs.resize(grid.cellStart[cells]);
     std::vector<uint64_t> next(grid.cellStart.begin(), grid.cellStart.end() - 1);
     for (size_t j = 0; j < k; ++j)
@@ -621,7 +622,7 @@ void finish(PlaneGrid& grid, std::vector<PlaneGrid::Entry> entries, size_t discC
         if (summed[v1 * (nu + 1) + u1] - summed[v0 * (nu + 1) + u1] - summed[v1 * (nu + 1) + u0] + summed[v0 * (nu + 1) + u0] > 0)
             grid.treeDiscs.push_back(j);
     }
-    summed = {};
+    releaseMemory(summed);
     if (grid.treeDiscs.empty()) return;  // (a truncated cell has discs: not reached)
     grid.treeDiscs.shrink_to_fit();
     grid.tree.reserve(grid.treeDiscs.size() / 2 + 1);
@@ -735,8 +736,8 @@ std::vector<PlaneGrid::Entry> storeByCentreCell(const PlaneGrid& grid, std::vect
         std::vector<size_t>& slot = next[static_cast<size_t>(part)];
         for (const auto& e : partEntries[static_cast<size_t>(part)]) stored[slot[bandOf(e)]++] = e;
     });
-    partEntries = {};
-    next = {};
+    releaseMemory(partEntries);
+    releaseMemory(next);
     const int sortParts = preparationParts(total);
     runParts(sortParts, [&](int part) {
         std::vector<PlaneGrid::Entry> band;
@@ -842,7 +843,7 @@ void sortNearestFirst(std::vector<PlaneGrid::Entry>& entries, const std::vector<
     std::vector<double> depths(entries.size());
     for (size_t k = 0; k < entries.size(); ++k) depths[k] = entries[k].tNear;
     const std::vector<uint32_t> order = nearestFirstOrder(depths);
-    depths = {};
+    releaseMemory(depths);
     std::vector<PlaneGrid::Entry> sorted(entries.size());
     for (size_t k = 0; k < entries.size(); ++k) sorted[k] = entries[order[k]];
     entries = std::move(sorted);
@@ -1107,7 +1108,7 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
                 if (e.triangle != PlaneGrid::kNoTriangle) e.triangle += offset;
         grid->triangles.insert(grid->triangles.end(), partTriangles[static_cast<size_t>(part)].begin(),
                                partTriangles[static_cast<size_t>(part)].end());
-        partTriangles[static_cast<size_t>(part)] = {};
+        releaseMemory(partTriangles[static_cast<size_t>(part)]);
     }
     grid->triangles.shrink_to_fit();
     if (trianglePlacer) grid->corners = trianglePlacer->takeCorners();
@@ -1153,10 +1154,10 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         entries = std::move(partEntries[0]);
         for (size_t part = 1; part < partEntries.size(); ++part) {
             entries.insert(entries.end(), partEntries[part].begin(), partEntries[part].end());
-            partEntries[part] = {};
+            releaseMemory(partEntries[part]);
         }
     }
-    placed = {};
+    releaseMemory(placed);
     if (grid->exactFrame && !grid->spheres.empty() &&
         (!stored || mayHideConcentric(primitives, *grid, entries))) {
         sortNearestFirst(entries, primitives, depthFirst);
