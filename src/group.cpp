@@ -13,6 +13,7 @@
 #include "raytracer/bvh.h"
 #include "raytracer/flattening.h"
 #include "raytracer/image_plane_grid.h"
+#include "raytracer/release_memory.h"
 #include "raytracer/scene_grammar.h"
 
 namespace rt {
@@ -36,8 +37,14 @@ Group::Group(int numObjects) : m_numObjects(numObjects) {
 bool Group::showsNoBackFaces(const Viewpoint& viewpoint) const { return allShowNoBackFaces(m_objects, viewpoint); }
 
 Object3D* Group::getObject(int index) const {
-    if (index < 0 || static_cast<size_t>(index) >= m_objects.size()) return nullptr;
-    return m_objects[static_cast<size_t>(index)];
+    if (index < 0 || static_cast<size_t>(index) >= slotCount()) return nullptr;
+    return slot(static_cast<size_t>(index));
+}
+
+size_t Group::slotCount() const { return m_slotsInFlatList ? m_accel->primitives.list.size() : m_objects.size(); }
+
+Object3D* Group::slot(size_t index) const {
+    return m_slotsInFlatList ? m_accel->primitives.list[index].object : m_objects[index];
 }
 
 Group::~Group() = default;
@@ -92,7 +99,15 @@ void Group::buildOnce() {
         else
             flat.bounds.extend(box);
     }
+    const bool slotsInFlatList =
+        flat.list.size() == m_objects.size() &&
+        std::equal(m_objects.begin(), m_objects.end(), flat.list.begin(),
+                   [](const Object3D* object, const FlatPrimitive& prim) { return object == prim.object; });
     m_accel = std::move(accel);
+    if (slotsInFlatList) {
+        m_slotsInFlatList = true;
+        releaseMemory(m_objects);
+    }
 }
 
 void Group::prepare(const RayContext& context) {
@@ -151,8 +166,8 @@ const DepthOrigin* Group::depthOrigin(const RayContext& context) const {
 
 BoundingBox Group::boundingBox() const {
     BoundingBox box;
-    for (const Object3D* child : m_objects)
-        if (child) box.extend(child->boundingBox());
+    for (size_t i = 0; i < slotCount(); ++i)
+        if (const Object3D* child = slot(i)) box.extend(child->boundingBox());
     return box;
 }
 
@@ -163,6 +178,10 @@ glm::dvec3 Group::normalAt(const Ray&, const Hit&, float) const {
 
 void Group::appendPrimitives(Flattening& into) {
     m_frozen.store(true);  // its objects are now part of the enclosing group's
+    if (m_slotsInFlatList) {  // (built on its own before: its slots back in their list)
+        for (const FlatPrimitive& prim : m_accel->primitives.list) m_objects.push_back(prim.object);
+        m_slotsInFlatList = false;
+    }
     into.expand(m_objects);
 }
 

@@ -37,6 +37,7 @@ public:
 
     int getNumObjects() const { return m_numObjects; }
     int getNumFilled() const { return m_filled; }
+    // (Not while another thread builds the group: its slots may move into the flat list.)
     Object3D* getObject(int index) const;
 
     bool intersect(const Ray& r, Hit& h, float tmin) override;
@@ -73,6 +74,12 @@ private:
 
     int m_numObjects;
     std::vector<Object3D*> m_objects;  // grows as slots are filled: the count may be untrusted
+    // Once built, where the flat list holds exactly the slots' objects, slot for slot (a
+    // group of primitives alone, no slot empty: a scene of a million spheres), m_objects is
+    // freed and the slots are read from there: 8 MB less for a million.
+    bool m_slotsInFlatList = false;
+    size_t slotCount() const;
+    Object3D* slot(size_t index) const;
     std::vector<std::unique_ptr<Object3D>> m_owned;
     int m_filled = 0;
     // Built at most once, by whichever thread gets here first. (Not std::call_once: in

@@ -798,5 +798,41 @@ TEST(Group, BoundingBoxHoldsEveryChild) {
     EXPECT_GE(box.max.z, 4.0);
 }
 
+// A built group of primitives alone keeps its slots in its flat list (m_objects freed): what
+// it answers about them is unchanged, and nested in another group afterwards it still
+// flattens into all of them.
+TEST(Group, SlotsReadTheSameOnceBuilt) {
+    Sphere a({0, 0, 0}, 1.0, &red);
+    Sphere b({5, -3, 2}, 2.0, &green);
+    Group inner(3);  // the third slot stays empty
+    inner.addObject(0, &a);
+    inner.addObject(1, &b);
+    Group full(2);  // every slot filled: its flat list is its slots
+    full.addObject(0, &a);
+    full.addObject(1, &b);
+    const BoundingBox before = full.boundingBox();
+    for (Group* g : {&inner, &full}) {
+        g->build();
+        EXPECT_EQ(g->getObject(0), &a);
+        EXPECT_EQ(g->getObject(1), &b);
+        EXPECT_EQ(g->getObject(2), nullptr);
+        EXPECT_EQ(g->getObject(-1), nullptr);
+    }
+    const BoundingBox after = full.boundingBox();
+    EXPECT_EQ(after.min, before.min);
+    EXPECT_EQ(after.max, before.max);
+    Sphere c({0, 0, 5}, 1.0, &blue);
+    Group outer(2);
+    outer.addObject(0, &full);
+    outer.addObject(1, &c);
+    Hit h;
+    EXPECT_TRUE(outer.intersect(Ray({5, -3, -10}, {0, 0, 1}), h, 0.0f));
+    EXPECT_EQ(h.getObject(), &b);
+    Hit front;
+    EXPECT_TRUE(outer.intersect(Ray({0, 0, 10}, {0, 0, -1}), front, 0.0f));
+    EXPECT_EQ(front.getObject(), &c);
+    EXPECT_EQ(full.getObject(1), &b);
+}
+
 }  // namespace
 }  // namespace rt
