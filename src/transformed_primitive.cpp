@@ -13,7 +13,7 @@ TransformedPrimitive::TransformedPrimitive(const TransformFrame& frame, const Fl
     : Object3D(primitive.object->getMaterial()),
       m_frame(&frame),
       m_primitive(primitive.object),
-      m_sphere(primitive.sphere) {}
+      m_sphere(primitive.sphere()) {}
 
 bool TransformedPrimitive::intersect(const Ray& r, Hit& h, float tmin) {
     if (!m_sphere) return m_frame->intersect(*m_primitive, *this, r, h, tmin);

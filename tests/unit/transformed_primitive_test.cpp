@@ -134,11 +134,11 @@ TEST(TransformedPrimitive, TheSameSurfaceThroughTheSameFrame) {
     Sphere other({0, 0, 0}, 2.0, &green);
     const TransformFrame frame(ExactMatrix::scale(1, 2, 3));
     const TransformFrame copy(ExactMatrix::scale(1, 2, 3));
-    EXPECT_TRUE(TransformedPrimitive(frame, FlatPrimitive{&a, &a}).hasSameExactSurface(TransformedPrimitive(frame, FlatPrimitive{&twin, &twin})));
-    EXPECT_FALSE(TransformedPrimitive(frame, FlatPrimitive{&a, &a}).hasSameExactSurface(TransformedPrimitive(frame, FlatPrimitive{&other, &other})));
+    EXPECT_TRUE(TransformedPrimitive(frame, FlatPrimitive{&a, 0, true}).hasSameExactSurface(TransformedPrimitive(frame, FlatPrimitive{&twin, 0, true})));
+    EXPECT_FALSE(TransformedPrimitive(frame, FlatPrimitive{&a, 0, true}).hasSameExactSurface(TransformedPrimitive(frame, FlatPrimitive{&other, 0, true})));
     // Another frame: false is always safe (the exact depths decide).
-    EXPECT_FALSE(TransformedPrimitive(frame, FlatPrimitive{&a, &a}).hasSameExactSurface(TransformedPrimitive(copy, FlatPrimitive{&twin, &twin})));
-    EXPECT_FALSE(TransformedPrimitive(frame, FlatPrimitive{&a, &a}).hasSameExactSurface(a));
+    EXPECT_FALSE(TransformedPrimitive(frame, FlatPrimitive{&a, 0, true}).hasSameExactSurface(TransformedPrimitive(copy, FlatPrimitive{&twin, 0, true})));
+    EXPECT_FALSE(TransformedPrimitive(frame, FlatPrimitive{&a, 0, true}).hasSameExactSurface(a));
 }
 
 // A sphere seen through a random affine matrix whose entries are about 10^(trial % 9 - 4);
