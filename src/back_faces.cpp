@@ -46,11 +46,12 @@ bool sphereShowsNoBackFaces(const Viewpoint& viewpoint, const glm::dvec3& c, dou
     return (ff - radius * radius).certainlyPositive();
 }
 
-bool allShowNoBackFaces(const std::vector<Object3D*>& objects, const Viewpoint& viewpoint) {
+bool allShowNoBackFaces(size_t count, const std::function<const Object3D*(size_t)>& objectAt,
+                        const Viewpoint& viewpoint) {
     std::atomic<bool> found{false};  // some part met one that may show a back face: all stop
     auto walk = [&](size_t begin, size_t end) {
         for (size_t i = begin; i < end; ++i) {
-            const Object3D* object = objects[i];
+            const Object3D* object = objectAt(i);
             if (object && !object->showsNoBackFaces(viewpoint)) {
                 found.store(true, std::memory_order_relaxed);
                 return;
@@ -58,7 +59,7 @@ bool allShowNoBackFaces(const std::vector<Object3D*>& objects, const Viewpoint& 
             if ((i & 4095) == 0 && found.load(std::memory_order_relaxed)) return;
         }
     };
-    const size_t n = objects.size();
+    const size_t n = count;
     const int parts = preparationParts(n, kObjectsPerPart);
     if (parts == 1) {
         walk(0, n);

@@ -34,7 +34,9 @@ Group::Group(int numObjects) : m_numObjects(numObjects) {
     if (numObjects < 0) throw std::invalid_argument("a group cannot have a negative size");
 }
 
-bool Group::showsNoBackFaces(const Viewpoint& viewpoint) const { return allShowNoBackFaces(m_objects, viewpoint); }
+bool Group::showsNoBackFaces(const Viewpoint& viewpoint) const {
+    return allShowNoBackFaces(slotCount(), [this](size_t i) -> const Object3D* { return slot(i); }, viewpoint);
+}
 
 Object3D* Group::getObject(int index) const {
     if (index < 0 || static_cast<size_t>(index) >= slotCount()) return nullptr;

@@ -1,6 +1,7 @@
 #pragma once
 
-#include <vector>
+#include <cstddef>
+#include <functional>
 
 #include <glm/vec3.hpp>
 
@@ -42,9 +43,11 @@ bool backFacesPossible(const Scene& scene);
 // strictly outside the exact sphere, in the viewpoint's space, with the magnitudes that keep
 // Sphere::normalError finite; false where it cannot tell.
 bool sphereShowsNoBackFaces(const Viewpoint& viewpoint, const glm::dvec3& center, double radius);
-// A group's answer: whether every one of objects (null slots aside) shows no back faces. A long
-// list (a million spheres) is split over the processors, each part stopping once any has
-// found one that may.
-bool allShowNoBackFaces(const std::vector<Object3D*>& objects, const Viewpoint& viewpoint);
+// A group's answer: whether every one of its count slots (objectAt(i), null slots aside) shows
+// no back faces; a group reads its slots through objectAt since a built one may hold them in
+// its flat list rather than its own. A long list (a million spheres) is split over the
+// processors, each part stopping once any has found one that may.
+bool allShowNoBackFaces(size_t count, const std::function<const Object3D*(size_t)>& objectAt,
+                        const Viewpoint& viewpoint);
 
 }  // namespace rt

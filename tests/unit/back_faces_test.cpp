@@ -170,11 +170,12 @@ TEST(BackFaces, ALongListIsWalkedInPartsAndStopsAtOneThatMayShowABack) {
     std::vector<Object3D*> objects(n, &none);
     objects[7] = nullptr;  // an empty slot is skipped
     Viewpoint viewpoint;
-    EXPECT_TRUE(allShowNoBackFaces(objects, viewpoint));
+    const auto objectAt = [&objects](size_t i) -> const Object3D* { return objects[i]; };
+    EXPECT_TRUE(allShowNoBackFaces(n, objectAt, viewpoint));
     EXPECT_EQ(none.asked.load(), static_cast<int>(n - 1));
     for (const size_t at : {size_t{0}, n / 2, n - 1}) {
         objects[at] = &may;
-        EXPECT_FALSE(allShowNoBackFaces(objects, viewpoint)) << at;
+        EXPECT_FALSE(allShowNoBackFaces(n, objectAt, viewpoint)) << at;
         objects[at] = &none;
     }
     EXPECT_EQ(may.asked.load(), 3);
