@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "raytracer/obj_reader.h"
+#include "raytracer/release_memory.h"
 #include "raytracer/scene.h"
 #include "raytracer/scene_grammar.h"
 
@@ -40,7 +41,7 @@ Object3D& parseTriangleMesh(SceneParser& in, int) {
     Group& group = in.scene().groups.emplace_back(static_cast<int>(mesh.faces.size()));
     // The triangles share the mesh's vertices (indices, not copies), and are made in parallel.
     MeshTriangles& triangles = in.scene().meshes.emplace_back(std::move(mesh.vertices), mesh.faces, material);
-    mesh.faces = {};
+    releaseMemory(mesh.faces);  // each triangle has its corners' indices now: 12 MB a million
     for (size_t i = 0; i < triangles.size(); ++i) group.addObject(static_cast<int>(i), &triangles[i]);
     in.scene().backFacesPossible = true;
     return group;
