@@ -288,35 +288,14 @@ private:
         return true;
     }
 
-    // The word at p if it is a plain decimal, [+-]digits[.digits] with at most 15 digits in
-    // all, followed by a space, the line's end or the part's: its number exactly as
-    // parseSceneNumber reads it (significand and exponent of the digits as written, zero as
-    // 0 * 10^0, the nearest double by Clinger's fast path: a significand below 10^15 and 10^k
-    // for k <= 15 are exact doubles, so one division rounds correctly), in one scan of its
-    // characters, p moved past it. False, p unmoved, for any other word: parseSceneNumber
-    // reads those.
+    // The word at p if it is a plain decimal (scanPlainDecimal) followed by a space, the
+    // line's end or the part's: its number exactly as parseSceneNumber reads it, in one scan
+    // of its characters, p moved past it. False, p unmoved, for any other word:
+    // parseSceneNumber reads those.
     static bool plainDecimal(const char*& p, const char* stop, SceneNumber& out) {
-        const char* q = p;
-        bool negative = false;
-        if (q < stop && (*q == '-' || *q == '+')) negative = *q++ == '-';
-        const char* const first = q;
-        int64_t significand = 0;
-        // At most 16 digits are read (a 16th means too many), so the significand cannot overflow.
-        while (q < stop && *q >= '0' && *q <= '9' && q - first < 16) significand = significand * 10 + (*q++ - '0');
-        const long before = q - first;
-        long after = 0;
-        if (q < stop && *q == '.') {
-            const char* const point = ++q;
-            while (q < stop && *q >= '0' && *q <= '9' && (q - point) + before < 16)
-                significand = significand * 10 + (*q++ - '0');
-            after = q - point;
-        }
-        if (before + after == 0 || before + after > 15) return false;
-        if (q < stop && *q != '\n' && !isSpace(*q)) return false;
-        const double value = static_cast<double>(significand) / kExactPowersOfTen[after];
-        out = SceneNumber(negative ? -value : value, ExactValue::fromDecimal(negative ? -significand : significand,
-                                                                            -static_cast<int32_t>(after)));
-        p = q;
+        const char* const end = scanPlainDecimal(p, stop, out);
+        if (!end || (end < stop && *end != '\n' && !isSpace(*end))) return false;
+        p = end;
         return true;
     }
 

@@ -64,34 +64,14 @@ public:
         m_p += w.size();
         return is(kSpace);
     }
-    // A plain decimal of at most 15 digits in all (leading zeros too: rarer spellings go to
-    // the rules), ending at a space or a brace.
+    // A plain decimal (scanPlainDecimal: at most 15 digits in all, leading zeros too; rarer
+    // spellings go to the rules), ending at a space or a brace. (It cannot run past the
+    // block's closing brace, which is no part of a number.)
     bool number(SceneNumber& out) {
-        bool negative = false;
-        if (*m_p == '-' || *m_p == '+') negative = *m_p++ == '-';
-        const char* const first = m_p;
-        int64_t significand = 0;
-        long counted = 0;
-        // Digits past the fifteenth are scanned but not accumulated (the number goes to the
-        // rules then), so the significand cannot overflow.
-        auto digit = [&] {
-            if (++counted <= 15) significand = significand * 10 + (*m_p - '0');
-            ++m_p;
-        };
-        while (is(kDigit)) digit();
-        const char* const point = m_p;
-        int afterPoint = 0;
-        if (*m_p == '.') {
-            ++m_p;
-            while (is(kDigit)) digit();
-            afterPoint = static_cast<int>(m_p - point - 1);
-        }
-        const long digits = (point - first) + afterPoint;
-        if (digits == 0 || digits > 15 || !(is(kSpace) || is(kBrace))) return false;
-        const double value = static_cast<double>(significand) / kExactPowersOfTen[afterPoint];
-        out = SceneNumber(negative ? -value : value,
-                          ExactValue::fromDecimal(negative ? -significand : significand, -afterPoint));
-        return true;
+        const char* const end = scanPlainDecimal(m_p, m_last + 1, out);
+        if (!end) return false;
+        m_p = end;
+        return is(kSpace) || is(kBrace);
     }
 
 private:

@@ -78,6 +78,39 @@ inline constexpr double kExactPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5
                                                1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
                                                1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+// The plain decimal at p, [+-]digits[.digits] with at least one and at most 15 digits in all
+// (leading zeros too), none of it past stop: its number exactly as parseSceneNumber reads it
+// (the significand and exponent of the digits as written, zero as 0 * 10^0, the nearest double
+// by Clinger's fast path), and the end of its characters; null for any other spelling. What
+// may follow it (a space, a brace, a line's end) is each reader's to check. The one reader of
+// plain decimals that the fast paths of scenes (plain_block_cursor.h) and meshes
+// (obj_reader.cpp) share: each is checked against parseSceneNumber.
+inline const char* scanPlainDecimal(const char* p, const char* stop, SceneNumber& out) {
+    bool negative = false;
+    if (p < stop && (*p == '-' || *p == '+')) negative = *p++ == '-';
+    int64_t significand = 0;
+    long digits = 0;
+    // Digits past the fifteenth are scanned but not accumulated (the number is refused then),
+    // so the significand cannot overflow.
+    auto scanDigits = [&] {
+        for (; p < stop && *p >= '0' && *p <= '9'; ++p)
+            if (++digits <= 15) significand = significand * 10 + (*p - '0');
+    };
+    scanDigits();
+    int afterPoint = 0;
+    if (p < stop && *p == '.') {
+        ++p;
+        const long before = digits;
+        scanDigits();
+        afterPoint = static_cast<int>(digits - before);
+    }
+    if (digits == 0 || digits > 15) return nullptr;
+    const double value = static_cast<double>(significand) / kExactPowersOfTen[afterPoint];
+    out = SceneNumber(negative ? -value : value,
+                      ExactValue::fromDecimal(negative ? -significand : significand, -afterPoint));
+    return p;
+}
+
 enum class NumberStatus { Ok, NotANumber, OutOfRange, TooManyDigits };
 
 // Exact arithmetic on a number costs in proportion to its digits; more than this many
