@@ -59,12 +59,11 @@ bool allShowNoBackFaces(size_t count, const std::function<const Object3D*(size_t
             if ((i & 4095) == 0 && found.load(std::memory_order_relaxed)) return;
         }
     };
-    const size_t n = count;
-    const int parts = preparationParts(n, kObjectsPerPart);
+    const int parts = preparationParts(count, kObjectsPerPart);
     if (parts == 1) {
-        walk(0, n);
+        walk(0, count);
     } else {
-        runParts(parts, [&](int part) { walk(partBegin(n, parts, part), partBegin(n, parts, part + 1)); });
+        runParts(parts, [&](int part) { walk(partBegin(count, parts, part), partBegin(count, parts, part + 1)); });
     }
     return !found.load(std::memory_order_relaxed);
 }

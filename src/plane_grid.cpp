@@ -1055,7 +1055,8 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
         if (std::fabs(p.u) - reach > view || std::fabs(p.v) - reach > view) return;
         const double reach2 = reach * reach * (1 + 4 * kUnitRoundoff);
         const Bounded near = Bounded{z, zError} - exactly(reach);
-        entries.push_back(PlaneGrid::makeEntry(p.u, p.v, reach2, near.value - near.error, i));
+        const PlaneGrid::Entry entry = PlaneGrid::makeEntry(p.u, p.v, reach2, near.value - near.error, i);
+        entries.push_back(entry);
         if (prim.sphere()) {
             // The plane kernel's g = r^2 - du^2 - dv^2 (considerInPlane, group.cpp) errs by at most
             //   2 (4u r^2 + e_u (2|du| + e_u) + e_v (2|dv| + e_v) + gamma(2) q + u |g|),
@@ -1066,8 +1067,8 @@ std::unique_ptr<PlaneGrid> buildPlaneGrid(const std::vector<FlatPrimitive>& prim
             // rounded up to a float, 2^-23 above it at most), so |du|, |dv| <= reach (1 + 2^-22)
             // and |g| <= r^2 + that reach2: one bound serves all, worked out here.
             const double r2 = p.radius * p.radius;
-            const double tested = double{roundUpToFloat(reach2)};
-            const double duMax = reach * (1 + 0x1p-22);
+            const double tested = double{entry.reach2};  // what the disc test compares with
+            const double duMax = reach * (1 + PlaneGrid::kTestedReachSlack);
             const double eu = p.err + gamma(4) * grid->rayLimit + kUnitRoundoff * duMax;
             const double eg = roundBoundUp(2 * (4 * kUnitRoundoff * r2 + 2 * eu * (2 * duMax + eu) +
                                                 gamma(2) * tested + kUnitRoundoff * (r2 + tested)) +

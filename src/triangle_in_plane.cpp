@@ -9,6 +9,7 @@
 
 #include "raytracer/directed_float.h"
 #include "raytracer/parallel_parts.h"
+#include "raytracer/plane_grid.h"
 #include "raytracer/triangle.h"
 
 namespace rt {
@@ -129,7 +130,7 @@ std::optional<TrianglePlacer::Placement> TrianglePlacer::place(const Triangle& t
     // inputs and the subtraction) of the exact one. Then f = X1 Y2 - X2 Y1 errs by at most
     // 2 (2 M delta + delta^2) (the inputs) plus 4u M^2 (two products and a difference
     // rounded); 1 + 32u covers the roundings here.
-    const double m = 2 * p.reach * (1 + 0x1p-22);
+    const double m = 2 * p.reach * (1 + PlaneGrid::kTestedReachSlack);
     const double delta = err + m_rayError + kUnitRoundoff * m;
     const double edgeError =
         roundBoundUp((4 * m * delta + 2 * delta * delta + 4 * kUnitRoundoff * m * m) * (1 + 32 * kUnitRoundoff)) +

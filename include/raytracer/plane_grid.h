@@ -42,6 +42,11 @@ struct PlaneGrid {
         // its box); kNoTriangle for every other primitive.
         uint32_t triangle = kNoTriangle;
     };
+    // A ray past an entry's disc test lies within reach (1 + kTestedReachSlack) of its centre,
+    // reach2 = reach^2 (1 + 4u) as computed: the float reach2 is at most 2^-23 above that, and
+    // the test's own roundings are far below the rest of 2^-22. (The error bounds of the plane
+    // kernels, plane_grid.cpp and triangle_in_plane.cpp, start from it.)
+    static constexpr double kTestedReachSlack = 0x1p-22;
     // The entry of a disc whose bounds are reach2 and tNear in double: rounded outward.
     static Entry makeEntry(double u, double v, double reach2, double tNear, uint32_t primitive,
                            uint32_t triangle = kNoTriangle) {
